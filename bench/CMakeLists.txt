@@ -1,0 +1,1 @@
+# Benchmarks: built with -DFURROW_BENCH=ON, never run by ctest.

@@ -1,0 +1,35 @@
+# Tests are grouped by area, one folder each; every test carries one of the ctest labels
+# unit, physics, service, e2e, loop (tests/run runs them all; CI also runs unit and physics
+# under the sanitizers).
+include(GoogleTest)
+
+# furrow_test(NAME n LABEL l SOURCES ... LIBS ... [THREADS t] [TIMEOUT s])
+# One gtest executable registered as ONE ctest test (so a test binary's fixtures run once).
+# OMP_NUM_THREADS is set per test: ctest -j2 with two OpenMP threads per test would
+# oversubscribe the two cores CI has.
+function(furrow_test)
+  cmake_parse_arguments(T "" "NAME;LABEL;THREADS;TIMEOUT" "SOURCES;LIBS;ARGS" ${ARGN})
+  if(NOT T_THREADS)
+    set(T_THREADS 1)
+  endif()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  add_executable(${T_NAME} ${T_SOURCES})
+  furrow_warnings(${T_NAME})
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock)
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME} ${T_ARGS})
+  set_tests_properties(${T_NAME} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+    ENVIRONMENT "OMP_NUM_THREADS=${T_THREADS};FURROW_BUILD_DIR=${CMAKE_BINARY_DIR};FURROW_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endfunction()
+
+file(GLOB FURROW_TEST_AREAS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(area ${FURROW_TEST_AREAS})
+  if(IS_DIRECTORY ${area} AND EXISTS ${area}/CMakeLists.txt)
+    get_filename_component(area_name ${area} NAME)
+    if(FURROW_ENGINE_ONLY AND NOT area_name MATCHES "^(dem|scenarios)$")
+      continue()
+    endif()
+    add_subdirectory(${area})
+  endif()
+endforeach()

@@ -1,0 +1,2 @@
+// Replaced by the scenarios as they land.
+namespace furrow::scenarios {}
