@@ -1,6 +1,8 @@
 # The DEM engine: no gRPC, SQLite or logging dependency (DESIGN.md).
+# Sources are globbed so that new models and walls are new files, not CMake edits.
+file(GLOB_RECURSE FURROW_DEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(furrow_dem STATIC
-  src/version.cpp)
+  ${FURROW_DEM_SOURCES})
 target_include_directories(furrow_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(furrow_dem PRIVATE FURROW_MODEL_VERSION="${FURROW_MODEL_VERSION}")
 target_link_libraries(furrow_dem PUBLIC OpenMP::OpenMP_CXX)

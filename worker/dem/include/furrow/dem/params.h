@@ -1,0 +1,57 @@
+#pragma once
+// Model parameters, SI units, named as in PFC so the study's microproperties mean the same
+// thing here (docs/models.md gives every equation; PHYSICS.md sections 1-3).
+#include <string>
+
+#include "furrow/dem/vec3.h"
+
+namespace furrow::dem {
+
+// PFC "linear" model with the deformability method: kn = A E*/L, ks = kn / kappa*.
+// Ball-ball: A = pi min(R1,R2)^2, L = R1 + R2. Ball-wall: A = pi R^2, L = R.
+struct LinearContactParams {
+  double effective_modulus_pa = 1e6;  // E*
+  double stiffness_ratio = 1.0;       // kappa* = kn / ks
+  double friction = 0.5;              // Coulomb mu
+  double normal_damping_ratio = 0.0;  // beta_n, critical-damping ratio of the normal dashpot
+  double shear_damping_ratio = 0.0;   // beta_s
+  int dashpot_mode =
+      0;  // PFC dp_mode 0..3 (1: no tensile normal total, 2: no shear dashpot while slipping)
+  double adhesion_pa = 0.0;  // walls only: adhesive stress times contact area A (neutral 0)
+};
+
+// PFC "linearpbond" bond group (Potyondy & Cundall 2004). Bond modulus 0 disables bonding.
+struct ParallelBondParams {
+  double effective_modulus_pa = 0.0;  // E-bar*; kn-bar = E-bar*/L (Pa/m)
+  double stiffness_ratio = 1.0;       // kappa-bar* = kn-bar / ks-bar
+  double radius_multiplier = 1.0;     // lambda-bar: R-bar = lambda-bar min(R1, R2)
+  double tensile_strength_pa = 0.0;   // sigma-bar_c
+  double cohesion_pa = 0.0;           // c-bar
+  double friction_angle_deg = 0.0;    // phi-bar
+  double moment_factor = 1.0;         // beta-bar (pb_mcf)
+};
+
+// Rolling resistance, Ai et al. (2011) type C (elastic-plastic spring-dashpot). Neutral: 0.
+struct RollingResistanceParams {
+  double coefficient = 0.0;    // mu_r (dimensionless); 0 switches the model off
+  double damping_ratio = 0.3;  // eta_r
+};
+
+struct ModelParams {
+  LinearContactParams ball_ball;
+  ParallelBondParams bond;
+  RollingResistanceParams rolling;
+  LinearContactParams ball_wall;  // walls use the linear model (no bonds to walls)
+  double local_damping = 0.0;     // PFC alpha, per degree of freedom
+  Vec3 gravity{0, 0, -9.81};
+  double timestep_safety = 0.5;  // fraction of the critical step (docs/models.md)
+  double skin_fraction = 0.25;   // Verlet skin as a fraction of the smallest radius
+  // Extra normal damping ratio added per m/s of the contact's normal approach speed: the
+  // loop's "rate-dependent damping" effect (neutral 0).
+  double rate_damping_per_m_s = 0.0;
+};
+
+// One line per parameter, for the run log and RunSummary.notes.
+std::string describe(const ModelParams& p);
+
+}  // namespace furrow::dem

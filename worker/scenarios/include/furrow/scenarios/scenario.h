@@ -1,0 +1,160 @@
+#pragma once
+// A soil-tool scenario: plain C++ spec in, measurements out. The worker converts the proto
+// RunSpec into a ScenarioSpec (worker/run_spec_convert.cpp); tests build ScenarioSpecs directly.
+// SI units inside; angles in degrees where the name says so.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "furrow/dem/params.h"
+
+namespace furrow::scenarios {
+
+// Soil = the engine's model parameters plus the bulk particle properties.
+struct Soil {
+  std::string name;        // preset name or "custom"
+  dem::ModelParams model;  // contact, bond, damping, wall contact
+  double particle_diameter_m = 0.005;
+  double particle_density_kg_m3 = 2650;
+  double size_spread = 0.0;  // +- relative radius spread (0 = monodisperse, the study)
+};
+
+// The bin and bed, as the study made them (shared/data/geometry.md). x lateral, y travel, z up.
+struct Bed {
+  Soil soil;
+  double bin_width_m = 0.4;   // x
+  double bin_length_m = 0.6;  // y
+  double bin_height_m = 0.3;
+  double bed_depth_m = 0.1;  // trimmed height
+  bool cylinder = false;     // vane can: radius = bin_width/2
+  std::uint64_t seed = 1;
+  double settle_energy_j = 1e-3;  // stop settling when the mean mechanical energy... see bed.h
+};
+
+struct OperatingPoint {
+  double gang_angle_deg = 0;
+  double tilt_angle_deg = 0;
+  double depth_m = 0.0375;
+  double speed_m_s = 2.22;
+};
+
+struct DiscTool {
+  double face_radius_m = 0.1525;
+  double back_radius_m = 0.1475;
+  double thickness_m = 0.0075;
+  double imposed_spin_rad_s = 0;  // 0: v / R (the study's 14.6 rad/s at 2.22 m/s)
+  bool free_rolling = false;
+  double bearing_torque_nm = 0;
+  double inertia_kg_m2 = 0.05;
+  double lateral_offset_m = 0.05;  // furrow line off the bin centre, towards -x
+};
+struct HoeTool {
+  std::string preset;  // the study's four openers, or "custom"
+  double point_width_m = 0.0254;
+  double rake_deg = 84;
+  double point_height_m = 0.15;
+  double wing_left_m = 0.038, wing_right_m = 0.038;
+  double wing_sweep_deg = 45, wing_tilt_deg = 10;
+};
+struct BladeTool {
+  double width_m = 0.1;
+  double rake_deg = 90;
+  double thickness_m = 0.005;
+};
+struct VaneTool {
+  int blades = 4;
+  double blade_width_m = 0.0165, blade_height_m = 0.05, blade_thickness_m = 0.002;
+  double insertion_speed_m_s = 0.25;
+  double rotation_rpm = 1;
+  double rotation_deg = 30;
+};
+struct MeshTool {
+  std::string stl;  // file contents
+  double unit_m = 0.001;
+  std::string name;
+};
+
+enum class ToolKind { kDisc, kHoe, kBlade, kVane, kMesh };
+struct Tool {
+  ToolKind kind = ToolKind::kDisc;
+  DiscTool disc;
+  HoeTool hoe;
+  BladeTool blade;
+  VaneTool vane;
+  MeshTool mesh;
+};
+
+// The loop's candidate effects (DESIGN.md); neutral values reproduce the baseline exactly.
+struct Effects {
+  double rolling_resistance = 0;    // mu_r
+  double tool_friction_factor = 1;  // multiplies the particle-wall friction
+  double tool_adhesion_pa = 0;
+  bool free_rolling_disc = false;
+  double bearing_torque_nm = 0;
+  double strength_depth_gradient_per_m = 0;  // bond strength x (1 + g * depth below surface)
+  double rate_damping_per_m_s = 0;
+};
+
+struct ScenarioSpec {
+  Bed bed;
+  Tool tool;
+  OperatingPoint point;
+  Effects effects;
+  std::string fidelity = "test";  // recorded with every result
+  int history_every = 10;         // steps between history samples
+  double disturbed_threshold_m = 0.005;
+  bool undamped_tool_run = false;  // local damping off during the tool run
+  double timestep_safety = 0.5;
+};
+
+struct HistorySample {
+  std::int64_t step = 0;
+  double time_s = 0, travel_m = 0;
+  double draft_n = 0, vertical_n = 0, lateral_n = 0, torque_nm = 0, spin_rad_s = 0;
+};
+
+struct Stat {
+  double mean = 0, sd = 0, standard_error = 0;
+  int blocks = 0;
+};
+
+struct ScenarioResult {
+  Stat draft_n, vertical_n, lateral_n, torque_nm;
+  std::optional<double> throw_left_m, throw_right_m, throw_total_m, throw_height_m;
+  std::optional<double> disturbed_area_m2;
+  std::optional<double> peak_torque_nm, residual_torque_nm;
+  std::vector<double> profile_x_m, profile_z_m;
+  std::int64_t particles = 0, steps = 0;
+  double timestep_s = 0;
+  std::int64_t bonds_installed = 0, bonds_broken_tension = 0, bonds_broken_shear = 0;
+  double bed_seconds = 0, run_seconds = 0;
+  std::string bed_hash;
+  std::string notes;  // model choices, one per line
+};
+
+// Callbacks from a running scenario (called on the scenario's thread).
+class ProgressSink {
+ public:
+  virtual ~ProgressSink() = default;
+  virtual void progress(double fraction) = 0;                        // 0 .. 1
+  virtual void samples(std::span<const HistorySample> samples) = 0;  // in step order
+  virtual bool cancelled() = 0;                                      // stop as soon as possible
+};
+
+struct RunOptions {
+  std::filesystem::path bed_cache_dir;  // empty: no cache
+  int threads = 0;                      // 0: OpenMP default
+};
+
+// Thrown when ProgressSink::cancelled() returned true.
+struct Cancelled {};
+
+ScenarioResult run(const ScenarioSpec& spec, ProgressSink& sink, const RunOptions& options);
+
+// Named fidelities: particle size and bin for a given tool kind.
+void apply_fidelity(const std::string& fidelity, ToolKind tool, Bed& bed);
+
+}  // namespace furrow::scenarios
