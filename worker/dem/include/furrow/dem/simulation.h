@@ -52,7 +52,7 @@ class Simulation {
                            const Vec3& velocity = {});
   // Removes every particle for which `drop` returns true (trimming a bed); ids are compacted.
   void remove_particles(const std::function<bool(const Vec3& position, double radius)>& drop);
-  std::size_t add_wall(std::unique_ptr<Wall> wall, const Vec3& origin, const WallMotion& motion,
+  std::size_t add_wall(std::unique_ptr<Wall> wall, const WallPose& pose, const WallMotion& motion,
                        const LinearContactParams& material);
   void set_wall_motion(std::size_t wall, const WallMotion& motion);
   // Bonds every ball-ball pair with gap <= max_gap (PFC "contact method bond gap").
@@ -86,6 +86,9 @@ class Simulation {
 
   WallLoad wall_load(std::size_t wall, const Vec3& reference_point) const;
   Vec3 wall_origin(std::size_t wall) const;
+  // World position of a body-frame point of the wall, now.
+  Vec3 wall_point_to_world(std::size_t wall, const Vec3& body_point) const;
+  std::size_t wall_count() const;
   EnergyReport energy() const;
   BondCounts bonds() const;
   double mean_mechanical_energy() const;  // (kinetic) per particle, J: the settling criterion

@@ -37,6 +37,22 @@ class Wall {
   virtual std::string kind() const = 0;
 };
 
+// A closed, outward-oriented triangle mesh in the body frame (metres). make_mesh welds
+// vertices (1e-9 m), checks that every edge has exactly two faces and that the signed volume
+// is positive, and throws std::invalid_argument saying what is wrong otherwise.
+struct Triangle {
+  Vec3 a, b, c;
+};
+std::unique_ptr<Wall> make_mesh(std::vector<Triangle> triangles);
+
+// Where a wall starts: body origin in the world and the body axes as world unit vectors
+// (z = x cross y). x_world = origin + spin(t) * (R0 x_body).
+struct WallPose {
+  Vec3 origin;
+  Vec3 axis_x{1, 0, 0};
+  Vec3 axis_y{0, 1, 0};
+};
+
 // How a wall moves. Pose: x_world = origin + Q (x_body), Q from the accumulated spin angle about
 // `spin_axis` through the origin (computed from the total angle, never compounded).
 struct WallMotion {
@@ -64,8 +80,9 @@ struct WallLoad {
 std::unique_ptr<Wall> make_plane(const Vec3& normal);
 // Open or closed box interior [lo, hi] (particles inside); `open_top` drops the +z face.
 std::unique_ptr<Wall> make_box_interior(const Vec3& lo, const Vec3& hi, bool open_top);
-// Solid rectangular block [lo, hi] (particles outside): blades, plates, vane blades.
-std::unique_ptr<Wall> make_block(const Vec3& lo, const Vec3& hi);
+// Solid rectangular block centred on the body origin with half extents along the body axes
+// (particles outside): blades, plates, vane blades, hoe points. Orient it with WallPose.
+std::unique_ptr<Wall> make_block(const Vec3& half_extents);
 // Cylinder can interior, axis +z through the origin, radius, from z = 0 to height, with a
 // bottom cap (particles inside).
 std::unique_ptr<Wall> make_cylinder_interior(double radius, double height);
