@@ -1,0 +1,233 @@
+#include "run_spec_convert.h"
+
+#include <stdexcept>
+
+#include "furrow/dem/version.h"
+#include "furrow/scenarios/presets.h"
+
+namespace furrow::worker {
+namespace {
+
+// Applies the fields a Soil message sets explicitly (proto3 `optional`) over a preset.
+void apply_soil_overrides(const v1::Soil& s, scenarios::Soil& soil) {
+  dem::ModelParams& m = soil.model;
+  if (s.has_particle_density_kg_m3()) soil.particle_density_kg_m3 = s.particle_density_kg_m3();
+  if (s.has_effective_modulus_pa()) m.ball_ball.effective_modulus_pa = s.effective_modulus_pa();
+  if (s.has_stiffness_ratio()) m.ball_ball.stiffness_ratio = s.stiffness_ratio();
+  if (s.has_friction()) m.ball_ball.friction = s.friction();
+  if (s.has_bond_effective_modulus_pa())
+    m.bond.effective_modulus_pa = s.bond_effective_modulus_pa();
+  if (s.has_bond_stiffness_ratio()) m.bond.stiffness_ratio = s.bond_stiffness_ratio();
+  if (s.has_bond_radius_multiplier()) m.bond.radius_multiplier = s.bond_radius_multiplier();
+  if (s.has_bond_tensile_strength_pa()) m.bond.tensile_strength_pa = s.bond_tensile_strength_pa();
+  if (s.has_bond_cohesion_pa()) m.bond.cohesion_pa = s.bond_cohesion_pa();
+  if (s.has_bond_friction_angle_deg()) m.bond.friction_angle_deg = s.bond_friction_angle_deg();
+  if (s.has_bond_moment_factor()) m.bond.moment_factor = s.bond_moment_factor();
+  if (s.has_normal_damping_ratio()) {
+    m.ball_ball.normal_damping_ratio = s.normal_damping_ratio();
+    m.ball_wall.normal_damping_ratio = s.normal_damping_ratio();
+  }
+  if (s.has_shear_damping_ratio()) {
+    m.ball_ball.shear_damping_ratio = s.shear_damping_ratio();
+    m.ball_wall.shear_damping_ratio = s.shear_damping_ratio();
+  }
+  if (s.has_local_damping()) m.local_damping = s.local_damping();
+  if (s.has_wall_effective_modulus_pa())
+    m.ball_wall.effective_modulus_pa = s.wall_effective_modulus_pa();
+  if (s.has_wall_friction()) m.ball_wall.friction = s.wall_friction();
+}
+
+scenarios::ToolKind tool_kind(const v1::Tool& tool) {
+  switch (tool.kind_case()) {
+    case v1::Tool::kDisc:
+      return scenarios::ToolKind::kDisc;
+    case v1::Tool::kHoe:
+      return scenarios::ToolKind::kHoe;
+    case v1::Tool::kBlade:
+      return scenarios::ToolKind::kBlade;
+    case v1::Tool::kVane:
+      return scenarios::ToolKind::kVane;
+    case v1::Tool::kMesh:
+      return scenarios::ToolKind::kMesh;
+    case v1::Tool::KIND_NOT_SET:
+      break;
+  }
+  throw std::invalid_argument("tool: no tool kind set (allowed: disc, hoe, blade, vane, mesh)");
+}
+
+// proto3 scalars: 0 means "not given, keep the default" for these strictly positive sizes.
+void set_if_positive(double value, double& target) {
+  if (value > 0) target = value;
+}
+
+void convert_tool(const v1::Tool& in, scenarios::Tool& out) {
+  out.kind = tool_kind(in);
+  switch (out.kind) {
+    case scenarios::ToolKind::kDisc: {
+      const v1::Disc& d = in.disc();
+      set_if_positive(d.diameter_m() / 2, out.disc.face_radius_m);
+      set_if_positive(d.back_diameter_m() / 2, out.disc.back_radius_m);
+      set_if_positive(d.thickness_m(), out.disc.thickness_m);
+      out.disc.imposed_spin_rad_s = d.imposed_spin_rad_s();
+      out.disc.free_rolling = d.free_rolling();
+      out.disc.bearing_torque_nm = d.bearing_friction_torque_nm();
+      set_if_positive(d.moment_of_inertia_kg_m2(), out.disc.inertia_kg_m2);
+      if (d.lateral_offset_m() != 0) out.disc.lateral_offset_m = d.lateral_offset_m();
+      break;
+    }
+    case scenarios::ToolKind::kHoe: {
+      const v1::Hoe& h = in.hoe();
+      out.hoe.preset = h.preset().empty() ? "custom" : h.preset();
+      set_if_positive(h.point_width_m(), out.hoe.point_width_m);
+      set_if_positive(h.rake_deg(), out.hoe.rake_deg);
+      set_if_positive(h.point_height_m(), out.hoe.point_height_m);
+      if (h.preset().empty()) {
+        out.hoe.wing_left_m = h.wing_width_left_m();
+        out.hoe.wing_right_m = h.wing_width_right_m();
+      }
+      if (h.wing_sweep_deg() != 0) out.hoe.wing_sweep_deg = h.wing_sweep_deg();
+      if (h.wing_tilt_deg() != 0) out.hoe.wing_tilt_deg = h.wing_tilt_deg();
+      break;
+    }
+    case scenarios::ToolKind::kBlade:
+      set_if_positive(in.blade().width_m(), out.blade.width_m);
+      set_if_positive(in.blade().rake_deg(), out.blade.rake_deg);
+      set_if_positive(in.blade().thickness_m(), out.blade.thickness_m);
+      break;
+    case scenarios::ToolKind::kVane: {
+      const v1::Vane& v = in.vane();
+      if (v.blade_count() > 0) out.vane.blades = v.blade_count();
+      set_if_positive(v.blade_width_m(), out.vane.blade_width_m);
+      set_if_positive(v.blade_height_m(), out.vane.blade_height_m);
+      set_if_positive(v.blade_thickness_m(), out.vane.blade_thickness_m);
+      set_if_positive(v.insertion_speed_m_s(), out.vane.insertion_speed_m_s);
+      set_if_positive(v.rotation_rpm(), out.vane.rotation_rpm);
+      set_if_positive(v.rotation_deg(), out.vane.rotation_deg);
+      break;
+    }
+    case scenarios::ToolKind::kMesh:
+      out.mesh.stl = in.mesh().stl();
+      out.mesh.unit_m = in.mesh().unit_m();
+      out.mesh.name = in.mesh().name();
+      break;
+  }
+}
+
+void apply_effect(const v1::EffectSetting& e, scenarios::Effects& fx) {
+  switch (e.effect()) {
+    case v1::EFFECT_ROLLING_RESISTANCE:
+      fx.rolling_resistance = e.value();
+      return;
+    case v1::EFFECT_SOIL_TOOL_FRICTION:
+      fx.tool_friction_factor = e.value();
+      return;
+    case v1::EFFECT_SOIL_TOOL_ADHESION:
+      fx.tool_adhesion_pa = e.value();
+      return;
+    case v1::EFFECT_FREE_ROLLING_DISC:
+      // Negative = neutral (imposed spin); >= 0 = free rolling with that bearing torque.
+      fx.free_rolling_disc = e.value() >= 0;
+      fx.bearing_torque_nm = e.value() >= 0 ? e.value() : 0;
+      return;
+    case v1::EFFECT_STRENGTH_DEPTH_GRADIENT:
+      fx.strength_depth_gradient_per_m = e.value();
+      return;
+    case v1::EFFECT_RATE_DAMPING:
+      fx.rate_damping_per_m_s = e.value();
+      return;
+    default:
+      break;
+  }
+  throw std::invalid_argument("model.effects.effect: unknown effect " + std::to_string(e.effect()));
+}
+
+}  // namespace
+
+std::string fidelity_name(v1::Fidelity fidelity) {
+  switch (fidelity) {
+    case v1::FIDELITY_TEST:
+      return "test";
+    case v1::FIDELITY_MEDIUM:
+      return "medium";
+    case v1::FIDELITY_PAPER:
+      return "paper";
+    case v1::FIDELITY_COARSE:
+    default:
+      return "coarse";
+  }
+}
+
+scenarios::ScenarioSpec to_scenario(const v1::RunSpec& run) {
+  scenarios::ScenarioSpec spec;
+  convert_tool(run.tool(), spec.tool);
+  spec.fidelity = fidelity_name(run.fidelity());
+
+  // Fidelity picks the particle size and bin; an explicit particle diameter then overrides it.
+  scenarios::apply_fidelity(spec.fidelity, spec.tool.kind, spec.bed);
+  const v1::Soil& soil = run.soil();
+  double diameter = spec.bed.soil.particle_diameter_m;
+  if (soil.has_particle_diameter_m()) diameter = soil.particle_diameter_m();
+  const std::string preset = soil.preset().empty() ? "sandy_loam" : soil.preset();
+  spec.bed.soil = scenarios::soil_preset(preset, diameter);
+  apply_soil_overrides(soil, spec.bed.soil);
+  if (soil.has_bed_depth_m()) spec.bed.bed_depth_m = soil.bed_depth_m();
+  spec.bed.seed = run.seed();
+
+  spec.point.gang_angle_deg = run.point().gang_angle_deg();
+  spec.point.tilt_angle_deg = run.point().tilt_angle_deg();
+  set_if_positive(run.point().depth_m(), spec.point.depth_m);
+  set_if_positive(run.point().speed_m_s(), spec.point.speed_m_s);
+
+  for (const auto& e : run.model().effects()) apply_effect(e, spec.effects);
+  if (run.model().timestep_safety_factor() > 0)
+    spec.timestep_safety = run.model().timestep_safety_factor();
+  spec.undamped_tool_run = run.model().undamped_tool_run();
+
+  if (run.measure().history_every_n_steps() > 0)
+    spec.history_every = run.measure().history_every_n_steps();
+  set_if_positive(run.measure().disturbed_threshold_m(), spec.disturbed_threshold_m);
+  return spec;
+}
+
+namespace {
+void copy_stat(const scenarios::Stat& in, v1::Stat* out) {
+  out->set_mean(in.mean);
+  out->set_sd(in.sd);
+  out->set_standard_error(in.standard_error);
+  out->set_blocks(in.blocks);
+}
+}  // namespace
+
+v1::RunSummary to_summary(const scenarios::ScenarioResult& r, const scenarios::ScenarioSpec& spec,
+                          std::uint64_t seed) {
+  v1::RunSummary s;
+  copy_stat(r.draft_n, s.mutable_draft_n());
+  copy_stat(r.vertical_n, s.mutable_vertical_n());
+  copy_stat(r.lateral_n, s.mutable_lateral_n());
+  copy_stat(r.torque_nm, s.mutable_torque_nm());
+  if (r.throw_left_m) s.set_throw_left_m(*r.throw_left_m);
+  if (r.throw_right_m) s.set_throw_right_m(*r.throw_right_m);
+  if (r.throw_total_m) s.set_throw_total_m(*r.throw_total_m);
+  if (r.throw_height_m) s.set_throw_height_m(*r.throw_height_m);
+  if (r.disturbed_area_m2) s.set_disturbed_area_m2(*r.disturbed_area_m2);
+  if (r.peak_torque_nm) s.set_peak_torque_nm(*r.peak_torque_nm);
+  if (r.residual_torque_nm) s.set_residual_torque_nm(*r.residual_torque_nm);
+  for (double x : r.profile_x_m) s.add_furrow_profile_x_m(x);
+  for (double z : r.profile_z_m) s.add_furrow_profile_z_m(z);
+  s.set_particles(r.particles);
+  s.set_steps(r.steps);
+  s.set_timestep_s(r.timestep_s);
+  s.set_bonds_installed(r.bonds_installed);
+  s.set_bonds_broken_tension(r.bonds_broken_tension);
+  s.set_bonds_broken_shear(r.bonds_broken_shear);
+  s.set_bed_seconds(r.bed_seconds);
+  s.set_run_seconds(r.run_seconds);
+  s.set_model_version(std::string(dem::model_version()));
+  s.set_fidelity(spec.fidelity);
+  s.set_seed(seed);
+  s.set_bed_hash(r.bed_hash);
+  s.set_notes(r.notes);
+  return s;
+}
+
+}  // namespace furrow::worker
