@@ -1,0 +1,38 @@
+# Sourced by deploy/local/demo and docs/reproduction/run: start a local furrow-server with
+# workers on an SQLite file, export FURROW_SERVER, and stop it on exit (also Ctrl-C or failure).
+# Needs: $build (build dir), $data (data dir), $workers.
+
+furrow_server_pid=""
+
+furrow_stop_server() {
+  if [ -n "$furrow_server_pid" ] && kill -0 "$furrow_server_pid" 2>/dev/null; then
+    echo "stopping furrow-server (pid $furrow_server_pid) and its workers"
+    kill -TERM "$furrow_server_pid" 2>/dev/null || true
+    for _ in $(seq 50); do kill -0 "$furrow_server_pid" 2>/dev/null || break; sleep 0.2; done
+    kill -KILL "$furrow_server_pid" 2>/dev/null || true
+  fi
+  furrow_server_pid=""
+}
+
+furrow_start_server() {
+  mkdir -p "$data/beds"
+  local log="$data/server.log"
+  trap 'rc=$?; trap - EXIT; furrow_stop_server; exit $rc' EXIT
+  trap 'echo; echo "interrupted"; exit 130' INT TERM
+  "$build/server/furrow-server" --db "$data/furrow.db" --listen 127.0.0.1:0 \
+    --workers "$workers" --worker-binary "$build/worker/furrow-worker" \
+    --bed-cache "$data/beds" >"$log" 2>&1 &
+  furrow_server_pid=$!
+  local port=""
+  for _ in $(seq 200); do
+    port=$(sed -n 's/.*listening on 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$log" | head -n 1)
+    [ -n "$port" ] && break
+    if ! kill -0 "$furrow_server_pid" 2>/dev/null; then
+      cat "$log"; echo "furrow-server exited"; exit 1
+    fi
+    sleep 0.1
+  done
+  [ -n "$port" ] || { cat "$log"; echo "furrow-server did not report its port"; exit 1; }
+  export FURROW_SERVER=127.0.0.1:$port
+  echo "furrow-server on $FURROW_SERVER with $workers worker(s); store $data/furrow.db; log $log"
+}

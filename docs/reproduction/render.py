@@ -1,0 +1,222 @@
+#!/usr/bin/env python3
+"""Renders docs/reproduction.md from stored furrow results and the study's numbers.
+
+    docs/reproduction/render.py --db furrow-data/furrow.db > docs/reproduction.md
+
+Reads the dashboard view `run_results` (docs/dashboards.md) for the latest succeeded study of
+each reproduction name (repro-*), and the study's own numbers from docs/reproduction/study-data/.
+Prints nothing it did not read: a missing study is reported as missing, never filled in.
+"""
+import argparse
+import csv
+import math
+import os
+import sqlite3
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+DATA = os.path.join(HERE, "study-data")
+
+
+def read_csv(name):
+    with open(os.path.join(DATA, name), newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def latest_runs(db, study_name):
+    row = db.execute(
+        "SELECT study_id, fidelity, seed FROM study_overview WHERE name = ? AND state = 'succeeded' "
+        "ORDER BY created_unix_ms DESC LIMIT 1", (study_name,)).fetchone()
+    if row is None:
+        return None, []
+    runs = db.execute(
+        "SELECT * FROM run_results WHERE study_id = ? AND state = 'succeeded' ORDER BY run_index",
+        (row["study_id"],)).fetchall()
+    return row, runs
+
+
+def rel(a, b):
+    if a is None or b in (None, 0):
+        return ""
+    return f"{100.0 * (a - b) / abs(b):+.1f} %"
+
+
+def num(v, fmt="{:.2f}"):
+    return "" if v is None else fmt.format(v)
+
+
+def provenance(study, runs):
+    if not runs:
+        return ""
+    versions = sorted({r["model_version"] or "?" for r in runs})
+    seconds = sum((r["run_seconds"] or 0) for r in runs)
+    particles = sorted({r["particles"] for r in runs if r["particles"]})
+    return (f"*furrow {', '.join(versions)}; fidelity `{study['fidelity']}`, seed {study['seed']}, "
+            f"study `{study['study_id']}`; {len(runs)} runs, {particles[0] if particles else '?'}"
+            f"..{particles[-1] if particles else '?'} particles, {seconds:.0f} s of tool-run wall time.*\n")
+
+
+def pfc_value(rows, study, quantity, **point):
+    for r in rows:
+        if r["study"] != study or r["quantity"] != quantity:
+            continue
+        if all(abs(float(r[k]) - v) < 1e-9 for k, v in point.items() if r[k] not in ("", None)
+               and ";" not in r[k]):
+            return float(r["value"])
+    return None
+
+
+def section_disc(db, out):
+    pfc = read_csv("disc_pfc_model.csv")
+    measured = {r["quantity"]: r for r in read_csv("disc_soilbin_measured.csv")}
+    m_draft = float(measured["draft_force_mean_over_tilts"]["value"])
+    m_vert = float(measured["vertical_force_mean_over_tilts"]["value"])
+
+    out.append("## Disc opener: tilt study (10 deg gang, 37.5 mm, 2.22 m/s)\n")
+    study, runs = latest_runs(db, "repro-disc-tilt")
+    if not runs:
+        out.append("Not run yet (`repro-disc-tilt`).\n")
+    else:
+        out.append(provenance(study, runs))
+        out.append("| tilt (deg) | draft furrow (N) | draft PFC (N) | vertical furrow (N) | vertical PFC (N) | lateral furrow (N) | throw furrow (mm) |")
+        out.append("|---|---|---|---|---|---|---|")
+        for r in runs:
+            t = r["tilt_angle_deg"]
+            out.append(f"| {t:.0f} | {num(r['draft_n'])} ± {num(r['draft_n_se'])} | "
+                       f"{num(pfc_value(pfc, 'tilt', 'draft_force', tilt_deg=t))} | "
+                       f"{num(abs(r['vertical_n']) if r['vertical_n'] is not None else None)} | "
+                       f"{num(pfc_value(pfc, 'tilt', 'vertical_force', tilt_deg=t))} | "
+                       f"{num(r['lateral_n'])} | {num(r['throw_total_m'] and 1000 * r['throw_total_m'], '{:.0f}')} |")
+        d = [r["draft_n"] for r in runs if r["draft_n"] is not None]
+        v = [abs(r["vertical_n"]) for r in runs if r["vertical_n"] is not None]
+        if d and v:
+            md, mv = sum(d) / len(d), sum(v) / len(v)
+            out.append("")
+            out.append(f"Validation against the soil bin (means over the three tilts): draft furrow "
+                       f"{md:.1f} N vs measured {m_draft:.0f} N ({rel(md, m_draft)}); vertical furrow "
+                       f"{mv:.1f} N vs measured {m_vert:.0f} N ({rel(mv, m_vert)}). The study's PFC "
+                       f"model gave 17.5 N and 10.4 N (its vertical error was 50.7 %).\n")
+
+    for name, axis, label, unit, scale, key in (
+            ("repro-disc-gang", "gang_angle_deg", "gang angle", "deg", 1.0, "gang_deg"),
+            ("repro-disc-depth", "depth_m", "depth", "mm", 1000.0, "depth_mm")):
+        pfc_study = "gang" if axis == "gang_angle_deg" else "depth"
+        out.append(f"## Disc opener: {label} sweep\n")
+        study, runs = latest_runs(db, name)
+        if not runs:
+            out.append(f"Not run yet (`{name}`).\n")
+            continue
+        out.append(provenance(study, runs))
+        out.append(f"| {label} ({unit}) | draft furrow (N) | draft PFC (N) | vertical furrow (N) | vertical PFC (N) | lateral furrow (N) | lateral PFC (N) |")
+        out.append("|---|---|---|---|---|---|---|")
+        for r in runs:
+            x = r[axis] * scale
+            pt = {key: x}
+            out.append(f"| {x:g} | {num(r['draft_n'])} ± {num(r['draft_n_se'])} | "
+                       f"{num(pfc_value(pfc, pfc_study, 'draft_force', **pt))} | "
+                       f"{num(abs(r['vertical_n']) if r['vertical_n'] is not None else None)} | "
+                       f"{num(pfc_value(pfc, pfc_study, 'vertical_force', **pt))} | "
+                       f"{num(r['lateral_n'])} | {num(pfc_value(pfc, pfc_study, 'lateral_force', **pt))} |")
+        d = [r["draft_n"] for r in runs]
+        rising = all(b >= a for a, b in zip(d, d[1:]))
+        out.append("")
+        out.append(f"Trend check (reported, not tuned): draft {'rises' if rising else 'does not rise monotonically'} "
+                   f"with {label} in furrow; the study reports draft and lateral force rising with {label}.\n")
+
+
+def section_hoe(db, out):
+    pfc = read_csv("hoe_pfc_model.csv")
+    field = {r["zone"]: r for r in read_csv("hoe_field_measured.csv")}
+    out.append("## Hoe openers at 38 mm and 2.22 m/s (clay)\n")
+    study, runs = latest_runs(db, "repro-hoe-openers")
+    if not runs:
+        out.append("Not run yet (`repro-hoe-openers`).\n")
+        return
+    out.append(provenance(study, runs))
+    out.append("| opener | draft furrow (N) | draft PFC (N) | vertical furrow (N) | vertical PFC (N) | lateral furrow (N) | lateral PFC (N) | throw furrow (mm) | throw PFC (mm) | throw height furrow (mm) | throw height PFC (mm) |")
+    out.append("|---|---|---|---|---|---|---|---|---|---|---|")
+
+    def p(opener, q):
+        for r in pfc:
+            if r["opener"] == opener and r["quantity"] == q and r["value"]:
+                return float(r["value"])
+        return None
+
+    for r in runs:
+        opener = (r["tool"] or "").replace("hoe:", "")
+        mm = lambda v: None if v is None else 1000 * v
+        out.append(f"| {opener} | {num(r['draft_n'])} | {num(p(opener, 'draft_force'))} | "
+                   f"{num(abs(r['vertical_n']) if r['vertical_n'] is not None else None)} | {num(p(opener, 'vertical_force'))} | "
+                   f"{num(r['lateral_n'])} | {num(p(opener, 'lateral_force'))} | "
+                   f"{num(mm(r['throw_total_m']), '{:.0f}')} | {num(p(opener, 'soil_throw_total'), '{:.0f}')} | "
+                   f"{num(mm(r['throw_height_m']), '{:.0f}')} | {num(p(opener, 'vertical_throw_height'), '{:.0f}')} |")
+        if opener == "single_shoot_spread" and r["throw_total_m"] is not None:
+            f = float(field["average"]["soil_throw_mm"])
+            out.append("")
+            out.append(f"Field validation (single shoot spread): furrow throw {1000 * r['throw_total_m']:.0f} mm "
+                       f"vs field {f:.1f} mm ({rel(1000 * r['throw_total_m'], f)}); the study's PFC model gave "
+                       f"243.9 mm (+14.8 %).\n")
+
+
+def section_vane(db, out):
+    out.append("## Vane shear calibration (clay)\n")
+    cal = {r["quantity"]: float(r["value"]) for r in read_csv("vane_calibration.csv")}
+    study, runs = latest_runs(db, "repro-vane-calibration")
+    if not runs:
+        out.append("Not run yet (`repro-vane-calibration`).\n")
+        return
+    out.append(provenance(study, runs))
+    out.append("| particle modulus E* (Pa) | peak torque furrow (N m) | torque from the study's line (N m) |")
+    out.append("|---|---|---|")
+    xs, ys = [], []
+    for r in runs:
+        e = None
+        label = r["label"] or ""
+        if label.startswith("E*="):
+            e = float(label[3:].replace("Pa", ""))
+        t = r["peak_torque_nm"]
+        study_t = None if e is None else (e - cal["emod_intercept"]) / cal["emod_per_torque_slope"]
+        out.append(f"| {e:.3g} | {num(t, '{:.4f}')} | {num(study_t, '{:.3f}')} |")
+        if e is not None and t is not None:
+            xs.append(t)
+            ys.append(e)
+    if len(xs) >= 2:
+        n = len(xs)
+        mx, my = sum(xs) / n, sum(ys) / n
+        sxx = sum((x - mx) ** 2 for x in xs)
+        sxy = sum((x - mx) * (y - my) for x, y in zip(xs, ys))
+        slope = sxy / sxx if sxx > 0 else float("nan")
+        icpt = my - slope * mx
+        ss_res = sum((y - (slope * x + icpt)) ** 2 for x, y in zip(xs, ys))
+        ss_tot = sum((y - my) ** 2 for y in ys)
+        r2 = 1 - ss_res / ss_tot if ss_tot > 0 else float("nan")
+        target = cal["field_torque_mean"]
+        out.append("")
+        out.append(f"Fit (as the study fitted it, modulus against torque): E* = {slope:.4g} T {icpt:+.4g} Pa, "
+                   f"R^2 = {r2:.3f}. Modulus for the field torque {target} N m: {slope * target + icpt:.3g} Pa. "
+                   f"The study: E* = {cal['emod_per_torque_slope']:.6g} T {cal['emod_intercept']:+.6g} "
+                   f"(gives {cal['emod_per_torque_slope'] * target + cal['emod_intercept']:.3g} Pa at 2.14 N m, "
+                   f"while it reports {cal['calibrated_emod']:.4g} Pa; this reproduction uses the reported "
+                   f"value for the clay preset).\n")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--db", required=True, help="furrow SQLite store")
+    args = ap.parse_args()
+    db = sqlite3.connect(f"file:{args.db}?mode=ro", uri=True)
+    db.row_factory = sqlite3.Row
+    out = ["# The study reproduced\n",
+           "Generated by `docs/reproduction/render.py --db <store>` from stored furrow results "
+           "(studies in `docs/reproduction/studies/`, run by `docs/reproduction/run`) and the study's "
+           "numbers (`docs/reproduction/study-data/`, transcribed from the study). Each table says which "
+           "fidelity, seed and model version produced furrow's numbers. Differences from the study are "
+           "discussed in `docs/reproduction/notes.md`.\n"]
+    section_vane(db, out)
+    section_disc(db, out)
+    section_hoe(db, out)
+    print("\n".join(out))
+
+
+if __name__ == "__main__":
+    sys.exit(main())
