@@ -3,7 +3,8 @@
 file(GLOB_RECURSE FURROW_DEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(furrow_dem STATIC
   ${FURROW_DEM_SOURCES})
-target_include_directories(furrow_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(furrow_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(furrow_dem PRIVATE FURROW_MODEL_VERSION="${FURROW_MODEL_VERSION}")
 target_link_libraries(furrow_dem PUBLIC OpenMP::OpenMP_CXX)
 furrow_warnings(furrow_dem)

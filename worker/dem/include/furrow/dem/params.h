@@ -49,6 +49,10 @@ struct ModelParams {
   // Extra normal damping ratio added per m/s of the contact's normal approach speed: the
   // loop's "rate-dependent damping" effect (neutral 0).
   double rate_damping_per_m_s = 0.0;
+  // Added by the engine (neutral defaults): a fixed timestep in s (0 = automatic, from the
+  // stiffest springs), and whether per-step dissipation is accumulated for energy().
+  double fixed_timestep_s = 0.0;
+  bool track_energy = true;
 };
 
 // One line per parameter, for the run log and RunSummary.notes.

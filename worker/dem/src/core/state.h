@@ -1,0 +1,139 @@
+#pragma once
+// The engine's storage (private). Per-particle quantities are separate arrays, one per
+// quantity (xyz triples packed, as LAMMPS x[i][3]): a neighbour j costs one cache line per
+// quantity. Per-contact history and per-contact force slots are arrays indexed by pair.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "furrow/dem/params.h"
+#include "furrow/dem/simulation.h"
+#include "furrow/dem/vec3.h"
+#include "furrow/dem/wall.h"
+
+namespace furrow::dem::detail {
+
+inline Vec3 load3(const std::vector<double>& a, std::size_t i) {
+  return {a[3 * i], a[3 * i + 1], a[3 * i + 2]};
+}
+inline void store3(std::vector<double>& a, std::size_t i, const Vec3& v) {
+  a[3 * i] = v.x;
+  a[3 * i + 1] = v.y;
+  a[3 * i + 2] = v.z;
+}
+
+struct Particles {
+  std::vector<double> pos, vel, spin;  // 3 per particle
+  std::vector<double> radius, mass, inv_mass, inv_inertia;
+  std::vector<double> ref_pos;       // position at the last neighbour build (3 per particle)
+  std::vector<std::uint32_t> id;     // stable id
+  std::vector<std::uint32_t> index;  // id -> current index
+  std::size_t size() const { return radius.size(); }
+};
+
+// A parallel bond (PHYSICS.md section 2). Lives in Impl::bonds for the whole run (its index
+// is stable); a pair points at it. Vectors are in the world frame, rotated with the contact.
+struct Bond {
+  std::uint32_t id_a = 0, id_b = 0;  // stable particle ids, id_a < id_b
+  std::uint8_t state = 3;            // 3 bonded, 1 broken in tension, 2 broken in shear
+  double fn = 0;                     // normal force, tension positive (N)
+  Vec3 fs, mt, mb;                   // shear force (N), twist and bending moment (N m)
+  double kn_a = 0, ks_a = 0;         // kn-bar A-bar, ks-bar A-bar (N/m)
+  double kn_i = 0, ks_j = 0;         // kn-bar I-bar (bending), ks-bar J-bar (twist) (N m/rad)
+  double area = 0, radius = 0, inertia = 0, polar = 0;  // A-bar, R-bar, I-bar, J-bar
+  double tensile_pa = 0, cohesion_pa = 0, tan_phi = 0, mcf = 1;
+};
+
+// Ball-ball candidate pairs (Verlet list), sorted by (i, j) with i < j.
+struct Pairs {
+  std::vector<std::uint32_t> i, j;
+  std::vector<std::uint32_t> first;  // first[i]..first[i+1]: pairs whose first particle is i
+  std::vector<std::uint32_t> second_start, second_pair;  // CSR: pairs whose second is i
+  // history
+  std::vector<double> shear;  // linear shear force (3)
+  std::vector<double> normal;  // contact normal at the last step (3); zero = new contact
+  std::vector<double> roll;    // rolling-resistance spring moment (3), only with rolling on
+  std::vector<std::int32_t> bond;  // index into Impl::bonds or -1
+  std::vector<std::uint8_t> active;  // 1 while touching or bonded: slots below are valid
+  // force slots written by the contact pass
+  std::vector<double> f, ti, tj;  // force on j, torque on i, torque on j (3 each)
+  std::vector<double> e_fric, e_dash;  // dissipated this step (J), only when tracking energy
+  std::size_t size() const { return i.size(); }
+};
+
+constexpr int kWallSlots = 4;  // contact patches one particle can have with one wall
+
+struct WallSlot {
+  std::uint32_t patch = 0;
+  bool used = false;
+  Vec3 shear, normal, roll;
+};
+
+// Particle-wall candidates, sorted by particle then wall.
+struct WallCandidates {
+  std::vector<std::uint32_t> particle, wall;
+  std::vector<std::uint32_t> first;  // per particle CSR into candidates
+  std::vector<WallSlot> slots;       // kWallSlots per candidate
+  std::vector<double> f, t, mw;      // force and torque on the ball; moment on wall about origin
+  std::vector<double> e_fric, e_dash, e_work;
+  std::vector<std::int32_t> ncontacts;
+  std::size_t size() const { return particle.size(); }
+};
+
+struct WallState {
+  std::unique_ptr<Wall> geometry;
+  LinearContactParams material;
+  WallMotion motion;
+  double rot0[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // R0 columns = body axes (row-major 3x3)
+  Vec3 origin_base;      // origin at time_base
+  double time_base = 0;  // when the motion was last set
+  double angle = 0;      // accumulated spin angle since the motion was set (rad)
+  double spin_rate = 0;  // current (rad/s)
+  double rot[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // Q R0, current
+  Vec3 origin;                                 // current
+  // at the last candidate build: to decide when to rebuild
+  Vec3 origin_ref;
+  double angle_ref = 0;
+  double extent = 0;  // max distance of the body bounds from the body origin (m)
+  WallLoad load;      // last step, moment about the origin
+};
+
+struct Impl {
+  ModelParams params;
+  Particles p;
+  Pairs pairs;
+  std::vector<Bond> bonds;
+  std::vector<WallState> walls;
+  WallCandidates wc;
+  StepStats stats;
+  double time = 0;
+  double dt = 0;
+  bool need_rebuild = true;
+  bool built_once = false;
+  EnergyReport energy;  // dissipation accumulators (the state parts are computed on demand)
+  std::vector<double> damping_work_;  // per particle, this step (energy tracking)
+  double max_disp_ = 0;               // largest particle displacement since the last build
+  double skin_ = 0;                   // Verlet skin (m), set at each build
+
+  // neighbour/build.cpp
+  void rebuild(double extra_cutoff = 0.0);
+  // walls/wall_contacts.cpp
+  void build_wall_candidates(const std::vector<std::uint32_t>& old_index_of_new);
+  void wall_forces();
+  void update_walls();
+  // core/pair_forces.cpp
+  void pair_forces();
+  // core/integrate.cpp
+  void integrate();
+  // core/timestep.cpp
+  void estimate_timestep();
+  double skin() const;
+  void step_once();
+};
+
+}  // namespace furrow::dem::detail
+
+namespace furrow::dem {
+// The public class's pimpl is the engine state itself.
+struct Simulation::Impl : detail::Impl {};
+}  // namespace furrow::dem

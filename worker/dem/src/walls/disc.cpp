@@ -1,0 +1,81 @@
+// Analytic bevelled disc (PHYSICS.md section 4): the solid of revolution of the meridian
+// polygon (0,0) -> (Rf,0) -> (Rb,T) -> (0,T) about +z. Closest point of the centre's (rho, z)
+// on the three boundary segments (the two rim vertices are the exact circular edges). The solid
+// is convex, so there is one closest point: one contact per particle (patch 0), no double
+// counting, and shear history carries smoothly from face to edge to bevel.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "walls/analytic.h"
+
+namespace furrow::dem {
+namespace {
+
+struct P2 {
+  double r, z;
+};
+
+class Disc final : public Wall {
+ public:
+  Disc(double rf, double rb, double t) : v_{{0, 0}, {rf, 0}, {rb, t}, {0, t}}, t_(t) {
+    const double len = std::hypot(t, rf - rb);
+    bevel_n_ = {t / len, (rf - rb) / len};
+    rmax_ = std::max(rf, rb);
+  }
+  void query(const Vec3& c, double radius, double range, std::vector<WallHit>& out) const override {
+    const double rho = std::sqrt(c.x * c.x + c.y * c.y);
+    // cull with the bounding cylinder
+    if (rho - rmax_ - radius >= range || -c.z - radius >= range || c.z - t_ - radius >= range) return;
+    const Vec3 er = rho > 0 ? Vec3{c.x / rho, c.y / rho, 0} : Vec3{1, 0, 0};
+    const P2 q{rho, c.z};
+    const P2 seg_n[3] = {{0, -1}, bevel_n_, {0, 1}};
+    double best = 1e300;
+    P2 bp{0, 0};
+    int bs = 0;
+    for (int s = 0; s < 3; ++s) {
+      const P2 a = v_[s], b = v_[s + 1];
+      const double ex = b.r - a.r, ez = b.z - a.z;
+      const double u = std::clamp(((q.r - a.r) * ex + (q.z - a.z) * ez) / (ex * ex + ez * ez), 0.0, 1.0);
+      const P2 p{a.r + u * ex, a.z + u * ez};
+      const double d2 = (q.r - p.r) * (q.r - p.r) + (q.z - p.z) * (q.z - p.z);
+      if (d2 < best) {
+        best = d2;
+        bp = p;
+        bs = s;
+      }
+    }
+    const double dist = std::sqrt(best);
+    const double rim = v_[1].r + (v_[2].r - v_[1].r) * std::clamp(q.z / t_, 0.0, 1.0);
+    const bool inside = q.z > 0 && q.z < t_ && q.r < rim;
+    const Vec3 p3{er.x * bp.r, er.y * bp.r, bp.z};
+    Vec3 n3;
+    double gap;
+    if (inside || dist == 0) {
+      n3 = er * seg_n[bs].r + Vec3{0, 0, seg_n[bs].z};
+      gap = (inside ? -dist : 0.0) - radius;
+    } else {
+      n3 = (c - p3) / dist;
+      gap = dist - radius;
+    }
+    if (gap < range) out.push_back({p3, n3, gap, 0});
+  }
+  Aabb body_bounds() const override { return {{-rmax_, -rmax_, 0}, {rmax_, rmax_, t_}}; }
+  std::string kind() const override { return "disc"; }
+
+ private:
+  P2 v_[4];
+  P2 bevel_n_;
+  double t_, rmax_;
+};
+
+}  // namespace
+
+std::unique_ptr<Wall> make_disc(double face_radius, double back_radius, double thickness) {
+  detail::require_positive(face_radius, "disc face_radius");
+  detail::require_positive(back_radius, "disc back_radius");
+  detail::require_positive(thickness, "disc thickness");
+  return std::make_unique<Disc>(face_radius, back_radius, thickness);
+}
+
+}  // namespace furrow::dem
