@@ -48,6 +48,7 @@ void Impl::integrate() {
     }
     const double m = p.mass[i];
     f += g * m;
+    if (p.any_applied) f += load3(p.applied, i);
     const Vec3 v0{v[3 * i], v[3 * i + 1], v[3 * i + 2]};
     const Vec3 w0{w[3 * i], w[3 * i + 1], w[3 * i + 2]};
     Vec3 fd{}, td{};

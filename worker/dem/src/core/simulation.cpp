@@ -89,7 +89,7 @@ std::size_t Simulation::add_particle(const Vec3& x, double radius, double densit
   const double m = density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
   for (double c : {x.x, x.y, x.z}) p.pos.push_back(c), p.ref_pos.push_back(c);
   for (double c : {v.x, v.y, v.z}) p.vel.push_back(c);
-  for (int k = 0; k < 3; ++k) p.spin.push_back(0.0);
+  for (int k = 0; k < 3; ++k) p.spin.push_back(0.0), p.applied.push_back(0.0);
   p.radius.push_back(radius);
   p.mass.push_back(m);
   p.inv_mass.push_back(1.0 / m);
@@ -128,6 +128,7 @@ void Simulation::remove_particles(const std::function<bool(const Vec3&, double)>
   compact(p.ref_pos, 3);
   compact(p.vel, 3);
   compact(p.spin, 3);
+  compact(p.applied, 3);
   compact(p.radius, 1);
   compact(p.mass, 1);
   compact(p.inv_mass, 1);
@@ -280,6 +281,20 @@ std::size_t Simulation::install_bonds(double max_gap, const std::function<double
 void Simulation::zero_velocities() {
   std::fill(impl_->p.vel.begin(), impl_->p.vel.end(), 0.0);
   std::fill(impl_->p.spin.begin(), impl_->p.spin.end(), 0.0);
+}
+
+void Simulation::set_velocity(std::size_t i, const Vec3& v) {
+  if (i >= size()) throw std::out_of_range("set_velocity: particle index out of range");
+  store3(impl_->p.vel, i, v);
+}
+void Simulation::set_spin(std::size_t i, const Vec3& w) {
+  if (i >= size()) throw std::out_of_range("set_spin: particle index out of range");
+  store3(impl_->p.spin, i, w);
+}
+void Simulation::set_applied_force(std::size_t i, const Vec3& f) {
+  if (i >= size()) throw std::out_of_range("set_applied_force: particle index out of range");
+  store3(impl_->p.applied, i, f);
+  impl_->p.any_applied = true;
 }
 
 void Simulation::set_params(const ModelParams& params) {

@@ -26,6 +26,8 @@ struct Particles {
   std::vector<double> pos, vel, spin;  // 3 per particle
   std::vector<double> radius, mass, inv_mass, inv_inertia;
   std::vector<double> ref_pos;       // position at the last neighbour build (3 per particle)
+  std::vector<double> applied;       // applied force (3 per particle), N
+  bool any_applied = false;
   std::vector<std::uint32_t> id;     // stable id
   std::vector<std::uint32_t> index;  // id -> current index
   std::size_t size() const { return radius.size(); }

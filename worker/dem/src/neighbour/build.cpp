@@ -71,6 +71,7 @@ void Impl::rebuild(double extra_cutoff) {
   permute(p.pos, order, 3);
   permute(p.vel, order, 3);
   permute(p.spin, order, 3);
+  permute(p.applied, order, 3);
   permute(p.radius, order, 1);
   permute(p.mass, order, 1);
   permute(p.inv_mass, order, 1);

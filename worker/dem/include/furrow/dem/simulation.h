@@ -61,6 +61,11 @@ class Simulation {
   std::size_t install_bonds(double max_gap = 0.0,
                             const std::function<double(const Vec3&)>& strength_scale = {});
   void zero_velocities();
+  // Added by the engine: set one particle's state (test set-ups, kinematic drivers), and a
+  // constant applied force on it (N, added to contact forces and gravity every step).
+  void set_velocity(std::size_t i, const Vec3& velocity);
+  void set_spin(std::size_t i, const Vec3& spin);
+  void set_applied_force(std::size_t i, const Vec3& force);
   void set_params(const ModelParams& params);  // e.g. switch local damping off for the tool run
   const ModelParams& params() const;
 
