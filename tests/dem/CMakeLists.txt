@@ -2,3 +2,5 @@ furrow_test(NAME dem_version_test LABEL unit SOURCES version_test.cpp LIBS furro
 furrow_test(NAME dem_impact_test LABEL physics SOURCES impact_test.cpp LIBS furrow_dem)
 furrow_test(NAME dem_motion_test LABEL physics SOURCES motion_test.cpp LIBS furrow_dem)
 furrow_test(NAME dem_bond_test LABEL physics SOURCES bond_test.cpp LIBS furrow_dem)
+furrow_test(NAME dem_walls_test LABEL unit SOURCES walls_test.cpp LIBS furrow_dem)
+furrow_test(NAME dem_determinism_test LABEL physics SOURCES determinism_test.cpp LIBS furrow_dem THREADS 2)

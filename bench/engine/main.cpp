@@ -1,0 +1,154 @@
+// furrow_bench_engine: particle-steps per second on the BENCH.md problem (unbonded linear
+// spring-dashpot bed with friction, static and with a moving vertical plate), 1 and 2 threads.
+//   furrow_bench_engine [small|big] [static|plate] [timed_steps] [settle_steps]
+// The bed is a jittered simple-cubic lattice (pitch 5.5 mm) settled under gravity with the bench
+// contact model until the mean kinetic energy per particle < 1e-4 m g d or settle_steps,
+// whichever comes first. The settled bed is cached in furrow_bench_bed_<size>.txt (working
+// directory) and reused by later runs.
+#include <omp.h>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "furrow/dem/simulation.h"
+
+using namespace furrow::dem;
+
+namespace {
+
+constexpr double kR = 0.0025, kRho = 2650, kKn = 5000, kKt = 1428.57, kGn = 5435, kGt = 2717.5;
+
+ModelParams bench_params() {
+  const double m = kRho * 4.0 / 3 * std::numbers::pi * kR * kR * kR, me = m / 2;
+  ModelParams p;
+  p.ball_ball.effective_modulus_pa = 2 * kKn / (std::numbers::pi * kR);  // kn = pi R E*/2
+  p.ball_ball.stiffness_ratio = kKn / kKt;
+  p.ball_ball.friction = 0.5;
+  p.ball_ball.normal_damping_ratio = kGn * std::sqrt(me / kKn) / 2;  // c = m_eff gamma
+  p.ball_ball.shear_damping_ratio = kGt * std::sqrt(me / kKt) / 2;
+  p.ball_wall = p.ball_ball;
+  p.ball_wall.effective_modulus_pa = kKn / (std::numbers::pi * kR);  // kn = pi R E*
+  p.ball_wall.normal_damping_ratio = kGn * std::sqrt(m / kKn) / 2;    // m_eff = m at walls
+  p.ball_wall.shear_damping_ratio = kGt * std::sqrt(m / kKt) / 2;
+  p.fixed_timestep_s = 1e-5;
+  p.skin_fraction = 0.5;  // 1.25 mm
+  p.track_energy = false;
+  return p;
+}
+
+void add_bin(Simulation& s, double lx, double ly, const ModelParams& p) {
+  s.add_wall(make_box_interior({0, 0, 0}, {lx, ly, 0.3}, true), {}, {}, p.ball_wall);
+}
+
+double peak_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string size = argc > 1 ? argv[1] : "small";
+  const std::string kase = argc > 2 ? argv[2] : "plate";
+  const bool big = size == "big";
+  const std::size_t steps = argc > 3 ? std::strtoul(argv[3], nullptr, 10) : (big ? 1000 : 3000);
+  const std::size_t settle_max = argc > 4 ? std::strtoul(argv[4], nullptr, 10) : 20000;
+  const double lx = big ? 0.6 : 0.25, ly = big ? 0.4 : 0.15, pitch = 0.0055;
+  const int nz = big ? 38 : 29;  // lattice layers (settles to a bed about 0.11 m deep)
+  const ModelParams p = bench_params();
+
+  // --- settle once ---
+  std::vector<Vec3> bed;
+  const std::string cache = "furrow_bench_bed_" + size + ".txt";
+  if (std::ifstream in(cache); in) {
+    Vec3 x;
+    while (in >> x.x >> x.y >> x.z) bed.push_back(x);
+    std::printf("bed read from %s: N=%zu\n", cache.c_str(), bed.size());
+  }
+  if (bed.empty()) {
+    ModelParams ps = p;
+    Simulation s(ps);
+    std::mt19937 gen(1);
+    std::uniform_real_distribution<double> j(-0.0002, 0.0002);
+    const int nx = static_cast<int>((lx - pitch) / pitch) + 1, ny = static_cast<int>((ly - pitch) / pitch) + 1;
+    for (int k = 0; k < nz; ++k)
+      for (int b = 0; b < ny; ++b)
+        for (int a = 0; a < nx; ++a)
+          s.add_particle({pitch * (a + 0.5) + j(gen), pitch * (b + 0.5) + j(gen), pitch * (k + 0.5) + j(gen)}, kR, kRho);
+    add_bin(s, lx, ly, ps);
+    const double m = s.mass(0), crit = 1e-4 * m * 9.81 * 2 * kR;
+    std::size_t done = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    while (done < settle_max) {
+      s.step(500);
+      done += 500;
+      if (s.mean_mechanical_energy() < crit && done >= 5000) break;
+    }
+    const double ts = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    double ztop = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      bed.push_back(s.position(i));
+      ztop = std::max(ztop, s.position(i).z);
+    }
+    std::ofstream out(cache);
+    out.precision(17);
+    for (const Vec3& x : bed) out << x.x << ' ' << x.y << ' ' << x.z << '\n';
+    std::printf("settled N=%zu in %zu steps (%.1f s), KE/particle=%.3g (criterion %.3g), top z=%.4f m\n",
+                s.size(), done, ts, s.mean_mechanical_energy(), crit, ztop);
+  }
+  double surface = 0;
+  {
+    std::vector<double> z;
+    for (const Vec3& x : bed) z.push_back(x.z);
+    std::sort(z.begin(), z.end());
+    surface = z[static_cast<std::size_t>(0.99 * z.size())] + kR;
+  }
+
+  std::printf("%-6s %-6s %7s %6s %8s %8s %8s %8s %9s %10s %8s\n", "bed", "case", "threads", "N",
+              "steps", "dt", "cont/p", "rebuilds", "seconds", "Mpart-st/s", "peakMB");
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Simulation s(p);
+    for (const Vec3& x : bed) s.add_particle(x, kR, kRho);
+    add_bin(s, lx, ly, p);
+    if (kase == "plate") {
+      const Vec3 half{0.0025, 0.05, 0.05};
+      const Vec3 c{0.04, ly / 2, surface - 0.04 + half.z};
+      s.remove_particles([&](const Vec3& x, double r) {
+        return std::abs(x.x - c.x) < half.x + r && std::abs(x.y - c.y) < half.y + r &&
+               std::abs(x.z - c.z) < half.z + r;
+      });
+      WallPose pose;
+      pose.origin = c;
+      WallMotion mo;
+      mo.velocity = {2.22, 0, 0};
+      s.add_wall(make_block(half), pose, mo, p.ball_wall);
+    }
+    s.step(200);  // warm-up
+    const std::size_t r0 = s.stats().neighbour_rebuilds;
+    const auto t0 = std::chrono::steady_clock::now();
+    s.step(steps);
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const StepStats& st = s.stats();
+    std::printf("%-6s %-6s %7d %6zu %8zu %8.1e %8.2f %8zu %9.3f %10.3f %8.0f\n", size.c_str(),
+                kase.c_str(), threads, s.size(), steps, s.timestep(),
+                static_cast<double>(st.contacts) / static_cast<double>(s.size()),
+                st.neighbour_rebuilds - r0, sec, s.size() * steps / sec / 1e6, peak_mb());
+    if (kase == "plate") {
+      const WallLoad l = s.wall_load(1, s.wall_origin(1));
+      std::printf("       plate force on wall (N): %.3f %.3f %.3f, contacts %d\n", l.force.x, l.force.y,
+                  l.force.z, l.contacts);
+    }
+  }
+  return 0;
+}

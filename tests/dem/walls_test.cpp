@@ -1,0 +1,132 @@
+// Analytic wall geometry (PHYSICS.md section 4): closest points, normals and gaps of the
+// bevelled disc (face, bevel, both rim edges, back face), block, box interior and cylinder.
+// Exact geometry: tolerances are round-off (1e-12 m).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "furrow/dem/simulation.h"
+#include "furrow/dem/wall.h"
+
+using namespace furrow::dem;
+
+namespace {
+constexpr double kTol = 1e-12;
+
+std::vector<WallHit> hits(const Wall& w, const Vec3& c, double r, double range = 0.0) {
+  std::vector<WallHit> out;
+  w.query(c, r, range, out);
+  return out;
+}
+void expect_vec(const Vec3& a, const Vec3& b) {
+  EXPECT_NEAR(a.x, b.x, kTol);
+  EXPECT_NEAR(a.y, b.y, kTol);
+  EXPECT_NEAR(a.z, b.z, kTol);
+}
+}  // namespace
+
+// Study disc: Rf = 0.1525, Rb = 0.1475, T = 0.0075 (cutting face at z = 0, axis +z to the back).
+TEST(DiscGeometry, FaceBevelEdgesAndBack) {
+  const double rf = 0.1525, rb = 0.1475, t = 0.0075, r = 0.0025;
+  const auto d = make_disc(rf, rb, t);
+  // cutting face: centre in front of the face at radius 0.1
+  auto h = hits(*d, {0.1, 0, -0.002}, r);
+  ASSERT_EQ(h.size(), 1u);
+  expect_vec(h[0].point, {0.1, 0, 0});
+  expect_vec(h[0].normal, {0, 0, -1});
+  EXPECT_NEAR(h[0].gap, 0.002 - r, kTol);
+  // back face, at 45 degrees azimuth
+  const double a = std::sqrt(0.5);
+  h = hits(*d, {0.05 * a, 0.05 * a, t + 0.001}, r);
+  ASSERT_EQ(h.size(), 1u);
+  expect_vec(h[0].point, {0.05 * a, 0.05 * a, t});
+  expect_vec(h[0].normal, {0, 0, 1});
+  // bevel: a point off the middle of the cone segment along its outward normal
+  const double len = std::hypot(t, rf - rb);
+  const double nr = t / len, nz = (rf - rb) / len;
+  const double mr = 0.5 * (rf + rb), mz = 0.5 * t;
+  h = hits(*d, {0, mr + 0.002 * nr, mz + 0.002 * nz}, r);
+  ASSERT_EQ(h.size(), 1u);
+  expect_vec(h[0].point, {0, mr, mz});
+  expect_vec(h[0].normal, {0, nr, nz});
+  EXPECT_NEAR(h[0].gap, 0.002 - r, kTol);
+  // cutting edge (rim vertex at z = 0): centre radially out and in front of it
+  h = hits(*d, {-(rf + 0.001), 0, -0.001}, r);
+  ASSERT_EQ(h.size(), 1u);
+  expect_vec(h[0].point, {-rf, 0, 0});
+  expect_vec(h[0].normal, {-a, 0, -a});
+  EXPECT_NEAR(h[0].gap, std::sqrt(2.0) * 0.001 - r, kTol);
+  // back edge (rim vertex at z = t): radially out and behind
+  h = hits(*d, {rb + 0.001, 0, t + 0.001}, r);
+  ASSERT_EQ(h.size(), 1u);
+  expect_vec(h[0].point, {rb, 0, t});
+  expect_vec(h[0].normal, {a, 0, a});
+  // out of range: nothing
+  EXPECT_TRUE(hits(*d, {0, 0, -0.01}, r).empty());
+  EXPECT_EQ(hits(*d, {0, 0, -0.01}, r, 0.01).size(), 1u);
+}
+
+TEST(BlockGeometry, FaceEdgeCornerOneContact) {
+  const auto b = make_block({0.01, 0.02, 0.03});
+  auto h = hits(*b, {0.012, 0, 0}, 0.003);
+  ASSERT_EQ(h.size(), 1u);
+  expect_vec(h[0].normal, {1, 0, 0});
+  EXPECT_NEAR(h[0].gap, -0.001, kTol);
+  h = hits(*b, {0.011, 0.021, 0}, 0.002);  // edge
+  ASSERT_EQ(h.size(), 1u);
+  expect_vec(h[0].point, {0.01, 0.02, 0});
+  h = hits(*b, {0.011, 0.021, 0.031}, 0.002);  // corner
+  ASSERT_EQ(h.size(), 1u);
+  expect_vec(h[0].point, {0.01, 0.02, 0.03});
+  EXPECT_NEAR(h[0].gap, std::sqrt(3.0) * 0.001 - 0.002, kTol);
+}
+
+TEST(BoxGeometry, ConcaveCornerGivesOneContactPerFace) {
+  const auto b = make_box_interior({0, 0, 0}, {1, 1, 1}, true);
+  auto h = hits(*b, {0.002, 0.002, 0.002}, 0.003);
+  EXPECT_EQ(h.size(), 3u);  // x, y and z faces, three distinct normals
+  h = hits(*b, {0.5, 0.5, 0.999}, 0.003);
+  EXPECT_TRUE(h.empty());  // open top
+}
+
+TEST(CylinderGeometry, SideAndBottom) {
+  const auto c = make_cylinder_interior(0.05, 0.1);
+  auto h = hits(*c, {0.049, 0, 0.05}, 0.002);
+  ASSERT_EQ(h.size(), 1u);
+  expect_vec(h[0].point, {0.05, 0, 0.05});
+  expect_vec(h[0].normal, {-1, 0, 0});
+  EXPECT_NEAR(h[0].gap, -0.001, kTol);
+  h = hits(*c, {0.049, 0, 0.001}, 0.002);
+  EXPECT_EQ(h.size(), 2u);
+}
+
+TEST(WallFactories, RejectBadSizes) {
+  EXPECT_THROW(make_disc(0.1, -1, 0.01), std::invalid_argument);
+  EXPECT_THROW(make_block({0, 1, 1}), std::invalid_argument);
+  EXPECT_THROW(make_plane({0, 0, 0}), std::invalid_argument);
+  EXPECT_THROW(make_box_interior({0, 0, 0}, {1, -1, 1}, false), std::invalid_argument);
+}
+
+// A sphere dropped onto a disc face and onto the same face as a plane gives the same rebound
+// (the disc face is exact): same bounce height to round-off.
+TEST(DiscContact, FaceImpactMatchesPlane) {
+  ModelParams p;
+  p.track_energy = false;
+  p.fixed_timestep_s = 1e-6;
+  double z[2];
+  for (int k = 0; k < 2; ++k) {
+    Simulation s(p);
+    s.add_particle({0.05, 0, 0.0026}, 0.0025, 2650, {0, 0, -0.5});
+    WallPose pose;
+    pose.axis_x = {1, 0, 0};
+    pose.axis_y = {0, -1, 0};  // body z = -world z: cutting face up at world z = 0
+    if (k == 0)
+      s.add_wall(make_disc(0.1525, 0.1475, 0.0075), pose, {}, p.ball_wall);
+    else
+      s.add_wall(make_plane({0, 0, 1}), {}, {}, p.ball_wall);
+    s.step(3000);
+    z[k] = s.velocity(0).z;
+  }
+  EXPECT_NEAR(z[0], z[1], 1e-12);
+  EXPECT_GT(z[0], 0);
+}
