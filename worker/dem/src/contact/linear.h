@@ -22,14 +22,14 @@ struct LinearLaw {
 
 // kn from the deformability method; m_c the contact mass.
 inline LinearLaw make_linear_law(double pi_emod, double r_area, double length, double inv_kratio,
-                                 double mc, double friction, double beta_n, double beta_s,
+                                 double sqrt_inv_kratio, double mc, double friction, double beta_n, double beta_s,
                                  double rate_per_m_s, int dp_mode) {
   LinearLaw l;
   l.kn = pi_emod * r_area * r_area / length;
   l.ks = l.kn * inv_kratio;
   const double s = std::sqrt(mc * l.kn);
   l.cn = 2 * beta_n * s;
-  l.cs = 2 * beta_s * s * std::sqrt(inv_kratio);
+  l.cs = 2 * beta_s * s * sqrt_inv_kratio;
   l.cn_per_speed = 2 * rate_per_m_s * s;
   l.mu = friction;
   l.dp_mode = dp_mode;

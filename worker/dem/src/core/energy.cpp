@@ -29,7 +29,7 @@ EnergyReport Simulation::energy() const {
     const double rmin = std::min(ri, rj);
     const double kn = std::numbers::pi * bb.effective_modulus_pa * rmin * rmin / rs;
     const double ks = kn / bb.stiffness_ratio;
-    const Vec3 fs = detail::load3(s.pairs.shear, q);
+    const Vec3 fs{s.pairs.hist[6 * q], s.pairs.hist[6 * q + 1], s.pairs.hist[6 * q + 2]};
     e.contact_strain += 0.5 * kn * g * g + 0.5 * dot(fs, fs) / ks;
   }
   std::vector<WallHit> hits;

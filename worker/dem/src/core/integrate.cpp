@@ -33,14 +33,16 @@ void Impl::integrate() {
     Vec3 f{}, t{};
     for (std::uint32_t q = C.first[i]; q < C.first[i + 1]; ++q) {
       if (!C.active[q]) continue;
-      f -= load3(C.f, q);
-      t += load3(C.ti, q);
+      const double* o = &C.slot[9 * q];
+      f -= Vec3{o[0], o[1], o[2]};
+      t += Vec3{o[3], o[4], o[5]};
     }
     for (std::uint32_t k = C.second_start[i]; k < C.second_start[i + 1]; ++k) {
       const std::uint32_t q = C.second_pair[k];
       if (!C.active[q]) continue;
-      f += load3(C.f, q);
-      t += load3(C.tj, q);
+      const double* o = &C.slot[9 * q];
+      f += Vec3{o[0], o[1], o[2]};
+      t += Vec3{o[6], o[7], o[8]};
     }
     for (std::uint32_t c = wc.first[i]; c < wc.first[i + 1]; ++c) {
       f += load3(wc.f, c);

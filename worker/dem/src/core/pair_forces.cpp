@@ -24,12 +24,9 @@ void pair_kernel(Impl& s) {
   const double* mass = P.mass.data();
   const std::uint32_t* pi = C.i.data();
   const std::uint32_t* pj = C.j.data();
-  double* shear = C.shear.data();
-  double* normal = C.normal.data();
+  double* hist = C.hist.data();
   double* roll = C.roll.data();
-  double* fo = C.f.data();
-  double* tio = C.ti.data();
-  double* tjo = C.tj.data();
+  double* slot = C.slot.data();
   std::uint8_t* active = C.active.data();
   const std::int32_t* bond_of = C.bond.data();
   Bond* bonds = s.bonds.data();
@@ -37,6 +34,7 @@ void pair_kernel(Impl& s) {
   const LinearContactParams& bb = mp.ball_ball;
   const double pi_e = std::numbers::pi * bb.effective_modulus_pa;
   const double inv_kr = 1.0 / bb.stiffness_ratio;
+  const double sqrt_inv_kr = std::sqrt(inv_kr);
   const double dt = s.dt;
   const double mu_r = mp.rolling.coefficient, eta_r = mp.rolling.damping_ratio;
   const std::int64_t np = static_cast<std::int64_t>(C.size());
@@ -56,7 +54,7 @@ void pair_kernel(Impl& s) {
     if (d2 >= rs * rs && !bonded) {
       if (active[p]) {
         active[p] = 0;
-        for (int k = 0; k < 3; ++k) shear[3 * p + k] = normal[3 * p + k] = 0;
+        for (int k = 0; k < 6; ++k) hist[6 * p + k] = 0;
         if constexpr (kRoll)
           for (int k = 0; k < 3; ++k) roll[3 * p + k] = 0;
         if constexpr (kEnergy) C.e_fric[p] = C.e_dash[p] = 0;
@@ -75,25 +73,27 @@ void pair_kernel(Impl& s) {
     const Vec3 vrel = dv - cross(wi * li + wj * lj, n);
     const double vn = dot(vrel, n);
     const Vec3 vs = vrel - n * vn;
-    const Vec3 n_old{normal[3 * p], normal[3 * p + 1], normal[3 * p + 2]};
+    double* h = hist + 6 * p;
+    const Vec3 n_old{h[3], h[4], h[5]};
     const FrameRotation rot(n_old, n, 0.5 * dot(wi + wj, n) * dt);
-    normal[3 * p] = n.x;
-    normal[3 * p + 1] = n.y;
-    normal[3 * p + 2] = n.z;
+    h[3] = n.x;
+    h[4] = n.y;
+    h[5] = n.z;
 
     Vec3 force{}, mc{};
     double e_fric = 0, e_dash = 0;
     if (g < 0) {
       const double mi = mass[i], mj = mass[j];
       const double rmin = ri < rj ? ri : rj;
-      const LinearLaw law = make_linear_law(pi_e, rmin, rs, inv_kr, mi * mj / (mi + mj), bb.friction,
-                                            bb.normal_damping_ratio, bb.shear_damping_ratio,
-                                            mp.rate_damping_per_m_s, bb.dashpot_mode);
-      Vec3 fs = rot.apply_in_plane({shear[3 * p], shear[3 * p + 1], shear[3 * p + 2]});
+      const LinearLaw law = make_linear_law(pi_e, rmin, rs, inv_kr, sqrt_inv_kr, mi * mj / (mi + mj),
+                                            bb.friction, bb.normal_damping_ratio,
+                                            bb.shear_damping_ratio, mp.rate_damping_per_m_s,
+                                            bb.dashpot_mode);
+      Vec3 fs = rot.apply_in_plane({h[0], h[1], h[2]});
       const LinearOut lo = linear_contact<kEnergy>(law, g, n, vn, vs, fs, dt);
-      shear[3 * p] = fs.x;
-      shear[3 * p + 1] = fs.y;
-      shear[3 * p + 2] = fs.z;
+      h[0] = fs.x;
+      h[1] = fs.y;
+      h[2] = fs.z;
       force = lo.force;
       e_fric = lo.e_fric;
       e_dash = lo.e_dash;
@@ -108,7 +108,7 @@ void pair_kernel(Impl& s) {
         roll[3 * p + 2] = mk.z;
       }
     } else {
-      for (int k = 0; k < 3; ++k) shear[3 * p + k] = 0;
+      for (int k = 0; k < 3; ++k) h[k] = 0;
       if constexpr (kRoll)
         for (int k = 0; k < 3; ++k) roll[3 * p + k] = 0;
     }
@@ -122,15 +122,16 @@ void pair_kernel(Impl& s) {
     const Vec3 nf = cross(n, force);
     const Vec3 ti = -(nf * li) - mc;
     const Vec3 tj = mc - nf * lj;
-    fo[3 * p] = force.x;
-    fo[3 * p + 1] = force.y;
-    fo[3 * p + 2] = force.z;
-    tio[3 * p] = ti.x;
-    tio[3 * p + 1] = ti.y;
-    tio[3 * p + 2] = ti.z;
-    tjo[3 * p] = tj.x;
-    tjo[3 * p + 1] = tj.y;
-    tjo[3 * p + 2] = tj.z;
+    double* o = slot + 9 * p;
+    o[0] = force.x;
+    o[1] = force.y;
+    o[2] = force.z;
+    o[3] = ti.x;
+    o[4] = ti.y;
+    o[5] = ti.z;
+    o[6] = tj.x;
+    o[7] = tj.y;
+    o[8] = tj.z;
     if constexpr (kEnergy) {
       C.e_fric[p] = e_fric;
       C.e_dash[p] = e_dash;

@@ -157,10 +157,9 @@ void Simulation::remove_particles(const std::function<bool(const Vec3&, double)>
     C.i[w] = static_cast<std::uint32_t>(new_index[C.i[q]]);
     C.j[w] = static_cast<std::uint32_t>(new_index[C.j[q]]);
     for (int k = 0; k < 3; ++k) {
-      C.shear[3 * w + k] = C.shear[3 * q + k];
-      C.normal[3 * w + k] = C.normal[3 * q + k];
       if (!C.roll.empty()) C.roll[3 * w + k] = C.roll[3 * q + k];
     }
+    for (int k = 0; k < 6; ++k) C.hist[6 * w + k] = C.hist[6 * q + k];
     C.bond[w] = C.bond[q] >= 0 ? new_bond[C.bond[q]] : -1;
     C.active[w] = C.active[q];
     ++w;

@@ -52,13 +52,14 @@ struct Pairs {
   std::vector<std::uint32_t> first;  // first[i]..first[i+1]: pairs whose first particle is i
   std::vector<std::uint32_t> second_start, second_pair;  // CSR: pairs whose second is i
   // history
-  std::vector<double> shear;  // linear shear force (3)
-  std::vector<double> normal;  // contact normal at the last step (3); zero = new contact
+  // linear shear force (3) then the contact normal at the last step (3; zero = new contact),
+  // packed: one cache line per contact
+  std::vector<double> hist;
   std::vector<double> roll;    // rolling-resistance spring moment (3), only with rolling on
   std::vector<std::int32_t> bond;  // index into Impl::bonds or -1
   std::vector<std::uint8_t> active;  // 1 while touching or bonded: slots below are valid
   // force slots written by the contact pass
-  std::vector<double> f, ti, tj;  // force on j, torque on i, torque on j (3 each)
+  std::vector<double> slot;  // force on j, torque on i, torque on j (9 per pair, packed)
   std::vector<double> e_fric, e_dash;  // dissipated this step (J), only when tracking energy
   std::size_t size() const { return i.size(); }
 };

@@ -158,14 +158,11 @@ void Impl::rebuild(double extra_cutoff) {
 
   // 5. history carried over by stable ids
   const bool roll_on = params.rolling.coefficient > 0;
-  pairs.shear.assign(3 * np, 0.0);
-  pairs.normal.assign(3 * np, 0.0);
+  pairs.hist.assign(6 * np, 0.0);
   if (roll_on) pairs.roll.assign(3 * np, 0.0);
   pairs.bond.assign(np, -1);
   pairs.active.assign(np, 0);
-  pairs.f.resize(3 * np);
-  pairs.ti.resize(3 * np);
-  pairs.tj.resize(3 * np);
+  pairs.slot.resize(9 * np);
   if (params.track_energy) {
     pairs.e_fric.assign(np, 0.0);
     pairs.e_dash.assign(np, 0.0);
@@ -179,11 +176,9 @@ void Impl::rebuild(double extra_cutoff) {
     for (std::uint32_t e = head[lo]; e < head[lo + 1]; ++e) {
       if (entries[e].other != hi) continue;
       const std::uint32_t o = entries[e].pair;
-      for (int k = 0; k < 3; ++k) {
-        pairs.shear[3 * q + k] = old.shear[3 * o + k];
-        pairs.normal[3 * q + k] = old.normal[3 * o + k];
-        if (roll_on && old_roll) pairs.roll[3 * q + k] = old.roll[3 * o + k];
-      }
+      for (int k = 0; k < 6; ++k) pairs.hist[6 * q + k] = old.hist[6 * o + k];
+      if (roll_on && old_roll)
+        for (int k = 0; k < 3; ++k) pairs.roll[3 * q + k] = old.roll[3 * o + k];
       pairs.bond[q] = old.bond[o];
       pairs.active[q] = old.active[o];
       break;

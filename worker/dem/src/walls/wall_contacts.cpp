@@ -133,7 +133,8 @@ void Impl::wall_forces() {
         const FrameRotation rot(s.normal, n, 0.5 * dot(wb + ww, n) * dt_);
         s.normal = n;
         LinearLaw law = make_linear_law(std::numbers::pi * m.effective_modulus_pa, r, r,
-                                        1.0 / m.stiffness_ratio, mass, m.friction,
+                                        1.0 / m.stiffness_ratio,
+                                        std::sqrt(1.0 / m.stiffness_ratio), mass, m.friction,
                                         m.normal_damping_ratio, m.shear_damping_ratio,
                                         params.rate_damping_per_m_s, m.dashpot_mode);
         law.adhesion_n = m.adhesion_pa * std::numbers::pi * r * r;
