@@ -8,10 +8,10 @@
 #include <omp.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <numbers>
@@ -37,7 +37,7 @@ ModelParams bench_params() {
   p.ball_ball.shear_damping_ratio = kGt * std::sqrt(me / kKt) / 2;
   p.ball_wall = p.ball_ball;
   p.ball_wall.effective_modulus_pa = kKn / (std::numbers::pi * kR);  // kn = pi R E*
-  p.ball_wall.normal_damping_ratio = kGn * std::sqrt(m / kKn) / 2;    // m_eff = m at walls
+  p.ball_wall.normal_damping_ratio = kGn * std::sqrt(m / kKn) / 2;   // m_eff = m at walls
   p.ball_wall.shear_damping_ratio = kGt * std::sqrt(m / kKt) / 2;
   p.fixed_timestep_s = 1e-5;
   p.skin_fraction = 0.5;  // 1.25 mm
@@ -80,11 +80,14 @@ int main(int argc, char** argv) {
     Simulation s(ps);
     std::mt19937 gen(1);
     std::uniform_real_distribution<double> j(-0.0002, 0.0002);
-    const int nx = static_cast<int>((lx - pitch) / pitch) + 1, ny = static_cast<int>((ly - pitch) / pitch) + 1;
+    const int nx = static_cast<int>((lx - pitch) / pitch) + 1,
+              ny = static_cast<int>((ly - pitch) / pitch) + 1;
     for (int k = 0; k < nz; ++k)
       for (int b = 0; b < ny; ++b)
         for (int a = 0; a < nx; ++a)
-          s.add_particle({pitch * (a + 0.5) + j(gen), pitch * (b + 0.5) + j(gen), pitch * (k + 0.5) + j(gen)}, kR, kRho);
+          s.add_particle(
+              {pitch * (a + 0.5) + j(gen), pitch * (b + 0.5) + j(gen), pitch * (k + 0.5) + j(gen)},
+              kR, kRho);
     add_bin(s, lx, ly, ps);
     const double m = s.mass(0), crit = 1e-4 * m * 9.81 * 2 * kR;
     std::size_t done = 0;
@@ -103,8 +106,9 @@ int main(int argc, char** argv) {
     std::ofstream out(cache);
     out.precision(17);
     for (const Vec3& x : bed) out << x.x << ' ' << x.y << ' ' << x.z << '\n';
-    std::printf("settled N=%zu in %zu steps (%.1f s), KE/particle=%.3g (criterion %.3g), top z=%.4f m\n",
-                s.size(), done, ts, s.mean_mechanical_energy(), crit, ztop);
+    std::printf(
+        "settled N=%zu in %zu steps (%.1f s), KE/particle=%.3g (criterion %.3g), top z=%.4f m\n",
+        s.size(), done, ts, s.mean_mechanical_energy(), crit, ztop);
   }
   double surface = 0;
   {
@@ -146,8 +150,8 @@ int main(int argc, char** argv) {
                 st.neighbour_rebuilds - r0, sec, s.size() * steps / sec / 1e6, peak_mb());
     if (kase == "plate") {
       const WallLoad l = s.wall_load(1, s.wall_origin(1));
-      std::printf("       plate force on wall (N): %.3f %.3f %.3f, contacts %d\n", l.force.x, l.force.y,
-                  l.force.z, l.contacts);
+      std::printf("       plate force on wall (N): %.3f %.3f %.3f, contacts %d\n", l.force.x,
+                  l.force.y, l.force.z, l.contacts);
     }
   }
   return 0;

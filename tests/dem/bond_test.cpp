@@ -45,7 +45,8 @@ TEST(ParallelBond, TensileBreakAtStrengthTimesArea) {
     s.set_velocity(s.index_of(0), {-v, 0, 0});
     s.set_velocity(s.index_of(1), {v, 0, 0});
     s.step();
-    if (s.bonds().broken_tension == 1) u_break = norm(s.position(s.index_of(1)) - s.position(s.index_of(0))) - 2 * R;
+    if (s.bonds().broken_tension == 1)
+      u_break = norm(s.position(s.index_of(1)) - s.position(s.index_of(0))) - 2 * R;
   }
   EXPECT_EQ(s.bonds().broken_shear, 0u);
   // the last position update happens after the force pass: one more 2 v dt
@@ -53,9 +54,9 @@ TEST(ParallelBond, TensileBreakAtStrengthTimesArea) {
   EXPECT_LE(u_break, ub * (1 + 1e-5) + 2 * 2 * v * dt);
 }
 
-// Tangential drive at +-v along y (kinematic as above): shear force ks-bar A (2 v t) while the pair rotates out of
-// line by u/L (normal and bending effects are second order in u/L = 1e-3 here: 1e-6 relative).
-// Breaks in shear at |F_s|/A >= c (phi-bar = 0, no normal stress).
+// Tangential drive at +-v along y (kinematic as above): shear force ks-bar A (2 v t) while the pair
+// rotates out of line by u/L (normal and bending effects are second order in u/L = 1e-3 here: 1e-6
+// relative). Breaks in shear at |F_s|/A >= c (phi-bar = 0, no normal stress).
 TEST(ParallelBond, ShearBreakAtCohesionTimesArea) {
   const double R = 0.0025, eb = 1e8, coh = 5e4, v = 0.01;
   ModelParams p = bonded_params(eb, 1e12, coh);

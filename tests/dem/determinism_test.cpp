@@ -40,10 +40,12 @@ Result run(int threads) {
   for (int k = 0; k < nz; ++k)
     for (int b = 0; b < ny; ++b)
       for (int a = 0; a < nx; ++a)
-        s.add_particle({(2 * a + 1) * R + j(gen), (2 * b + 1) * R + j(gen), (2 * k + 1) * R + j(gen)}, R,
-                       2650);
-  s.add_wall(make_box_interior({-0.0001, -0.0001, -0.0001}, {2 * nx * R + 0.0001, 2 * ny * R + 0.0001, 1}, true), {}, {},
-             p.ball_wall);
+        s.add_particle(
+            {(2 * a + 1) * R + j(gen), (2 * b + 1) * R + j(gen), (2 * k + 1) * R + j(gen)}, R,
+            2650);
+  s.add_wall(make_box_interior({-0.0001, -0.0001, -0.0001},
+                               {2 * nx * R + 0.0001, 2 * ny * R + 0.0001, 1}, true),
+             {}, {}, p.ball_wall);
   s.install_bonds(0.05 * R);
   WallPose plate;
   plate.origin = {0.02, 0.05, 0.09};
@@ -81,7 +83,8 @@ TEST(Determinism, BondedBedOneVsTwoThreadsBitIdentical) {
   ASSERT_EQ(a.history.size(), b.history.size());
   EXPECT_EQ(std::memcmp(a.history.data(), b.history.data(), a.history.size() * sizeof(double)), 0);
   ASSERT_EQ(a.positions.size(), b.positions.size());
-  EXPECT_EQ(std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * sizeof(Vec3)),
+            0);
   EXPECT_EQ(a.bonds.broken_tension, b.bonds.broken_tension);
   EXPECT_EQ(a.bonds.broken_shear, b.bonds.broken_shear);
   EXPECT_EQ(a.rebuilds, b.rebuilds);

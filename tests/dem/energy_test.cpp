@@ -43,7 +43,8 @@ void bouncing_bed(double mu, double beta, double* drift, double* dissipated, dou
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j)
       for (int k = 0; k < 4; ++k)
-        s.add_particle({0.008 + 0.011 * i, 0.008 + 0.011 * j, 0.01 + 0.011 * k}, R, rho, {u(gen), u(gen), u(gen)});
+        s.add_particle({0.008 + 0.011 * i, 0.008 + 0.011 * j, 0.01 + 0.011 * k}, R, rho,
+                       {u(gen), u(gen), u(gen)});
   s.add_wall(make_box_interior({0, 0, 0}, {0.05, 0.05, 0.1}, false), {}, {}, p.ball_wall);
   *scale = 0;
   for (std::size_t i = 0; i < s.size(); ++i) *scale += s.mass(i) * 9.81 * (s.position(i).z - R);
@@ -70,8 +71,8 @@ TEST(Energy, UndampedFrictionlessBedConserves) {
 TEST(Energy, DissipationAccountedWithFrictionAndDashpots) {
   double drift, diss, scale;
   bouncing_bed(0.5, 0.05, &drift, &diss, &scale);
-  std::printf("damped: max |audit - E0| / E_scale = %.3g, dissipated / E_scale = %.3g\n", drift / scale,
-              diss / scale);
+  std::printf("damped: max |audit - E0| / E_scale = %.3g, dissipated / E_scale = %.3g\n",
+              drift / scale, diss / scale);
   EXPECT_LT(drift, 0.01 * scale);
   EXPECT_GT(diss, 0.2 * scale);
 }

@@ -161,7 +161,8 @@ TEST(ChungOoi, T5ObliqueSteelPolyethyleneSliding) {
   // v_n = 5 m/s, mu = 0.3, threshold tan theta = 3.5 mu (1+e); take v_t at 2x and 4x it.
   for (double E : {208e9, 1e9}) {
     const double e = 0.9, th = 3.5 * 0.3 * (1 + e);
-    for (double f : {2.0, 4.0}) oblique(E, E > 1e10 ? 7850 : 1400, 0.0025, 0.3, e, 5.0, 5.0 * th * f);
+    for (double f : {2.0, 4.0})
+      oblique(E, E > 1e10 ? 7850 : 1400, 0.0025, 0.3, e, 5.0, 5.0 * th * f);
   }
 }
 

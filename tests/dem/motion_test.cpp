@@ -28,7 +28,7 @@ TEST(LocalDamping, FreeFlightRisingAndFalling) {
   s.step(1000);
   EXPECT_NEAR(s.velocity(0).z, v0 - (1 + a) * g * 0.1, 1e-12 * v0 * 1000);
   EXPECT_DOUBLE_EQ(s.velocity(0).x, 0.3);  // horizontal force 0: undamped
-  s.step(1000);                             // passes the apex (one mixed step)
+  s.step(1000);                            // passes the apex (one mixed step)
   const double vz = s.velocity(0).z;
   ASSERT_LT(vz, 0);
   s.step(1000);

@@ -1,7 +1,7 @@
 // describe(): one line per model parameter, for the run log and RunSummary notes.
-#include <sstream>
-
 #include "furrow/dem/params.h"
+
+#include <sstream>
 
 namespace furrow::dem {
 namespace {

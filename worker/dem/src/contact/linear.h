@@ -14,16 +14,16 @@ namespace furrow::dem::detail {
 
 struct LinearLaw {
   double kn = 0, ks = 0, mu = 0;
-  double cn = 0, cs = 0;       // dashpot coefficients (N s/m)
-  double cn_per_speed = 0;     // extra c_n per m/s of approach speed (rate-dependent damping)
+  double cn = 0, cs = 0;    // dashpot coefficients (N s/m)
+  double cn_per_speed = 0;  // extra c_n per m/s of approach speed (rate-dependent damping)
   int dp_mode = 0;
-  double adhesion_n = 0;       // tensile force pulling the ball onto a wall while overlapping
+  double adhesion_n = 0;  // tensile force pulling the ball onto a wall while overlapping
 };
 
 // kn from the deformability method; m_c the contact mass.
 inline LinearLaw make_linear_law(double pi_emod, double r_area, double length, double inv_kratio,
-                                 double sqrt_inv_kratio, double mc, double friction, double beta_n, double beta_s,
-                                 double rate_per_m_s, int dp_mode) {
+                                 double sqrt_inv_kratio, double mc, double friction, double beta_n,
+                                 double beta_s, double rate_per_m_s, int dp_mode) {
   LinearLaw l;
   l.kn = pi_emod * r_area * r_area / length;
   l.ks = l.kn * inv_kratio;
@@ -37,8 +37,8 @@ inline LinearLaw make_linear_law(double pi_emod, double r_area, double length, d
 }
 
 struct LinearOut {
-  Vec3 force;            // on piece 2
-  double fn_linear = 0;  // N, the spring part (friction and rolling limits use it)
+  Vec3 force;                     // on piece 2
+  double fn_linear = 0;           // N, the spring part (friction and rolling limits use it)
   double e_fric = 0, e_dash = 0;  // J dissipated this step
   bool slip = false;
 };

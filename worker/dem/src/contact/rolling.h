@@ -24,8 +24,8 @@ inline RollingLaw make_rolling_law(double mu_r, double eta_r, double kn, double 
 }
 
 // `mk` holds the carried spring moment on entry (already rotated), the new one on exit.
-inline Vec3 rolling_moment(const RollingLaw& l, double fn_linear, const Vec3& n,
-                           const Vec3& dtheta, Vec3& mk, double dt) {
+inline Vec3 rolling_moment(const RollingLaw& l, double fn_linear, const Vec3& n, const Vec3& dtheta,
+                           Vec3& mk, double dt) {
   const Vec3 dth_b = dtheta - n * dot(dtheta, n);
   mk = mk - n * dot(mk, n) - dth_b * l.kr;
   const double mmax = l.mmax_per_fn * (fn_linear > 0 ? fn_linear : 0.0);

@@ -85,10 +85,10 @@ void pair_kernel(Impl& s) {
     if (g < 0) {
       const double mi = mass[i], mj = mass[j];
       const double rmin = ri < rj ? ri : rj;
-      const LinearLaw law = make_linear_law(pi_e, rmin, rs, inv_kr, sqrt_inv_kr, mi * mj / (mi + mj),
-                                            bb.friction, bb.normal_damping_ratio,
-                                            bb.shear_damping_ratio, mp.rate_damping_per_m_s,
-                                            bb.dashpot_mode);
+      const LinearLaw law =
+          make_linear_law(pi_e, rmin, rs, inv_kr, sqrt_inv_kr, mi * mj / (mi + mj), bb.friction,
+                          bb.normal_damping_ratio, bb.shear_damping_ratio, mp.rate_damping_per_m_s,
+                          bb.dashpot_mode);
       Vec3 fs = rot.apply_in_plane({h[0], h[1], h[2]});
       const LinearOut lo = linear_contact<kEnergy>(law, g, n, vn, vs, fs, dt);
       h[0] = fs.x;

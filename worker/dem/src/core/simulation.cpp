@@ -22,11 +22,13 @@ namespace {
 void validate(const ModelParams& p) {
   auto pos = [](double v, const char* f) {
     if (!(v > 0) || !std::isfinite(v))
-      throw std::invalid_argument(std::string(f) + " must be finite and > 0, got " + std::to_string(v));
+      throw std::invalid_argument(std::string(f) + " must be finite and > 0, got " +
+                                  std::to_string(v));
   };
   auto nonneg = [](double v, const char* f) {
     if (!(v >= 0) || !std::isfinite(v))
-      throw std::invalid_argument(std::string(f) + " must be finite and >= 0, got " + std::to_string(v));
+      throw std::invalid_argument(std::string(f) + " must be finite and >= 0, got " +
+                                  std::to_string(v));
   };
   for (const auto* c : {&p.ball_ball, &p.ball_wall}) {
     const char* k = c == &p.ball_ball ? "ball_ball" : "ball_wall";
@@ -54,7 +56,8 @@ void validate(const ModelParams& p) {
   nonneg(p.rolling.coefficient, "rolling.coefficient");
   nonneg(p.rolling.damping_ratio, "rolling.damping_ratio");
   if (!(p.local_damping >= 0 && p.local_damping < 1))
-    throw std::invalid_argument("local_damping must be in [0, 1), got " + std::to_string(p.local_damping));
+    throw std::invalid_argument("local_damping must be in [0, 1), got " +
+                                std::to_string(p.local_damping));
   if (!(p.timestep_safety > 0 && p.timestep_safety <= 1))
     throw std::invalid_argument("timestep_safety must be in (0, 1], got " +
                                 std::to_string(p.timestep_safety));
@@ -80,7 +83,8 @@ Simulation::~Simulation() = default;
 
 std::size_t Simulation::add_particle(const Vec3& x, double radius, double density, const Vec3& v) {
   if (!(radius > 0) || !std::isfinite(radius))
-    throw std::invalid_argument("particle radius must be finite and > 0 m, got " + std::to_string(radius));
+    throw std::invalid_argument("particle radius must be finite and > 0 m, got " +
+                                std::to_string(radius));
   if (!(density > 0) || !std::isfinite(density))
     throw std::invalid_argument("particle density must be finite and > 0 kg/m^3, got " +
                                 std::to_string(density));
@@ -233,7 +237,8 @@ void Simulation::set_wall_motion(std::size_t wall, const WallMotion& motion) {
   w.spin_rate = motion.spin_rate;
 }
 
-std::size_t Simulation::install_bonds(double max_gap, const std::function<double(const Vec3&)>& scale) {
+std::size_t Simulation::install_bonds(double max_gap,
+                                      const std::function<double(const Vec3&)>& scale) {
   Impl& s = *impl_;
   const ParallelBondParams& bp = s.params.bond;
   if (!(bp.effective_modulus_pa > 0))

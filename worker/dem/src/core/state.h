@@ -25,8 +25,8 @@ inline void store3(std::vector<double>& a, std::size_t i, const Vec3& v) {
 struct Particles {
   std::vector<double> pos, vel, spin;  // 3 per particle
   std::vector<double> radius, mass, inv_mass, inv_inertia;
-  std::vector<double> ref_pos;       // position at the last neighbour build (3 per particle)
-  std::vector<double> applied;       // applied force (3 per particle), N
+  std::vector<double> ref_pos;  // position at the last neighbour build (3 per particle)
+  std::vector<double> applied;  // applied force (3 per particle), N
   bool any_applied = false;
   std::vector<std::uint32_t> id;     // stable id
   std::vector<std::uint32_t> index;  // id -> current index
@@ -55,11 +55,11 @@ struct Pairs {
   // linear shear force (3) then the contact normal at the last step (3; zero = new contact),
   // packed: one cache line per contact
   std::vector<double> hist;
-  std::vector<double> roll;    // rolling-resistance spring moment (3), only with rolling on
-  std::vector<std::int32_t> bond;  // index into Impl::bonds or -1
+  std::vector<double> roll;          // rolling-resistance spring moment (3), only with rolling on
+  std::vector<std::int32_t> bond;    // index into Impl::bonds or -1
   std::vector<std::uint8_t> active;  // 1 while touching or bonded: slots below are valid
   // force slots written by the contact pass
-  std::vector<double> slot;  // force on j, torque on i, torque on j (9 per pair, packed)
+  std::vector<double> slot;            // force on j, torque on i, torque on j (9 per pair, packed)
   std::vector<double> e_fric, e_dash;  // dissipated this step (J), only when tracking energy
   std::size_t size() const { return i.size(); }
 };
@@ -88,12 +88,12 @@ struct WallState {
   LinearContactParams material;
   WallMotion motion;
   double rot0[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // R0 columns = body axes (row-major 3x3)
-  Vec3 origin_base;      // origin at time_base
-  double time_base = 0;  // when the motion was last set
+  Vec3 origin_base;                              // origin at time_base
+  double time_base = 0;                          // when the motion was last set
   double angle = 0;      // accumulated spin angle since the motion was set (rad)
   double spin_rate = 0;  // current (rad/s)
   double rot[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // Q R0, current
-  Vec3 origin;                                 // current
+  Vec3 origin;                                  // current
   // at the last candidate build: to decide when to rebuild
   Vec3 origin_ref;
   double angle_ref = 0;

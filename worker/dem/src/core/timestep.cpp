@@ -80,8 +80,12 @@ void Impl::estimate_timestep() {
   for (std::size_t i = 0; i < n; ++i) {
     const double r = p.radius[i];
     // floor: one contact of the stiffest kind this ball can meet
-    double ft = std::max(std::numbers::pi * bb.effective_modulus_pa * r / 2, 1.0 / bb.stiffness_ratio * std::numbers::pi * bb.effective_modulus_pa * r / 2) * f_bb;
-    double fr = std::numbers::pi * bb.effective_modulus_pa * r / 2 / bb.stiffness_ratio * f_bb * r * r;
+    double ft =
+        std::max(std::numbers::pi * bb.effective_modulus_pa * r / 2,
+                 1.0 / bb.stiffness_ratio * std::numbers::pi * bb.effective_modulus_pa * r / 2) *
+        f_bb;
+    double fr =
+        std::numbers::pi * bb.effective_modulus_pa * r / 2 / bb.stiffness_ratio * f_bb * r * r;
     const LinearContactParams* mats[1] = {&params.ball_wall};
     for (std::size_t w = 0; w <= walls.size(); ++w) {
       const LinearContactParams& m = w < walls.size() ? walls[w].material : *mats[0];

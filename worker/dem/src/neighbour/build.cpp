@@ -98,9 +98,9 @@ void Impl::rebuild(double extra_cutoff) {
 
   // 4. Verlet pairs, each thread a contiguous range of i, concatenated in i order: the list
   // does not depend on the thread count.
-  static const int kFwd[13][3] = {{0, 0, 1},  {0, 1, -1},  {0, 1, 0},  {0, 1, 1},  {1, -1, -1},
-                                  {1, -1, 0}, {1, -1, 1},  {1, 0, -1}, {1, 0, 0},  {1, 0, 1},
-                                  {1, 1, -1}, {1, 1, 0},   {1, 1, 1}};  // (dz, dy, dx) > 0
+  static const int kFwd[13][3] = {{0, 0, 1},  {0, 1, -1}, {0, 1, 0},  {0, 1, 1}, {1, -1, -1},
+                                  {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0}, {1, 0, 1},
+                                  {1, 1, -1}, {1, 1, 0},  {1, 1, 1}};  // (dz, dy, dx) > 0
   std::vector<std::uint32_t> count(n, 0);
   std::vector<std::vector<std::uint32_t>> local_j;
 #pragma omp parallel
@@ -124,7 +124,8 @@ void Impl::rebuild(double extra_cutoff) {
       const std::int64_t c = cell[i];
       const std::int64_t cx = c % grid.n[0], cy = (c / grid.n[0]) % grid.n[1],
                          cz = c / (grid.n[0] * grid.n[1]);
-      for (std::uint32_t j = static_cast<std::uint32_t>(i) + 1; j < grid.start[c + 1]; ++j) consider(j);
+      for (std::uint32_t j = static_cast<std::uint32_t>(i) + 1; j < grid.start[c + 1]; ++j)
+        consider(j);
       for (const auto& o : kFwd) {
         const std::int64_t zz = cz + o[0], yy = cy + o[1], xx = cx + o[2];
         if (zz < 0 || zz >= grid.n[2] || yy < 0 || yy >= grid.n[1] || xx < 0 || xx >= grid.n[0])
@@ -192,7 +193,8 @@ void Impl::rebuild(double extra_cutoff) {
   pairs.second_pair.resize(np);
   {
     std::vector<std::uint32_t> fill(pairs.second_start.begin(), pairs.second_start.end() - 1);
-    for (std::size_t q = 0; q < np; ++q) pairs.second_pair[fill[pairs.j[q]]++] = static_cast<std::uint32_t>(q);
+    for (std::size_t q = 0; q < np; ++q)
+      pairs.second_pair[fill[pairs.j[q]]++] = static_cast<std::uint32_t>(q);
   }
 
   p.ref_pos = p.pos;

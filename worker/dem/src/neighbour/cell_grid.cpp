@@ -25,7 +25,8 @@ void CellGrid::fit(const std::vector<double>& pos, std::size_t count, double cel
     h *= 1.25;
   }
   inv_h = 1.0 / h;
-  for (int k = 0; k < 3; ++k) n[k] = static_cast<std::int64_t>(std::floor((hi[k] - lo[k]) * inv_h)) + 1;
+  for (int k = 0; k < 3; ++k)
+    n[k] = static_cast<std::int64_t>(std::floor((hi[k] - lo[k]) * inv_h)) + 1;
 }
 
 std::int64_t CellGrid::cell_of(const double* x) const {

@@ -10,7 +10,8 @@ namespace {
 
 class BoxInterior final : public Wall {
  public:
-  BoxInterior(const Vec3& lo, const Vec3& hi, bool open_top) : lo_(lo), hi_(hi), open_top_(open_top) {}
+  BoxInterior(const Vec3& lo, const Vec3& hi, bool open_top)
+      : lo_(lo), hi_(hi), open_top_(open_top) {}
   void query(const Vec3& c, double radius, double range, std::vector<WallHit>& out) const override {
     const double cl[3] = {c.x, c.y, c.z};
     const double lo[3] = {lo_.x, lo_.y, lo_.z}, hi[3] = {hi_.x, hi_.y, hi_.z};
@@ -26,7 +27,9 @@ class BoxInterior final : public Wall {
         pt[a] = side == 0 ? lo[a] : hi[a];
         double nn[3] = {0, 0, 0};
         nn[a] = side == 0 ? 1.0 : -1.0;
-        out.push_back({{pt[0], pt[1], pt[2]}, {nn[0], nn[1], nn[2]}, gap,
+        out.push_back({{pt[0], pt[1], pt[2]},
+                       {nn[0], nn[1], nn[2]},
+                       gap,
                        static_cast<std::uint32_t>(2 * a + side)});
       }
     }

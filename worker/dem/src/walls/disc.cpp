@@ -26,7 +26,8 @@ class Disc final : public Wall {
   void query(const Vec3& c, double radius, double range, std::vector<WallHit>& out) const override {
     const double rho = std::sqrt(c.x * c.x + c.y * c.y);
     // cull with the bounding cylinder
-    if (rho - rmax_ - radius >= range || -c.z - radius >= range || c.z - t_ - radius >= range) return;
+    if (rho - rmax_ - radius >= range || -c.z - radius >= range || c.z - t_ - radius >= range)
+      return;
     const Vec3 er = rho > 0 ? Vec3{c.x / rho, c.y / rho, 0} : Vec3{1, 0, 0};
     const P2 q{rho, c.z};
     const P2 seg_n[3] = {{0, -1}, bevel_n_, {0, 1}};
@@ -36,7 +37,8 @@ class Disc final : public Wall {
     for (int s = 0; s < 3; ++s) {
       const P2 a = v_[s], b = v_[s + 1];
       const double ex = b.r - a.r, ez = b.z - a.z;
-      const double u = std::clamp(((q.r - a.r) * ex + (q.z - a.z) * ez) / (ex * ex + ez * ez), 0.0, 1.0);
+      const double u =
+          std::clamp(((q.r - a.r) * ex + (q.z - a.z) * ez) / (ex * ex + ez * ez), 0.0, 1.0);
       const P2 p{a.r + u * ex, a.z + u * ez};
       const double d2 = (q.r - p.r) * (q.r - p.r) + (q.z - p.z) * (q.z - p.z);
       if (d2 < best) {

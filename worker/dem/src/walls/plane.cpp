@@ -16,7 +16,8 @@ class Plane final : public Wall {
     if (gap < range) out.push_back({c - n_ * d, n_, gap, 0});
   }
   Aabb body_bounds() const override {
-    return {{-detail::kHuge, -detail::kHuge, -detail::kHuge}, {detail::kHuge, detail::kHuge, detail::kHuge}};
+    return {{-detail::kHuge, -detail::kHuge, -detail::kHuge},
+            {detail::kHuge, detail::kHuge, detail::kHuge}};
   }
   std::string kind() const override { return "plane"; }
 

@@ -20,7 +20,8 @@ void Impl::build_wall_candidates(const std::vector<std::uint32_t>& order) {
   WallCandidates old = std::move(wc);
   wc = WallCandidates{};
   std::vector<std::uint32_t> new_of_old(n);
-  for (std::size_t k = 0; k < order.size(); ++k) new_of_old[order[k]] = static_cast<std::uint32_t>(k);
+  for (std::size_t k = 0; k < order.size(); ++k)
+    new_of_old[order[k]] = static_cast<std::uint32_t>(k);
   std::vector<std::int32_t> head(n, -1), next(old.size(), -1);
   for (std::size_t c = old.size(); c-- > 0;) {
     if (old.particle[c] >= n) continue;
@@ -73,7 +74,8 @@ void Impl::build_wall_candidates(const std::vector<std::uint32_t>& order) {
   for (std::size_t c = 0; c < nc; ++c)
     for (std::int32_t o = head[wc.particle[c]]; o >= 0; o = next[o])
       if (old.wall[o] == wc.wall[c]) {
-        std::copy_n(old.slots.begin() + o * kWallSlots, kWallSlots, wc.slots.begin() + c * kWallSlots);
+        std::copy_n(old.slots.begin() + o * kWallSlots, kWallSlots,
+                    wc.slots.begin() + c * kWallSlots);
         break;
       }
   wc.f.assign(3 * nc, 0.0);
@@ -132,11 +134,10 @@ void Impl::wall_forces() {
         const Vec3 vs = vrel - n * vn;
         const FrameRotation rot(s.normal, n, 0.5 * dot(wb + ww, n) * dt_);
         s.normal = n;
-        LinearLaw law = make_linear_law(std::numbers::pi * m.effective_modulus_pa, r, r,
-                                        1.0 / m.stiffness_ratio,
-                                        std::sqrt(1.0 / m.stiffness_ratio), mass, m.friction,
-                                        m.normal_damping_ratio, m.shear_damping_ratio,
-                                        params.rate_damping_per_m_s, m.dashpot_mode);
+        LinearLaw law = make_linear_law(
+            std::numbers::pi * m.effective_modulus_pa, r, r, 1.0 / m.stiffness_ratio,
+            std::sqrt(1.0 / m.stiffness_ratio), mass, m.friction, m.normal_damping_ratio,
+            m.shear_damping_ratio, params.rate_damping_per_m_s, m.dashpot_mode);
         law.adhesion_n = m.adhesion_pa * std::numbers::pi * r * r;
         Vec3 fs = rot.apply_in_plane(s.shear);
         const LinearOut lo = energy_on ? linear_contact<true>(law, g, n, vn, vs, fs, dt_)
