@@ -1,6 +1,6 @@
 // furrow_bench_engine: particle-steps per second on the BENCH.md problem (unbonded linear
 // spring-dashpot bed with friction, static and with a moving vertical plate), 1 and 2 threads.
-//   furrow_bench_engine [small|big] [static|plate] [timed_steps] [settle_steps]
+//   furrow_bench_engine [small|big] [static|plate] [timed_steps] [settle_steps] [threads: 1|2|12]
 // The bed is a jittered simple-cubic lattice (pitch 5.5 mm) settled under gravity with the bench
 // contact model until the mean kinetic energy per particle < 1e-4 m g d or settle_steps,
 // whichever comes first. The settled bed is cached in furrow_bench_bed_<size>.txt (working
@@ -49,6 +49,15 @@ void add_bin(Simulation& s, double lx, double ly, const ModelParams& p) {
   s.add_wall(make_box_interior({0, 0, 0}, {lx, ly, 0.3}, true), {}, {}, p.ball_wall);
 }
 
+// Process CPU time (s): on a shared, oversubscribed machine the one-thread CPU time is a steadier
+// figure than the wall time; both are printed.
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_utime.tv_usec * 1e-6 + u.ru_stime.tv_sec +
+         u.ru_stime.tv_usec * 1e-6;
+}
+
 double peak_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -58,6 +67,7 @@ double peak_mb() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const std::string size = argc > 1 ? argv[1] : "small";
   const std::string kase = argc > 2 ? argv[2] : "plate";
   const bool big = size == "big";
@@ -118,9 +128,12 @@ int main(int argc, char** argv) {
     surface = z[static_cast<std::size_t>(0.99 * z.size())] + kR;
   }
 
-  std::printf("%-6s %-6s %7s %6s %8s %8s %8s %8s %9s %10s %8s\n", "bed", "case", "threads", "N",
-              "steps", "dt", "cont/p", "rebuilds", "seconds", "Mpart-st/s", "peakMB");
-  for (int threads : {1, 2}) {
+  std::printf("%-6s %-6s %7s %6s %8s %8s %8s %8s %9s %10s %9s %12s %8s\n", "bed", "case", "threads",
+              "N", "steps", "dt", "cont/p", "rebuilds", "seconds", "Mpart-st/s", "cpu-s",
+              "Mpart-st/cpu-s", "peakMB");
+  const std::string tl = argc > 5 ? argv[5] : "12";
+  for (char tc : tl) {
+    const int threads = tc - '0';
     omp_set_num_threads(threads);
     Simulation s(p);
     for (const Vec3& x : bed) s.add_particle(x, kR, kRho);
@@ -140,14 +153,18 @@ int main(int argc, char** argv) {
     }
     s.step(200);  // warm-up
     const std::size_t r0 = s.stats().neighbour_rebuilds;
+    const double c0 = cpu_seconds();
     const auto t0 = std::chrono::steady_clock::now();
     s.step(steps);
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double cpu = cpu_seconds() - c0;
     const StepStats& st = s.stats();
-    std::printf("%-6s %-6s %7d %6zu %8zu %8.1e %8.2f %8zu %9.3f %10.3f %8.0f\n", size.c_str(),
-                kase.c_str(), threads, s.size(), steps, s.timestep(),
+    const double ps = static_cast<double>(s.size() * steps);
+    std::printf("%-6s %-6s %7d %6zu %8zu %8.1e %8.2f %8zu %9.3f %10.3f %9.3f %12.3f %8.0f\n",
+                size.c_str(), kase.c_str(), threads, s.size(), steps, s.timestep(),
                 static_cast<double>(st.contacts) / static_cast<double>(s.size()),
-                st.neighbour_rebuilds - r0, sec, s.size() * steps / sec / 1e6, peak_mb());
+                st.neighbour_rebuilds - r0, sec, ps / sec / 1e6, cpu, ps / cpu / 1e6, peak_mb());
+    std::fflush(stdout);
     if (kase == "plate") {
       const WallLoad l = s.wall_load(1, s.wall_origin(1));
       std::printf("       plate force on wall (N): %.3f %.3f %.3f, contacts %d\n", l.force.x,

@@ -30,19 +30,12 @@ void Impl::integrate() {
   if (energy_on) damp_work.resize(n);
 #pragma omp parallel for schedule(static) reduction(max : max_d2)
   for (std::int64_t i = 0; i < n; ++i) {
-    Vec3 f{}, t{};
-    for (std::uint32_t q = C.first[i]; q < C.first[i + 1]; ++q) {
-      if (!C.active[q]) continue;
-      const double* o = &C.slot[9 * q];
-      f -= Vec3{o[0], o[1], o[2]};
-      t += Vec3{o[3], o[4], o[5]};
-    }
+    const double* a = &C.acc[6 * i];
+    Vec3 f{a[0], a[1], a[2]}, t{a[3], a[4], a[5]};
     for (std::uint32_t k = C.second_start[i]; k < C.second_start[i + 1]; ++k) {
-      const std::uint32_t q = C.second_pair[k];
-      if (!C.active[q]) continue;
-      const double* o = &C.slot[9 * q];
+      const double* o = &C.slot[6 * k];  // zero for inactive pairs
       f += Vec3{o[0], o[1], o[2]};
-      t += Vec3{o[6], o[7], o[8]};
+      t += Vec3{o[3], o[4], o[5]};
     }
     for (std::uint32_t c = wc.first[i]; c < wc.first[i + 1]; ++c) {
       f += load3(wc.f, c);

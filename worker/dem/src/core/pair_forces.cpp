@@ -27,6 +27,7 @@ void pair_kernel(Impl& s) {
   double* hist = C.hist.data();
   double* roll = C.roll.data();
   double* slot = C.slot.data();
+  const std::uint32_t* sec_pos = C.second_pos.data();
   std::uint8_t* active = C.active.data();
   const std::int32_t* bond_of = C.bond.data();
   Bond* bonds = s.bonds.data();
@@ -37,105 +38,120 @@ void pair_kernel(Impl& s) {
   const double sqrt_inv_kr = std::sqrt(inv_kr);
   const double dt = s.dt;
   const double mu_r = mp.rolling.coefficient, eta_r = mp.rolling.damping_ratio;
-  const std::int64_t np = static_cast<std::int64_t>(C.size());
+  const std::int64_t n = static_cast<std::int64_t>(P.size());
+  const std::uint32_t* first = C.first.data();
+  double* acc = C.acc.data();
+  (void)pi;
 
+  // Over particles: particle i owns the pairs (i, j > i); their reaction on i is summed here in
+  // pair order (fixed), the action on j goes to the pair's slot for the gather.
 #pragma omp parallel for schedule(static)
-  for (std::int64_t p = 0; p < np; ++p) {
-    const std::uint32_t i = pi[p], j = pj[p];
-    const Vec3 d{x[3 * j] - x[3 * i], x[3 * j + 1] - x[3 * i + 1], x[3 * j + 2] - x[3 * i + 2]};
-    const double d2 = dot(d, d);
-    const double ri = rad[i], rj = rad[j], rs = ri + rj;
-    bool bonded = false;
-    std::int32_t b = -1;
-    if constexpr (kBonds) {
-      b = bond_of[p];
-      bonded = b >= 0 && bonds[b].state == 3;
-    }
-    if (d2 >= rs * rs && !bonded) {
-      if (active[p]) {
-        active[p] = 0;
-        for (int k = 0; k < 6; ++k) hist[6 * p + k] = 0;
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const std::uint32_t i = static_cast<std::uint32_t>(ii);
+    Vec3 f_i{}, t_i{};
+    for (std::uint32_t p = first[i]; p < first[i + 1]; ++p) {
+      const std::uint32_t j = pj[p];
+      const Vec3 d{x[3 * j] - x[3 * i], x[3 * j + 1] - x[3 * i + 1], x[3 * j + 2] - x[3 * i + 2]};
+      const double d2 = dot(d, d);
+      const double ri = rad[i], rj = rad[j], rs = ri + rj;
+      bool bonded = false;
+      std::int32_t b = -1;
+      if constexpr (kBonds) {
+        b = bond_of[p];
+        bonded = b >= 0 && bonds[b].state == 3;
+      }
+      if (d2 >= rs * rs && !bonded) {
+        if (active[p]) {
+          active[p] = 0;
+          for (int k = 0; k < 6; ++k) hist[6 * p + k] = slot[6 * sec_pos[p] + k] = 0;
+          if constexpr (kRoll)
+            for (int k = 0; k < 3; ++k) roll[3 * p + k] = 0;
+          if constexpr (kEnergy) C.e_fric[p] = C.e_dash[p] = 0;
+        }
+        continue;
+      }
+      if (!active[p]) active[p] = 1;
+      const double dist = std::sqrt(d2);
+      const Vec3 n = d / dist;
+      const double g = dist - rs;
+      const double li = ri + 0.5 * g, lj = rj + 0.5 * g;
+      const Vec3 wi{w[3 * i], w[3 * i + 1], w[3 * i + 2]};
+      const Vec3 wj{w[3 * j], w[3 * j + 1], w[3 * j + 2]};
+      const Vec3 dv{v[3 * j] - v[3 * i], v[3 * j + 1] - v[3 * i + 1], v[3 * j + 2] - v[3 * i + 2]};
+      // V = v2 + w2 x (xc - x2) - v1 - w1 x (xc - x1), xc - x1 = li n, xc - x2 = -lj n
+      const Vec3 vrel = dv - cross(wi * li + wj * lj, n);
+      const double vn = dot(vrel, n);
+      const Vec3 vs = vrel - n * vn;
+      double* h = hist + 6 * p;
+      const Vec3 n_old{h[3], h[4], h[5]};
+      const FrameRotation rot(n_old, n, 0.5 * dot(wi + wj, n) * dt);
+      h[3] = n.x;
+      h[4] = n.y;
+      h[5] = n.z;
+
+      Vec3 force{}, mc{};
+      double e_fric = 0, e_dash = 0;
+      if (g < 0) {
+        const double mi = mass[i], mj = mass[j];
+        const double rmin = ri < rj ? ri : rj;
+        const LinearLaw law =
+            make_linear_law(pi_e, rmin, rs, inv_kr, sqrt_inv_kr, mi * mj / (mi + mj), bb.friction,
+                            bb.normal_damping_ratio, bb.shear_damping_ratio,
+                            mp.rate_damping_per_m_s, bb.dashpot_mode);
+        Vec3 fs = rot.apply_in_plane({h[0], h[1], h[2]});
+        const LinearOut lo = linear_contact<kEnergy>(law, g, n, vn, vs, fs, dt);
+        h[0] = fs.x;
+        h[1] = fs.y;
+        h[2] = fs.z;
+        force = lo.force;
+        e_fric = lo.e_fric;
+        e_dash = lo.e_dash;
+        if constexpr (kRoll) {
+          const double r_r = ri * rj / rs;
+          const double i_r = 1.0 / (1.0 / (1.4 * mi * ri * ri) + 1.0 / (1.4 * mj * rj * rj));
+          const RollingLaw rl = make_rolling_law(mu_r, eta_r, law.kn, r_r, i_r);
+          Vec3 mk = rot.apply({roll[3 * p], roll[3 * p + 1], roll[3 * p + 2]});
+          mc += rolling_moment(rl, lo.fn_linear, n, (wj - wi) * dt, mk, dt);
+          roll[3 * p] = mk.x;
+          roll[3 * p + 1] = mk.y;
+          roll[3 * p + 2] = mk.z;
+        }
+      } else {
+        for (int k = 0; k < 3; ++k) h[k] = 0;
         if constexpr (kRoll)
           for (int k = 0; k < 3; ++k) roll[3 * p + k] = 0;
-        if constexpr (kEnergy) C.e_fric[p] = C.e_dash[p] = 0;
       }
-      continue;
-    }
-    active[p] = 1;
-    const double dist = std::sqrt(d2);
-    const Vec3 n = d / dist;
-    const double g = dist - rs;
-    const double li = ri + 0.5 * g, lj = rj + 0.5 * g;
-    const Vec3 wi{w[3 * i], w[3 * i + 1], w[3 * i + 2]};
-    const Vec3 wj{w[3 * j], w[3 * j + 1], w[3 * j + 2]};
-    const Vec3 dv{v[3 * j] - v[3 * i], v[3 * j + 1] - v[3 * i + 1], v[3 * j + 2] - v[3 * i + 2]};
-    // V = v2 + w2 x (xc - x2) - v1 - w1 x (xc - x1), xc - x1 = li n, xc - x2 = -lj n
-    const Vec3 vrel = dv - cross(wi * li + wj * lj, n);
-    const double vn = dot(vrel, n);
-    const Vec3 vs = vrel - n * vn;
-    double* h = hist + 6 * p;
-    const Vec3 n_old{h[3], h[4], h[5]};
-    const FrameRotation rot(n_old, n, 0.5 * dot(wi + wj, n) * dt);
-    h[3] = n.x;
-    h[4] = n.y;
-    h[5] = n.z;
-
-    Vec3 force{}, mc{};
-    double e_fric = 0, e_dash = 0;
-    if (g < 0) {
-      const double mi = mass[i], mj = mass[j];
-      const double rmin = ri < rj ? ri : rj;
-      const LinearLaw law =
-          make_linear_law(pi_e, rmin, rs, inv_kr, sqrt_inv_kr, mi * mj / (mi + mj), bb.friction,
-                          bb.normal_damping_ratio, bb.shear_damping_ratio, mp.rate_damping_per_m_s,
-                          bb.dashpot_mode);
-      Vec3 fs = rot.apply_in_plane({h[0], h[1], h[2]});
-      const LinearOut lo = linear_contact<kEnergy>(law, g, n, vn, vs, fs, dt);
-      h[0] = fs.x;
-      h[1] = fs.y;
-      h[2] = fs.z;
-      force = lo.force;
-      e_fric = lo.e_fric;
-      e_dash = lo.e_dash;
-      if constexpr (kRoll) {
-        const double r_r = ri * rj / rs;
-        const double i_r = 1.0 / (1.0 / (1.4 * mi * ri * ri) + 1.0 / (1.4 * mj * rj * rj));
-        const RollingLaw rl = make_rolling_law(mu_r, eta_r, law.kn, r_r, i_r);
-        Vec3 mk = rot.apply({roll[3 * p], roll[3 * p + 1], roll[3 * p + 2]});
-        mc += rolling_moment(rl, lo.fn_linear, n, (wj - wi) * dt, mk, dt);
-        roll[3 * p] = mk.x;
-        roll[3 * p + 1] = mk.y;
-        roll[3 * p + 2] = mk.z;
+      if constexpr (kBonds) {
+        if (bonded) {
+          const BondOut bo = bond_update(bonds[b], rot, n, vn, vs, (wj - wi) * dt, dt);
+          force += bo.force;
+          mc += bo.moment;
+        }
       }
-    } else {
-      for (int k = 0; k < 3; ++k) h[k] = 0;
-      if constexpr (kRoll)
-        for (int k = 0; k < 3; ++k) roll[3 * p + k] = 0;
-    }
-    if constexpr (kBonds) {
-      if (bonded) {
-        const BondOut bo = bond_update(bonds[b], rot, n, vn, vs, (wj - wi) * dt, dt);
-        force += bo.force;
-        mc += bo.moment;
+      const Vec3 nf = cross(n, force);
+      const Vec3 ti = -(nf * li) - mc;
+      const Vec3 tj = mc - nf * lj;
+      f_i -= force;
+      t_i += ti;
+      double* o = slot + 6 * sec_pos[p];
+      o[0] = force.x;
+      o[1] = force.y;
+      o[2] = force.z;
+      o[3] = tj.x;
+      o[4] = tj.y;
+      o[5] = tj.z;
+      if constexpr (kEnergy) {
+        C.e_fric[p] = e_fric;
+        C.e_dash[p] = e_dash;
       }
     }
-    const Vec3 nf = cross(n, force);
-    const Vec3 ti = -(nf * li) - mc;
-    const Vec3 tj = mc - nf * lj;
-    double* o = slot + 9 * p;
-    o[0] = force.x;
-    o[1] = force.y;
-    o[2] = force.z;
-    o[3] = ti.x;
-    o[4] = ti.y;
-    o[5] = ti.z;
-    o[6] = tj.x;
-    o[7] = tj.y;
-    o[8] = tj.z;
-    if constexpr (kEnergy) {
-      C.e_fric[p] = e_fric;
-      C.e_dash[p] = e_dash;
-    }
+    double* a = acc + 6 * i;
+    a[0] = f_i.x;
+    a[1] = f_i.y;
+    a[2] = f_i.z;
+    a[3] = t_i.x;
+    a[4] = t_i.y;
+    a[5] = t_i.z;
   }
 }
 

@@ -59,7 +59,11 @@ struct Pairs {
   std::vector<std::int32_t> bond;    // index into Impl::bonds or -1
   std::vector<std::uint8_t> active;  // 1 while touching or bonded: slots below are valid
   // force slots written by the contact pass
-  std::vector<double> slot;            // force on j, torque on i, torque on j (9 per pair, packed)
+  // force on j and torque on j (6 per pair), stored in j's gather order (second_pos[pair]) so
+  // that the gather reads them contiguously; zero while the pair is inactive
+  std::vector<double> slot;
+  std::vector<std::uint32_t> second_pos;
+  std::vector<double> acc;  // per particle: sum over its own pairs (i, j > i) of force, torque
   std::vector<double> e_fric, e_dash;  // dissipated this step (J), only when tracking energy
   std::size_t size() const { return i.size(); }
 };

@@ -163,7 +163,8 @@ void Impl::rebuild(double extra_cutoff) {
   if (roll_on) pairs.roll.assign(3 * np, 0.0);
   pairs.bond.assign(np, -1);
   pairs.active.assign(np, 0);
-  pairs.slot.resize(9 * np);
+  pairs.slot.assign(6 * np, 0.0);
+  pairs.acc.assign(6 * n, 0.0);
   if (params.track_energy) {
     pairs.e_fric.assign(np, 0.0);
     pairs.e_dash.assign(np, 0.0);
@@ -191,10 +192,13 @@ void Impl::rebuild(double extra_cutoff) {
   for (std::size_t q = 0; q < np; ++q) ++pairs.second_start[pairs.j[q] + 1];
   for (std::size_t k = 0; k < n; ++k) pairs.second_start[k + 1] += pairs.second_start[k];
   pairs.second_pair.resize(np);
+  pairs.second_pos.resize(np);
   {
     std::vector<std::uint32_t> fill(pairs.second_start.begin(), pairs.second_start.end() - 1);
-    for (std::size_t q = 0; q < np; ++q)
+    for (std::size_t q = 0; q < np; ++q) {
+      pairs.second_pos[q] = fill[pairs.j[q]];
       pairs.second_pair[fill[pairs.j[q]]++] = static_cast<std::uint32_t>(q);
+    }
   }
 
   p.ref_pos = p.pos;
