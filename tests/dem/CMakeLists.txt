@@ -6,3 +6,4 @@ furrow_test(NAME dem_walls_test LABEL unit SOURCES walls_test.cpp LIBS furrow_de
 furrow_test(NAME dem_determinism_test LABEL physics SOURCES determinism_test.cpp LIBS furrow_dem THREADS 2)
 furrow_test(NAME dem_energy_test LABEL physics SOURCES energy_test.cpp LIBS furrow_dem)
 furrow_test(NAME dem_wall_motion_test LABEL physics SOURCES wall_motion_test.cpp LIBS furrow_dem)
+furrow_test(NAME dem_api_test LABEL unit SOURCES api_test.cpp LIBS furrow_dem)
