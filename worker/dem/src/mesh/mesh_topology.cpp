@@ -12,9 +12,8 @@
 namespace furrow::dem::mesh {
 namespace {
 
-// Concave edges sharper than this are inactive. Flatter edges stay active: the adjacent-facet
-// rule suppresses them whenever a face contact exists, and an almost-flat convex edge counted as
-// flat would leave a strip where a sphere gets no contact at all (see mesh_wall.cpp).
+// Concave edges sharper than this are inactive (a quick reject; the Voronoi-region test in
+// mesh_wall.cpp rejects every concave or flat edge anyway).
 constexpr double kFlatAngleRad = 1e-4;
 
 std::string fmt(const Vec3& p) {
@@ -194,19 +193,24 @@ Topology build_topology(const std::vector<Triangle>& triangles, const MeshOption
         "container mesh has positive signed volume " + std::to_string(t.signed_volume_m3) +
         " m^3: a container's normals must point into the cavity (reverse the vertex order)");
 
-  // Edge convexity and pseudo-normals. Convex (seen from the particle side): the far corner of
+  // Edge convexity and in-plane normals. Convex (seen from the particle side): the far corner of
   // the second facet lies behind the first facet's plane.
   for (Edge& e : t.edges) {
     const Vec3& n0 = t.normals[e.faces[0]];
     const Vec3& n1 = t.normals[e.faces[1]];
-    std::uint32_t far = 0;
-    for (std::uint32_t v : t.faces[e.faces[1]])
-      if (v != e.v0 && v != e.v1) far = v;
-    const double side = dot(n0, t.positions[far] - t.positions[e.v0]);
-    const bool concave = side > 0 && angle_between(n0, n1) > kFlatAngleRad;
-    e.active = !concave;
-    const Vec3 s = n0 + n1;
-    e.pseudo_normal = norm(s) > 0 ? normalized(s) : n0;
+    const Vec3 along = normalized(t.positions[e.v1] - t.positions[e.v0]);
+    for (int k = 0; k < 2; ++k) {
+      std::uint32_t far = 0;
+      for (std::uint32_t v : t.faces[e.faces[k]])
+        if (v != e.v0 && v != e.v1) far = v;
+      Vec3 in = cross(t.normals[e.faces[k]], along);
+      if (dot(in, t.positions[far] - t.positions[e.v0]) < 0) in = -in;
+      e.inward[k] = in;
+      if (k == 1) {
+        const double side = dot(n0, t.positions[far] - t.positions[e.v0]);
+        e.active = !(side > 0 && angle_between(n0, n1) > kFlatAngleRad);
+      }
+    }
   }
 
   // Vertex adjacency (CSR, ascending ids: deterministic).
@@ -229,21 +233,9 @@ Topology build_topology(const std::vector<Triangle>& triangles, const MeshOption
   });
 
   t.vertex_active.assign(nv, false);
-  t.vertex_pseudo_normal.assign(nv, Vec3{});
-  for (std::uint32_t v = 0; v < nv; ++v) {
+  for (std::uint32_t v = 0; v < nv; ++v)
     for (std::uint32_t k = t.vertex_edge_start[v]; k < t.vertex_edge_start[v + 1]; ++k)
       if (t.edges[t.vertex_edges[k]].active) t.vertex_active[v] = true;
-    Vec3 s;
-    for (std::uint32_t k = t.vertex_face_start[v]; k < t.vertex_face_start[v + 1]; ++k) {
-      const std::uint32_t f = t.vertex_faces[k];
-      int c = 0;
-      while (t.faces[f][c] != v) ++c;
-      const Vec3 a = t.positions[t.faces[f][(c + 1) % 3]] - t.positions[v];
-      const Vec3 b = t.positions[t.faces[f][(c + 2) % 3]] - t.positions[v];
-      s += t.normals[f] * angle_between(a, b);
-    }
-    t.vertex_pseudo_normal[v] = norm(s) > 0 ? normalized(s) : Vec3{0, 0, 1};
-  }
 
   // Smooth regions: union of facets across edges whose normals differ by < smooth angle.
   // Region ids are numbered in order of each region's lowest facet id (deterministic).

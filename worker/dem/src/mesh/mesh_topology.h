@@ -15,8 +15,10 @@ namespace furrow::dem::mesh {
 struct Edge {
   std::uint32_t v0 = 0, v1 = 0;          // welded vertex ids, v0 < v1
   std::array<std::uint32_t, 2> faces{};  // the two facets sharing the edge
-  bool active = true;                    // false: concave beyond the flatness tolerance
-  Vec3 pseudo_normal;                    // normalised sum of the two facet normals
+  bool active = true;  // false: concave beyond the flatness tolerance (never a contact)
+  // Unit vectors in the plane of faces[k], perpendicular to the edge, pointing into faces[k]:
+  // the edge's Voronoi region is where (c - p) . inward[k] <= 0 for both k.
+  std::array<Vec3, 2> inward;
   std::uint32_t patch = 0;
 };
 
@@ -31,8 +33,7 @@ struct Topology {
   // Vertex adjacency as CSR: facets and edges incident to each vertex.
   std::vector<std::uint32_t> vertex_face_start, vertex_faces;
   std::vector<std::uint32_t> vertex_edge_start, vertex_edges;
-  std::vector<bool> vertex_active;         // false when every incident edge is concave
-  std::vector<Vec3> vertex_pseudo_normal;  // angle-weighted (Baerentzen and Aanaes 2005)
+  std::vector<bool> vertex_active;  // false when every incident edge is concave
   std::vector<std::uint32_t> vertex_patch;
   std::uint32_t region_count = 0;  // smooth regions: patch ids [0, region_count)
   double signed_volume_m3 = 0;     // > 0 for a solid, < 0 for a container

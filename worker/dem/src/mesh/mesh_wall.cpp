@@ -6,16 +6,22 @@
 //     plane coincides with that point (to 1e-9 of the mesh size) is a FACE contact: a sphere
 //     exactly over a shared edge or vertex of a flat region sees faces, not edges.
 //  1. Face contacts are kept.
-//  2. An edge contact is kept only if the edge is active (not concave) and neither facet sharing
-//     the edge has a face contact. Flat edges count as active: with rule 0 the adjacent-face test
-//     already removes them wherever a face contact exists, and dropping almost-flat convex edges
-//     outright would leave a thin strip where a sphere gets no contact at all.
-//  3. A vertex contact is kept only if the vertex is active (some incident edge not concave),
-//     no incident facet has a face contact and no incident edge kept an edge contact.
+//  2. An edge contact is kept only if the centre lies in the edge's own Voronoi region on the
+//     mesh (the wedge between its two facets: (c - p) . t_k <= 0 with t_k the in-plane normal of
+//     the edge pointing into facet k), and neither facet sharing the edge has a face contact.
+//     The wedge is empty for concave edges and degenerates to the face normal for flat ones
+//     (where rule 0 already made it a face contact), so this is the "convex edges only" rule of
+//     PHYSICS.md without a flatness threshold: an almost-flat convex edge still gets its thin
+//     wedge, so no sphere falls into a strip with no contact. It also rejects the distant edges
+//     of a finely tessellated flat face or a straight ridge that a big sphere reaches.
+//  3. A vertex contact is kept only if the centre lies in the vertex's normal cone
+//     ((c - v) . d_j <= 0 for every incident edge direction d_j), no incident facet has a face
+//     contact and no incident edge kept an edge contact.
 //  4. Contacts whose points differ by less than 1e-8 of the mesh size are merged (first kept).
-// One-sided: a feature is skipped when the centre is behind it, judged with the angle-weighted
-// pseudo-normal (Baerentzen and Aanaes 2005), which decides inside/outside correctly at edges
-// and vertices too.
+// The region tests carry a tolerance of 1e-9 of the mesh size, so at region boundaries two
+// features may both qualify; the adjacency rules of 2 and 3 and the merge of 4 keep one.
+// One-sided: a facet is skipped when the centre is behind its plane; a centre in an edge wedge
+// or vertex cone is outside the solid by construction.
 //
 // Patches: facets joined across edges with normals within MeshOptions::smooth_angle_deg form a
 // smooth region; a face, edge or vertex inside one region carries the region id, so history
@@ -83,13 +89,12 @@ class MeshWall final : public Wall {
           c.kind = Kind::kEdge;
           c.id = topo_.face_edges[f][mesh::edge_index(cp.feature)];
           const mesh::Edge& e = topo_.edges[c.id];
-          if (!e.active || dot(normal, e.pseudo_normal) <= 0) continue;
+          if (!e.active || dot(d, e.inward[0]) > tol || dot(d, e.inward[1]) > tol) continue;
           c.hit = {cp.point, normal, dist - radius, e.patch};
         } else {
           c.kind = Kind::kVertex;
           c.id = fv[mesh::vertex_index(cp.feature)];
-          if (!topo_.vertex_active[c.id] || dot(normal, topo_.vertex_pseudo_normal[c.id]) <= 0)
-            continue;
+          if (!topo_.vertex_active[c.id] || !in_vertex_cone(c.id, d)) continue;
           c.hit = {cp.point, normal, dist - radius, topo_.vertex_patch[c.id]};
         }
       }
@@ -105,17 +110,18 @@ class MeshWall final : public Wall {
     // Rule 2: edges (once each).
     thread_local std::vector<std::uint32_t> kept_edges;
     kept_edges.clear();
-    std::vector<bool> keep(cand.size(), false);
+    thread_local std::vector<char> keep;
+    keep.assign(cand.size(), 0);
     for (std::size_t i = 0; i < cand.size(); ++i) {
       const Candidate& c = cand[i];
       if (c.kind == Kind::kFace) {
-        keep[i] = true;
+        keep[i] = 1;
       } else if (c.kind == Kind::kEdge) {
         const mesh::Edge& e = topo_.edges[c.id];
         if (std::find(kept_edges.begin(), kept_edges.end(), c.id) != kept_edges.end()) continue;
         if (has_face(e.faces[0]) || has_face(e.faces[1])) continue;
         kept_edges.push_back(c.id);
-        keep[i] = true;
+        keep[i] = 1;
       }
     }
     // Rule 3: vertices (once each).
@@ -136,7 +142,7 @@ class MeshWall final : public Wall {
                   kept_edges.end();
       if (covered) continue;
       kept_vertices.push_back(c.id);
-      keep[i] = true;
+      keep[i] = 1;
     }
     // Rule 4 and distinct patches.
     const std::size_t first = out.size();
@@ -160,6 +166,17 @@ class MeshWall final : public Wall {
   std::string kind() const override { return container_ ? "mesh-container" : "mesh"; }
 
  private:
+  // (c - v) . d_j <= tol for every edge direction d_j (unit) leaving vertex v.
+  bool in_vertex_cone(std::uint32_t v, const Vec3& d) const {
+    const Vec3& pv = topo_.positions[v];
+    for (std::uint32_t k = topo_.vertex_edge_start[v]; k < topo_.vertex_edge_start[v + 1]; ++k) {
+      const mesh::Edge& e = topo_.edges[topo_.vertex_edges[k]];
+      const Vec3 dir = normalized(topo_.positions[e.v0 == v ? e.v1 : e.v0] - pv);
+      if (dot(d, dir) > topo_.length_tolerance_m) return false;
+    }
+    return true;
+  }
+
   std::uint32_t feature_id(const Candidate& c) const {
     switch (c.kind) {
       case Kind::kFace:
