@@ -5,3 +5,4 @@ target_include_directories(mesh_closest_point_test PRIVATE ${CMAKE_SOURCE_DIR}/w
 furrow_test(NAME mesh_wall_test LABEL unit SOURCES mesh_wall_test.cpp LIBS furrow_dem)
 furrow_test(NAME mesh_stl_test LABEL unit SOURCES stl_test.cpp LIBS furrow_dem)
 furrow_test(NAME mesh_particle_io_test LABEL unit SOURCES particle_io_test.cpp LIBS furrow_dem)
+furrow_test(NAME mesh_rebound_test LABEL physics SOURCES mesh_rebound_test.cpp LIBS furrow_dem)

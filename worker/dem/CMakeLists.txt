@@ -8,3 +8,4 @@ target_include_directories(furrow_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_compile_definitions(furrow_dem PRIVATE FURROW_MODEL_VERSION="${FURROW_MODEL_VERSION}")
 target_link_libraries(furrow_dem PUBLIC OpenMP::OpenMP_CXX)
 furrow_warnings(furrow_dem)
+add_subdirectory(tools)
