@@ -6,3 +6,5 @@ furrow_test(NAME mesh_wall_test LABEL unit SOURCES mesh_wall_test.cpp LIBS furro
 furrow_test(NAME mesh_stl_test LABEL unit SOURCES stl_test.cpp LIBS furrow_dem)
 furrow_test(NAME mesh_particle_io_test LABEL unit SOURCES particle_io_test.cpp LIBS furrow_dem)
 furrow_test(NAME mesh_rebound_test LABEL physics SOURCES mesh_rebound_test.cpp LIBS furrow_dem)
+furrow_test(NAME mesh_scene_test LABEL unit SOURCES scene_test.cpp LIBS furrow_dem_scene)
+furrow_test(NAME mesh_scene_run_test LABEL physics SOURCES scene_run_test.cpp LIBS furrow_dem_scene)

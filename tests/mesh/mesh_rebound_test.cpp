@@ -140,5 +140,62 @@ TEST(MeshRebound, FaceEdgeAndCornerHitsOnStlBlockMatchAnalyticBlock) {
   EXPECT_NEAR(dot(c.v, diag), 1.0, restitution_tolerance(0.01, 2650, 1e8));
 }
 
+// Shear history handed across facets: a sphere rolling without slip down a 20 degree slope
+// (gravity tilted) over a floor of 20 mm facets (a solid slab whose top is split into 40 x 40
+// quads) crosses about ten facets. Rolling needs the static friction 2/7 m g sin(theta) held in
+// the shear spring; history is keyed by the flat region's patch, so the run must match the
+// analytic plane. A reset at each facet crossing would drop that force and let the sphere slip
+// for a few steps each time: a velocity kick of about F / (m omega_t) = 5e-5 m/s per crossing,
+// far above the 1e-9 m/s tolerance.
+TEST(MeshRebound, RollingAcrossFacetsOfAFlatFloorMatchesThePlane) {
+  const double theta = 20.0 * std::numbers::pi / 180.0, g = 9.81;
+  const ModelParams p = params(0.5, 0.1, {g * std::sin(theta), 0, -g * std::cos(theta)});
+  const Vec3 x0{-0.3, 0.0137, 0.01}, v0{0, 0, 0};  // at rest on the floor
+  const std::size_t steps = 40000;                 // 0.4 s
+  std::vector<Triangle> slab;
+  {
+    const int n = 40;
+    const double lo = -0.4, hi = 0.4, step = (hi - lo) / n;
+    auto q = [&](int i, int j) { return Vec3{lo + i * step, lo + j * step, 0.0}; };
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        slab.push_back({q(i, j), q(i + 1, j), q(i + 1, j + 1)});
+        slab.push_back({q(i, j), q(i + 1, j + 1), q(i, j + 1)});
+      }
+    // Sides and bottom of the slab (0.05 m thick), as coarse quads joined to the fine top rim.
+    const double zb = -0.05;
+    for (int k = 0; k < n; ++k) {
+      const Vec3 a[4][2] = {{q(k, 0), q(k + 1, 0)},
+                            {q(n, k), q(n, k + 1)},
+                            {q(k + 1, n), q(k, n)},
+                            {q(0, k + 1), q(0, k)}};
+      for (const auto& e : a) {
+        const Vec3 b0{e[0].x, e[0].y, zb}, b1{e[1].x, e[1].y, zb};
+        slab.push_back({e[1], e[0], b0});
+        slab.push_back({e[1], b0, b1});
+      }
+    }
+    const Vec3 c{0, 0, zb};  // bottom: a fan from its centre to the rim
+    for (int k = 0; k < n; ++k) {
+      const Vec3 r[4][2] = {{q(k, 0), q(k + 1, 0)},
+                            {q(n, k), q(n, k + 1)},
+                            {q(k + 1, n), q(k, n)},
+                            {q(0, k + 1), q(0, k)}};
+      for (const auto& e : r)
+        slab.push_back({c, Vec3{e[1].x, e[1].y, zb}, Vec3{e[0].x, e[0].y, zb}});
+    }
+  }
+  const State mesh = run(make_mesh(slab), p, x0, v0, steps);
+  const State plane = run(make_plane({0, 0, 1}), p, x0, v0, steps);
+  expect_same(mesh, plane);
+  // Not vacuous: it rolled across many facets, at the rolling acceleration 5/7 g sin(theta)
+  // (mu = 0.5 > 2/7 tan(theta) = 0.10: no slip). The shear spring and the initial settling
+  // leave tangential oscillations of about (2/7) g sin(theta) / omega_t ~ 3e-5 m/s, omega_t =
+  // sqrt(3.5 ks / m) = 3.2e4 rad/s; allow 1e-3 m/s on v = a t.
+  const double t = steps * kDt, a = 5.0 / 7.0 * g * std::sin(theta);
+  EXPECT_GT(mesh.x.x - x0.x, 0.15);
+  EXPECT_NEAR(mesh.v.x, a * t, 1e-3);
+}
+
 }  // namespace
 }  // namespace furrow::dem
