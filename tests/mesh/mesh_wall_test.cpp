@@ -234,5 +234,61 @@ TEST(MeshQuery, SubdividedBoxMatchesTheExactBoxEverywhere) {
   EXPECT_GT(cavity_checked, 200);
 }
 
+// The same check with the box turned by a generic rotation: coordinates are no longer exact, so
+// centres over shared edges and vertices sit there only to rounding. The contacts must still be
+// those of the exact box (one outside; one per wall within range inside), with the gap to 1e-12.
+TEST(MeshQuery, RotatedSubdividedBoxStillCountsEachContactOnce) {
+  const Vec3 ax = normalized({0.3, -0.5, 0.81});
+  const double ang = 0.7;
+  auto rot = [&](const Vec3& v) {  // Rodrigues
+    return v * std::cos(ang) + cross(ax, v) * std::sin(ang) +
+           ax * (dot(ax, v) * (1 - std::cos(ang)));
+  };
+  const Vec3 lo{-0.2, 0.1, 0.0}, hi{0.6, 0.5, 0.4};
+  const int n = 8;
+  auto turned = [&](bool inward) {
+    auto t = subdivided_box(lo, hi, n, inward);
+    for (Triangle& tr : t) tr = {rot(tr.a), rot(tr.b), rot(tr.c)};
+    return t;
+  };
+  auto solid = make_mesh(turned(false));
+  auto cavity = make_mesh(turned(true), {.container = true});
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<int> lattice(-1, n + 1);
+  const double r = 0.12, range = 0.01;
+  int checked = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    auto coord = [&](double a, double b) { return a + (b - a) * lattice(rng) / n; };
+    const Vec3 c{coord(lo.x, hi.x), coord(lo.y, hi.y), coord(lo.z, hi.z)};
+    const Vec3 p{std::clamp(c.x, lo.x, hi.x), std::clamp(c.y, lo.y, hi.y),
+                 std::clamp(c.z, lo.z, hi.z)};
+    if (!(p == c)) {
+      const double dist = norm(c - p);
+      if (std::abs(dist - r - range) < 1e-9) continue;
+      const auto hits = query(*solid, rot(c), r, range);
+      if (dist - r < range) {
+        ASSERT_EQ(hits.size(), 1u) << c.x << " " << c.y << " " << c.z;
+        EXPECT_NEAR(hits[0].gap, dist - r, 1e-12);
+        expect_vec(hits[0].point, rot(p), 1e-12);
+        ++checked;
+      } else {
+        EXPECT_TRUE(hits.empty());
+      }
+    } else {
+      const double d[6] = {c.x - lo.x, hi.x - c.x, c.y - lo.y, hi.y - c.y, c.z - lo.z, hi.z - c.z};
+      std::size_t want = 0;
+      bool borderline = false;
+      for (double di : d) {
+        if (di - r < range) ++want;
+        borderline = borderline || std::abs(di - r - range) < 1e-9 || di < 1e-9;
+      }
+      if (borderline) continue;
+      ASSERT_EQ(query(*cavity, rot(c), r, range).size(), want) << c.x << " " << c.y << " " << c.z;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 500);
+}
+
 }  // namespace
 }  // namespace furrow::dem
