@@ -41,6 +41,8 @@ FacetGrid::FacetGrid(const Topology& t) {
 
   const std::size_t ncell = static_cast<std::size_t>(n_[0]) * n_[1] * n_[2];
   std::vector<std::array<int, 6>> range(t.faces.size());
+  first_cell_.resize(t.faces.size());
+  facet_box_.resize(t.faces.size());
   start_.assign(ncell + 1, 0);
   const double pad = t.length_tolerance_m;
   for (std::size_t f = 0; f < t.faces.size(); ++f) {
@@ -52,6 +54,9 @@ FacetGrid::FacetGrid(const Topology& t) {
       }
       range[f][a] = clamp_index(lo - pad, a);
       range[f][a + 3] = clamp_index(hi + pad, a);
+      first_cell_[f][a] = range[f][a];
+      (a == 0 ? facet_box_[f].lo.x : a == 1 ? facet_box_[f].lo.y : facet_box_[f].lo.z) = lo - pad;
+      (a == 0 ? facet_box_[f].hi.x : a == 1 ? facet_box_[f].hi.y : facet_box_[f].hi.z) = hi + pad;
     }
   }
   auto for_cells = [&](std::size_t f, auto&& fn) {
@@ -87,10 +92,21 @@ void FacetGrid::candidates(const Vec3& lo, const Vec3& hi, std::vector<std::uint
     for (int j = r[1]; j <= r[4]; ++j)
       for (int i = r[0]; i <= r[3]; ++i) {
         const std::size_t c = (static_cast<std::size_t>(k) * n_[1] + j) * n_[0] + i;
-        out.insert(out.end(), facets_.begin() + start_[c], facets_.begin() + start_[c + 1]);
+        for (std::uint32_t e = start_[c]; e < start_[c + 1]; ++e) {
+          const std::uint32_t f = facets_[e];
+          // A facet listed in several visited cells is taken in the first of them only: the
+          // cell at the larger of its own and the query's lowest index, per axis.
+          const auto& fc = first_cell_[f];
+          if (std::max(fc[0], r[0]) != i || std::max(fc[1], r[1]) != j ||
+              std::max(fc[2], r[2]) != k)
+            continue;
+          const Aabb& b = facet_box_[f];
+          if (b.lo.x > hi.x || b.hi.x < lo.x || b.lo.y > hi.y || b.hi.y < lo.y || b.lo.z > hi.z ||
+              b.hi.z < lo.z)
+            continue;
+          out.push_back(f);
+        }
       }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
 }
 
 }  // namespace furrow::dem::mesh

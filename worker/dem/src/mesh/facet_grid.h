@@ -2,6 +2,7 @@
 // Uniform grid over a mesh's bounding box, each cell listing the facets whose bounding box
 // overlaps it, so that a sphere query visits only nearby facets. Read-only after construction
 // (safe for concurrent queries).
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -12,8 +13,8 @@ namespace furrow::dem::mesh {
 class FacetGrid {
  public:
   explicit FacetGrid(const Topology& topology);
-  // Facets whose cells overlap the box [lo, hi], ascending and unique, appended to `out`
-  // (cleared first).
+  // Facets whose bounding box overlaps the box [lo, hi], each once, into `out` (cleared first).
+  // Order: by cell, then by facet id within a cell (deterministic).
   void candidates(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const;
   std::size_t cell_count() const { return start_.size() - 1; }
 
@@ -21,7 +22,9 @@ class FacetGrid {
   Vec3 lo_;
   double cell_ = 1;
   int n_[3] = {1, 1, 1};
-  std::vector<std::uint32_t> start_, facets_;  // CSR: cell -> facets
+  std::vector<std::uint32_t> start_, facets_;   // CSR: cell -> facets
+  std::vector<std::array<int, 3>> first_cell_;  // lowest cell index of each facet, per axis
+  std::vector<Aabb> facet_box_;                 // padded by the length tolerance
   int clamp_index(double x, int axis) const;
 };
 

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <numbers>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
+#include <unordered_map>
 
 namespace furrow::dem::mesh {
 namespace {
@@ -28,7 +28,18 @@ std::string fmt(const Vec3& p) {
 std::vector<std::uint32_t> weld(const std::vector<Vec3>& corners, double tol,
                                 std::vector<Vec3>& positions) {
   using Key = std::tuple<long long, long long, long long>;
-  std::map<Key, std::vector<std::uint32_t>> cells;
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      const auto h = [](long long v) {
+        return static_cast<std::uint64_t>(v) * 0x9E3779B97F4A7C15ull;
+      };
+      return static_cast<std::size_t>(h(std::get<0>(k)) ^ (h(std::get<1>(k)) >> 21) ^
+                                      (h(std::get<2>(k)) << 13));
+    }
+  };
+  // Lookups only (never iterated), so the hash order cannot affect the result.
+  std::unordered_map<Key, std::vector<std::uint32_t>, KeyHash> cells;
+  cells.reserve(corners.size());
   std::vector<std::uint32_t> id(corners.size());
   double max_abs = 1.0;
   for (const Vec3& p : corners)
@@ -151,22 +162,22 @@ Topology build_topology(const std::vector<Triangle>& triangles, const MeshOption
     while (j < half.size() && half[j].key == half[i].key) ++j;
     const std::uint32_t v0 = static_cast<std::uint32_t>(half[i].key >> 32);
     const std::uint32_t v1 = static_cast<std::uint32_t>(half[i].key & 0xffffffffu);
-    const std::string where = fmt(t.positions[v0]) + "-" + fmt(t.positions[v1]);
+    auto where = [&] { return fmt(t.positions[v0]) + "-" + fmt(t.positions[v1]); };
     if (j - i == 1) {
       if (open_edges == 0)
         first_open =
-            "edge " + where + " has only one facet (facet " + std::to_string(half[i].face) + ")";
+            "edge " + where() + " has only one facet (facet " + std::to_string(half[i].face) + ")";
       ++open_edges;
       i = j;
       continue;
     }
     if (j - i > 2)
-      throw std::invalid_argument("mesh is not manifold: edge " + where + " is shared by " +
+      throw std::invalid_argument("mesh is not manifold: edge " + where() + " is shared by " +
                                   std::to_string(j - i) + " facets (each edge needs exactly 2)");
     if (half[i].forward == half[i + 1].forward)
       throw std::invalid_argument("mesh is not consistently oriented: facets " +
                                   std::to_string(half[i].face) + " and " +
-                                  std::to_string(half[i + 1].face) + " traverse edge " + where +
+                                  std::to_string(half[i + 1].face) + " traverse edge " + where() +
                                   " in the same direction (one of them is flipped)");
     Edge e;
     e.v0 = v0;
