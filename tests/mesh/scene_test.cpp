@@ -190,7 +190,7 @@ TEST(Scene, ParticleSourcesAndLattice) {
   const std::string yaml = R"(
 particles:
   density_kg_m3: 2000
-  list: [{position: [0, 0, 1], radius: 0.01, velocity: [1, 0, 0], density_kg_m3: 7800}]
+  list: [{position: [0, 0, 1], radius: 0.01, velocity: [1, 0, 0], spin: [0, 5, 0], density_kg_m3: 7800}]
   csv: bed.csv
   lammps_data: bed.data
   lattice: {lo: [0, 0, 0], hi: [0.1, 0.05, 0.02], radius: 0.0025, spacing: 0.0055,
@@ -204,6 +204,7 @@ run: {steps: 100, install_bonds: {at_step: 50, max_gap_m: 1e-4}}
   ASSERT_EQ(s.particles.size(), 4 + lattice);
   EXPECT_EQ(s.particles[0].density, 7800);
   EXPECT_EQ(s.particles[0].velocity, (Vec3{1, 0, 0}));
+  EXPECT_EQ(s.particles[0].spin, (Vec3{0, 5, 0}));
   EXPECT_EQ(s.particles[1].density, 2000);  // CSV: the section default
   EXPECT_EQ(s.particles[2].radius, 0.02);
   EXPECT_EQ(s.particles[3].density, 1000);  // LAMMPS data carries its own density

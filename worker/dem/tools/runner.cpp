@@ -37,8 +37,10 @@ std::string step_name(std::size_t step) {
 
 RunResult run_scene(Scene& scene, std::ostream& log) {
   Simulation sim(scene.params);
-  for (const ParticleSpec& p : scene.particles)
-    sim.add_particle(p.position, p.radius, p.density, p.velocity);
+  for (const ParticleSpec& p : scene.particles) {
+    const std::size_t i = sim.add_particle(p.position, p.radius, p.density, p.velocity);
+    if (!(p.spin == Vec3{})) sim.set_spin(i, p.spin);
+  }
   std::vector<Vec3> initial(sim.size());
   for (std::size_t i = 0; i < sim.size(); ++i) initial.at(sim.id(i)) = sim.position(i);
   std::vector<std::size_t> wall_ids;

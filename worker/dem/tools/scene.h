@@ -17,6 +17,7 @@ struct ParticleSpec {
   double radius = 0;
   double density = 0;  // kg/m^3
   Vec3 velocity;       // m/s
+  Vec3 spin;           // rad/s
 };
 
 struct WallSpec {

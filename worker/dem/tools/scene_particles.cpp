@@ -17,7 +17,8 @@ void require(bool ok, const std::string& path, const std::string& what) {
 void add_file(const io::ParticleData& d, double density, std::vector<ParticleSpec>& out) {
   for (std::size_t i = 0; i < d.size(); ++i)
     out.push_back({d.position[i], d.radius[i], d.density.empty() ? density : d.density[i],
-                   d.velocity.empty() ? Vec3{} : d.velocity[i]});
+                   d.velocity.empty() ? Vec3{} : d.velocity[i],
+                   d.spin.empty() ? Vec3{} : d.spin[i]});
 }
 
 // Simple cubic lattice of cells `spacing` wide filling [lo, hi]; one sphere per cell, its
@@ -63,7 +64,7 @@ void add_lattice(const YAML::Node& n, const std::string& path, double density,
         const Vec3 c{lo.x + (i + 0.5) * spacing + jitter * free * u(rng),
                      lo.y + (j + 0.5) * spacing + jitter * free * u(rng),
                      lo.z + (k + 0.5) * spacing + jitter * free * u(rng)};
-        out.push_back({c, ri, density, velocity});
+        out.push_back({c, ri, density, velocity, {}});
       }
 }
 
@@ -81,7 +82,7 @@ std::vector<ParticleSpec> parse_particles(const YAML::Node& node, const std::str
     require(list.IsSequence(), path + ".list", "expected a list of particles");
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string p = path + ".list[" + std::to_string(i) + "]";
-      check_keys(list[i], p, {"position", "radius", "velocity", "density_kg_m3"});
+      check_keys(list[i], p, {"position", "radius", "velocity", "spin", "density_kg_m3"});
       require(list[i]["position"] && list[i]["radius"], p, "needs position and radius");
       ParticleSpec s{get_vec3(list[i]["position"], p + ".position"),
                      get_double(list[i]["radius"], p + ".radius"),
