@@ -87,8 +87,10 @@ std::vector<ParticleSpec> parse_particles(const YAML::Node& node, const std::str
       ParticleSpec s{get_vec3(list[i]["position"], p + ".position"),
                      get_double(list[i]["radius"], p + ".radius"),
                      density,
+                     {},
                      {}};
       read(list[i], p, "velocity", s.velocity);
+      read(list[i], p, "spin", s.spin);
       read(list[i], p, "density_kg_m3", s.density);
       require(s.radius > 0, p + ".radius", "must be > 0 (m)");
       require(s.density > 0, p + ".density_kg_m3", "must be > 0");
