@@ -8,3 +8,4 @@ furrow_test(NAME mesh_particle_io_test LABEL unit SOURCES particle_io_test.cpp L
 furrow_test(NAME mesh_rebound_test LABEL physics SOURCES mesh_rebound_test.cpp LIBS furrow_dem)
 furrow_test(NAME mesh_scene_test LABEL unit SOURCES scene_test.cpp LIBS furrow_dem_scene)
 furrow_test(NAME mesh_scene_run_test LABEL physics SOURCES scene_run_test.cpp LIBS furrow_dem_scene)
+furrow_test(NAME mesh_threads_test LABEL physics SOURCES mesh_threads_test.cpp LIBS furrow_dem THREADS 2)
