@@ -1,6 +1,7 @@
 // Particle files: VTK XML PolyData well-formedness and counts, CSV and LAMMPS data round trips.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <regex>
 #include <stdexcept>
 
@@ -102,6 +103,51 @@ TEST(Vtp, OptionalArraysAreLeftOutAndSizesChecked) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("'velocity' has 1 entries"), std::string::npos);
   }
+}
+
+// Raw appended binary: the XML part is well formed, every array's block sits at its declared
+// offset with its byte count, and the values decode exactly.
+TEST(Vtp, BinaryAppendedBlocksDecodeExactly) {
+  const std::size_t n = 23;
+  ParticleData p = sample(n);
+  const std::string f = format_vtp(p, 0.5, VtpEncoding::kBinary);
+  const std::size_t app = f.find("  <AppendedData encoding=\"raw\">");
+  ASSERT_NE(app, std::string::npos);
+  check_xml(f.substr(0, app) + "</VTKFile>\n");
+  const std::size_t base = f.find('_', app) + 1;  // offsets count from after the underscore
+  auto block = [&](const std::string& name, std::size_t bytes) {
+    const std::size_t at = f.find("Name=\"" + name + "\"");
+    EXPECT_NE(at, std::string::npos) << name;
+    const std::size_t o = f.find("offset=\"", at) + 8;
+    const std::size_t off = std::stoull(f.substr(o, f.find('"', o) - o));
+    std::uint64_t count;
+    std::memcpy(&count, f.data() + base + off, 8);
+    EXPECT_EQ(count, bytes) << name;
+    return f.data() + base + off + 8;
+  };
+  const char* pos = block("position", 3 * n * 8);
+  const char* rad = block("radius", n * 8);
+  const char* ids = block("id", n * 8);
+  block("velocity", 3 * n * 8);
+  block("connectivity", n * 8);
+  const char* offs = block("offsets", n * 8);
+  for (std::size_t i = 0; i < n; ++i) {
+    double x[3], r;
+    std::int64_t id, last;
+    std::memcpy(x, pos + 24 * i, 24);
+    std::memcpy(&r, rad + 8 * i, 8);
+    std::memcpy(&id, ids + 8 * i, 8);
+    std::memcpy(&last, offs + 8 * i, 8);
+    EXPECT_EQ((Vec3{x[0], x[1], x[2]}), p.position[i]);
+    EXPECT_EQ(r, p.radius[i]);
+    EXPECT_EQ(id, p.id[i]);
+    EXPECT_EQ(last, static_cast<std::int64_t>(i + 1));
+  }
+  // 6 arrays (radius, velocity, spin, id, density, position) + 2 cell arrays, each with
+  // an 8-byte count: the appended section is exactly that long.
+  const std::size_t doubles = n * (1 + 3 + 3 + 1 + 3), int64s = n * 3;
+  const std::size_t end = f.find("\n  </AppendedData>");
+  EXPECT_EQ(end - base, 8 * (doubles + int64s) + 8 * 8);
 }
 
 TEST(Csv, RoundTripIsExact) {

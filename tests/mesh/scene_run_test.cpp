@@ -72,6 +72,7 @@ TEST(SceneRun, SphereDropOnPlaneFirstContactAtFreeFallTime) {
   EXPECT_NE(pvd.find("particles_000002000.vtp"), std::string::npos);
   const std::string vtp = io::read_text_file((out / "particles_000002000.vtp").string());
   EXPECT_NE(vtp.find("NumberOfPoints=\"1\""), std::string::npos);
+  EXPECT_NE(vtp.find("<AppendedData encoding=\"raw\">"), std::string::npos);  // default binary
   EXPECT_NE(vtp.find("Name=\"displacement\""), std::string::npos);
 }
 

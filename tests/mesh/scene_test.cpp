@@ -156,7 +156,7 @@ walls:
              bearing_torque: 0.1}
   - {type: mesh, file: tool_mm.stl, unit: 0.001, smooth_angle_deg: 5}
 run: {time_s: 0.01}
-output: {directory: out, wall_history_every: 10, vtk_every: 100}
+output: {directory: out, wall_history_every: 10, vtk_every: 100, vtk_format: ascii}
 )",
                               dir.string());
   ASSERT_EQ(s.walls.size(), 6u);
@@ -172,6 +172,7 @@ output: {directory: out, wall_history_every: 10, vtk_every: 100}
   EXPECT_EQ(s.output_dir, (dir / "out").string());
   EXPECT_EQ(s.wall_history_every, 10u);
   EXPECT_EQ(s.vtk_every, 100u);
+  EXPECT_FALSE(s.vtk_binary);
   // Free spin needs an inertia.
   const std::string e =
       error_of("walls: [{type: plane, motion: {free_spin: true}}]\nrun: {steps: 1}\n");

@@ -63,7 +63,8 @@ RunResult run_scene(Scene& scene, std::ostream& log) {
   RunResult r;
   auto write_vtk = [&](std::size_t step) {
     const std::string file = step_name(step);
-    io::write_vtp((dir / file).string(), snapshot(sim, initial), sim.time());
+    io::write_vtp((dir / file).string(), snapshot(sim, initial), sim.time(),
+                  scene.vtk_binary ? io::VtpEncoding::kBinary : io::VtpEncoding::kAscii);
     frames.emplace_back(sim.time(), file);
     io::write_pvd((dir / "particles.pvd").string(), frames);  // rewritten: valid if stopped
     ++r.snapshots;

@@ -71,7 +71,7 @@ Scene parse_scene(const std::string& yaml_text, const std::string& base_dir) {
 
   s.output_dir = resolve(base_dir, s.name + "-out");
   if (const YAML::Node out = root["output"]) {
-    check_keys(out, "output", {"directory", "wall_history_every", "vtk_every"});
+    check_keys(out, "output", {"directory", "wall_history_every", "vtk_every", "vtk_format"});
     if (out["directory"])
       s.output_dir = resolve(base_dir, get_string(out["directory"], "output.directory"));
     auto every = [&](const char* key, std::size_t& v) {
@@ -83,6 +83,13 @@ Scene parse_scene(const std::string& yaml_text, const std::string& base_dir) {
     };
     every("wall_history_every", s.wall_history_every);
     every("vtk_every", s.vtk_every);
+    if (out["vtk_format"]) {
+      const std::string f = get_string(out["vtk_format"], "output.vtk_format");
+      if (f != "binary" && f != "ascii")
+        throw std::invalid_argument("scene: output.vtk_format: '" + f +
+                                    "' is not a format (allowed: binary, ascii)");
+      s.vtk_binary = f == "binary";
+    }
   }
   return s;
 }

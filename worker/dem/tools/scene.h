@@ -45,6 +45,7 @@ struct Scene {
   std::string output_dir;              // absolute or relative to the working directory
   std::size_t wall_history_every = 0;  // steps; 0 = no wall history
   std::size_t vtk_every = 0;           // steps; 0 = no snapshots
+  bool vtk_binary = true;              // raw appended binary (false: ASCII)
 };
 
 // Parses YAML text; relative file names (STL, CSV, LAMMPS data, output directory) are taken

@@ -27,10 +27,14 @@ struct ParticleData {
   void validate() const;
 };
 
-// --- VTK XML PolyData (.vtp, ASCII): one vertex per particle, point arrays radius, and when
-// present velocity, spin, id, displacement, density. `time_s` goes to the TimeValue field.
-std::string format_vtp(const ParticleData& particles, double time_s);
-void write_vtp(const std::string& path, const ParticleData& particles, double time_s);
+// --- VTK XML PolyData (.vtp): one vertex per particle, point arrays radius, and when present
+// velocity, spin, displacement, id, density. `time_s` goes to the TimeValue field. kBinary
+// writes the arrays as raw appended little-endian data (exact, about half the size of ASCII).
+enum class VtpEncoding { kAscii, kBinary };
+std::string format_vtp(const ParticleData& particles, double time_s,
+                       VtpEncoding encoding = VtpEncoding::kAscii);
+void write_vtp(const std::string& path, const ParticleData& particles, double time_s,
+               VtpEncoding encoding = VtpEncoding::kAscii);
 // A ParaView collection (.pvd) listing (time, file) pairs; file names relative to the .pvd.
 void write_pvd(const std::string& path,
                const std::vector<std::pair<double, std::string>>& time_and_file);
