@@ -98,9 +98,9 @@ void Impl::rebuild(double extra_cutoff) {
 
   // 4. Verlet pairs, each thread a contiguous range of i, concatenated in i order: the list
   // does not depend on the thread count.
-  static const int kFwd[13][3] = {{0, 0, 1},  {0, 1, -1},  {0, 1, 0},  {0, 1, 1},  {1, -1, -1},
-                                  {1, -1, 0}, {1, -1, 1},  {1, 0, -1}, {1, 0, 0},  {1, 0, 1},
-                                  {1, 1, -1}, {1, 1, 0},   {1, 1, 1}};  // (dz, dy, dx) > 0
+  static const int kFwd[13][3] = {{0, 0, 1},  {0, 1, -1}, {0, 1, 0},  {0, 1, 1}, {1, -1, -1},
+                                  {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0}, {1, 0, 1},
+                                  {1, 1, -1}, {1, 1, 0},  {1, 1, 1}};  // (dz, dy, dx) > 0
   std::vector<std::uint32_t> count(n, 0);
   std::vector<std::vector<std::uint32_t>> local_j;
 #pragma omp parallel
@@ -124,7 +124,8 @@ void Impl::rebuild(double extra_cutoff) {
       const std::int64_t c = cell[i];
       const std::int64_t cx = c % grid.n[0], cy = (c / grid.n[0]) % grid.n[1],
                          cz = c / (grid.n[0] * grid.n[1]);
-      for (std::uint32_t j = static_cast<std::uint32_t>(i) + 1; j < grid.start[c + 1]; ++j) consider(j);
+      for (std::uint32_t j = static_cast<std::uint32_t>(i) + 1; j < grid.start[c + 1]; ++j)
+        consider(j);
       for (const auto& o : kFwd) {
         const std::int64_t zz = cz + o[0], yy = cy + o[1], xx = cx + o[2];
         if (zz < 0 || zz >= grid.n[2] || yy < 0 || yy >= grid.n[1] || xx < 0 || xx >= grid.n[0])
@@ -162,7 +163,8 @@ void Impl::rebuild(double extra_cutoff) {
   if (roll_on) pairs.roll.assign(3 * np, 0.0);
   pairs.bond.assign(np, -1);
   pairs.active.assign(np, 0);
-  pairs.slot.resize(9 * np);
+  pairs.slot.assign(6 * np, 0.0);
+  pairs.acc.assign(6 * n, 0.0);
   if (params.track_energy) {
     pairs.e_fric.assign(np, 0.0);
     pairs.e_dash.assign(np, 0.0);
@@ -190,9 +192,13 @@ void Impl::rebuild(double extra_cutoff) {
   for (std::size_t q = 0; q < np; ++q) ++pairs.second_start[pairs.j[q] + 1];
   for (std::size_t k = 0; k < n; ++k) pairs.second_start[k + 1] += pairs.second_start[k];
   pairs.second_pair.resize(np);
+  pairs.second_pos.resize(np);
   {
     std::vector<std::uint32_t> fill(pairs.second_start.begin(), pairs.second_start.end() - 1);
-    for (std::size_t q = 0; q < np; ++q) pairs.second_pair[fill[pairs.j[q]]++] = static_cast<std::uint32_t>(q);
+    for (std::size_t q = 0; q < np; ++q) {
+      pairs.second_pos[q] = fill[pairs.j[q]];
+      pairs.second_pair[fill[pairs.j[q]]++] = static_cast<std::uint32_t>(q);
+    }
   }
 
   p.ref_pos = p.pos;
