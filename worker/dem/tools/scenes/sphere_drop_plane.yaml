@@ -1,5 +1,5 @@
-# A steel-free, undamped sphere (R = 10 mm) dropped from rest 0.1 m above a plane: free fall,
-# one elastic rebound per bounce (no damping), wall force history every 10 steps.
+# An undamped sphere (R = 10 mm) dropped from rest 0.1 m above a plane: free fall, then
+# elastic rebounds (no damping); the wall force history is written every 10 steps.
 name: sphere-drop-plane
 model:
   ball_wall:
