@@ -10,3 +10,4 @@ target_link_libraries(furrow_dem PUBLIC OpenMP::OpenMP_CXX)
 furrow_warnings(furrow_dem)
 # sqrt without the errno branch (results unchanged; no -ffast-math: it would reorder sums).
 target_compile_options(furrow_dem PRIVATE -fno-math-errno)
+add_subdirectory(tools)
