@@ -1,7 +1,10 @@
 # What server, worker and client share: the generated contract plus spec validation,
-# presets and grid expansion.
+# grid expansion and the YAML/JSON/CSV readers.
 add_library(furrow_spec STATIC
-  src/spec_version.cpp)
+  src/spec_version.cpp
+  src/validate.cpp
+  src/expand.cpp
+  src/spec_io.cpp)
 target_include_directories(furrow_spec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(furrow_spec PUBLIC furrow_proto)
+target_link_libraries(furrow_spec PUBLIC furrow_proto PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 furrow_warnings(furrow_spec)

@@ -1,0 +1,515 @@
+#include "furrow/spec/validate.h"
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/unknown_field_set.h>
+
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "furrow/spec/expand.h"
+#include "furrow/spec/spec_version.h"
+
+namespace furrow::spec {
+namespace {
+
+using furrow::v1::Fidelity;
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+[[noreturn]] void fail(const std::string& field, const std::string& what) {
+  throw InvalidSpec(field, field + ": " + what);
+}
+
+void finite(const std::string& field, double v) {
+  if (!std::isfinite(v)) fail(field, "must be a finite number, got " + num(v));
+}
+
+// lo <= v <= hi. With zero_default, 0 means "use the preset or default" and is always allowed.
+void range(const std::string& field, double v, double lo, double hi, const char* unit,
+           bool zero_default = false) {
+  finite(field, v);
+  if (zero_default && v == 0) return;
+  if (v < lo || v > hi) {
+    fail(field, "= " + num(v) + " is out of range; allowed " + num(lo) + " .. " + num(hi) + " " +
+                    unit + (zero_default ? " (or 0 for the default)" : ""));
+  }
+}
+
+void check_soil(const furrow::v1::Soil& s, const std::string& p) {
+  if (!s.preset().empty() && s.preset() != "sandy_loam" && s.preset() != "clay") {
+    fail(p + ".preset", "unknown preset '" + s.preset() + "'; allowed: sandy_loam, clay");
+  }
+  range(p + ".particle_diameter_m", s.particle_diameter_m(), 0.001, 0.05, "m", true);
+  range(p + ".particle_density_kg_m3", s.particle_density_kg_m3(), 500, 5000, "kg/m3", true);
+  range(p + ".effective_modulus_pa", s.effective_modulus_pa(), 1e3, 1e10, "Pa", true);
+  range(p + ".stiffness_ratio", s.stiffness_ratio(), 0.5, 10, "", true);
+  range(p + ".friction", s.friction(), 0, 2, "");
+  range(p + ".bond_effective_modulus_pa", s.bond_effective_modulus_pa(), 0, 1e11, "Pa");
+  range(p + ".bond_stiffness_ratio", s.bond_stiffness_ratio(), 0.5, 10, "", true);
+  range(p + ".bond_radius_multiplier", s.bond_radius_multiplier(), 0.1, 2, "", true);
+  range(p + ".bond_tensile_strength_pa", s.bond_tensile_strength_pa(), 0, 1e9, "Pa");
+  range(p + ".bond_cohesion_pa", s.bond_cohesion_pa(), 0, 1e9, "Pa");
+  range(p + ".bond_friction_angle_deg", s.bond_friction_angle_deg(), 0, 89, "deg");
+  range(p + ".bond_moment_factor", s.bond_moment_factor(), 0, 1, "");
+  range(p + ".normal_damping_ratio", s.normal_damping_ratio(), 0, 2, "");
+  range(p + ".shear_damping_ratio", s.shear_damping_ratio(), 0, 2, "");
+  range(p + ".local_damping", s.local_damping(), 0, 0.99, "");
+  range(p + ".wall_effective_modulus_pa", s.wall_effective_modulus_pa(), 1e3, 1e10, "Pa", true);
+  range(p + ".wall_friction", s.wall_friction(), 0, 2, "");
+  range(p + ".bed_depth_m", s.bed_depth_m(), 0.01, 1, "m", true);
+}
+
+void check_tool(const furrow::v1::Tool& t, const std::string& p) {
+  switch (t.kind_case()) {
+    case furrow::v1::Tool::kDisc: {
+      const auto& d = t.disc();
+      const std::string q = p + ".disc";
+      range(q + ".diameter_m", d.diameter_m(), 0.05, 1, "m", true);
+      range(q + ".back_diameter_m", d.back_diameter_m(), 0.01, 1, "m", true);
+      if (d.diameter_m() > 0 && d.back_diameter_m() >= d.diameter_m()) {
+        fail(q + ".back_diameter_m",
+             "= " + num(d.back_diameter_m()) +
+                 " must be smaller than diameter_m = " + num(d.diameter_m()));
+      }
+      range(q + ".thickness_m", d.thickness_m(), 0.001, 0.05, "m", true);
+      range(q + ".imposed_spin_rad_s", d.imposed_spin_rad_s(), 0, 1000, "rad/s");
+      range(q + ".bearing_friction_torque_nm", d.bearing_friction_torque_nm(), 0, 50, "N m");
+      range(q + ".moment_of_inertia_kg_m2", d.moment_of_inertia_kg_m2(), 1e-4, 10, "kg m2", true);
+      range(q + ".lateral_offset_m", d.lateral_offset_m(), -0.2, 0.2, "m");
+      return;
+    }
+    case furrow::v1::Tool::kHoe: {
+      const auto& h = t.hoe();
+      const std::string q = p + ".hoe";
+      static const char* kPresets[] = {"single_shoot_spread", "double_shoot_side_band",
+                                       "double_shoot_paired_row", "triple_shoot"};
+      bool known = h.preset().empty();
+      for (const char* k : kPresets) known = known || h.preset() == k;
+      if (!known) {
+        fail(q + ".preset", "unknown preset '" + h.preset() +
+                                "'; allowed: single_shoot_spread, double_shoot_side_band, "
+                                "double_shoot_paired_row, triple_shoot, or empty for custom");
+      }
+      const bool custom = h.preset().empty();
+      range(q + ".point_width_m", h.point_width_m(), 0.005, 0.5, "m", !custom);
+      range(q + ".rake_deg", h.rake_deg(), 30, 90, "deg", true);
+      range(q + ".point_height_m", h.point_height_m(), 0.01, 0.5, "m", true);
+      range(q + ".wing_width_left_m", h.wing_width_left_m(), 0, 0.5, "m");
+      range(q + ".wing_width_right_m", h.wing_width_right_m(), 0, 0.5, "m");
+      range(q + ".wing_sweep_deg", h.wing_sweep_deg(), 0, 90, "deg");
+      range(q + ".wing_tilt_deg", h.wing_tilt_deg(), -45, 45, "deg");
+      return;
+    }
+    case furrow::v1::Tool::kBlade: {
+      const auto& b = t.blade();
+      const std::string q = p + ".blade";
+      range(q + ".width_m", b.width_m(), 0.01, 1, "m");
+      range(q + ".rake_deg", b.rake_deg(), 20, 90, "deg", true);
+      range(q + ".thickness_m", b.thickness_m(), 0.001, 0.05, "m", true);
+      return;
+    }
+    case furrow::v1::Tool::kVane: {
+      const auto& v = t.vane();
+      const std::string q = p + ".vane";
+      range(q + ".blade_count", v.blade_count(), 2, 8, "", true);
+      range(q + ".blade_width_m", v.blade_width_m(), 0.001, 0.1, "m", true);
+      range(q + ".blade_height_m", v.blade_height_m(), 0.005, 0.3, "m", true);
+      range(q + ".blade_thickness_m", v.blade_thickness_m(), 0.0005, 0.02, "m", true);
+      range(q + ".insertion_speed_m_s", v.insertion_speed_m_s(), 0.01, 2, "m/s", true);
+      range(q + ".rotation_rpm", v.rotation_rpm(), 0.01, 100, "rpm", true);
+      range(q + ".rotation_deg", v.rotation_deg(), 1, 360, "deg", true);
+      range(q + ".can_radius_m", v.can_radius_m(), 0.01, 0.5, "m", true);
+      return;
+    }
+    case furrow::v1::Tool::kMesh: {
+      const auto& m = t.mesh();
+      const std::string q = p + ".mesh";
+      range(q + ".unit_m", m.unit_m(), 1e-6, 1, "m per STL unit (0.001 for mm files)");
+      check_stl(m.stl(), q + ".stl");
+      return;
+    }
+    case furrow::v1::Tool::KIND_NOT_SET:
+      fail(p, "no tool given; set one of disc, hoe, blade, vane, mesh");
+  }
+}
+
+void check_point(const furrow::v1::OperatingPoint& o, const std::string& p, bool vane) {
+  range(p + ".gang_angle_deg", o.gang_angle_deg(), -45, 45, "deg");
+  range(p + ".tilt_angle_deg", o.tilt_angle_deg(), -45, 45, "deg");
+  // A vane is inserted and turned: depth and speed of travel do not apply to it.
+  range(p + ".depth_m", o.depth_m(), 0.001, 0.3, "m", vane);
+  range(p + ".speed_m_s", o.speed_m_s(), 0.01, 10, "m/s", vane);
+}
+
+void check_model(const furrow::v1::ModelOptions& m, const std::string& p) {
+  for (int i = 0; i < m.effects_size(); ++i) {
+    const auto& e = m.effects(i);
+    const std::string q = p + ".effects[" + std::to_string(i) + "]";
+    const std::string f = q + ".value";
+    switch (e.effect()) {
+      case furrow::v1::EFFECT_ROLLING_RESISTANCE:
+        range(f, e.value(), 0, 0.5, "");
+        break;
+      case furrow::v1::EFFECT_SOIL_TOOL_FRICTION:
+        range(f, e.value(), 0.2, 3, "");
+        break;
+      case furrow::v1::EFFECT_SOIL_TOOL_ADHESION:
+        range(f, e.value(), 0, 2e4, "Pa");
+        break;
+      case furrow::v1::EFFECT_FREE_ROLLING_DISC:
+        // Negative = neutral (imposed spin); otherwise the bearing friction torque.
+        finite(f, e.value());
+        if (e.value() >= 0) range(f, e.value(), 0, 50, "N m (or < 0 for imposed spin)");
+        break;
+      case furrow::v1::EFFECT_STRENGTH_DEPTH_GRADIENT:
+        range(f, e.value(), 0, 50, "1/m");
+        break;
+      case furrow::v1::EFFECT_RATE_DAMPING:
+        range(f, e.value(), 0, 1, "per m/s");
+        break;
+      default:
+        fail(q + ".effect", "unknown or unset effect " + std::to_string(e.effect()));
+    }
+  }
+  range(p + ".timestep_safety_factor", m.timestep_safety_factor(), 0.05, 1, "", true);
+}
+
+void check_measure(const furrow::v1::MeasureSpec& m, const std::string& p) {
+  range(p + ".history_every_n_steps", m.history_every_n_steps(), 1, 100000, "steps", true);
+  range(p + ".disturbed_threshold_m", m.disturbed_threshold_m(), 1e-4, 0.1, "m", true);
+}
+
+void check_fidelity(Fidelity f, const std::string& p) {
+  if (!furrow::v1::Fidelity_IsValid(f)) {
+    fail(p, "unknown fidelity " + std::to_string(f) + "; allowed: test, coarse, medium, paper");
+  }
+}
+
+void check_particles(const furrow::v1::Soil& soil, Fidelity f, bool vane, const std::string& p) {
+  const std::int64_t n = estimated_particles(soil, f, vane);
+  if (n > kMaxParticles) {
+    std::ostringstream s;
+    s << "= " << soil.particle_diameter_m() << " with bed_depth_m "
+      << (soil.bed_depth_m() > 0 ? soil.bed_depth_m() : 0.1) << " at fidelity " << fidelity_name(f)
+      << " gives about " << static_cast<double>(n) << " particles; allowed up to " << kMaxParticles
+      << " (use larger particles or a coarser fidelity)";
+    fail(p + ".particle_diameter_m", s.str());
+  }
+}
+
+void check_axis(const google::protobuf::RepeatedField<double>& values, const std::string& field,
+                double lo, double hi, const char* unit) {
+  if (values.size() > kMaxAxisValues) {
+    fail(field, "has " + std::to_string(values.size()) + " values; allowed up to " +
+                    std::to_string(kMaxAxisValues));
+  }
+  for (int i = 0; i < values.size(); ++i) {
+    range(field + "[" + std::to_string(i) + "]", values[i], lo, hi, unit);
+  }
+}
+
+}  // namespace
+
+std::int64_t estimated_particles(const furrow::v1::Soil& soil, Fidelity fidelity, bool vane) {
+  // Bin and default particle size per fidelity, as DESIGN.md "Fidelity" names them. An explicit
+  // particle diameter overrides the fidelity's.
+  double d = 0.010, width = 0.4, length = 0.6;
+  switch (fidelity) {
+    case furrow::v1::FIDELITY_TEST:
+      width = 0.2;
+      length = 0.3;
+      break;
+    case furrow::v1::FIDELITY_MEDIUM:
+      d = 0.0075;
+      break;
+    case furrow::v1::FIDELITY_PAPER:
+      d = 0.005;
+      break;
+    default:
+      break;
+  }
+  if (soil.particle_diameter_m() > 0) d = soil.particle_diameter_m();
+  const double depth = soil.bed_depth_m() > 0 ? soil.bed_depth_m() : 0.1;
+  double volume = width * length * depth;
+  if (vane) volume = M_PI * 0.075 * 0.075 * depth;
+  constexpr double kPacking = 0.6;  // random close packing of near-monodisperse spheres
+  const double sphere = M_PI / 6 * d * d * d;
+  return static_cast<std::int64_t>(volume * kPacking / sphere);
+}
+
+std::int64_t check_stl(const std::string& stl, const std::string& field) {
+  if (stl.empty()) fail(field, "is empty; give the STL file's bytes");
+  if (static_cast<std::int64_t>(stl.size()) > kMaxStlBytes) {
+    fail(field, "is " + std::to_string(stl.size()) + " bytes; allowed up to " +
+                    std::to_string(kMaxStlBytes));
+  }
+  // Binary STL: 80-byte header, uint32 triangle count, 50 bytes per triangle. Its header may
+  // start with "solid" too, so the size test comes first.
+  if (stl.size() >= 84) {
+    std::uint32_t n = 0;
+    std::memcpy(&n, stl.data() + 80, 4);
+    if (stl.size() == 84 + 50ull * n) {
+      if (n == 0) fail(field, "binary STL with no triangles");
+      if (n > kMaxStlTriangles) {
+        fail(field, "has " + std::to_string(n) + " triangles; allowed up to " +
+                        std::to_string(kMaxStlTriangles));
+      }
+      for (std::uint32_t t = 0; t < n; ++t) {
+        float v[12];
+        std::memcpy(v, stl.data() + 84 + 50ull * t, sizeof v);
+        for (float x : v) {
+          if (!std::isfinite(x)) {
+            fail(field, "triangle " + std::to_string(t) + " has a non-finite coordinate");
+          }
+        }
+      }
+      return n;
+    }
+  }
+  // ASCII STL: solid ... facet normal / outer loop / 3 x vertex / endloop / endfacet ... endsolid
+  std::istringstream in(stl);
+  std::string word;
+  if (!(in >> word) || word != "solid") {
+    fail(field,
+         "is not a valid STL: neither a binary STL (80-byte header, count, 50 bytes per "
+         "triangle) nor ASCII starting with 'solid'");
+  }
+  std::getline(in, word);  // solid name
+  std::int64_t triangles = 0;
+  auto expect = [&](const char* w) {
+    std::string got;
+    if (!(in >> got) || got != w) {
+      fail(field, "malformed ASCII STL near triangle " + std::to_string(triangles) +
+                      ": expected '" + w + "', got '" + got + "'");
+    }
+  };
+  auto numbers = [&](int count) {
+    for (int i = 0; i < count; ++i) {
+      std::string tok;
+      in >> tok;
+      char* end = nullptr;
+      const double v = std::strtod(tok.c_str(), &end);
+      if (tok.empty() || *end != '\0' || !std::isfinite(v)) {
+        fail(field, "malformed ASCII STL near triangle " + std::to_string(triangles) +
+                        ": bad number '" + tok + "'");
+      }
+    }
+  };
+  while (in >> word) {
+    if (word == "endsolid") {
+      if (triangles == 0) fail(field, "ASCII STL with no triangles");
+      return triangles;
+    }
+    if (word != "facet") {
+      fail(field, "malformed ASCII STL: expected 'facet' or 'endsolid', got '" + word + "'");
+    }
+    expect("normal");
+    numbers(3);
+    expect("outer");
+    expect("loop");
+    for (int k = 0; k < 3; ++k) {
+      expect("vertex");
+      numbers(3);
+    }
+    expect("endloop");
+    expect("endfacet");
+    if (++triangles > kMaxStlTriangles) {
+      fail(field, "has more than " + std::to_string(kMaxStlTriangles) + " triangles");
+    }
+  }
+  fail(field, "malformed ASCII STL: missing 'endsolid'");
+}
+
+void reject_unknown_fields(const google::protobuf::Message& message, const std::string& prefix) {
+  const auto* refl = message.GetReflection();
+  const auto& unknown = refl->GetUnknownFields(message);
+  if (!unknown.empty()) {
+    fail(prefix, "unknown field number " + std::to_string(unknown.field(0).number()) +
+                     " (client and server disagree on the contract)");
+  }
+  std::vector<const google::protobuf::FieldDescriptor*> fields;
+  refl->ListFields(message, &fields);
+  for (const auto* f : fields) {
+    if (f->cpp_type() != google::protobuf::FieldDescriptor::CPPTYPE_MESSAGE) continue;
+    const std::string q = prefix.empty() ? f->name() : prefix + "." + f->name();
+    if (f->is_repeated()) {
+      for (int i = 0; i < refl->FieldSize(message, f); ++i) {
+        reject_unknown_fields(refl->GetRepeatedMessage(message, f, i),
+                              q + "[" + std::to_string(i) + "]");
+      }
+    } else {
+      reject_unknown_fields(refl->GetMessage(message, f), q);
+    }
+  }
+}
+
+void validate_run(const furrow::v1::RunSpec& run, const std::string& p) {
+  reject_unknown_fields(run, p);
+  if (run.spec_version() != 0 && run.spec_version() != kSpecVersion) {
+    fail(p + ".spec_version",
+         "= " + std::to_string(run.spec_version()) + "; allowed " + std::to_string(kSpecVersion));
+  }
+  check_soil(run.soil(), p + ".soil");
+  check_tool(run.tool(), p + ".tool");
+  const bool vane = run.tool().has_vane();
+  check_point(run.point(), p + ".point", vane);
+  check_fidelity(run.fidelity(), p + ".fidelity");
+  check_model(run.model(), p + ".model");
+  check_measure(run.measure(), p + ".measure");
+  check_particles(run.soil(), run.fidelity(), vane, p + ".soil");
+  const double bed = run.soil().bed_depth_m() > 0 ? run.soil().bed_depth_m() : 0.1;
+  if (!vane && run.point().depth_m() >= bed) {
+    fail(p + ".point.depth_m", "= " + num(run.point().depth_m()) +
+                                   " m must be less than the bed depth " + num(bed) + " m");
+  }
+}
+
+void validate_study(const furrow::v1::StudySpec& s) {
+  reject_unknown_fields(s, "");
+  if (s.spec_version() != 0 && s.spec_version() != kSpecVersion) {
+    fail("spec_version",
+         "= " + std::to_string(s.spec_version()) + "; allowed " + std::to_string(kSpecVersion));
+  }
+  if (s.name().size() > 200) fail("name", "is longer than 200 characters");
+  if (!furrow::v1::StudyKind_IsValid(s.kind()) || s.kind() == furrow::v1::STUDY_KIND_UNSPECIFIED) {
+    fail("kind", "must be one of sweep, comparison, calibration, validation, loop");
+  }
+  range("priority", s.priority(), -100, 100, "");
+  check_soil(s.soil(), "soil");
+  check_fidelity(s.fidelity(), "fidelity");
+  check_model(s.model(), "model");
+  check_measure(s.measure(), "measure");
+  for (int i = 0; i < s.tools_size(); ++i)
+    check_tool(s.tools(i), "tools[" + std::to_string(i) + "]");
+
+  const auto& g = s.grid();
+  check_axis(g.gang_angle_deg(), "grid.gang_angle_deg", -45, 45, "deg");
+  check_axis(g.tilt_angle_deg(), "grid.tilt_angle_deg", -45, 45, "deg");
+  check_axis(g.depth_m(), "grid.depth_m", 0.001, 0.3, "m");
+  check_axis(g.speed_m_s(), "grid.speed_m_s", 0.01, 10, "m/s");
+  range("grid.base.gang_angle_deg", g.base().gang_angle_deg(), -45, 45, "deg");
+  range("grid.base.tilt_angle_deg", g.base().tilt_angle_deg(), -45, 45, "deg");
+  range("grid.base.depth_m", g.base().depth_m(), 0.001, 0.3, "m", true);
+  range("grid.base.speed_m_s", g.base().speed_m_s(), 0.01, 10, "m/s", true);
+  auto axis = [](int n) { return static_cast<double>(n > 0 ? n : 1); };
+  const double runs = axis(g.gang_angle_deg_size()) * axis(g.tilt_angle_deg_size()) *
+                      axis(g.depth_m_size()) * axis(g.speed_m_s_size()) * axis(s.tools_size());
+  if (runs > kMaxRunsPerStudy) {
+    fail("grid",
+         "expands to " + num(runs) + " runs; allowed up to " + std::to_string(kMaxRunsPerStudy));
+  }
+
+  switch (s.kind()) {
+    case furrow::v1::STUDY_KIND_SWEEP:
+      if (s.tools_size() != 1) {
+        fail("tools", "a sweep takes exactly one tool, got " + std::to_string(s.tools_size()));
+      }
+      break;
+    case furrow::v1::STUDY_KIND_COMPARISON:
+      if (s.tools_size() < 2) {
+        fail("tools",
+             "a comparison takes at least two tools, got " + std::to_string(s.tools_size()));
+      }
+      break;
+    case furrow::v1::STUDY_KIND_CALIBRATION: {
+      if (s.tools_size() != 1 || !s.tools(0).has_vane()) {
+        fail("tools", "a calibration takes exactly one vane tool");
+      }
+      const auto& moduli = s.calibration().effective_modulus_pa();
+      if (moduli.empty()) fail("calibration.effective_modulus_pa", "needs at least one modulus");
+      if (moduli.size() > kMaxAxisValues)
+        fail("calibration.effective_modulus_pa", "too many values");
+      for (int i = 0; i < moduli.size(); ++i) {
+        range("calibration.effective_modulus_pa[" + std::to_string(i) + "]", moduli[i], 1e3, 1e10,
+              "Pa");
+      }
+      range("calibration.target_torque_nm", s.calibration().target_torque_nm(), 0, 1e4, "N m");
+      break;
+    }
+    case furrow::v1::STUDY_KIND_VALIDATION:
+      if (s.validation_dataset_id().empty()) {
+        fail("validation_dataset_id", "is required for a validation study");
+      }
+      break;
+    case furrow::v1::STUDY_KIND_LOOP: {
+      const auto& l = s.loop();
+      if (l.dataset_id().empty()) fail("loop.dataset_id", "is required for a loop study");
+      range("loop.replicate_seeds", l.replicate_seeds(), 1, 8, "", true);
+      range("loop.default_relative_uncertainty", l.default_relative_uncertainty(), 0.01, 1, "",
+            true);
+      range("loop.max_effects", l.max_effects(), 0, 3, "");
+      for (int i = 0; i < l.candidates_size(); ++i) {
+        if (l.candidates(i) == furrow::v1::EFFECT_UNSPECIFIED ||
+            !furrow::v1::Effect_IsValid(l.candidates(i))) {
+          fail("loop.candidates[" + std::to_string(i) + "]", "unknown effect");
+        }
+      }
+      break;
+    }
+    default:
+      break;
+  }
+  // Every point the sweep or comparison will run, with the bed-depth and particle checks, but
+  // only where the points do not come from a dataset.
+  if (s.kind() == furrow::v1::STUDY_KIND_SWEEP || s.kind() == furrow::v1::STUDY_KIND_COMPARISON ||
+      s.kind() == furrow::v1::STUDY_KIND_CALIBRATION) {
+    const auto runs_list = expand(s);
+    for (size_t i = 0; i < runs_list.size(); ++i) {
+      try {
+        validate_run(runs_list[i], "run");
+      } catch (const InvalidSpec& e) {
+        // Map the run's field back onto the study's names so the user finds it.
+        std::string field = e.field();
+        std::string msg = e.what();
+        const std::string where =
+            " (in run " + std::to_string(i) + ", " + runs_list[i].label() + ")";
+        if (field.rfind("run.point.", 0) == 0) {
+          const std::string axis_name = field.substr(10);
+          throw InvalidSpec("grid." + axis_name, "grid." + msg.substr(10) + where);
+        }
+        if (field.rfind("run.", 0) == 0) {
+          throw InvalidSpec(field.substr(4), msg.substr(4) + where);
+        }
+        throw;
+      }
+    }
+  }
+}
+
+void validate_dataset(const furrow::v1::Dataset& d) {
+  reject_unknown_fields(d, "dataset");
+  if (d.name().empty()) fail("dataset.name", "is required");
+  check_soil(d.soil(), "dataset.soil");
+  if (d.rows().empty()) fail("dataset.rows", "needs at least one row");
+  static const char* kOutputs[] = {"draft_n",        "vertical_n",    "lateral_n",
+                                   "throw_total_m",  "throw_left_m",  "throw_right_m",
+                                   "throw_height_m", "peak_torque_nm"};
+  for (int i = 0; i < d.rows_size(); ++i) {
+    const auto& r = d.rows(i);
+    const std::string p = "dataset.rows[" + std::to_string(i) + "]";
+    if (r.tool().empty()) fail(p + ".tool", "is required (\"disc\" or a hoe preset)");
+    check_point(r.point(), p + ".point", r.tool() == "vane");
+    for (int j = 0; j < r.measurements_size(); ++j) {
+      const auto& m = r.measurements(j);
+      const std::string q = p + ".measurements[" + std::to_string(j) + "]";
+      bool known = false;
+      for (const char* k : kOutputs) known = known || m.output() == k;
+      if (!known) {
+        fail(q + ".output", "unknown output '" + m.output() +
+                                "'; allowed: draft_n, vertical_n, lateral_n, throw_total_m, "
+                                "throw_left_m, throw_right_m, throw_height_m, peak_torque_nm");
+      }
+      finite(q + ".value", m.value());
+      range(q + ".sd", m.sd(), 0, 1e12, "");
+      range(q + ".standard_error", m.standard_error(), 0, 1e12, "");
+      range(q + ".count", m.count(), 0, 1e9, "");
+    }
+  }
+}
+
+}  // namespace furrow::spec

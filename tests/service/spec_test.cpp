@@ -1,0 +1,135 @@
+// furrow_spec: validation names the field and range, grids expand in index order, YAML and JSON
+// read the same, unknown fields are refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "furrow/spec/expand.h"
+#include "furrow/spec/spec_io.h"
+#include "furrow/spec/validate.h"
+
+namespace {
+
+using furrow::spec::InvalidSpec;
+
+const char* kSweep = R"(
+name: gang sweep
+kind: sweep
+fidelity: test
+seed: 7
+soil: {preset: sandy_loam}
+tools: [{disc: {diameter_m: 0.305}}]
+grid:
+  base: {depth_m: 0.0375, speed_m_s: 2.22}
+  gang_angle_deg: [0, 10, 20]
+  depth_m: [0.03, 0.05]
+measure: {history_every_n_steps: 10}
+)";
+
+std::string field_of(const furrow::v1::StudySpec& s) {
+  try {
+    furrow::spec::validate_study(s);
+  } catch (const InvalidSpec& e) {
+    return e.field();
+  }
+  return "";
+}
+
+TEST(Spec, YamlSweepExpandsToTheCartesianProductInIndexOrder) {
+  const auto s = furrow::spec::parse_study(kSweep);
+  EXPECT_EQ(s.kind(), furrow::v1::STUDY_KIND_SWEEP);
+  EXPECT_EQ(s.fidelity(), furrow::v1::FIDELITY_TEST);
+  EXPECT_NO_THROW(furrow::spec::validate_study(s));
+  const auto runs = furrow::spec::expand(s);
+  ASSERT_EQ(runs.size(), 6u);
+  // gang varies slowest, depth fastest
+  EXPECT_EQ(runs[0].point().gang_angle_deg(), 0);
+  EXPECT_EQ(runs[1].point().depth_m(), 0.05);
+  EXPECT_EQ(runs[2].point().gang_angle_deg(), 10);
+  EXPECT_EQ(runs[5].point().speed_m_s(), 2.22);
+  EXPECT_EQ(runs[5].label(), "gang=20deg depth=0.05m");
+  for (const auto& r : runs) {
+    EXPECT_EQ(r.seed(), 7u);
+    EXPECT_TRUE(r.tool().has_disc());
+    EXPECT_NO_THROW(furrow::spec::validate_run(r));
+  }
+  EXPECT_EQ(furrow::spec::swept_axes(s), (std::vector<std::string>{"gang_angle_deg", "depth_m"}));
+}
+
+TEST(Spec, JsonAndYamlReadTheSame) {
+  const auto y = furrow::spec::parse_study(kSweep);
+  const auto j = furrow::spec::parse_study(furrow::spec::to_json(y));
+  EXPECT_EQ(y.SerializeAsString(), j.SerializeAsString());
+}
+
+TEST(Spec, UnknownFieldIsRefusedByName) {
+  try {
+    furrow::spec::parse_study("kind: sweep\ntools: [{disc: {}}]\ngird: {}\n");
+    FAIL() << "unknown field accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("gird"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Spec, BadValuesNameTheFieldAndRange) {
+  auto s = furrow::spec::parse_study(kSweep);
+  auto bad = s;
+  bad.mutable_grid()->set_gang_angle_deg(1, 400);
+  EXPECT_EQ(field_of(bad), "grid.gang_angle_deg[1]");
+  try {
+    furrow::spec::validate_study(bad);
+  } catch (const InvalidSpec& e) {
+    EXPECT_NE(std::string(e.what()).find("-45 .. 45"), std::string::npos) << e.what();
+  }
+  bad = s;
+  bad.mutable_grid()->set_depth_m(0, -0.1);
+  EXPECT_EQ(field_of(bad), "grid.depth_m[0]");
+  bad = s;
+  bad.mutable_soil()->set_friction(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(field_of(bad), "soil.friction");
+  bad = s;
+  bad.mutable_grid()->mutable_base()->set_speed_m_s(std::numeric_limits<double>::infinity());
+  EXPECT_EQ(field_of(bad), "grid.base.speed_m_s");
+  // 1 mm spheres in a 1 m deep paper bin: about 3e8 particles
+  bad = s;
+  bad.set_fidelity(furrow::v1::FIDELITY_PAPER);
+  bad.mutable_soil()->set_particle_diameter_m(0.001);
+  bad.mutable_soil()->set_bed_depth_m(1.0);
+  EXPECT_EQ(field_of(bad), "soil.particle_diameter_m");
+  bad = s;
+  bad.mutable_grid()->set_depth_m(1, 0.2);  // below the 0.1 m bed
+  EXPECT_EQ(field_of(bad), "grid.depth_m");
+  bad = s;
+  bad.add_tools()->mutable_blade()->set_width_m(0.1);
+  EXPECT_EQ(field_of(bad), "tools");
+}
+
+TEST(Spec, MalformedStlIsRefused) {
+  EXPECT_THROW(furrow::spec::check_stl("solid x\nfacet normal 0 0 1\nouter loop\n", "stl"),
+               InvalidSpec);
+  EXPECT_THROW(furrow::spec::check_stl(std::string(100, '\x01'), "stl"), InvalidSpec);
+  const std::string ok =
+      "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+      "endloop\nendfacet\nendsolid t\n";
+  EXPECT_EQ(furrow::spec::check_stl(ok, "stl"), 1);
+  std::string binary(84 + 50, '\0');
+  binary[80] = 1;
+  EXPECT_EQ(furrow::spec::check_stl(binary, "stl"), 1);
+  binary.pop_back();  // truncated: neither binary nor ASCII
+  EXPECT_THROW(furrow::spec::check_stl(binary, "stl"), InvalidSpec);
+}
+
+TEST(Spec, DatasetCsvGroupsRowsByToolAndPoint) {
+  const auto d = furrow::spec::parse_dataset_csv(
+      "tool,gang_angle_deg,tilt_angle_deg,depth_m,speed_m_s,output,value,sd,standard_error,count\n"
+      "disc,10,0,0.0375,2.22,draft_n,120,10,,5\n"
+      "disc,10,0,0.0375,2.22,vertical_n,80,8,,5\n"
+      "disc,20,0,0.0375,2.22,draft_n,150,12,,5\n");
+  ASSERT_EQ(d.rows_size(), 2);
+  EXPECT_EQ(d.rows(0).measurements_size(), 2);
+  EXPECT_EQ(d.rows(1).point().gang_angle_deg(), 20);
+  EXPECT_THROW(furrow::spec::parse_dataset_csv("a,b\n"), std::invalid_argument);
+}
+
+}  // namespace
