@@ -1,0 +1,31 @@
+#pragma once
+// A finished study's analysis, stored as Study.analysis_json (format in docs/service.md).
+// Each study kind has its own section; sweeps get trend fits, comparisons rankings,
+// calibrations a torque-modulus line. The validation and loop sections are filled by
+// server/analysis_validation.cpp and the loop orchestration when those land; until then they say
+// so ("status": "not_implemented") rather than inventing numbers.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "furrow/v1/dataset_service.pb.h"
+#include "furrow/v1/study_service.pb.h"
+
+namespace furrow::server {
+
+std::string analyse(const furrow::v1::StudySpec& spec, const std::vector<furrow::v1::Run>& runs,
+                    const furrow::v1::Dataset* dataset);
+
+// Least-squares polynomial fit y = c0 + c1 x (+ c2 x^2); empty when underdetermined.
+struct PolyFit {
+  std::vector<double> coefficients;  // c0, c1[, c2]
+  double r2 = 0;
+  double residual_sd = 0;
+  int n = 0;
+};
+PolyFit fit_polynomial(const std::vector<double>& x, const std::vector<double>& y, int degree);
+
+// The outputs a summary carries, by name, for fits and rankings.
+std::vector<std::pair<std::string, double>> summary_outputs(const furrow::v1::RunSummary& summary);
+
+}  // namespace furrow::server

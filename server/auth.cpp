@@ -1,0 +1,89 @@
+#include "auth.h"
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace furrow::server {
+namespace {
+const char* role_name(Role r) {
+  switch (r) {
+    case Role::kClient:
+      return "client";
+    case Role::kWorker:
+      return "worker";
+    default:
+      return "admin";
+  }
+}
+}  // namespace
+
+Auth Auth::from_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read token file " + path);
+  Auth a;
+  a.open_ = false;
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    std::istringstream ls(line);
+    std::string token, role;
+    if (!(ls >> token) || token[0] == '#') continue;
+    if (!(ls >> role)) {
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": expected TOKEN ROLE [NAME]");
+    }
+    if (role == "client") {
+      a.tokens_[token] = Role::kClient;
+    } else if (role == "worker") {
+      a.tokens_[token] = Role::kWorker;
+    } else if (role == "admin") {
+      a.tokens_[token] = Role::kAdmin;
+    } else {
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": unknown role '" + role +
+                               "'; allowed: client, worker, admin");
+    }
+  }
+  if (a.tokens_.empty()) throw std::runtime_error("token file " + path + " holds no tokens");
+  return a;
+}
+
+grpc::Status Auth::check(const grpc::ServerContext* ctx, Role needed, const char* method) const {
+  if (open_) return grpc::Status::OK;
+  const auto& md = ctx->client_metadata();
+  auto it = md.find("authorization");
+  if (it == md.end()) {
+    return {grpc::StatusCode::UNAUTHENTICATED,
+            "missing bearer token (metadata 'authorization: Bearer TOKEN')"};
+  }
+  const std::string value(it->second.data(), it->second.size());
+  const std::string prefix = "Bearer ";
+  if (value.rfind(prefix, 0) != 0) {
+    return {grpc::StatusCode::UNAUTHENTICATED, "authorization metadata must be 'Bearer TOKEN'"};
+  }
+  auto t = tokens_.find(value.substr(prefix.size()));
+  if (t == tokens_.end()) return {grpc::StatusCode::UNAUTHENTICATED, "unknown token"};
+  const Role have = t->second;
+  const bool allowed =
+      have == Role::kAdmin || have == needed ||
+      (needed == Role::kClient && std::string(method) == "DatasetService.GetDataset" &&
+       have == Role::kWorker);
+  if (!allowed) {
+    return {grpc::StatusCode::PERMISSION_DENIED, std::string("role '") + role_name(have) +
+                                                     "' may not call " + method + "; it needs '" +
+                                                     role_name(needed) + "' or 'admin'"};
+  }
+  return grpc::Status::OK;
+}
+
+std::string Auth::worker_token() const {
+  for (const auto& [token, role] : tokens_) {
+    if (role == Role::kWorker) return token;
+  }
+  for (const auto& [token, role] : tokens_) {
+    if (role == Role::kAdmin) return token;
+  }
+  return "";
+}
+
+}  // namespace furrow::server

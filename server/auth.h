@@ -1,0 +1,33 @@
+#pragma once
+// Bearer-token auth. The token file has one `TOKEN ROLE [NAME]` per line (`#` comments); roles:
+//   client  StudyService and DatasetService
+//   worker  WorkerService (and reading datasets)
+//   admin   everything
+// Without a token file the server is in open mode: every caller may do everything. Open mode is
+// only allowed on a loopback address (main.cpp refuses otherwise).
+#include <grpcpp/grpcpp.h>
+
+#include <map>
+#include <string>
+
+namespace furrow::server {
+
+enum class Role { kClient, kWorker, kAdmin };
+
+class Auth {
+ public:
+  Auth() = default;                                // open mode
+  static Auth from_file(const std::string& path);  // throws std::runtime_error
+
+  bool open() const { return open_; }
+  // OK, UNAUTHENTICATED (no or unknown token) or PERMISSION_DENIED (role may not call `method`).
+  grpc::Status check(const grpc::ServerContext* context, Role needed, const char* method) const;
+  // A token with the worker (or admin) role, for workers the server starts itself.
+  std::string worker_token() const;
+
+ private:
+  bool open_ = true;
+  std::map<std::string, Role> tokens_;
+};
+
+}  // namespace furrow::server

@@ -1,0 +1,172 @@
+#include "schema.h"
+
+#include <string>
+
+namespace furrow::server {
+namespace {
+
+// Enum columns hold the proto's numbers (RunState, StudyState); the views spell them out.
+// Specs and summaries are stored whole as serialized protos (the source of truth) and the
+// numbers dashboards need are copied into plain columns next to them.
+constexpr const char* kV1 = R"sql(
+CREATE TABLE studies (
+  study_id TEXT PRIMARY KEY,
+  seq INTEGER NOT NULL UNIQUE,
+  name TEXT NOT NULL,
+  kind TEXT NOT NULL,
+  fidelity TEXT NOT NULL,
+  seed INTEGER NOT NULL,
+  priority INTEGER NOT NULL,
+  state INTEGER NOT NULL,
+  idempotency_key TEXT UNIQUE,
+  spec BLOB NOT NULL,
+  runs_total INTEGER NOT NULL,
+  created_unix_ms INTEGER NOT NULL,
+  finished_unix_ms INTEGER,
+  analysis_json TEXT NOT NULL DEFAULT ''
+);
+CREATE TABLE runs (
+  run_id TEXT PRIMARY KEY,
+  study_id TEXT NOT NULL REFERENCES studies(study_id),
+  idx INTEGER NOT NULL,
+  label TEXT NOT NULL,
+  tool TEXT NOT NULL,
+  tool_kind TEXT NOT NULL,
+  fidelity TEXT NOT NULL,
+  seed INTEGER NOT NULL,
+  gang_angle_deg REAL NOT NULL,
+  tilt_angle_deg REAL NOT NULL,
+  depth_m REAL NOT NULL,
+  speed_m_s REAL NOT NULL,
+  spec BLOB NOT NULL,
+  priority INTEGER NOT NULL,
+  queue_seq INTEGER NOT NULL,
+  state INTEGER NOT NULL,
+  attempts INTEGER NOT NULL DEFAULT 0,
+  handbacks INTEGER NOT NULL DEFAULT 0,
+  progress REAL NOT NULL DEFAULT 0,
+  error TEXT NOT NULL DEFAULT '',
+  worker TEXT NOT NULL DEFAULT '',
+  updated_unix_ms INTEGER NOT NULL,
+  UNIQUE (study_id, idx)
+);
+CREATE INDEX runs_queue ON runs(state, priority DESC, queue_seq);
+CREATE TABLE attempts (
+  run_id TEXT NOT NULL REFERENCES runs(run_id),
+  attempt INTEGER NOT NULL,
+  worker TEXT NOT NULL,
+  started_unix_ms INTEGER NOT NULL,
+  ended_unix_ms INTEGER,
+  outcome TEXT NOT NULL DEFAULT 'running',
+  error TEXT NOT NULL DEFAULT '',
+  next_sequence INTEGER NOT NULL DEFAULT 0,
+  PRIMARY KEY (run_id, attempt)
+);
+CREATE TABLE leases (
+  lease_token TEXT PRIMARY KEY,
+  run_id TEXT NOT NULL UNIQUE REFERENCES runs(run_id),
+  attempt INTEGER NOT NULL,
+  worker TEXT NOT NULL,
+  deadline_unix_ms INTEGER NOT NULL
+);
+CREATE TABLE history_samples (
+  run_id TEXT NOT NULL,
+  attempt INTEGER NOT NULL,
+  step INTEGER NOT NULL,
+  time_s REAL NOT NULL,
+  tool_travel_m REAL NOT NULL,
+  draft_n REAL NOT NULL,
+  vertical_n REAL NOT NULL,
+  lateral_n REAL NOT NULL,
+  torque_nm REAL NOT NULL,
+  spin_rad_s REAL NOT NULL,
+  PRIMARY KEY (run_id, attempt, step)
+) WITHOUT ROWID;
+CREATE TABLE summaries (
+  run_id TEXT PRIMARY KEY REFERENCES runs(run_id),
+  attempt INTEGER NOT NULL,
+  summary BLOB NOT NULL,
+  draft_n REAL, draft_n_se REAL,
+  vertical_n REAL, vertical_n_se REAL,
+  lateral_n REAL, lateral_n_se REAL,
+  torque_nm REAL,
+  throw_left_m REAL, throw_right_m REAL, throw_total_m REAL, throw_height_m REAL,
+  disturbed_area_m2 REAL, peak_torque_nm REAL, residual_torque_nm REAL,
+  particles INTEGER, steps INTEGER, timestep_s REAL,
+  bed_seconds REAL, run_seconds REAL,
+  model_version TEXT, fidelity TEXT, seed INTEGER, bed_hash TEXT,
+  created_unix_ms INTEGER NOT NULL
+);
+CREATE TABLE datasets (
+  dataset_id TEXT PRIMARY KEY,
+  name TEXT NOT NULL,
+  description TEXT NOT NULL,
+  rows INTEGER NOT NULL,
+  body BLOB NOT NULL,
+  created_unix_ms INTEGER NOT NULL
+);
+CREATE TABLE reports (
+  study_id TEXT NOT NULL REFERENCES studies(study_id),
+  kind TEXT NOT NULL,
+  body TEXT NOT NULL,
+  created_unix_ms INTEGER NOT NULL,
+  PRIMARY KEY (study_id, kind)
+);
+
+-- Read-only views for dashboards (docs/dashboards.md). Column names are part of the contract.
+CREATE VIEW run_results AS
+SELECT r.run_id, r.study_id, s.name AS study_name, s.kind AS study_kind, r.idx AS run_index,
+       r.label, r.tool, r.tool_kind, r.gang_angle_deg, r.tilt_angle_deg, r.depth_m, r.speed_m_s,
+       r.fidelity, r.seed,
+       CASE r.state WHEN 1 THEN 'queued' WHEN 2 THEN 'leased' WHEN 3 THEN 'succeeded'
+                    WHEN 4 THEN 'failed' WHEN 5 THEN 'cancelled' ELSE 'unknown' END AS state,
+       r.attempts, r.error,
+       m.model_version, m.draft_n, m.draft_n_se, m.vertical_n, m.vertical_n_se,
+       m.lateral_n, m.lateral_n_se, m.torque_nm, m.throw_left_m, m.throw_right_m,
+       m.throw_total_m, m.throw_height_m, m.disturbed_area_m2, m.peak_torque_nm,
+       m.residual_torque_nm, m.particles, m.steps, m.timestep_s, m.run_seconds, m.bed_hash,
+       r.updated_unix_ms
+FROM runs r JOIN studies s ON s.study_id = r.study_id
+LEFT JOIN summaries m ON m.run_id = r.run_id;
+
+CREATE VIEW study_overview AS
+SELECT s.study_id, s.name, s.kind, s.fidelity, s.seed, s.priority,
+       CASE s.state WHEN 1 THEN 'queued' WHEN 2 THEN 'running' WHEN 3 THEN 'succeeded'
+                    WHEN 4 THEN 'failed' WHEN 5 THEN 'cancelled' ELSE 'unknown' END AS state,
+       s.runs_total,
+       (SELECT COUNT(*) FROM runs r WHERE r.study_id = s.study_id AND r.state = 3) AS runs_succeeded,
+       (SELECT COUNT(*) FROM runs r WHERE r.study_id = s.study_id AND r.state = 4) AS runs_failed,
+       (SELECT COUNT(*) FROM runs r WHERE r.study_id = s.study_id AND r.state IN (1, 2)) AS runs_pending,
+       (SELECT AVG(m.draft_n) FROM summaries m JOIN runs r ON r.run_id = m.run_id
+         WHERE r.study_id = s.study_id) AS mean_draft_n,
+       s.created_unix_ms, s.finished_unix_ms, s.analysis_json
+FROM studies s;
+)sql";
+
+const char* const kMigrations[] = {kV1};
+
+}  // namespace
+
+void migrate(Db& db) {
+  db.exec("PRAGMA journal_mode=WAL");
+  // FULL: a committed transaction survives power loss too, not only a killed process.
+  db.exec("PRAGMA synchronous=FULL");
+  db.exec("PRAGMA foreign_keys=ON");
+  int version = 0;
+  {
+    Stmt s(db, "PRAGMA user_version");
+    if (s.step()) version = static_cast<int>(s.i64(0));
+  }
+  if (version > kSchemaVersion) {
+    throw DbError("database schema version " + std::to_string(version) +
+                  " is newer than this server's " + std::to_string(kSchemaVersion));
+  }
+  for (int v = version; v < kSchemaVersion; ++v) {
+    Transaction tx(db);
+    db.exec(kMigrations[v]);
+    db.exec("PRAGMA user_version=" + std::to_string(v + 1));
+    tx.commit();
+  }
+}
+
+}  // namespace furrow::server

@@ -1,0 +1,89 @@
+#pragma once
+// The three gRPC services over one Store and one Hub.
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
+
+#include "auth.h"
+#include "furrow/v1/dataset_service.grpc.pb.h"
+#include "furrow/v1/study_service.grpc.pb.h"
+#include "furrow/v1/worker_service.grpc.pb.h"
+#include "hub.h"
+#include "store.h"
+
+namespace furrow::server {
+
+// What the services share: the store, the watchers, auth, and a signal that wakes long-polling
+// Lease calls when work may have appeared.
+struct Shared {
+  Store& store;
+  Hub& hub;
+  const Auth& auth;
+  std::mutex work_mu;
+  std::condition_variable work_cv;
+  std::atomic<bool> stopping{false};
+
+  Shared(Store& s, Hub& h, const Auth& a) : store(s), hub(h), auth(a) {}
+  void work_changed() { work_cv.notify_all(); }
+  // Publishes the run's current state (and its study's, when that changed) to watchers.
+  void publish_run(const std::string& run_id, bool study_changed);
+  void publish_study(const std::string& study_id);
+};
+
+class StudyServiceImpl final : public furrow::v1::StudyService::Service {
+ public:
+  explicit StudyServiceImpl(Shared& s) : s_(s) {}
+  grpc::Status SubmitStudy(grpc::ServerContext*, const furrow::v1::SubmitStudyRequest*,
+                           furrow::v1::SubmitStudyResponse*) override;
+  grpc::Status GetStudy(grpc::ServerContext*, const furrow::v1::GetStudyRequest*,
+                        furrow::v1::Study*) override;
+  grpc::Status ListStudies(grpc::ServerContext*, const furrow::v1::ListStudiesRequest*,
+                           furrow::v1::ListStudiesResponse*) override;
+  grpc::Status CancelStudy(grpc::ServerContext*, const furrow::v1::CancelStudyRequest*,
+                           furrow::v1::CancelStudyResponse*) override;
+  grpc::Status WatchStudy(grpc::ServerContext*, const furrow::v1::WatchStudyRequest*,
+                          grpc::ServerWriter<furrow::v1::StudyEvent>*) override;
+  grpc::Status GetResults(grpc::ServerContext*, const furrow::v1::GetResultsRequest*,
+                          furrow::v1::GetResultsResponse*) override;
+  grpc::Status GetHistory(grpc::ServerContext*, const furrow::v1::GetHistoryRequest*,
+                          grpc::ServerWriter<furrow::v1::HistoryChunk>*) override;
+
+ private:
+  Shared& s_;
+};
+
+class DatasetServiceImpl final : public furrow::v1::DatasetService::Service {
+ public:
+  explicit DatasetServiceImpl(Shared& s) : s_(s) {}
+  grpc::Status AddDataset(grpc::ServerContext*, const furrow::v1::AddDatasetRequest*,
+                          furrow::v1::AddDatasetResponse*) override;
+  grpc::Status ListDatasets(grpc::ServerContext*, const furrow::v1::ListDatasetsRequest*,
+                            furrow::v1::ListDatasetsResponse*) override;
+  grpc::Status GetDataset(grpc::ServerContext*, const furrow::v1::GetDatasetRequest*,
+                          furrow::v1::Dataset*) override;
+
+ private:
+  Shared& s_;
+};
+
+class WorkerServiceImpl final : public furrow::v1::WorkerService::Service {
+ public:
+  explicit WorkerServiceImpl(Shared& s) : s_(s) {}
+  grpc::Status Lease(grpc::ServerContext*, const furrow::v1::LeaseRequest*,
+                     furrow::v1::LeaseResponse*) override;
+  grpc::Status Report(
+      grpc::ServerContext*,
+      grpc::ServerReaderWriter<furrow::v1::ServerDirective, furrow::v1::WorkerReport>*) override;
+  grpc::Status Complete(grpc::ServerContext*, const furrow::v1::CompleteRequest*,
+                        furrow::v1::Ack*) override;
+  grpc::Status Fail(grpc::ServerContext*, const furrow::v1::FailRequest*,
+                    furrow::v1::Ack*) override;
+
+ private:
+  Shared& s_;
+};
+
+// LeaseStatus -> gRPC status: stale FAILED_PRECONDITION, cancelled ABORTED, bad chunk OUT_OF_RANGE.
+grpc::Status to_status(const LeaseStatus& st);
+
+}  // namespace furrow::server

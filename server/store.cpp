@@ -1,0 +1,646 @@
+#include "store.h"
+
+#include <chrono>
+#include <random>
+
+#include "analysis.h"
+#include "furrow/spec/expand.h"
+#include "schema.h"
+
+namespace furrow::server {
+
+using furrow::v1::Run;
+using furrow::v1::Study;
+
+std::int64_t now_ms() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+std::string random_id(const char* prefix, int hex_digits) {
+  static thread_local std::mt19937_64 rng{std::random_device{}()};
+  static const char* kHex = "0123456789abcdef";
+  std::string id = prefix;
+  for (int i = 0; i < hex_digits; ++i) id += kHex[rng() & 15];
+  return id;
+}
+
+Store::Store(const std::string& path, StoreOptions options) : options_(options), db_(path) {
+  migrate(db_);
+}
+
+Store::Submitted Store::submit(const furrow::v1::StudySpec& spec,
+                               const std::vector<furrow::v1::RunSpec>& runs,
+                               const std::string& key) {
+  std::lock_guard lock(mu_);
+  Transaction tx(db_);
+  if (!key.empty()) {
+    Stmt s(db_, "SELECT study_id FROM studies WHERE idempotency_key = ?");
+    s.bind(1, key);
+    if (s.step()) return {s.text(0), true};
+  }
+  std::int64_t seq = 1;
+  {
+    Stmt s(db_, "SELECT COALESCE(MAX(seq), 0) + 1 FROM studies");
+    if (s.step()) seq = s.i64(0);
+  }
+  const std::string study_id = random_id("st-", 12);
+  const std::int64_t now = now_ms();
+  Stmt ins(db_,
+           "INSERT INTO studies (study_id, seq, name, kind, fidelity, seed, priority, state, "
+           "idempotency_key, spec, runs_total, created_unix_ms) "
+           "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  ins.bind(1, study_id).bind(2, seq).bind(3, spec.name());
+  std::string kind = furrow::v1::StudyKind_Name(spec.kind());
+  kind = kind.substr(std::string("STUDY_KIND_").size());
+  for (auto& c : kind) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  ins.bind(4, kind).bind(5, furrow::spec::fidelity_name(spec.fidelity()));
+  ins.bind(6, static_cast<std::int64_t>(spec.seed())).bind(7, spec.priority());
+  ins.bind(8, furrow::v1::STUDY_STATE_QUEUED);
+  if (key.empty()) {
+    ins.bind_null(9);
+  } else {
+    ins.bind(9, key);
+  }
+  ins.bind_blob(10, spec.SerializeAsString()).bind(11, static_cast<int>(runs.size())).bind(12, now);
+  ins.run();
+  Stmt r(db_,
+         "INSERT INTO runs (run_id, study_id, idx, label, tool, tool_kind, fidelity, seed, "
+         "gang_angle_deg, tilt_angle_deg, depth_m, speed_m_s, spec, priority, queue_seq, state, "
+         "updated_unix_ms) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const auto& rs = runs[i];
+    r.reset();
+    r.bind(1, study_id + "-r" + std::to_string(i)).bind(2, study_id).bind(3, static_cast<int>(i));
+    r.bind(4, rs.label()).bind(5, furrow::spec::tool_name(rs.tool()));
+    r.bind(6, furrow::spec::tool_kind(rs.tool()));
+    r.bind(7, furrow::spec::fidelity_name(rs.fidelity()));
+    r.bind(8, static_cast<std::int64_t>(rs.seed()));
+    r.bind(9, rs.point().gang_angle_deg()).bind(10, rs.point().tilt_angle_deg());
+    r.bind(11, rs.point().depth_m()).bind(12, rs.point().speed_m_s());
+    r.bind_blob(13, rs.SerializeAsString()).bind(14, spec.priority());
+    // FIFO within a priority: by study, then by index within the study.
+    r.bind(15, seq * 100000 + static_cast<std::int64_t>(i));
+    r.bind(16, furrow::v1::RUN_STATE_QUEUED).bind(17, now);
+    r.run();
+  }
+  if (runs.empty()) finish_study_if_done(study_id);
+  tx.commit();
+  return {study_id, false};
+}
+
+Study Store::study_locked(const std::string& id, bool* found) {
+  Study st;
+  Stmt s(
+      db_,
+      "SELECT study_id, spec, state, created_unix_ms, runs_total, analysis_json, "
+      "(SELECT COUNT(*) FROM runs r WHERE r.study_id = studies.study_id AND r.state IN (3, 4, 5)), "
+      "(SELECT COUNT(*) FROM runs r WHERE r.study_id = studies.study_id AND r.state = 4) "
+      "FROM studies WHERE study_id = ?");
+  s.bind(1, id);
+  *found = s.step();
+  if (!*found) return st;
+  st.set_study_id(s.text(0));
+  st.mutable_spec()->ParseFromString(s.blob(1));
+  st.set_state(static_cast<furrow::v1::StudyState>(s.i64(2)));
+  st.set_created_unix_ms(s.i64(3));
+  st.set_runs_total(static_cast<int>(s.i64(4)));
+  st.set_analysis_json(s.text(5));
+  st.set_runs_done(static_cast<int>(s.i64(6)));
+  st.set_runs_failed(static_cast<int>(s.i64(7)));
+  return st;
+}
+
+std::optional<Study> Store::study(const std::string& id) {
+  std::lock_guard lock(mu_);
+  bool found = false;
+  Study st = study_locked(id, &found);
+  if (!found) return std::nullopt;
+  return st;
+}
+
+furrow::v1::ListStudiesResponse Store::list(const furrow::v1::ListStudiesRequest& q) {
+  std::lock_guard lock(mu_);
+  const int page = q.page_size() > 0 ? std::min(q.page_size(), 1000) : 50;
+  // The page token is the seq of the last study returned; newest first.
+  std::int64_t before = q.page_token().empty() ? INT64_MAX : std::stoll(q.page_token());
+  Stmt s(db_,
+         "SELECT study_id, seq FROM studies WHERE seq < ? AND (? = 0 OR state = ?) "
+         "AND instr(name, ?) > 0 ORDER BY seq DESC LIMIT ?");
+  s.bind(1, before).bind(2, q.state()).bind(3, q.state()).bind(4, q.name_contains());
+  s.bind(5, page + 1);
+  std::vector<std::pair<std::string, std::int64_t>> ids;
+  while (s.step()) ids.emplace_back(s.text(0), s.i64(1));
+  furrow::v1::ListStudiesResponse out;
+  for (size_t i = 0; i < ids.size() && static_cast<int>(i) < page; ++i) {
+    bool found = false;
+    Study st = study_locked(ids[i].first, &found);
+    st.clear_analysis_json();  // GetStudy carries it; lists stay small
+    *out.add_studies() = std::move(st);
+  }
+  if (static_cast<int>(ids.size()) > page) {
+    out.set_next_page_token(std::to_string(ids[static_cast<size_t>(page - 1)].second));
+  }
+  return out;
+}
+
+namespace {
+constexpr const char* kRunColumns =
+    "SELECT r.run_id, r.study_id, r.idx, r.spec, r.state, r.attempts, r.progress, r.error, "
+    "r.worker, m.summary FROM runs r LEFT JOIN summaries m ON m.run_id = r.run_id ";
+
+Run run_from(const Stmt& s, bool with_spec) {
+  Run r;
+  r.set_run_id(s.text(0));
+  r.set_study_id(s.text(1));
+  r.set_index(static_cast<int>(s.i64(2)));
+  if (with_spec) r.mutable_spec()->ParseFromString(s.blob(3));
+  r.set_state(static_cast<furrow::v1::RunState>(s.i64(4)));
+  r.set_attempts(static_cast<int>(s.i64(5)));
+  r.set_progress(s.f64(6));
+  r.set_error(s.text(7));
+  r.set_worker(s.text(8));
+  if (!s.is_null(9)) r.mutable_summary()->ParseFromString(s.blob(9));
+  return r;
+}
+}  // namespace
+
+std::vector<Run> Store::runs(const std::string& study_id, bool with_spec) {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, std::string(kRunColumns) + "WHERE r.study_id = ? ORDER BY r.idx");
+  s.bind(1, study_id);
+  std::vector<Run> out;
+  while (s.step()) out.push_back(run_from(s, with_spec));
+  return out;
+}
+
+std::optional<Run> Store::run(const std::string& run_id) {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, std::string(kRunColumns) + "WHERE r.run_id = ?");
+  s.bind(1, run_id);
+  if (!s.step()) return std::nullopt;
+  return run_from(s, true);
+}
+
+int Store::cancel(const std::string& study_id) {
+  std::lock_guard lock(mu_);
+  Transaction tx(db_);
+  Stmt s(db_,
+         "UPDATE runs SET state = 5, error = 'cancelled by the user', updated_unix_ms = ? "
+         "WHERE study_id = ? AND state IN (1, 2)");
+  s.bind(1, now_ms()).bind(2, study_id);
+  s.run();
+  const int n = static_cast<int>(db_.changes());
+  // Leases of cancelled runs stay until the worker's next report, which is then told to stop.
+  Stmt st(
+      db_,
+      "UPDATE studies SET state = 5, finished_unix_ms = ? WHERE study_id = ? AND state IN (1, 2)");
+  st.bind(1, now_ms()).bind(2, study_id);
+  st.run();
+  tx.commit();
+  return n;
+}
+
+std::vector<furrow::v1::HistorySample> Store::history(const std::string& run_id,
+                                                      std::int64_t* attempt) {
+  std::lock_guard lock(mu_);
+  std::int64_t a = -1;
+  {
+    Stmt s(db_,
+           "SELECT attempt FROM attempts WHERE run_id = ? "
+           "ORDER BY (outcome = 'succeeded') DESC, attempt DESC LIMIT 1");
+    s.bind(1, run_id);
+    if (s.step()) a = s.i64(0);
+  }
+  *attempt = a;
+  std::vector<furrow::v1::HistorySample> out;
+  Stmt s(db_,
+         "SELECT step, time_s, tool_travel_m, draft_n, vertical_n, lateral_n, torque_nm, "
+         "spin_rad_s FROM history_samples WHERE run_id = ? AND attempt = ? ORDER BY step");
+  s.bind(1, run_id).bind(2, a);
+  while (s.step()) {
+    auto& h = out.emplace_back();
+    h.set_step(s.i64(0));
+    h.set_time_s(s.f64(1));
+    h.set_tool_travel_m(s.f64(2));
+    h.set_draft_n(s.f64(3));
+    h.set_vertical_n(s.f64(4));
+    h.set_lateral_n(s.f64(5));
+    h.set_torque_nm(s.f64(6));
+    h.set_spin_rad_s(s.f64(7));
+  }
+  return out;
+}
+
+std::string Store::add_dataset(furrow::v1::Dataset d) {
+  std::lock_guard lock(mu_);
+  Transaction tx(db_);
+  d.set_dataset_id(random_id("ds-", 12));
+  d.set_created_unix_ms(now_ms());
+  Stmt s(db_,
+         "INSERT INTO datasets (dataset_id, name, description, rows, body, created_unix_ms) "
+         "VALUES (?, ?, ?, ?, ?, ?)");
+  s.bind(1, d.dataset_id()).bind(2, d.name()).bind(3, d.description()).bind(4, d.rows_size());
+  s.bind_blob(5, d.SerializeAsString()).bind(6, d.created_unix_ms());
+  s.run();
+  tx.commit();
+  return d.dataset_id();
+}
+
+std::vector<furrow::v1::Dataset> Store::datasets() {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, "SELECT body FROM datasets ORDER BY created_unix_ms");
+  std::vector<furrow::v1::Dataset> out;
+  while (s.step()) {
+    auto& d = out.emplace_back();
+    d.ParseFromString(s.blob(0));
+    d.clear_rows();
+  }
+  return out;
+}
+
+std::optional<furrow::v1::Dataset> Store::dataset(const std::string& id) {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, "SELECT body FROM datasets WHERE dataset_id = ?");
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  furrow::v1::Dataset d;
+  d.ParseFromString(s.blob(0));
+  return d;
+}
+
+std::optional<LeaseGrant> Store::lease(const std::string& worker,
+                                       const std::vector<std::string>& caps) {
+  std::lock_guard lock(mu_);
+  Transaction tx(db_);
+  // Capabilities filter by tool kind; no capabilities = can run anything.
+  std::string sql = "SELECT run_id, study_id, spec, attempts FROM runs WHERE state = 1";
+  if (!caps.empty()) {
+    sql += " AND tool_kind IN (";
+    for (size_t i = 0; i < caps.size(); ++i) sql += i ? ",?" : "?";
+    sql += ")";
+  }
+  sql += " ORDER BY priority DESC, queue_seq ASC LIMIT 1";
+  Stmt s(db_, sql);
+  for (size_t i = 0; i < caps.size(); ++i) s.bind(static_cast<int>(i + 1), caps[i]);
+  if (!s.step()) return std::nullopt;
+  LeaseGrant g;
+  g.run_id = s.text(0);
+  g.study_id = s.text(1);
+  g.spec.ParseFromString(s.blob(2));
+  g.attempt = s.i64(3) + 1;
+  g.token = random_id("ls-", 32);
+  const std::int64_t now = now_ms();
+  g.deadline_ms = now + options_.lease_ms;
+  Stmt u(db_,
+         "UPDATE runs SET state = 2, attempts = ?, worker = ?, progress = 0, error = '', "
+         "updated_unix_ms = ? WHERE run_id = ?");
+  u.bind(1, g.attempt).bind(2, worker).bind(3, now).bind(4, g.run_id);
+  u.run();
+  Stmt a(db_,
+         "INSERT INTO attempts (run_id, attempt, worker, started_unix_ms) VALUES (?, ?, ?, ?)");
+  a.bind(1, g.run_id).bind(2, g.attempt).bind(3, worker).bind(4, now);
+  a.run();
+  Stmt l(db_,
+         "INSERT INTO leases (lease_token, run_id, attempt, worker, deadline_unix_ms) "
+         "VALUES (?, ?, ?, ?, ?)");
+  l.bind(1, g.token).bind(2, g.run_id).bind(3, g.attempt).bind(4, worker).bind(5, g.deadline_ms);
+  l.run();
+  touch_study_running(g.study_id);
+  tx.commit();
+  return g;
+}
+
+void Store::touch_study_running(const std::string& study_id) {
+  Stmt s(db_, "UPDATE studies SET state = 2 WHERE study_id = ? AND state = 1");
+  s.bind(1, study_id);
+  s.run();
+}
+
+LeaseStatus Store::lookup(const std::string& token) {
+  LeaseStatus st;
+  Stmt s(db_,
+         "SELECT l.run_id, l.attempt, l.deadline_unix_ms, r.state, r.study_id, a.next_sequence "
+         "FROM leases l JOIN runs r ON r.run_id = l.run_id "
+         "JOIN attempts a ON a.run_id = l.run_id AND a.attempt = l.attempt "
+         "WHERE l.lease_token = ?");
+  s.bind(1, token);
+  if (!s.step()) {
+    st.code = LeaseStatus::kStale;
+    st.message = "stale lease: the lease is unknown, expired or finished";
+    return st;
+  }
+  st.run_id = s.text(0);
+  st.attempt = s.i64(1);
+  st.deadline_ms = s.i64(2);
+  st.study_id = s.text(4);
+  st.next_sequence = s.i64(5);
+  if (s.i64(3) == furrow::v1::RUN_STATE_CANCELLED) {
+    st.code = LeaseStatus::kCancelled;
+    st.message = "the run was cancelled";
+    return st;
+  }
+  if (st.deadline_ms < now_ms()) {
+    // Expired but not yet reaped: reap it now so the answer is the same as after reaping.
+    expire_one(st.run_id, st.attempt, "lease expired (no heartbeat before the deadline)");
+    st.code = LeaseStatus::kStale;
+    st.message = "stale lease: the lease expired";
+  }
+  return st;
+}
+
+LeaseStatus Store::check(const std::string& token) {
+  std::lock_guard lock(mu_);
+  Transaction tx(db_);
+  LeaseStatus st = lookup(token);
+  if (st.code == LeaseStatus::kCancelled) {
+    Stmt d(db_, "DELETE FROM leases WHERE lease_token = ?");
+    d.bind(1, token);
+    d.run();
+  }
+  tx.commit();
+  return st;
+}
+
+LeaseStatus Store::renew(const std::string& token, std::optional<double> progress) {
+  std::lock_guard lock(mu_);
+  Transaction tx(db_);
+  LeaseStatus st = lookup(token);
+  if (st.code == LeaseStatus::kOk) {
+    st.deadline_ms = now_ms() + options_.lease_ms;
+    Stmt u(db_, "UPDATE leases SET deadline_unix_ms = ? WHERE lease_token = ?");
+    u.bind(1, st.deadline_ms).bind(2, token);
+    u.run();
+    if (progress) {
+      Stmt p(db_, "UPDATE runs SET progress = ?, updated_unix_ms = ? WHERE run_id = ?");
+      p.bind(1, std::clamp(*progress, 0.0, 1.0)).bind(2, now_ms()).bind(3, st.run_id);
+      p.run();
+    }
+  } else if (st.code == LeaseStatus::kCancelled) {
+    Stmt d(db_, "DELETE FROM leases WHERE lease_token = ?");
+    d.bind(1, token);
+    d.run();
+  }
+  tx.commit();
+  return st;
+}
+
+LeaseStatus Store::add_chunk(const std::string& token, const furrow::v1::HistoryChunk& chunk) {
+  std::lock_guard lock(mu_);
+  Transaction tx(db_);
+  LeaseStatus st = lookup(token);
+  if (st.code != LeaseStatus::kOk) {
+    tx.commit();
+    return st;
+  }
+  if ((!chunk.run_id().empty() && chunk.run_id() != st.run_id) ||
+      (chunk.attempt() != 0 && chunk.attempt() != st.attempt)) {
+    st.code = LeaseStatus::kBadChunk;
+    st.message = "chunk names run " + chunk.run_id() + " attempt " +
+                 std::to_string(chunk.attempt()) + ", but the lease is for " + st.run_id +
+                 " attempt " + std::to_string(st.attempt);
+    return st;
+  }
+  if (chunk.sequence() < st.next_sequence) {
+    return st;  // a resend after a reconnect: already stored, nothing to do
+  }
+  if (chunk.sequence() > st.next_sequence) {
+    st.code = LeaseStatus::kBadChunk;
+    st.message = "history chunk " + std::to_string(chunk.sequence()) + " arrived, expected " +
+                 std::to_string(st.next_sequence) + " (gap)";
+    return st;
+  }
+  Stmt ins(db_,
+           "INSERT INTO history_samples (run_id, attempt, step, time_s, tool_travel_m, draft_n, "
+           "vertical_n, lateral_n, torque_nm, spin_rad_s) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  for (const auto& h : chunk.samples()) {
+    ins.reset();
+    ins.bind(1, st.run_id).bind(2, st.attempt).bind(3, h.step()).bind(4, h.time_s());
+    ins.bind(5, h.tool_travel_m()).bind(6, h.draft_n()).bind(7, h.vertical_n());
+    ins.bind(8, h.lateral_n()).bind(9, h.torque_nm()).bind(10, h.spin_rad_s());
+    ins.run();
+  }
+  st.next_sequence = chunk.sequence() + 1;
+  st.deadline_ms = now_ms() + options_.lease_ms;  // a chunk is a sign of life too
+  Stmt u(db_, "UPDATE attempts SET next_sequence = ? WHERE run_id = ? AND attempt = ?");
+  u.bind(1, st.next_sequence).bind(2, st.run_id).bind(3, st.attempt);
+  u.run();
+  Stmt l(db_, "UPDATE leases SET deadline_unix_ms = ? WHERE lease_token = ?");
+  l.bind(1, st.deadline_ms).bind(2, token);
+  l.run();
+  tx.commit();
+  return st;
+}
+
+LeaseStatus Store::complete(const std::string& token, const furrow::v1::RunSummary& m,
+                            std::int64_t chunks) {
+  std::lock_guard lock(mu_);
+  Transaction tx(db_);
+  LeaseStatus st = lookup(token);
+  if (st.code != LeaseStatus::kOk) {
+    if (st.code == LeaseStatus::kCancelled) {
+      Stmt d(db_, "DELETE FROM leases WHERE lease_token = ?");
+      d.bind(1, token);
+      d.run();
+    }
+    tx.commit();
+    return st;
+  }
+  if (chunks != st.next_sequence) {
+    st.code = LeaseStatus::kBadChunk;
+    st.message = "completion says " + std::to_string(chunks) + " history chunks, the server has " +
+                 std::to_string(st.next_sequence);
+    return st;
+  }
+  const std::int64_t now = now_ms();
+  // Only the succeeded attempt's history is kept: earlier attempts' partial histories go.
+  Stmt del(db_, "DELETE FROM history_samples WHERE run_id = ? AND attempt <> ?");
+  del.bind(1, st.run_id).bind(2, st.attempt);
+  del.run();
+  Stmt ins(db_,
+           "INSERT OR REPLACE INTO summaries (run_id, attempt, summary, draft_n, draft_n_se, "
+           "vertical_n, vertical_n_se, lateral_n, lateral_n_se, torque_nm, throw_left_m, "
+           "throw_right_m, throw_total_m, throw_height_m, disturbed_area_m2, peak_torque_nm, "
+           "residual_torque_nm, particles, steps, timestep_s, bed_seconds, run_seconds, "
+           "model_version, fidelity, seed, bed_hash, created_unix_ms) VALUES "
+           "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  ins.bind(1, st.run_id).bind(2, st.attempt).bind_blob(3, m.SerializeAsString());
+  ins.bind(4, m.draft_n().mean()).bind(5, m.draft_n().standard_error());
+  ins.bind(6, m.vertical_n().mean()).bind(7, m.vertical_n().standard_error());
+  ins.bind(8, m.lateral_n().mean()).bind(9, m.lateral_n().standard_error());
+  ins.bind(10, m.torque_nm().mean()).bind(11, m.throw_left_m()).bind(12, m.throw_right_m());
+  ins.bind(13, m.throw_total_m()).bind(14, m.throw_height_m()).bind(15, m.disturbed_area_m2());
+  ins.bind(16, m.peak_torque_nm()).bind(17, m.residual_torque_nm()).bind(18, m.particles());
+  ins.bind(19, m.steps()).bind(20, m.timestep_s()).bind(21, m.bed_seconds());
+  ins.bind(22, m.run_seconds()).bind(23, m.model_version()).bind(24, m.fidelity());
+  ins.bind(25, static_cast<std::int64_t>(m.seed())).bind(26, m.bed_hash()).bind(27, now);
+  ins.run();
+  Stmt r(
+      db_,
+      "UPDATE runs SET state = 3, progress = 1, error = '', updated_unix_ms = ? WHERE run_id = ?");
+  r.bind(1, now).bind(2, st.run_id);
+  r.run();
+  Stmt a(db_,
+         "UPDATE attempts SET outcome = 'succeeded', ended_unix_ms = ? WHERE run_id = ? AND "
+         "attempt = ?");
+  a.bind(1, now).bind(2, st.run_id).bind(3, st.attempt);
+  a.run();
+  Stmt d(db_, "DELETE FROM leases WHERE lease_token = ?");
+  d.bind(1, token);
+  d.run();
+  st.study_finished = finish_study_if_done(st.study_id);
+  tx.commit();
+  return st;
+}
+
+LeaseStatus Store::fail(const std::string& token, const std::string& error, bool retryable) {
+  std::lock_guard lock(mu_);
+  Transaction tx(db_);
+  LeaseStatus st = lookup(token);
+  if (st.code != LeaseStatus::kOk) {
+    if (st.code == LeaseStatus::kCancelled) {
+      Stmt d(db_, "DELETE FROM leases WHERE lease_token = ?");
+      d.bind(1, token);
+      d.run();
+    }
+    tx.commit();
+    return st;
+  }
+  Stmt a(db_,
+         "UPDATE attempts SET outcome = ?, error = ?, ended_unix_ms = ? WHERE run_id = ? AND "
+         "attempt = ?");
+  a.bind(1, retryable ? "handed back" : "failed").bind(2, error).bind(3, now_ms());
+  a.bind(4, st.run_id).bind(5, st.attempt);
+  a.run();
+  Stmt d(db_, "DELETE FROM leases WHERE lease_token = ?");
+  d.bind(1, token);
+  d.run();
+  if (retryable) {
+    requeue_or_fail(st.run_id, error, true);
+  } else {
+    Stmt r(db_, "UPDATE runs SET state = 4, error = ?, updated_unix_ms = ? WHERE run_id = ?");
+    r.bind(1, error).bind(2, now_ms()).bind(3, st.run_id);
+    r.run();
+  }
+  st.study_finished = finish_study_if_done(st.study_id);
+  tx.commit();
+  return st;
+}
+
+void Store::requeue_or_fail(const std::string& run_id, const std::string& reason, bool handback) {
+  // A hand-back (SIGTERM) is the worker being polite, not the run being bad: it does not count
+  // towards max_attempts. Lost leases do.
+  if (handback) {
+    Stmt h(db_, "UPDATE runs SET handbacks = handbacks + 1 WHERE run_id = ?");
+    h.bind(1, run_id);
+    h.run();
+  }
+  Stmt s(db_, "SELECT attempts - handbacks FROM runs WHERE run_id = ?");
+  s.bind(1, run_id);
+  const std::int64_t lost = s.step() ? s.i64(0) : 0;
+  if (lost >= options_.max_attempts) {
+    Stmt r(db_, "UPDATE runs SET state = 4, error = ?, updated_unix_ms = ? WHERE run_id = ?");
+    r.bind(1, reason + "; gave up after " + std::to_string(lost) + " lost attempts");
+    r.bind(2, now_ms()).bind(3, run_id);
+    r.run();
+  } else {
+    Stmt r(db_,
+           "UPDATE runs SET state = 1, progress = 0, worker = '', error = ?, updated_unix_ms = ? "
+           "WHERE run_id = ?");
+    r.bind(1, "requeued: " + reason).bind(2, now_ms()).bind(3, run_id);
+    r.run();
+  }
+}
+
+void Store::expire_one(const std::string& run_id, std::int64_t attempt, const std::string& reason) {
+  Stmt d(db_, "DELETE FROM leases WHERE run_id = ? AND attempt = ?");
+  d.bind(1, run_id).bind(2, attempt);
+  d.run();
+  Stmt a(db_,
+         "UPDATE attempts SET outcome = 'lease expired', error = ?, ended_unix_ms = ? "
+         "WHERE run_id = ? AND attempt = ?");
+  a.bind(1, reason).bind(2, now_ms()).bind(3, run_id).bind(4, attempt);
+  a.run();
+  Stmt r(db_, "SELECT state, study_id FROM runs WHERE run_id = ?");
+  r.bind(1, run_id);
+  if (r.step() && r.i64(0) == furrow::v1::RUN_STATE_LEASED) {
+    const std::string study_id = r.text(1);
+    requeue_or_fail(run_id, reason, false);
+    finish_study_if_done(study_id);
+  }
+}
+
+std::vector<std::string> Store::expire_leases() {
+  std::lock_guard lock(mu_);
+  Transaction tx(db_);
+  std::vector<std::pair<std::string, std::int64_t>> expired;
+  {
+    Stmt s(db_, "SELECT run_id, attempt FROM leases WHERE deadline_unix_ms < ?");
+    s.bind(1, now_ms());
+    while (s.step()) expired.emplace_back(s.text(0), s.i64(1));
+  }
+  std::vector<std::string> ids;
+  for (const auto& [run_id, attempt] : expired) {
+    expire_one(run_id, attempt, "lease expired (no heartbeat before the deadline)");
+    ids.push_back(run_id);
+  }
+  tx.commit();
+  return ids;
+}
+
+void Store::grace_leases() {
+  std::lock_guard lock(mu_);
+  Transaction tx(db_);
+  Stmt s(db_, "UPDATE leases SET deadline_unix_ms = MAX(deadline_unix_ms, ?)");
+  s.bind(1, now_ms() + options_.lease_ms);
+  s.run();
+  tx.commit();
+}
+
+bool Store::finish_study_if_done(const std::string& study_id) {
+  Stmt s(db_,
+         "SELECT state, (SELECT COUNT(*) FROM runs WHERE study_id = ? AND state IN (1, 2)), "
+         "(SELECT COUNT(*) FROM runs WHERE study_id = ? AND state = 4) "
+         "FROM studies WHERE study_id = ?");
+  s.bind(1, study_id).bind(2, study_id).bind(3, study_id);
+  if (!s.step()) return false;
+  const auto state = s.i64(0);
+  if (s.i64(1) > 0) return false;
+  if (state != furrow::v1::STUDY_STATE_QUEUED && state != furrow::v1::STUDY_STATE_RUNNING) {
+    return false;  // already finished or cancelled
+  }
+  const bool failed = s.i64(2) > 0;
+  bool found = false;
+  Study st = study_locked(study_id, &found);
+  std::vector<Run> all;
+  {
+    Stmt r(db_, std::string(kRunColumns) + "WHERE r.study_id = ? ORDER BY r.idx");
+    r.bind(1, study_id);
+    while (r.step()) all.push_back(run_from(r, true));
+  }
+  std::optional<furrow::v1::Dataset> ds;
+  const std::string ds_id = st.spec().kind() == furrow::v1::STUDY_KIND_LOOP
+                                ? st.spec().loop().dataset_id()
+                                : st.spec().validation_dataset_id();
+  if (!ds_id.empty()) {
+    Stmt d(db_, "SELECT body FROM datasets WHERE dataset_id = ?");
+    d.bind(1, ds_id);
+    if (d.step()) ds.emplace().ParseFromString(d.blob(0));
+  }
+  const std::string analysis = analyse(st.spec(), all, ds ? &*ds : nullptr);
+  Stmt u(
+      db_,
+      "UPDATE studies SET state = ?, finished_unix_ms = ?, analysis_json = ? WHERE study_id = ?");
+  u.bind(1, failed ? furrow::v1::STUDY_STATE_FAILED : furrow::v1::STUDY_STATE_SUCCEEDED);
+  u.bind(2, now_ms()).bind(3, analysis).bind(4, study_id);
+  u.run();
+  Stmt rep(db_,
+           "INSERT OR REPLACE INTO reports (study_id, kind, body, created_unix_ms) "
+           "VALUES (?, 'analysis', ?, ?)");
+  rep.bind(1, study_id).bind(2, analysis).bind(3, now_ms());
+  rep.run();
+  return true;
+}
+
+}  // namespace furrow::server

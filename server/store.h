@@ -1,0 +1,99 @@
+#pragma once
+// The durable queue and result store: every state change is one SQLite transaction, so the file
+// is consistent after kill -9 at any instant and a restarted server carries on from it.
+// Thread-safe: one connection behind one mutex (SQLite serialises writers anyway).
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "db.h"
+#include "furrow/v1/dataset_service.pb.h"
+#include "furrow/v1/study_service.pb.h"
+#include "furrow/v1/worker_service.pb.h"
+
+namespace furrow::server {
+
+std::int64_t now_ms();
+std::string random_id(const char* prefix, int hex_digits);
+
+struct StoreOptions {
+  std::int64_t lease_ms = 30'000;  // lease length; every heartbeat renews it by this much
+  int max_attempts = 3;            // leases a run may lose (expiry, crash) before it fails
+};
+
+struct LeaseGrant {
+  std::string run_id, study_id, token;
+  std::int64_t attempt = 0, deadline_ms = 0;
+  furrow::v1::RunSpec spec;
+};
+
+// The answer to anything a worker sends on a lease.
+struct LeaseStatus {
+  enum Code { kOk, kStale, kCancelled, kBadChunk } code = kOk;
+  std::string message;  // why, for the worker's log
+  std::string run_id, study_id;
+  std::int64_t attempt = 0, deadline_ms = 0, next_sequence = 0;
+  bool study_finished = false;  // this call finished the study (its analysis is stored)
+};
+
+class Store {
+ public:
+  Store(const std::string& path, StoreOptions options);
+
+  const StoreOptions& options() const { return options_; }
+
+  // Studies. `runs` is the expansion of `spec`; all are written in one transaction.
+  struct Submitted {
+    std::string study_id;
+    bool existing = false;
+  };
+  Submitted submit(const furrow::v1::StudySpec& spec, const std::vector<furrow::v1::RunSpec>& runs,
+                   const std::string& idempotency_key);
+  std::optional<furrow::v1::Study> study(const std::string& study_id);
+  furrow::v1::ListStudiesResponse list(const furrow::v1::ListStudiesRequest& request);
+  std::vector<furrow::v1::Run> runs(const std::string& study_id, bool with_spec = true);
+  std::optional<furrow::v1::Run> run(const std::string& run_id);
+  // Cancels every queued and leased run; returns how many. Leased runs learn it on their stream.
+  int cancel(const std::string& study_id);
+  // The stored history of the run's succeeded attempt (else its latest), in step order.
+  std::vector<furrow::v1::HistorySample> history(const std::string& run_id, std::int64_t* attempt);
+
+  // Datasets.
+  std::string add_dataset(furrow::v1::Dataset dataset);
+  std::vector<furrow::v1::Dataset> datasets();
+  std::optional<furrow::v1::Dataset> dataset(const std::string& dataset_id);
+
+  // Worker protocol. `lease` takes the next queued run the worker can run: highest priority,
+  // then first submitted.
+  std::optional<LeaseGrant> lease(const std::string& worker,
+                                  const std::vector<std::string>& capabilities);
+  LeaseStatus check(const std::string& token);
+  LeaseStatus renew(const std::string& token, std::optional<double> progress);
+  LeaseStatus add_chunk(const std::string& token, const furrow::v1::HistoryChunk& chunk);
+  LeaseStatus complete(const std::string& token, const furrow::v1::RunSummary& summary,
+                       std::int64_t chunks);
+  LeaseStatus fail(const std::string& token, const std::string& error, bool retryable);
+
+  // Requeues (or fails, after max_attempts) every run whose lease deadline has passed; returns
+  // the affected run ids.
+  std::vector<std::string> expire_leases();
+  // After a restart, workers need a moment to reconnect: push every deadline to now + lease.
+  void grace_leases();
+
+ private:
+  // All with mu_ held and inside a transaction.
+  LeaseStatus lookup(const std::string& token);
+  void expire_one(const std::string& run_id, std::int64_t attempt, const std::string& reason);
+  void requeue_or_fail(const std::string& run_id, const std::string& reason, bool handback);
+  bool finish_study_if_done(const std::string& study_id);
+  void touch_study_running(const std::string& study_id);
+  furrow::v1::Study study_locked(const std::string& study_id, bool* found);
+
+  StoreOptions options_;
+  std::mutex mu_;
+  Db db_;
+};
+
+}  // namespace furrow::server

@@ -1,0 +1,158 @@
+#include <spdlog/spdlog.h>
+
+#include "services.h"
+
+namespace furrow::server {
+
+using grpc::Status;
+using grpc::StatusCode;
+namespace v1 = furrow::v1;
+
+Status to_status(const LeaseStatus& st) {
+  switch (st.code) {
+    case LeaseStatus::kOk:
+      return Status::OK;
+    case LeaseStatus::kStale:
+      return {StatusCode::FAILED_PRECONDITION, st.message};
+    case LeaseStatus::kCancelled:
+      return {StatusCode::ABORTED, st.message};
+    default:
+      return {StatusCode::OUT_OF_RANGE, st.message};
+  }
+}
+
+Status WorkerServiceImpl::Lease(grpc::ServerContext* ctx, const v1::LeaseRequest* req,
+                                v1::LeaseResponse* resp) {
+  if (auto a = s_.auth.check(ctx, Role::kWorker, "WorkerService.Lease"); !a.ok()) return a;
+  if (req->wait_ms() < 0 || req->wait_ms() > 30000) {
+    return {StatusCode::INVALID_ARGUMENT, "wait_ms: allowed 0 .. 30000 ms"};
+  }
+  const std::vector<std::string> caps(req->capabilities().begin(), req->capabilities().end());
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(req->wait_ms());
+  const std::string worker = req->worker_name().empty() ? ctx->peer() : req->worker_name();
+  while (true) {
+    if (auto g = s_.store.lease(worker, caps)) {
+      resp->set_has_run(true);
+      resp->set_run_id(g->run_id);
+      resp->set_attempt(g->attempt);
+      resp->set_lease_token(g->token);
+      resp->set_lease_deadline_unix_ms(g->deadline_ms);
+      *resp->mutable_spec() = std::move(g->spec);
+      spdlog::info("run {} attempt {} leased to {}", g->run_id, g->attempt, worker);
+      s_.publish_run(g->run_id, g->attempt == 1);
+      return Status::OK;
+    }
+    if (s_.stopping || ctx->IsCancelled() || std::chrono::steady_clock::now() >= until) break;
+    std::unique_lock lock(s_.work_mu);
+    // Woken by new or requeued work; the timeout bounds the cost of a missed wake-up.
+    s_.work_cv.wait_until(
+        lock, std::min(until, std::chrono::steady_clock::now() + std::chrono::milliseconds(500)));
+  }
+  resp->set_has_run(false);
+  return Status::OK;
+}
+
+Status WorkerServiceImpl::Report(
+    grpc::ServerContext* ctx,
+    grpc::ServerReaderWriter<v1::ServerDirective, v1::WorkerReport>* stream) {
+  if (auto a = s_.auth.check(ctx, Role::kWorker, "WorkerService.Report"); !a.ok()) return a;
+  v1::WorkerReport msg;
+  if (!stream->Read(&msg)) return Status::OK;
+  const std::string token = msg.lease_token();
+  if (token.empty())
+    return {StatusCode::INVALID_ARGUMENT, "lease_token: required on the first report"};
+  LeaseStatus st = s_.store.check(token);
+  if (st.code != LeaseStatus::kOk) {
+    if (st.code == LeaseStatus::kCancelled) {
+      v1::ServerDirective d;
+      d.set_cancel(true);
+      stream->Write(d);
+      return Status::OK;
+    }
+    return to_status(st);
+  }
+  {
+    // First directive: where the history resumes (a reconnecting worker resends from here).
+    v1::ServerDirective d;
+    d.set_lease_deadline_unix_ms(st.deadline_ms);
+    d.set_next_sequence(st.next_sequence);
+    if (!stream->Write(d)) return Status::OK;
+  }
+  bool first = true;
+  while (first || stream->Read(&msg)) {
+    first = false;
+    if (!msg.lease_token().empty() && msg.lease_token() != token) {
+      return {StatusCode::INVALID_ARGUMENT, "lease_token: changed within one stream"};
+    }
+    bool answer = true;
+    switch (msg.report_case()) {
+      case v1::WorkerReport::kChunk: {
+        st = s_.store.add_chunk(token, msg.chunk());
+        answer = false;  // chunks are not answered one by one; heartbeats are
+        if (st.code == LeaseStatus::kOk) {
+          v1::StudyEvent e;
+          *e.mutable_samples() = msg.chunk();
+          e.mutable_samples()->set_run_id(st.run_id);
+          e.mutable_samples()->set_attempt(st.attempt);
+          s_.hub.publish(st.study_id, e);
+        }
+        break;
+      }
+      case v1::WorkerReport::kProgress:
+        st = s_.store.renew(token, msg.progress());
+        if (st.code == LeaseStatus::kOk) s_.publish_run(st.run_id, false);
+        break;
+      default:
+        st = s_.store.renew(token, std::nullopt);
+        break;
+    }
+    if (st.code == LeaseStatus::kCancelled) {
+      v1::ServerDirective d;
+      d.set_cancel(true);
+      stream->Write(d);
+      return Status::OK;
+    }
+    if (st.code != LeaseStatus::kOk) {
+      if (st.code == LeaseStatus::kStale) s_.work_changed();
+      spdlog::warn("report refused: {}", st.message);
+      return to_status(st);
+    }
+    if (answer) {
+      v1::ServerDirective d;
+      d.set_lease_deadline_unix_ms(st.deadline_ms);
+      d.set_next_sequence(st.next_sequence);
+      if (!stream->Write(d)) return Status::OK;
+    }
+  }
+  return Status::OK;
+}
+
+Status WorkerServiceImpl::Complete(grpc::ServerContext* ctx, const v1::CompleteRequest* req,
+                                   v1::Ack* resp) {
+  if (auto a = s_.auth.check(ctx, Role::kWorker, "WorkerService.Complete"); !a.ok()) return a;
+  const LeaseStatus st = s_.store.complete(req->lease_token(), req->summary(), req->chunks());
+  if (st.code != LeaseStatus::kOk) {
+    spdlog::warn("completion refused: {}", st.message);
+    return to_status(st);
+  }
+  spdlog::info("run {} attempt {} succeeded", st.run_id, st.attempt);
+  s_.publish_run(st.run_id, true);
+  if (st.study_finished) spdlog::info("study {} finished", st.study_id);
+  resp->set_ok(true);
+  return Status::OK;
+}
+
+Status WorkerServiceImpl::Fail(grpc::ServerContext* ctx, const v1::FailRequest* req,
+                               v1::Ack* resp) {
+  if (auto a = s_.auth.check(ctx, Role::kWorker, "WorkerService.Fail"); !a.ok()) return a;
+  const LeaseStatus st = s_.store.fail(req->lease_token(), req->error(), req->retryable());
+  if (st.code != LeaseStatus::kOk) return to_status(st);
+  spdlog::info("run {} attempt {} {}: {}", st.run_id, st.attempt,
+               req->retryable() ? "handed back" : "failed", req->error());
+  s_.publish_run(st.run_id, true);
+  s_.work_changed();
+  resp->set_ok(true);
+  return Status::OK;
+}
+
+}  // namespace furrow::server
