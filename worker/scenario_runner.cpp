@@ -1,0 +1,79 @@
+// The default runner: the DEM scenarios. The proto -> scenario conversion (and back) lives in
+// worker/run_spec_convert.{h,cpp}; a build without it (the scenarios not yet integrated) still
+// links, and every run fails with a clear error instead of a made-up result.
+#include <stdexcept>
+
+#include "runner.h"
+
+#if __has_include("run_spec_convert.h")
+#include "furrow/scenarios/scenario.h"
+#include "run_spec_convert.h"
+#define FURROW_WORKER_HAS_SCENARIOS 1
+#endif
+
+namespace furrow::worker {
+namespace {
+
+#ifdef FURROW_WORKER_HAS_SCENARIOS
+class Adapter final : public furrow::scenarios::ProgressSink {
+ public:
+  explicit Adapter(RunSink& sink) : sink_(sink) {}
+  void progress(double f) override { sink_.progress(f); }
+  void samples(std::span<const furrow::scenarios::HistorySample> in) override {
+    std::vector<furrow::v1::HistorySample> out;
+    out.reserve(in.size());
+    for (const auto& s : in) {
+      auto& h = out.emplace_back();
+      h.set_step(s.step);
+      h.set_time_s(s.time_s);
+      h.set_tool_travel_m(s.travel_m);
+      h.set_draft_n(s.draft_n);
+      h.set_vertical_n(s.vertical_n);
+      h.set_lateral_n(s.lateral_n);
+      h.set_torque_nm(s.torque_nm);
+      h.set_spin_rad_s(s.spin_rad_s);
+    }
+    sink_.samples(std::move(out));
+  }
+  bool cancelled() override { return sink_.cancelled(); }
+
+ private:
+  RunSink& sink_;
+};
+#endif
+
+class ScenarioRunner final : public Runner {
+ public:
+  explicit ScenarioRunner(ScenarioOptions o) : o_(std::move(o)) {}
+  furrow::v1::RunSummary run(const furrow::v1::RunSpec& spec, RunSink& sink) override {
+#ifdef FURROW_WORKER_HAS_SCENARIOS
+    const furrow::scenarios::ScenarioSpec scenario = to_scenario(spec);
+    Adapter adapter(sink);
+    furrow::scenarios::RunOptions options;
+    options.bed_cache_dir = o_.bed_cache_dir;
+    options.threads = o_.threads;
+    try {
+      return to_summary(furrow::scenarios::run(scenario, adapter, options), spec);
+    } catch (const furrow::scenarios::Cancelled&) {
+      throw RunCancelled{};
+    }
+#else
+    (void)spec;
+    (void)sink;
+    throw std::runtime_error(
+        "this furrow-worker was built without the DEM scenario runner "
+        "(worker/run_spec_convert.cpp is missing); no result produced");
+#endif
+  }
+
+ private:
+  ScenarioOptions o_;
+};
+
+}  // namespace
+
+std::unique_ptr<Runner> make_scenario_runner(ScenarioOptions o) {
+  return std::make_unique<ScenarioRunner>(std::move(o));
+}
+
+}  // namespace furrow::worker
