@@ -109,6 +109,8 @@ void LeaseSession::loop() {
 bool LeaseSession::one_stream() {
   grpc::ClientContext ctx;
   setup_(ctx);
+  // Wait for the channel rather than fail fast while it reconnects; abort() cancels the wait.
+  ctx.set_wait_for_ready(true);
   {
     std::lock_guard lock(mu_);
     if (abort_) return true;
@@ -193,7 +195,9 @@ bool LeaseSession::one_stream() {
       }
     }
   }
-  ctx.TryCancel();
+  // Cancel only a call that is still open: after the server ended it, a cancel would mask the
+  // server's verdict (e.g. a stale lease) with CANCELLED.
+  if (reader.joinable() && !reader_done) ctx.TryCancel();
   if (reader.joinable()) reader.join();
   const grpc::Status st = stream->Finish();
   std::lock_guard lock(mu_);
@@ -205,6 +209,8 @@ bool LeaseSession::one_stream() {
     spdlog::warn("run {}: lease refused: {}", lease_.run_id(), st.error_message());
     return true;
   }
+  spdlog::info("run {}: report stream broke ({}); reconnecting", lease_.run_id(),
+               st.error_message());
   return abort_.load();
 }
 

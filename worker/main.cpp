@@ -121,7 +121,12 @@ int main(int argc, char** argv) {
     o.pem_root_certs = s.str();
     creds = grpc::SslCredentials(o);
   }
-  auto channel = grpc::CreateChannel(server, creds);
+  // Reconnect fast after a server restart: the restarted server grants one lease length of
+  // grace, and gRPC's default reconnect backoff (1 s growing to 120 s) would overrun it.
+  grpc::ChannelArguments channel_args;
+  channel_args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 100);
+  channel_args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 1000);
+  auto channel = grpc::CreateCustomChannel(server, creds, channel_args);
   auto stub = v1::WorkerService::NewStub(channel);
   auto setup = [token](grpc::ClientContext& ctx) {
     if (!token.empty()) ctx.AddMetadata("authorization", "Bearer " + token);

@@ -1,4 +1,12 @@
-# Service tests: furrow_spec unit tests, and integration tests that start real furrow-server and
-# furrow-worker processes on loopback (the workers use the synthetic test runner, so these do not
-# depend on the physics).
+# Service tests: furrow_spec and hub unit tests, and integration tests that start real
+# furrow-server and furrow-worker processes on loopback. The workers use the synthetic test
+# runner (a deterministic made-up force history), so these tests do not depend on the physics.
 furrow_test(NAME spec_test LABEL unit SOURCES spec_test.cpp LIBS furrow_spec)
+furrow_test(NAME hub_test LABEL unit SOURCES hub_test.cpp LIBS furrow_server_core)
+
+set(FURROW_SERVICE_BINARIES furrow-server furrow-worker furrow)
+foreach(t sweep_test crash_test protocol_test)
+  furrow_test(NAME service_${t} LABEL service SOURCES ${t}.cpp
+    LIBS furrow_proto SQLite::SQLite3 TIMEOUT 120)
+  add_dependencies(service_${t} ${FURROW_SERVICE_BINARIES})
+endforeach()

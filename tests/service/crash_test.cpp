@@ -1,0 +1,124 @@
+// Crashes: kill -9 of a worker in mid-run, and kill -9 of the server in mid-study. Nothing is
+// lost and nothing is stored twice: every run ends succeeded with exactly one attempt's history.
+#include <sqlite3.h>
+
+#include "harness.h"
+
+namespace {
+
+using namespace furrow::test;
+namespace v1 = furrow::v1;
+
+constexpr int kSamplesPerRun = 2000 / 10;  // synthetic runner: 2000 steps, a sample every 10
+
+// (samples, distinct attempts, distinct steps) stored for one run.
+struct Stored {
+  int samples = 0, attempts = 0, steps = 0;
+};
+Stored stored(const std::filesystem::path& db_path, const std::string& run_id) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(db,
+                     "SELECT COUNT(*), COUNT(DISTINCT attempt), COUNT(DISTINCT step) "
+                     "FROM history_samples WHERE run_id = ?",
+                     -1, &st, nullptr);
+  sqlite3_bind_text(st, 1, run_id.c_str(), -1, SQLITE_TRANSIENT);
+  Stored s;
+  if (sqlite3_step(st) == SQLITE_ROW) {
+    s = {sqlite3_column_int(st, 0), sqlite3_column_int(st, 1), sqlite3_column_int(st, 2)};
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return s;
+}
+
+int count(const std::filesystem::path& db_path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr);
+  const int n = sqlite3_step(st) == SQLITE_ROW ? sqlite3_column_int(st, 0) : -1;
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return n;
+}
+
+std::string submit(v1::StudyService::Stub& stub, const v1::StudySpec& spec) {
+  v1::SubmitStudyRequest req;
+  *req.mutable_spec() = spec;
+  v1::SubmitStudyResponse resp;
+  grpc::ClientContext ctx;
+  with_token(ctx, "");
+  const auto st = stub.SubmitStudy(&ctx, req, &resp);
+  EXPECT_TRUE(st.ok()) << st.error_message();
+  return resp.study_id();
+}
+
+v1::Run get_run(v1::StudyService::Stub& stub, const std::string& study_id, int index) {
+  grpc::ClientContext ctx;
+  with_token(ctx, "");
+  v1::GetResultsRequest r;
+  r.set_study_id(study_id);
+  v1::GetResultsResponse res;
+  if (!stub.GetResults(&ctx, r, &res).ok() || res.runs_size() <= index) return {};
+  return res.runs(index);
+}
+
+TEST(ServiceCrash, WorkerKilledMidRunIsFinishedByAnotherWithOneAttemptsHistory) {
+  TempDir dir;
+  Server server(dir.path(), {"--lease-seconds=1"});
+  auto stub = v1::StudyService::NewStub(server.channel());
+  const std::string id = submit(*stub, small_sweep(1));
+  Process a(synthetic_worker(server.address(), "doomed", 3.0), dir.path() / "a.log");
+  // Wait until the run is well under way (its history partly stored), then kill -9.
+  ASSERT_TRUE(wait_for([&] { return get_run(*stub, id, 0).progress() > 0.3; }, 10)) << a.log();
+  const std::string run_id = get_run(*stub, id, 0).run_id();
+  EXPECT_GT(stored(server.db(), run_id).samples, 0);
+  a.stop(SIGKILL);
+  Process b(synthetic_worker(server.address(), "rescuer", 0.5), dir.path() / "b.log");
+  const auto st = wait_study(*stub, id, 20);
+  EXPECT_EQ(st.state(), v1::STUDY_STATE_SUCCEEDED) << server.process().log();
+  const auto run = get_run(*stub, id, 0);
+  EXPECT_EQ(run.attempts(), 2);
+  EXPECT_EQ(run.worker(), "rescuer");
+  const Stored s = stored(server.db(), run_id);
+  EXPECT_EQ(s.samples, kSamplesPerRun);
+  EXPECT_EQ(s.attempts, 1);
+  EXPECT_EQ(s.steps, kSamplesPerRun);
+}
+
+TEST(ServiceCrash, ServerKilledMidStudyRestartsAndNothingIsLostOrDuplicated) {
+  TempDir dir;
+  Server server(dir.path(), {"--lease-seconds=2"});
+  auto stub = v1::StudyService::NewStub(server.channel());
+  const std::string id = submit(*stub, small_sweep(6));
+  // Workers outlive the server: they keep running, reconnect and resume their streams.
+  Process w1(synthetic_worker(server.address(), "w1", 1.0), dir.path() / "w1.log");
+  Process w2(synthetic_worker(server.address(), "w2", 1.0), dir.path() / "w2.log");
+  ASSERT_TRUE(wait_for(
+      [&] {
+        return count(server.db(), "SELECT COUNT(*) FROM runs WHERE state = 3") >= 1 &&
+               count(server.db(), "SELECT COUNT(*) FROM runs WHERE state = 2") >= 1;
+      },
+      15));
+  const int port = server.port();
+  server.process().stop(SIGKILL);
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  server.start(port);  // same file, same address
+  auto stub2 = v1::StudyService::NewStub(server.channel());
+  const auto st = wait_study(*stub2, id, 30);
+  ASSERT_EQ(st.state(), v1::STUDY_STATE_SUCCEEDED) << server.process().log();
+  EXPECT_EQ(st.runs_total(), 6);
+  EXPECT_EQ(count(server.db(), "SELECT COUNT(*) FROM runs"), 6);
+  EXPECT_EQ(count(server.db(), "SELECT COUNT(*) FROM summaries"), 6);
+  EXPECT_EQ(count(server.db(), "SELECT COUNT(*) FROM studies"), 1);
+  for (int i = 0; i < 6; ++i) {
+    const Stored s = stored(server.db(), id + "-r" + std::to_string(i));
+    EXPECT_EQ(s.samples, kSamplesPerRun) << "run " << i;
+    EXPECT_EQ(s.attempts, 1) << "run " << i;
+    EXPECT_EQ(s.steps, kSamplesPerRun) << "run " << i;
+  }
+}
+
+}  // namespace

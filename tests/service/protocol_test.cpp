@@ -1,0 +1,198 @@
+// The API's refusals: invalid specs (INVALID_ARGUMENT naming the field, nothing stored), auth
+// (UNAUTHENTICATED / PERMISSION_DENIED), stale leases, and cancellation reaching a running
+// worker's stream.
+#include <google/protobuf/unknown_field_set.h>
+
+#include <cmath>
+#include <limits>
+
+#include "harness.h"
+
+namespace {
+
+using namespace furrow::test;
+namespace v1 = furrow::v1;
+
+grpc::Status submit(v1::StudyService::Stub& stub, const v1::StudySpec& spec,
+                    const std::string& token = "", std::string* id = nullptr) {
+  v1::SubmitStudyRequest req;
+  *req.mutable_spec() = spec;
+  v1::SubmitStudyResponse resp;
+  grpc::ClientContext ctx;
+  with_token(ctx, token);
+  const auto st = stub.SubmitStudy(&ctx, req, &resp);
+  if (id) *id = resp.study_id();
+  return st;
+}
+
+int studies(v1::StudyService::Stub& stub, const std::string& token = "") {
+  grpc::ClientContext ctx;
+  with_token(ctx, token);
+  v1::ListStudiesResponse resp;
+  EXPECT_TRUE(stub.ListStudies(&ctx, v1::ListStudiesRequest(), &resp).ok());
+  return resp.studies_size();
+}
+
+TEST(ServiceProtocol, InvalidSpecsNameTheFieldAndStoreNothing) {
+  TempDir dir;
+  Server server(dir.path(), {});
+  auto stub = v1::StudyService::NewStub(server.channel());
+  struct Case {
+    std::string what, field;
+    std::function<void(v1::StudySpec&)> spoil;
+  };
+  const std::vector<Case> cases = {
+      {"NaN", "soil.friction",
+       [](auto& s) { s.mutable_soil()->set_friction(std::numeric_limits<double>::quiet_NaN()); }},
+      {"negative depth", "grid.depth_m[0]", [](auto& s) { s.mutable_grid()->add_depth_m(-0.05); }},
+      {"400 degree gang", "grid.gang_angle_deg[1]",
+       [](auto& s) { s.mutable_grid()->set_gang_angle_deg(1, 400); }},
+      {"1e9 particles", "soil.particle_diameter_m",
+       [](auto& s) {
+         s.set_fidelity(v1::FIDELITY_PAPER);
+         s.mutable_soil()->set_particle_diameter_m(0.001);
+         s.mutable_soil()->set_bed_depth_m(1.0);
+       }},
+      {"malformed STL", "tools[0].mesh.stl",
+       [](auto& s) {
+         auto* m = s.mutable_tools(0)->mutable_mesh();
+         m->set_stl("solid broken\nfacet normal 0 0 1\nouter loop\nvertex 0 0\n");
+         m->set_unit_m(0.001);
+       }},
+      {"unknown field", "grid",
+       [](auto& s) {
+         s.mutable_grid()
+             ->GetReflection()
+             ->MutableUnknownFields(s.mutable_grid())
+             ->AddVarint(99, 1);
+       }},
+  };
+  for (const auto& c : cases) {
+    v1::StudySpec spec = small_sweep(3);
+    c.spoil(spec);
+    const auto st = submit(*stub, spec);
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << c.what;
+    EXPECT_EQ(st.error_message().rfind(c.field, 0), 0u) << c.what << ": " << st.error_message();
+  }
+  EXPECT_EQ(studies(*stub), 0);
+
+  // Through the CLI: an unknown YAML field is one line naming it, exit code non-zero.
+  std::ofstream(dir.path() / "bad.yaml") << "kind: sweep\ntools: [{disc: {}}]\ngang_angel_deg: 3\n";
+  auto [rc, out] =
+      run_command((build_dir() / "client" / "furrow").string() + " --server=" + server.address() +
+                  " submit " + (dir.path() / "bad.yaml").string());
+  EXPECT_NE(rc, 0);
+  EXPECT_NE(out.find("gang_angel_deg"), std::string::npos) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+  EXPECT_EQ(studies(*stub), 0);
+}
+
+TEST(ServiceProtocol, TokensAndRoles) {
+  TempDir dir;
+  std::ofstream(dir.path() / "tokens") << "# token role name\nc-secret client alice\n"
+                                          "w-secret worker pool\na-secret admin ops\n";
+  Server server(dir.path(), {"--tokens=" + (dir.path() / "tokens").string()});
+  auto stub = v1::StudyService::NewStub(server.channel());
+  auto workers = v1::WorkerService::NewStub(server.channel());
+  EXPECT_EQ(submit(*stub, small_sweep(1)).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(submit(*stub, small_sweep(1), "nope").error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(submit(*stub, small_sweep(1), "w-secret").error_code(),
+            grpc::StatusCode::PERMISSION_DENIED);
+  EXPECT_TRUE(submit(*stub, small_sweep(1), "c-secret").ok());
+  EXPECT_TRUE(submit(*stub, small_sweep(1), "a-secret").ok());
+  auto lease = [&](const std::string& token) {
+    grpc::ClientContext ctx;
+    with_token(ctx, token);
+    v1::LeaseResponse r;
+    return workers->Lease(&ctx, v1::LeaseRequest(), &r);
+  };
+  EXPECT_EQ(lease("").error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(lease("c-secret").error_code(), grpc::StatusCode::PERMISSION_DENIED);
+  EXPECT_TRUE(lease("w-secret").ok());
+  EXPECT_EQ(studies(*stub, "c-secret"), 2);
+}
+
+TEST(ServiceProtocol, StaleLeaseIsRefusedAndCancellationReachesTheWorker) {
+  TempDir dir;
+  Server server(dir.path(), {"--lease-seconds=0.5"});
+  auto stub = v1::StudyService::NewStub(server.channel());
+  auto workers = v1::WorkerService::NewStub(server.channel());
+  std::string id;
+  ASSERT_TRUE(submit(*stub, small_sweep(1), "", &id).ok());
+  auto lease = [&] {
+    grpc::ClientContext ctx;
+    with_token(ctx, "");
+    v1::LeaseRequest req;
+    req.set_worker_name("raw");
+    req.set_wait_ms(2000);
+    v1::LeaseResponse r;
+    EXPECT_TRUE(workers->Lease(&ctx, req, &r).ok());
+    return r;
+  };
+  const v1::LeaseResponse first = lease();
+  ASSERT_TRUE(first.has_run());
+  EXPECT_EQ(first.attempt(), 1);
+  // No heartbeat: the lease expires and the run is queued again, as attempt 2.
+  const v1::LeaseResponse second = lease();
+  ASSERT_TRUE(second.has_run());
+  EXPECT_EQ(second.run_id(), first.run_id());
+  EXPECT_EQ(second.attempt(), 2);
+  {
+    // A late completion on the first lease is refused and changes nothing.
+    grpc::ClientContext ctx;
+    with_token(ctx, "");
+    v1::CompleteRequest c;
+    c.set_lease_token(first.lease_token());
+    v1::Ack ack;
+    EXPECT_EQ(workers->Complete(&ctx, c, &ack).error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  }
+  {
+    // A chunk out of sequence is refused.
+    grpc::ClientContext ctx;
+    with_token(ctx, "");
+    auto stream = workers->Report(&ctx);
+    v1::WorkerReport r;
+    r.set_lease_token(second.lease_token());
+    r.set_heartbeat(true);
+    ASSERT_TRUE(stream->Write(r));
+    v1::ServerDirective d;
+    ASSERT_TRUE(stream->Read(&d));
+    EXPECT_EQ(d.next_sequence(), 0);
+    v1::WorkerReport chunk;
+    chunk.mutable_chunk()->set_sequence(5);
+    chunk.mutable_chunk()->add_samples()->set_step(0);
+    stream->Write(chunk);
+    while (stream->Read(&d)) {
+    }
+    EXPECT_EQ(stream->Finish().error_code(), grpc::StatusCode::OUT_OF_RANGE);
+  }
+  // Cancel the study while the second lease is live: the worker's next heartbeat is answered
+  // with cancel, and the run ends cancelled.
+  grpc::ClientContext ctx;
+  with_token(ctx, "");
+  auto stream = workers->Report(&ctx);
+  v1::WorkerReport beat;
+  beat.set_lease_token(second.lease_token());
+  beat.set_heartbeat(true);
+  ASSERT_TRUE(stream->Write(beat));
+  v1::ServerDirective d;
+  ASSERT_TRUE(stream->Read(&d));
+  EXPECT_FALSE(d.cancel());
+  {
+    grpc::ClientContext c2;
+    with_token(c2, "");
+    v1::CancelStudyRequest req;
+    req.set_study_id(id);
+    v1::CancelStudyResponse resp;
+    ASSERT_TRUE(stub->CancelStudy(&c2, req, &resp).ok());
+    EXPECT_EQ(resp.runs_cancelled(), 1);
+  }
+  ASSERT_TRUE(stream->Write(beat));
+  bool cancelled = false;
+  while (stream->Read(&d)) cancelled = cancelled || d.cancel();
+  EXPECT_TRUE(cancelled);
+  stream->Finish();
+  EXPECT_EQ(wait_study(*stub, id, 5).state(), v1::STUDY_STATE_CANCELLED);
+}
+
+}  // namespace
