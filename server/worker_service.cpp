@@ -31,6 +31,9 @@ Status WorkerServiceImpl::Lease(grpc::ServerContext* ctx, const v1::LeaseRequest
   const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(req->wait_ms());
   const std::string worker = req->worker_name().empty() ? ctx->peer() : req->worker_name();
   while (true) {
+    // A caller that went away (worker stopped mid long-poll) must not be handed a run: that
+    // lease would only expire and cost the run an attempt.
+    if (ctx->IsCancelled()) return {StatusCode::CANCELLED, "caller went away"};
     if (auto g = s_.store.lease(worker, caps)) {
       resp->set_has_run(true);
       resp->set_run_id(g->run_id);

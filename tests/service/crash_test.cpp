@@ -88,6 +88,46 @@ TEST(ServiceCrash, WorkerKilledMidRunIsFinishedByAnotherWithOneAttemptsHistory) 
   EXPECT_EQ(s.steps, kSamplesPerRun);
 }
 
+TEST(ServiceCrash, SigtermHandsTheRunBackAndCancelStopsARunningWorker) {
+  TempDir dir;
+  Server server(dir.path(), {"--lease-seconds=1", "--max-attempts=1"});
+  auto stub = v1::StudyService::NewStub(server.channel());
+  const std::string id = submit(*stub, small_sweep(1));
+  Process a(synthetic_worker(server.address(), "leaving", 3.0), dir.path() / "a.log");
+  ASSERT_TRUE(wait_for([&] { return get_run(*stub, id, 0).progress() > 0.2; }, 10)) << a.log();
+  const auto t0 = std::chrono::steady_clock::now();
+  const int status = a.stop(SIGTERM);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2));
+  // Handed back, not lost: queued again at once, and (with --max-attempts=1) not failed.
+  const auto back = get_run(*stub, id, 0);
+  EXPECT_EQ(back.state(), v1::RUN_STATE_QUEUED) << back.error();
+  Process b(synthetic_worker(server.address(), "staying", 0.5), dir.path() / "b.log");
+  EXPECT_EQ(wait_study(*stub, id, 20).state(), v1::STUDY_STATE_SUCCEEDED);
+  EXPECT_EQ(stored(server.db(), id + "-r0").attempts, 1);
+
+  // Cancel a study while a real worker runs it: the worker stops the run.
+  b.stop(SIGTERM);
+  const std::string slow = submit(*stub, small_sweep(1));
+  Process c(synthetic_worker(server.address(), "second", 3.0), dir.path() / "c.log");
+  ASSERT_TRUE(wait_for([&] { return get_run(*stub, slow, 0).progress() > 0.1; }, 10));
+  {
+    grpc::ClientContext ctx;
+    with_token(ctx, "");
+    v1::CancelStudyRequest req;
+    req.set_study_id(slow);
+    v1::CancelStudyResponse resp;
+    ASSERT_TRUE(stub->CancelStudy(&ctx, req, &resp).ok());
+  }
+  EXPECT_EQ(wait_study(*stub, slow, 5).state(), v1::STUDY_STATE_CANCELLED);
+  // Within a heartbeat (lease / 4 = 0.25 s) plus a sample period, far less than the 3 s run.
+  EXPECT_TRUE(
+      wait_for([&] { return c.log().find("cancelled by the server") != std::string::npos; }, 1.5))
+      << c.log();
+  EXPECT_EQ(count(server.db(), "SELECT COUNT(*) FROM summaries WHERE run_id = '" + slow + "-r0'"),
+            0);
+}
+
 TEST(ServiceCrash, ServerKilledMidStudyRestartsAndNothingIsLostOrDuplicated) {
   TempDir dir;
   Server server(dir.path(), {"--lease-seconds=2"});
