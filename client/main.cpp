@@ -512,6 +512,8 @@ int main(int argc, char** argv) {
   auto* watch = app.add_subcommand("watch", "follow a study's events until it ends");
   watch->add_option("STUDY", study_id)->required();
   watch->add_flag("--samples", samples, "also print live force-history samples");
+  bool progress = false;
+  watch->add_flag("--progress", progress, "a progress bar with ETA instead of event lines");
   auto* results = app.add_subcommand("results", "per-run results");
   results->add_option("STUDY", study_id)->required();
   results->add_option("--format", format, "table, csv or json")
@@ -611,6 +613,24 @@ int main(int argc, char** argv) {
       }
       print_table({"run", "label", "state", "attempts", "progress", "worker", "note"}, rows);
       return 0;
+    }
+    if (*watch && progress) {
+      std::map<std::string, v1::Run> runs;
+      v1::Study fin;
+      const auto start = std::chrono::steady_clock::now();
+      int total = 0;
+      follow(
+          c, study_id, false,
+          [&](const v1::StudyEvent& e) {
+            if (e.has_run()) runs[e.run().run_id()] = e.run();
+            if (e.has_study()) total = e.study().runs_total();
+            total = std::max(total, static_cast<int>(runs.size()));
+            progress_bar(runs, total, start);
+          },
+          &fin);
+      std::fprintf(stderr, "\nstudy %s %s: %d runs, %d failed\n", study_id.c_str(),
+                   state_name(fin.state()).c_str(), fin.runs_total(), fin.runs_failed());
+      return fin.state() == v1::STUDY_STATE_SUCCEEDED ? 0 : 1;
     }
     if (*watch) {
       v1::Study fin;

@@ -125,6 +125,10 @@ json trends(const furrow::v1::StudySpec& spec, const std::vector<furrow::v1::Run
         }
       }
       for (const auto& [name, xy] : series) {
+        // An output the runs did not measure is all zeros (proto3 leaves it unset): no trend.
+        if (std::all_of(xy.second.begin(), xy.second.end(), [](double v) { return v == 0; })) {
+          continue;
+        }
         out.push_back({{"axis", axis},
                        {"output", name},
                        {"at", at},

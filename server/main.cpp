@@ -37,14 +37,15 @@ int main(int argc, char** argv) {
   std::string db_path = "furrow-data/furrow.db";
   std::string host = "127.0.0.1";
   int port = 50551;
-  std::string tokens_path, tls_cert, tls_key, worker_binary;
+  std::string tokens_path, tls_cert, tls_key, worker_binary, bed_cache;
   double lease_s = 30;
   int max_attempts = 3, workers = 0;
   size_t watch_buffer = 1024;
   std::vector<std::string> worker_args;
   bool open_remote = false;
   app.add_option("--db", db_path, "SQLite file (created with its directory)");
-  app.add_option("--listen", host, "address to bind (default loopback only)");
+  app.add_option("--listen", host,
+                 "address to bind, HOST or HOST:PORT (default 127.0.0.1, loopback only)");
   app.add_option("--port", port, "port; 0 picks a free one (printed as 'listening on HOST:PORT')")
       ->check(CLI::Range(0, 65535));
   app.add_option("--tokens", tokens_path,
@@ -59,6 +60,7 @@ int main(int argc, char** argv) {
   app.add_option("--workers", workers, "local furrow-worker processes to start")
       ->check(CLI::Range(0, 256));
   app.add_option("--worker-binary", worker_binary, "default: furrow-worker next to this binary");
+  app.add_option("--bed-cache", bed_cache, "bed cache directory for local workers");
   app.add_option("--worker-arg", worker_args, "extra argument for local workers (repeatable)")
       ->allow_extra_args(false);
   app.add_option("--watch-buffer", watch_buffer, "events buffered per watcher before it is dropped")
@@ -66,6 +68,19 @@ int main(int argc, char** argv) {
   app.add_flag("--insecure-open-remote", open_remote,
                "allow open mode (no tokens) on a non-loopback address");
   CLI11_PARSE(app, argc, argv);
+  // --listen HOST:PORT (IPv6 as [::1]:PORT) sets the port too.
+  if (const auto colon = host.rfind(':');
+      colon != std::string::npos &&
+      (host[0] == '[' ? host[colon - 1] == ']' : host.find(':') == colon)) {
+    try {
+      port = std::stoi(host.substr(colon + 1));
+    } catch (const std::exception&) {
+      std::fprintf(stderr, "furrow-server: --listen %s: bad port\n", host.c_str());
+      return 2;
+    }
+    host = host.substr(0, colon);
+    if (host.size() > 1 && host[0] == '[') host = host.substr(1, host.size() - 2);
+  }
 
   try {
     // Block the shutdown signals before gRPC starts threads, so only sigwait() below sees them.
@@ -154,6 +169,7 @@ int main(int argc, char** argv) {
       }
       std::vector<std::string> args = {"--server=127.0.0.1:" + std::to_string(bound)};
       if (!tls_cert.empty()) args.push_back("--tls-ca=" + tls_cert);
+      if (!bed_cache.empty()) args.push_back("--bed-cache=" + bed_cache);
       args.insert(args.end(), worker_args.begin(), worker_args.end());
       local =
           std::make_unique<furrow::server::LocalWorkers>(worker_binary, args, auth.worker_token());

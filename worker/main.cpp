@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
   std::string token_file, tls_ca, runner_name = "scenario", bed_cache;
   std::string name = "worker-" + std::to_string(getpid());
   int threads = 0, wait_ms = 5000, max_runs = 0, synthetic_steps = 2000;
-  double synthetic_seconds = 1.0;
+  double synthetic_seconds = 1.0, idle_exit_s = 0;
   std::vector<std::string> capabilities = {"disc", "hoe", "blade", "vane", "mesh"};
   app.add_option("--server", server, "server address HOST:PORT (env FURROW_SERVER)");
   app.add_option("--token-file", token_file,
@@ -78,6 +78,9 @@ int main(int argc, char** argv) {
   app.add_option("--wait-ms", wait_ms, "long-poll time per Lease call")
       ->check(CLI::Range(0, 30000));
   app.add_option("--max-runs", max_runs, "exit after this many runs (0: run until stopped)");
+  app.add_option("--idle-exit-s", idle_exit_s,
+                 "exit when no run came for this long (0: never; batch jobs give cores back)")
+      ->check(CLI::Range(0.0, 1e7));
   app.add_option("--runner", runner_name,
                  "scenario (default: the DEM) or synthetic (TEST DOUBLE for service tests: a "
                  "made-up deterministic force history, results marked fidelity 'synthetic')")
@@ -143,7 +146,13 @@ int main(int argc, char** argv) {
 
   int runs_done = 0;
   int backoff = 100;
+  auto last_work = std::chrono::steady_clock::now();
   while (!g_stop) {
+    if (idle_exit_s > 0 &&
+        std::chrono::steady_clock::now() - last_work > std::chrono::duration<double>(idle_exit_s)) {
+      spdlog::info("{}: idle for {} s, exiting", name, idle_exit_s);
+      break;
+    }
     v1::LeaseRequest req;
     req.set_worker_name(name);
     req.set_threads(threads);
@@ -176,6 +185,7 @@ int main(int argc, char** argv) {
     }
     backoff = 100;
     if (!lease.has_run()) continue;
+    last_work = std::chrono::steady_clock::now();
 
     const auto lease_ms =
         std::max<std::int64_t>(200, lease.lease_deadline_unix_ms() -
@@ -243,6 +253,7 @@ int main(int argc, char** argv) {
       session.finish(10000);
       fail(e.what(), false);
     }
+    last_work = std::chrono::steady_clock::now();
     if (max_runs > 0 && ++runs_done >= max_runs) break;
   }
   spdlog::info("{} stopped", name);

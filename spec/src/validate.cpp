@@ -40,28 +40,33 @@ void range(const std::string& field, double v, double lo, double hi, const char*
   }
 }
 
+// Soil parameters are `optional`: absent keeps the preset's value, present is range-checked
+// as given (an explicit 0 is a real value, e.g. frictionless).
 void check_soil(const furrow::v1::Soil& s, const std::string& p) {
   if (!s.preset().empty() && s.preset() != "sandy_loam" && s.preset() != "clay") {
     fail(p + ".preset", "unknown preset '" + s.preset() + "'; allowed: sandy_loam, clay");
   }
-  range(p + ".particle_diameter_m", s.particle_diameter_m(), 0.001, 0.05, "m", true);
-  range(p + ".particle_density_kg_m3", s.particle_density_kg_m3(), 500, 5000, "kg/m3", true);
-  range(p + ".effective_modulus_pa", s.effective_modulus_pa(), 1e3, 1e10, "Pa", true);
-  range(p + ".stiffness_ratio", s.stiffness_ratio(), 0.5, 10, "", true);
-  range(p + ".friction", s.friction(), 0, 2, "");
-  range(p + ".bond_effective_modulus_pa", s.bond_effective_modulus_pa(), 0, 1e11, "Pa");
-  range(p + ".bond_stiffness_ratio", s.bond_stiffness_ratio(), 0.5, 10, "", true);
-  range(p + ".bond_radius_multiplier", s.bond_radius_multiplier(), 0.1, 2, "", true);
-  range(p + ".bond_tensile_strength_pa", s.bond_tensile_strength_pa(), 0, 1e9, "Pa");
-  range(p + ".bond_cohesion_pa", s.bond_cohesion_pa(), 0, 1e9, "Pa");
-  range(p + ".bond_friction_angle_deg", s.bond_friction_angle_deg(), 0, 89, "deg");
-  range(p + ".bond_moment_factor", s.bond_moment_factor(), 0, 1, "");
-  range(p + ".normal_damping_ratio", s.normal_damping_ratio(), 0, 2, "");
-  range(p + ".shear_damping_ratio", s.shear_damping_ratio(), 0, 2, "");
-  range(p + ".local_damping", s.local_damping(), 0, 0.99, "");
-  range(p + ".wall_effective_modulus_pa", s.wall_effective_modulus_pa(), 1e3, 1e10, "Pa", true);
-  range(p + ".wall_friction", s.wall_friction(), 0, 2, "");
-  range(p + ".bed_depth_m", s.bed_depth_m(), 0.01, 1, "m", true);
+#define FURROW_SOIL(name, lo, hi, unit) \
+  if (s.has_##name()) range(p + "." #name, s.name(), lo, hi, unit)
+  FURROW_SOIL(particle_diameter_m, 0.001, 0.05, "m");
+  FURROW_SOIL(particle_density_kg_m3, 500, 5000, "kg/m3");
+  FURROW_SOIL(effective_modulus_pa, 1e3, 1e10, "Pa");
+  FURROW_SOIL(stiffness_ratio, 0.5, 10, "");
+  FURROW_SOIL(friction, 0, 2, "");
+  FURROW_SOIL(bond_effective_modulus_pa, 0, 1e11, "Pa");
+  FURROW_SOIL(bond_stiffness_ratio, 0.5, 10, "");
+  FURROW_SOIL(bond_radius_multiplier, 0.1, 2, "");
+  FURROW_SOIL(bond_tensile_strength_pa, 0, 1e9, "Pa");
+  FURROW_SOIL(bond_cohesion_pa, 0, 1e9, "Pa");
+  FURROW_SOIL(bond_friction_angle_deg, 0, 89, "deg");
+  FURROW_SOIL(bond_moment_factor, 0, 1, "");
+  FURROW_SOIL(normal_damping_ratio, 0, 2, "");
+  FURROW_SOIL(shear_damping_ratio, 0, 2, "");
+  FURROW_SOIL(local_damping, 0, 0.99, "");
+  FURROW_SOIL(wall_effective_modulus_pa, 1e3, 1e10, "Pa");
+  FURROW_SOIL(wall_friction, 0, 2, "");
+  FURROW_SOIL(bed_depth_m, 0.01, 1, "m");
+#undef FURROW_SOIL
 }
 
 void check_tool(const furrow::v1::Tool& t, const std::string& p) {
@@ -195,7 +200,7 @@ void check_particles(const furrow::v1::Soil& soil, Fidelity f, bool vane, const 
   if (n > kMaxParticles) {
     std::ostringstream s;
     s << "= " << soil.particle_diameter_m() << " with bed_depth_m "
-      << (soil.bed_depth_m() > 0 ? soil.bed_depth_m() : 0.1) << " at fidelity " << fidelity_name(f)
+      << (soil.has_bed_depth_m() ? soil.bed_depth_m() : 0.1) << " at fidelity " << fidelity_name(f)
       << " gives about " << static_cast<double>(n) << " particles; allowed up to " << kMaxParticles
       << " (use larger particles or a coarser fidelity)";
     fail(p + ".particle_diameter_m", s.str());
@@ -233,8 +238,8 @@ std::int64_t estimated_particles(const furrow::v1::Soil& soil, Fidelity fidelity
     default:
       break;
   }
-  if (soil.particle_diameter_m() > 0) d = soil.particle_diameter_m();
-  const double depth = soil.bed_depth_m() > 0 ? soil.bed_depth_m() : 0.1;
+  if (soil.has_particle_diameter_m()) d = soil.particle_diameter_m();
+  const double depth = soil.has_bed_depth_m() ? soil.bed_depth_m() : 0.1;
   double volume = width * length * depth;
   if (vane) volume = M_PI * 0.075 * 0.075 * depth;
   constexpr double kPacking = 0.6;  // random close packing of near-monodisperse spheres
@@ -362,7 +367,7 @@ void validate_run(const furrow::v1::RunSpec& run, const std::string& p) {
   check_model(run.model(), p + ".model");
   check_measure(run.measure(), p + ".measure");
   check_particles(run.soil(), run.fidelity(), vane, p + ".soil");
-  const double bed = run.soil().bed_depth_m() > 0 ? run.soil().bed_depth_m() : 0.1;
+  const double bed = run.soil().has_bed_depth_m() ? run.soil().bed_depth_m() : 0.1;
   if (!vane && run.point().depth_m() >= bed) {
     fail(p + ".point.depth_m", "= " + num(run.point().depth_m()) +
                                    " m must be less than the bed depth " + num(bed) + " m");

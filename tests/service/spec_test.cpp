@@ -97,6 +97,13 @@ TEST(Spec, BadValuesNameTheFieldAndRange) {
   bad.mutable_soil()->set_particle_diameter_m(0.001);
   bad.mutable_soil()->set_bed_depth_m(1.0);
   EXPECT_EQ(field_of(bad), "soil.particle_diameter_m");
+  // Soil parameters are optional: an explicit 0 is a value (frictionless is allowed, a zero
+  // particle diameter is not).
+  bad = s;
+  bad.mutable_soil()->set_friction(0);
+  EXPECT_EQ(field_of(bad), "");
+  bad.mutable_soil()->set_particle_diameter_m(0);
+  EXPECT_EQ(field_of(bad), "soil.particle_diameter_m");
   bad = s;
   bad.mutable_grid()->set_depth_m(1, 0.2);  // below the 0.1 m bed
   EXPECT_EQ(field_of(bad), "grid.depth_m");
