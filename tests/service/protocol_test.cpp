@@ -187,12 +187,43 @@ TEST(ServiceProtocol, StaleLeaseIsRefusedAndCancellationReachesTheWorker) {
     ASSERT_TRUE(stub->CancelStudy(&c2, req, &resp).ok());
     EXPECT_EQ(resp.runs_cancelled(), 1);
   }
-  ASSERT_TRUE(stream->Write(beat));
+  // The server may already have answered the stream's first heartbeat with cancel and closed
+  // it, in which case this write fails: either way a cancel directive must be waiting.
+  stream->Write(beat);
   bool cancelled = false;
   while (stream->Read(&d)) cancelled = cancelled || d.cancel();
   EXPECT_TRUE(cancelled);
   stream->Finish();
   EXPECT_EQ(wait_study(*stub, id, 5).state(), v1::STUDY_STATE_CANCELLED);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(ServiceProtocol, TlsServesClientsAndWorkers) {
+  if (run_command("command -v openssl").first != 0) GTEST_SKIP() << "openssl not installed";
+  TempDir dir;
+  const auto key = dir.path() / "key.pem", cert = dir.path() / "cert.pem";
+  const auto [rc, out] = run_command(
+      "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost -addext "
+      "subjectAltName=IP:127.0.0.1,DNS:localhost -keyout " +
+      key.string() + " -out " + cert.string());
+  ASSERT_EQ(rc, 0) << out;
+  Server server(dir.path(),
+                {"--tls-cert=" + cert.string(), "--tls-key=" + key.string(), "--lease-seconds=2"});
+  grpc::SslCredentialsOptions ssl;
+  ssl.pem_root_certs = slurp(cert);
+  auto secure =
+      v1::StudyService::NewStub(grpc::CreateChannel(server.address(), grpc::SslCredentials(ssl)));
+  std::string id;
+  ASSERT_TRUE(submit(*secure, small_sweep(1), "", &id).ok());
+  // Plaintext is not served.
+  EXPECT_FALSE(submit(*v1::StudyService::NewStub(server.channel()), small_sweep(1)).ok());
+  auto worker = synthetic_worker(server.address(), "tls", 0.2);
+  worker.push_back("--tls-ca=" + cert.string());
+  Process w(worker, dir.path() / "w.log");
+  EXPECT_EQ(wait_study(*secure, id, 15).state(), furrow::v1::STUDY_STATE_SUCCEEDED) << w.log();
 }
 
 }  // namespace
