@@ -191,6 +191,17 @@ void follow(const Conn& c, const std::string& study_id, bool samples,
   }
 }
 
+int study_total(const Conn& c, const std::string& study_id) {
+  auto stub = v1::StudyService::NewStub(c.channel);
+  grpc::ClientContext ctx;
+  c.setup(ctx);
+  v1::GetStudyRequest req;
+  req.set_study_id(study_id);
+  v1::Study st;
+  check(stub->GetStudy(&ctx, req, &st), c);
+  return st.runs_total();
+}
+
 void progress_bar(const std::map<std::string, v1::Run>& runs, int total,
                   std::chrono::steady_clock::time_point start) {
   double sum = 0;
@@ -560,7 +571,7 @@ int main(int argc, char** argv) {
       std::map<std::string, v1::Run> runs;
       v1::Study fin;
       const auto start = std::chrono::steady_clock::now();
-      int total = 0;
+      int total = study_total(c, resp.study_id());
       follow(
           c, resp.study_id(), false,
           [&](const v1::StudyEvent& e) {
@@ -618,7 +629,7 @@ int main(int argc, char** argv) {
       std::map<std::string, v1::Run> runs;
       v1::Study fin;
       const auto start = std::chrono::steady_clock::now();
-      int total = 0;
+      int total = study_total(c, study_id);
       follow(
           c, study_id, false,
           [&](const v1::StudyEvent& e) {
