@@ -3,6 +3,7 @@
 # runner (a deterministic made-up force history), so these tests do not depend on the physics.
 furrow_test(NAME spec_test LABEL unit SOURCES spec_test.cpp LIBS furrow_spec)
 furrow_test(NAME hub_test LABEL unit SOURCES hub_test.cpp LIBS furrow_server_core)
+furrow_test(NAME analysis_test LABEL unit SOURCES analysis_test.cpp LIBS furrow_server_core)
 
 set(FURROW_SERVICE_BINARIES furrow-server furrow-worker furrow)
 foreach(t sweep_test crash_test protocol_test)

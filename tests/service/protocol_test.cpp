@@ -227,3 +227,47 @@ TEST(ServiceProtocol, TlsServesClientsAndWorkers) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ServiceProtocol, DatasetsFromCsvFeedValidationStudies) {
+  TempDir dir;
+  Server server(dir.path(), {});
+  std::ofstream(dir.path() / "m.csv") << "tool,gang_angle_deg,tilt_angle_deg,depth_m,speed_m_s,"
+                                         "output,value,sd,standard_error,count\n"
+                                         "disc,10,0,0.0375,2.22,draft_n,120,10,,5\n"
+                                         "disc,10,0,0.0375,2.22,vertical_n,80,8,,5\n"
+                                         "disc,20,0,0.0375,2.22,draft_n,150,12,,5\n";
+  const std::string cli =
+      (build_dir() / "client" / "furrow").string() + " --server=" + server.address();
+  auto [rc, id] = run_command(cli + " dataset add " + (dir.path() / "m.csv").string() +
+                              " --name bin-2019 --soil-preset sandy_loam");
+  ASSERT_EQ(rc, 0) << id;
+  id.erase(id.find_last_not_of("\n") + 1);
+  auto [lrc, list] = run_command(cli + " dataset list");
+  EXPECT_EQ(lrc, 0);
+  EXPECT_NE(list.find(id + "  bin-2019"), std::string::npos) << list;
+
+  auto stub = v1::StudyService::NewStub(server.channel());
+  v1::StudySpec spec = small_sweep(1);
+  spec.set_kind(v1::STUDY_KIND_VALIDATION);
+  spec.clear_grid();
+  spec.set_validation_dataset_id("ds-missing");
+  const auto missing = submit(*stub, spec);
+  EXPECT_EQ(missing.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(missing.error_message().rfind("validation_dataset_id", 0), 0u);
+  spec.set_validation_dataset_id(id);
+  std::string study;
+  ASSERT_TRUE(submit(*stub, spec, "", &study).ok());
+  grpc::ClientContext ctx;
+  with_token(ctx, "");
+  v1::GetResultsRequest r;
+  r.set_study_id(study);
+  v1::GetResultsResponse res;
+  ASSERT_TRUE(stub->GetResults(&ctx, r, &res).ok());
+  ASSERT_EQ(res.runs_size(), 2);  // one run per measured operating point
+  EXPECT_EQ(res.runs(1).spec().point().gang_angle_deg(), 20);
+  EXPECT_TRUE(res.runs(0).spec().tool().has_disc());
+}
+
+}  // namespace
