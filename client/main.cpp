@@ -474,6 +474,21 @@ void write_report(const Conn& c, const std::string& study_id, const std::string&
     hist.push_back(std::move(s));
   }
   h << svg_plot("Draft force histories (first runs)", "time_s", "draft_n", hist, true);
+  std::vector<Series> profiles;  // the furrow cross-section each run left behind
+  for (const auto& r : res.runs()) {
+    const auto& m = r.summary();
+    if (m.furrow_profile_x_m_size() == 0 || profiles.size() >= 8) continue;
+    Series s;
+    s.name = r.spec().label();
+    s.x.assign(m.furrow_profile_x_m().begin(), m.furrow_profile_x_m().end());
+    s.y.assign(m.furrow_profile_z_m().begin(), m.furrow_profile_z_m().end());
+    s.y.resize(s.x.size());
+    profiles.push_back(std::move(s));
+  }
+  if (!profiles.empty()) {
+    h << svg_plot("Furrow profiles at mid-bin (soil surface after the pass)", "x_m", "z_m",
+                  profiles, true);
+  }
   h << "<h2>Runs</h2><table><tr><th>run</th><th>label</th><th>state</th><th>draft_n</"
        "th><th>vertical_n</th>"
        "<th>lateral_n</th><th>fidelity</th><th>seed</th><th>model</th></tr>";

@@ -155,6 +155,9 @@ int main(int argc, char** argv) {
     });
 
     std::unique_ptr<furrow::server::LocalWorkers> local;
+    if (workers > 0 && !auth.open() && auth.worker_token().empty()) {
+      throw std::runtime_error("--workers needs a worker or admin token in the token file");
+    }
     if (workers > 0) {
       if (worker_binary.empty()) {
         worker_binary =

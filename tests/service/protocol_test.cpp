@@ -271,3 +271,37 @@ TEST(ServiceProtocol, DatasetsFromCsvFeedValidationStudies) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ServiceProtocol, LeasesGoByPriorityThenFirstSubmitted) {
+  TempDir dir;
+  Server server(dir.path(), {});
+  auto stub = v1::StudyService::NewStub(server.channel());
+  auto workers = v1::WorkerService::NewStub(server.channel());
+  std::string low, high;
+  ASSERT_TRUE(submit(*stub, small_sweep(2), "", &low).ok());
+  v1::StudySpec urgent = small_sweep(1);
+  urgent.set_priority(10);
+  ASSERT_TRUE(submit(*stub, urgent, "", &high).ok());
+  std::vector<std::string> order;
+  for (int i = 0; i < 3; ++i) {
+    grpc::ClientContext ctx;
+    with_token(ctx, "");
+    v1::LeaseResponse r;
+    ASSERT_TRUE(workers->Lease(&ctx, v1::LeaseRequest(), &r).ok());
+    order.push_back(r.run_id());
+  }
+  EXPECT_EQ(order, (std::vector<std::string>{high + "-r0", low + "-r0", low + "-r1"}));
+  // Capabilities: a worker that only runs hoes gets nothing from a disc-only queue.
+  ASSERT_TRUE(submit(*stub, small_sweep(1)).ok());
+  grpc::ClientContext ctx;
+  with_token(ctx, "");
+  v1::LeaseRequest hoe_only;
+  hoe_only.add_capabilities("hoe");
+  v1::LeaseResponse r;
+  ASSERT_TRUE(workers->Lease(&ctx, hoe_only, &r).ok());
+  EXPECT_FALSE(r.has_run());
+}
+
+}  // namespace
