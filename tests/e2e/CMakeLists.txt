@@ -6,7 +6,8 @@ set(FURROW_PY_STUBS)
 foreach(p ${FURROW_PY_PROTOS})
   list(APPEND FURROW_PY_STUBS ${FURROW_PY_OUT}/furrow/v1/${p}_pb2.py ${FURROW_PY_OUT}/furrow/v1/${p}_pb2_grpc.py)
 endforeach()
-list(APPEND FURROW_PY_STUBS ${FURROW_PY_OUT}/grpc/health/v1/health_pb2.py)
+list(APPEND FURROW_PY_STUBS ${FURROW_PY_OUT}/grpc/health/v1/health_pb2.py
+  ${FURROW_PY_OUT}/grpc/reflection/v1alpha/reflection_pb2.py)
 set(FURROW_PY_SOURCES)
 foreach(p ${FURROW_PY_PROTOS})
   list(APPEND FURROW_PY_SOURCES ${CMAKE_SOURCE_DIR}/proto/furrow/v1/${p}.proto)
@@ -20,6 +21,7 @@ add_custom_command(
   COMMAND ${Protobuf_PROTOC_EXECUTABLE} -I /usr/share/grpc-proto --python_out=${FURROW_PY_OUT}
           --grpc_out=${FURROW_PY_OUT} --plugin=protoc-gen-grpc=/usr/bin/grpc_python_plugin
           /usr/share/grpc-proto/grpc/health/v1/health.proto
+          /usr/share/grpc-proto/grpc/reflection/v1alpha/reflection.proto
   DEPENDS ${FURROW_PY_SOURCES}
   COMMENT "Python stubs for the furrow API")
 add_custom_target(furrow_python_stubs ALL DEPENDS ${FURROW_PY_STUBS})

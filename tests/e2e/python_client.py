@@ -23,10 +23,14 @@ def main():
     # health_pb2 lives under grpc/health/v1, which the installed grpc package shadows: load it by
     # path, and call the method without the generated stub (which imports by that name).
     import importlib.util
-    loader = importlib.util.spec_from_file_location(
-        "furrow_health_pb2", os.path.join(args.stubs, "grpc", "health", "v1", "health_pb2.py"))
-    health_pb2 = importlib.util.module_from_spec(loader)
-    loader.loader.exec_module(health_pb2)
+    def load(name, *path):
+        loader = importlib.util.spec_from_file_location(name, os.path.join(args.stubs, *path))
+        module = importlib.util.module_from_spec(loader)
+        loader.loader.exec_module(module)
+        return module
+    health_pb2 = load("furrow_health_pb2", "grpc", "health", "v1", "health_pb2.py")
+    reflection_pb2 = load("furrow_reflection_pb2", "grpc", "reflection", "v1alpha",
+                          "reflection_pb2.py")
 
     with tempfile.TemporaryDirectory() as tmp:
         server = subprocess.Popen(
@@ -46,6 +50,18 @@ def main():
                 response_deserializer=health_pb2.HealthCheckResponse.FromString)
             status = check(health_pb2.HealthCheckRequest(service=""), timeout=10).status
             assert status == health_pb2.HealthCheckResponse.SERVING, status
+
+            # Server reflection lists the furrow services (what grpcurl-style tools rely on).
+            reflect = channel.stream_stream(
+                "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo",
+                request_serializer=reflection_pb2.ServerReflectionRequest.SerializeToString,
+                response_deserializer=reflection_pb2.ServerReflectionResponse.FromString)
+            answers = list(reflect(iter([reflection_pb2.ServerReflectionRequest(list_services="")]),
+                                   timeout=10))
+            names = {s.name for s in answers[0].list_services_response.service}
+            for wanted in ("furrow.v1.StudyService", "furrow.v1.DatasetService",
+                           "furrow.v1.WorkerService", "grpc.health.v1.Health"):
+                assert wanted in names, names
 
             studies = study_service_pb2_grpc.StudyServiceStub(channel)
             spec = spec_pb2.StudySpec(
