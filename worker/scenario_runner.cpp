@@ -53,7 +53,7 @@ class ScenarioRunner final : public Runner {
     options.bed_cache_dir = o_.bed_cache_dir;
     options.threads = o_.threads;
     try {
-      return to_summary(furrow::scenarios::run(scenario, adapter, options), spec);
+      return to_summary(furrow::scenarios::run(scenario, adapter, options), scenario, spec.seed());
     } catch (const furrow::scenarios::Cancelled&) {
       throw RunCancelled{};
     }
