@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -546,6 +547,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"table", "csv", "json"}));
   auto* history = app.add_subcommand("history", "a run's stored force history as CSV");
   history->add_option("RUN", run_id)->required();
+  auto* exp = app.add_subcommand(
+      "export", "write a run's history (CSV), summary and spec (JSON) into a directory");
+  exp->add_option("RUN", run_id)->required();
+  exp->add_option("-o,--output", output, "directory (default: the run id)");
   auto* cancel = app.add_subcommand("cancel", "cancel a study's queued and running runs");
   cancel->add_option("STUDY", study_id)->required();
   auto* dataset = app.add_subcommand("dataset", "measured datasets");
@@ -728,6 +733,37 @@ int main(int argc, char** argv) {
                   << num(h.draft_n()) << "," << num(h.vertical_n()) << "," << num(h.lateral_n())
                   << "," << num(h.torque_nm()) << "," << num(h.spin_rad_s()) << "\n";
       }
+      return 0;
+    }
+    if (*exp) {
+      // The study id is the run id without its "-r<index>" suffix.
+      const auto cut = run_id.rfind("-r");
+      if (cut == std::string::npos) throw Failure{"RUN: not a run id (STUDY-r<index>)"};
+      const auto res = fetch_results(c, run_id.substr(0, cut));
+      const v1::Run* run = nullptr;
+      for (const auto& r : res.runs()) {
+        if (r.run_id() == run_id) run = &r;
+      }
+      if (run == nullptr) throw Failure{"not found: no run '" + run_id + "'"};
+      if (output.empty()) output = run_id;
+      std::filesystem::create_directories(output);
+      {
+        std::ofstream csv(std::filesystem::path(output) / "history.csv");
+        csv << "step,time_s,tool_travel_m,draft_n,vertical_n,lateral_n,torque_nm,spin_rad_s\n";
+        for (const auto& h : fetch_history(c, run_id)) {
+          csv << h.step() << "," << num(h.time_s()) << "," << num(h.tool_travel_m()) << ","
+              << num(h.draft_n()) << "," << num(h.vertical_n()) << "," << num(h.lateral_n()) << ","
+              << num(h.torque_nm()) << "," << num(h.spin_rad_s()) << "\n";
+        }
+      }
+      std::ofstream(std::filesystem::path(output) / "run.json")
+          << furrow::spec::to_json(*run) << "\n";
+      // VTK snapshots (MeasureSpec.snapshots) are kept by the worker; the v1 API has no RPC
+      // that serves them yet, so export says so instead of writing an empty file.
+      if (run->spec().measure().snapshots()) {
+        std::fprintf(stderr, "furrow: note: VTK snapshots are not served by the v1 API yet\n");
+      }
+      std::cout << output << "\n";
       return 0;
     }
     if (*cancel) {

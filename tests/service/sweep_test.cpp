@@ -134,6 +134,12 @@ TEST(ServiceSweep, TwoWorkersCompleteEveryRunAndResultsAreQueryable) {
   EXPECT_EQ(hrc, 0);
   EXPECT_EQ(std::count(hist.begin(), hist.end(), '\n'), kSamplesPerRun + 1);
   EXPECT_EQ(hist.rfind("step,time_s,tool_travel_m,draft_n", 0), 0u);
+  auto [erc, exported] =
+      run_command(cli + " export " + res.runs(2).run_id() + " -o " + (dir.path() / "x").string());
+  EXPECT_EQ(erc, 0) << exported;
+  EXPECT_EQ(slurp(dir.path() / "x" / "history.csv"), hist);
+  EXPECT_NE(slurp(dir.path() / "x" / "run.json").find("\"fidelity\": \"synthetic\""),
+            std::string::npos);
   auto [src, status] = run_command(cli + " status " + resp.study_id());
   EXPECT_EQ(src, 0);
   EXPECT_NE(status.find("6/6 done, 0 failed"), std::string::npos) << status;
