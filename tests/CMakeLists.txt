@@ -3,8 +3,9 @@
 # under the sanitizers).
 include(GoogleTest)
 
-# furrow_test(NAME n LABEL l SOURCES ... LIBS ... [THREADS t] [TIMEOUT s])
-# One gtest executable registered as ONE ctest test (so a test binary's fixtures run once).
+# furrow_test(NAME n LABEL l[;slow] SOURCES ... LIBS ... [THREADS t] [TIMEOUT s])
+# "slow" marks tests that the sanitizer pass of CI skips (whole scenario runs: minutes under
+# ASan). One gtest executable registered as ONE ctest test (so a test binary's fixtures run once).
 # OMP_NUM_THREADS is set per test: ctest -j2 with two OpenMP threads per test would
 # oversubscribe the two cores CI has; a passive wait policy keeps idle OpenMP threads from
 # spinning on a busy machine (a 2-thread test went from 22 s to 0.7 s at load 17).
@@ -20,7 +21,7 @@ function(furrow_test)
   furrow_warnings(${T_NAME})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock)
   add_test(NAME ${T_NAME} COMMAND ${T_NAME} ${T_ARGS})
-  set_tests_properties(${T_NAME} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+  set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABEL}" TIMEOUT ${T_TIMEOUT}
     ENVIRONMENT "OMP_NUM_THREADS=${T_THREADS};OMP_WAIT_POLICY=passive;FURROW_BUILD_DIR=${CMAKE_BINARY_DIR};FURROW_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endfunction()
 

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "furrow/dem/version.h"
+#include "furrow/spec/expand.h"
 #include "furrow/scenarios/presets.h"
 
 namespace furrow::worker {
@@ -143,24 +144,10 @@ void apply_effect(const v1::EffectSetting& e, scenarios::Effects& fx) {
 
 }  // namespace
 
-std::string fidelity_name(v1::Fidelity fidelity) {
-  switch (fidelity) {
-    case v1::FIDELITY_TEST:
-      return "test";
-    case v1::FIDELITY_MEDIUM:
-      return "medium";
-    case v1::FIDELITY_PAPER:
-      return "paper";
-    case v1::FIDELITY_COARSE:
-    default:
-      return "coarse";
-  }
-}
-
 scenarios::ScenarioSpec to_scenario(const v1::RunSpec& run) {
   scenarios::ScenarioSpec spec;
   convert_tool(run.tool(), spec.tool);
-  spec.fidelity = fidelity_name(run.fidelity());
+  spec.fidelity = spec::fidelity_name(run.fidelity());
 
   // Fidelity picks the particle size and bin; an explicit particle diameter then overrides it.
   scenarios::apply_fidelity(spec.fidelity, spec.tool.kind, spec.bed);

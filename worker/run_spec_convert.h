@@ -13,9 +13,6 @@ namespace furrow::worker {
 // Throws std::invalid_argument naming the field for anything the scenarios cannot run.
 scenarios::ScenarioSpec to_scenario(const v1::RunSpec& run);
 
-// Lower-case fidelity name as recorded with every result ("test", "coarse", "medium", "paper").
-std::string fidelity_name(v1::Fidelity fidelity);
-
 v1::RunSummary to_summary(const scenarios::ScenarioResult& result,
                           const scenarios::ScenarioSpec& spec, std::uint64_t seed);
 

@@ -1,20 +1,15 @@
-// The default runner: the DEM scenarios. The proto -> scenario conversion (and back) lives in
-// worker/run_spec_convert.{h,cpp}; a build without it (the scenarios not yet integrated) still
-// links, and every run fails with a clear error instead of a made-up result.
+// The default runner: the DEM scenarios, through the proto <-> scenario conversion in
+// worker/run_spec_convert.{h,cpp}.
 #include <stdexcept>
 
 #include "runner.h"
 
-#if __has_include("run_spec_convert.h")
 #include "furrow/scenarios/scenario.h"
 #include "run_spec_convert.h"
-#define FURROW_WORKER_HAS_SCENARIOS 1
-#endif
 
 namespace furrow::worker {
 namespace {
 
-#ifdef FURROW_WORKER_HAS_SCENARIOS
 class Adapter final : public furrow::scenarios::ProgressSink {
  public:
   explicit Adapter(RunSink& sink) : sink_(sink) {}
@@ -40,13 +35,11 @@ class Adapter final : public furrow::scenarios::ProgressSink {
  private:
   RunSink& sink_;
 };
-#endif
 
 class ScenarioRunner final : public Runner {
  public:
   explicit ScenarioRunner(ScenarioOptions o) : o_(std::move(o)) {}
   furrow::v1::RunSummary run(const furrow::v1::RunSpec& spec, RunSink& sink) override {
-#ifdef FURROW_WORKER_HAS_SCENARIOS
     const furrow::scenarios::ScenarioSpec scenario = to_scenario(spec);
     Adapter adapter(sink);
     furrow::scenarios::RunOptions options;
@@ -57,13 +50,6 @@ class ScenarioRunner final : public Runner {
     } catch (const furrow::scenarios::Cancelled&) {
       throw RunCancelled{};
     }
-#else
-    (void)spec;
-    (void)sink;
-    throw std::runtime_error(
-        "this furrow-worker was built without the DEM scenario runner "
-        "(worker/run_spec_convert.cpp is missing); no result produced");
-#endif
   }
 
  private:
