@@ -58,6 +58,14 @@ struct HoeTool {
   double point_height_m = 0.15;
   double wing_left_m = 0.038, wing_right_m = 0.038;
   double wing_sweep_deg = 45, wing_tilt_deg = 10;
+  // Added by the scenarios branch (hoe.h; defaults are the documented assumptions):
+  double point_length_m = 0.04;  // along travel at the bottom
+  double wing_chord_m = 0.04;    // along travel
+  double wing_thickness_m = 0.006;
+  double boot_height_m = 0.12;  // above the point top
+  double boot_length_m = 0.06;
+  bool chute_left = false, chute_right = false;  // product chute behind a wing
+  bool cups = false;                             // seed cups behind both wings, above the wing top
 };
 struct BladeTool {
   double width_m = 0.1;
@@ -121,6 +129,16 @@ struct Stat {
   int blocks = 0;
 };
 
+// A named extra number (throw-rule sensitivity, window bounds, ...), SI units in the name.
+struct NamedValue {
+  std::string name;
+  double value = 0;
+};
+
+// Force conventions (docs/scenarios.md): draft = -F.y (resisting travel, > 0), vertical = F.z
+// (signed; the study reports magnitudes), lateral = -F.x (> 0 when the soil pushes the tool
+// away from the disc's throw side +x), torque = axial torque of the soil on the tool about its
+// spin axis (vane: resisting torque, > 0).
 struct ScenarioResult {
   Stat draft_n, vertical_n, lateral_n, torque_nm;
   std::optional<double> throw_left_m, throw_right_m, throw_total_m, throw_height_m;
@@ -133,6 +151,12 @@ struct ScenarioResult {
   double bed_seconds = 0, run_seconds = 0;
   std::string bed_hash;
   std::string notes;  // model choices, one per line
+  // Added by the scenarios branch (neutral defaults):
+  std::string fidelity;    // copied from the spec
+  std::uint64_t seed = 0;  // bed seed
+  bool bed_from_cache = false;
+  std::vector<NamedValue> metrics;  // extra measurements and rule sensitivities
+  std::vector<double> throw_station_y_m, throw_station_left_m, throw_station_right_m;
 };
 
 // Callbacks from a running scenario (called on the scenario's thread).

@@ -1,0 +1,67 @@
+// Presets carry the study's microproperties (shared/data/microproperties.csv) exactly, and the
+// documented readings of Table 2.
+#include "furrow/scenarios/presets.h"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+namespace furrow::scenarios {
+namespace {
+
+TEST(Presets, SandyLoamIsTable1) {
+  const Soil s = sandy_loam();
+  EXPECT_EQ(s.model.ball_ball.effective_modulus_pa, 2.5e5);
+  EXPECT_EQ(s.model.ball_ball.friction, 0.5);
+  EXPECT_EQ(s.model.bond.effective_modulus_pa, 2.5e7);
+  EXPECT_EQ(s.model.bond.tensile_strength_pa, 2e4);
+  EXPECT_EQ(s.model.bond.cohesion_pa, 2e4);
+  EXPECT_EQ(s.model.ball_ball.normal_damping_ratio, 1.0);
+  EXPECT_EQ(s.model.local_damping, 0.5);
+  EXPECT_EQ(s.particle_diameter_m, 0.005);
+}
+
+TEST(Presets, ClayIsTable2WithCalibratedModulus) {
+  const Soil s = clay();
+  EXPECT_EQ(s.model.ball_ball.effective_modulus_pa, 5.692e7);
+  // Bond stiffness 2.5e9 Pa/m at L = 5 mm.
+  EXPECT_DOUBLE_EQ(s.model.bond.effective_modulus_pa, 1.25e7);
+  // kn = 1e4 N/m ball-wall at R = 2.5 mm: kn = pi R E*.
+  EXPECT_NEAR(std::numbers::pi * 0.0025 * s.model.ball_wall.effective_modulus_pa, 1e4, 1e-6);
+  EXPECT_EQ(clay(0.005, 3e6).model.ball_ball.effective_modulus_pa, 3e6);
+}
+
+TEST(Presets, ByNameAndErrors) {
+  EXPECT_EQ(soil_preset("clay").name, "clay");
+  EXPECT_EQ(soil_preset("sandy_loam", 0.01).particle_diameter_m, 0.01);
+  try {
+    soil_preset("loam");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sandy_loam, clay"), std::string::npos);
+  }
+  EXPECT_THROW(sandy_loam(0.5), std::invalid_argument);
+  EXPECT_NE(soil_notes(clay()).find("kn = 1e4"), std::string::npos);
+}
+
+TEST(Fidelity, NamedFidelities) {
+  Bed b;
+  apply_fidelity("paper", ToolKind::kDisc, b);
+  EXPECT_EQ(b.soil.particle_diameter_m, 0.005);
+  EXPECT_EQ(b.bin_width_m, 0.4);
+  EXPECT_EQ(b.bin_length_m, 0.6);
+  EXPECT_EQ(b.bin_height_m, 0.3);
+  apply_fidelity("coarse", ToolKind::kHoe, b);
+  EXPECT_EQ(b.soil.particle_diameter_m, 0.01);
+  EXPECT_EQ(b.bin_height_m, 0.2);
+  apply_fidelity("medium", ToolKind::kVane, b);
+  EXPECT_TRUE(b.cylinder);
+  EXPECT_EQ(b.bin_width_m, 0.15);
+  apply_fidelity("test", ToolKind::kDisc, b);
+  EXPECT_FALSE(b.cylinder);
+  EXPECT_LT(b.bin_length_m, 0.6);
+  EXPECT_THROW(apply_fidelity("fine", ToolKind::kDisc, b), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace furrow::scenarios

@@ -1,0 +1,65 @@
+// Tool placement geometry (docs/scenarios.md conventions).
+#include "furrow/scenarios/tools.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace furrow::scenarios {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+
+TEST(Tools, DiscFaceNormalConvention) {
+  const dem::Vec3 n0 = disc_face_normal(0, 0);
+  EXPECT_NEAR(n0.x, 1, 1e-15);
+  const dem::Vec3 n = disc_face_normal(10, 20);
+  EXPECT_GT(n.y, 0);  // positive gang turns the face forward
+  EXPECT_LT(n.z, 0);  // positive tilt makes it look down
+  EXPECT_NEAR(norm(n), 1, 1e-15);
+}
+
+TEST(Tools, DiscLowestPointAtDepthAndBodyFrame) {
+  DiscTool d;
+  OperatingPoint op;
+  op.gang_angle_deg = 15;
+  op.tilt_angle_deg = 10;
+  op.depth_m = 0.0375;
+  const Placement p = place_disc(d, op, 0.1, -0.05, 0.2, 0.01);
+  EXPECT_NEAR(p.furrow_point.z, 0.1 - 0.0375, 1e-15);
+  // Lowest point of the face circle: centre z minus R cos(tilt).
+  EXPECT_NEAR(p.pose.origin.z - d.face_radius_m * std::cos(10 * kDeg), p.furrow_point.z, 1e-12);
+  // Body axes orthonormal, body z = -n.
+  const dem::Vec3 bz = cross(p.pose.axis_x, p.pose.axis_y);
+  const dem::Vec3 n = disc_face_normal(15, 10);
+  EXPECT_NEAR(dot(bz, n), -1, 1e-12);
+  EXPECT_NEAR(dot(p.pose.axis_x, p.pose.axis_y), 0, 1e-12);
+  // Spin about body z: the lowest point moves backwards relative to the centre.
+  const dem::Vec3 r = p.furrow_point - p.pose.origin;
+  EXPECT_LT(cross(p.spin_axis, r).y, 0);
+  // Engaged chord at depth d + one diameter: 2 sqrt(2 R h - h^2) along the disc plane,
+  // projected on travel by cos(gang), within the rim sampling (0.5 deg of arc).
+  const double h = 0.0475 / std::cos(10 * kDeg), R = d.face_radius_m;
+  const double half = std::sqrt(2 * R * h - h * h) * std::cos(15 * kDeg);
+  EXPECT_NEAR(p.ahead_m, half, 0.003);
+  EXPECT_GT(p.behind_m, 0.5 * half);
+}
+
+TEST(Tools, BladeEdgeAtDepth) {
+  BladeTool b;
+  b.rake_deg = 60;
+  OperatingPoint op;
+  op.depth_m = 0.05;
+  dem::Vec3 half;
+  const Placement p = place_blade(b, op, 0.1, 0, 0.3, 0.01, half);
+  EXPECT_NEAR(p.furrow_point.z, 0.05, 1e-12);
+  // The lowest point is the rear bottom edge (alpha < 90); the front edge is t sin(alpha) ahead.
+  EXPECT_NEAR(p.ahead_m, b.thickness_m * std::sin(60 * kDeg), 1e-12);
+  EXPECT_NEAR(half.x, b.width_m / 2, 1e-15);
+  EXPECT_THROW(place_blade(b, OperatingPoint{0, 0, -1, 1}, 0.1, 0, 0, 0.01, half),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace furrow::scenarios

@@ -1,2 +1,0 @@
-// Replaced by the scenarios as they land.
-namespace furrow::scenarios {}

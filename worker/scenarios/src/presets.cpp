@@ -1,0 +1,138 @@
+// Soil presets. Study values are quoted from shared/data/microproperties.csv; every other
+// value is a choice where the study is silent, and soil_notes() says which and why.
+#include "furrow/scenarios/presets.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace furrow::scenarios {
+namespace {
+
+// Choices shared by both soils (PHYSICS.md section 12 lists them as open points).
+// Quartz grain density: with the ~0.4 porosity of a poured bed this gives ~1600 kg/m3, near
+// the sandy loam's measured dry bulk density of 1560 kg/m3.
+constexpr double kParticleDensity = 2650;
+// kappa* and kappa-bar*: study silent; Table 2 prints equal bond kn and ks, i.e. 1.
+constexpr double kStiffnessRatio = 1.0;
+constexpr double kBondRadiusMultiplier = 1.0;  // lambda-bar: PFC default
+constexpr double kMomentFactor = 1.0;          // beta-bar (pb_mcf): PFC default
+constexpr double kBondFrictionAngle = 0.0;     // phi-bar: the study gives one "strength"
+constexpr double kLocalDamping = 0.5;          // Tables 1 and 2
+constexpr double kViscousDamping = 1.0;        // Tables 1 and 2: dp_nratio
+constexpr int kDashpotMode = 0;                // PFC default (study silent)
+
+dem::LinearContactParams linear(double modulus, double friction) {
+  dem::LinearContactParams p;
+  p.effective_modulus_pa = modulus;
+  p.stiffness_ratio = kStiffnessRatio;
+  p.friction = friction;
+  p.normal_damping_ratio = kViscousDamping;
+  p.shear_damping_ratio = 0.0;  // dp_sratio: PFC default 0; the study names one ratio
+  p.dashpot_mode = kDashpotMode;
+  return p;
+}
+
+dem::ParallelBondParams bond(double modulus, double strength) {
+  dem::ParallelBondParams b;
+  b.effective_modulus_pa = modulus;
+  b.stiffness_ratio = kStiffnessRatio;
+  b.radius_multiplier = kBondRadiusMultiplier;
+  b.tensile_strength_pa = strength;
+  b.cohesion_pa = strength;
+  b.friction_angle_deg = kBondFrictionAngle;
+  b.moment_factor = kMomentFactor;
+  return b;
+}
+
+void check_diameter(double d) {
+  if (!(d >= 1e-3 && d <= 0.05)) {
+    throw std::invalid_argument("particle_diameter_m must be in [0.001, 0.05] m, got " +
+                                std::to_string(d));
+  }
+}
+
+}  // namespace
+
+Soil sandy_loam(double particle_diameter_m) {
+  check_diameter(particle_diameter_m);
+  Soil s;
+  s.name = "sandy_loam";
+  s.particle_diameter_m = particle_diameter_m;
+  s.particle_density_kg_m3 = kParticleDensity;
+  s.model.ball_ball = linear(2.5e5, 0.5);  // Table 1: E = 2.5e5 Pa, mu = 0.5
+  s.model.bond = bond(2.5e7, 2e4);         // Table 1: E-bar = 2.5e7 Pa, strength 2e4 Pa
+  s.model.ball_wall = linear(2.5e5, 0.5);  // choice: walls take the particle E* and mu
+  s.model.local_damping = kLocalDamping;
+  return s;
+}
+
+Soil clay(double particle_diameter_m, double effective_modulus_pa) {
+  check_diameter(particle_diameter_m);
+  if (!(effective_modulus_pa > 0 && effective_modulus_pa <= 1e10)) {
+    throw std::invalid_argument("effective_modulus_pa must be in (0, 1e10] Pa, got " +
+                                std::to_string(effective_modulus_pa));
+  }
+  Soil s;
+  s.name = "clay";
+  s.particle_diameter_m = particle_diameter_m;
+  s.particle_density_kg_m3 = kParticleDensity;
+  s.model.ball_ball = linear(effective_modulus_pa, 0.5);  // Table 2 mu, calibrated E*
+  // Table 2 prints bond kn = ks = 2.5e9 "Pa": read as Pa/m at 5 mm spheres (L = 2R = 5 mm),
+  // E-bar* = kn-bar L = 1.25e7 Pa, kept as a modulus so other particle sizes get the same soil.
+  // Strength: Table 2 gives none. Choice: Table 1's 2e4 Pa; the field vane torque 2.14 N m
+  // over the 33 x 50 mm vane (T = pi D^2 (H/2 + D/12) tau) means tau = 22.5 kPa, same order.
+  s.model.bond = bond(2.5e9 * 0.005, 2e4);
+  // Table 2's "normal stiffness 1e4" next to E* = 5.692e7 (kn = 2.2e5 N/m ball-ball): read as
+  // the linear particle-WALL contact (the study says walls use the linear model). At 5 mm
+  // (ball-wall kn = pi R E*) that is E*_wall = 1e4 / (pi 0.0025) = 1.27e6 Pa.
+  s.model.ball_wall = linear(1e4 / (std::numbers::pi * 0.0025), 0.5);
+  s.model.local_damping = kLocalDamping;
+  return s;
+}
+
+std::vector<std::string> soil_preset_names() { return {"sandy_loam", "clay"}; }
+
+Soil soil_preset(const std::string& name, double particle_diameter_m) {
+  if (name == "sandy_loam") return sandy_loam(particle_diameter_m);
+  if (name == "clay") return clay(particle_diameter_m);
+  throw std::invalid_argument("soil preset '" + name + "' unknown; valid names: sandy_loam, clay");
+}
+
+std::string soil_notes(const Soil& s) {
+  std::ostringstream o;
+  o.precision(6);
+  const auto& m = s.model;
+  o << "soil: " << s.name << "\n";
+  o << "particle diameter: " << s.particle_diameter_m << " m (study: 5 mm)\n";
+  o << "particle density: " << s.particle_density_kg_m3
+    << " kg/m3 (choice, study silent: quartz grain density)\n";
+  o << "size spread: " << s.size_spread << " (study: monodisperse)\n";
+  o << "ball-ball E*: " << m.ball_ball.effective_modulus_pa << " Pa, kratio "
+    << m.ball_ball.stiffness_ratio << " (kratio: choice, study silent), mu " << m.ball_ball.friction
+    << "\n";
+  o << "dashpots: dp_nratio " << m.ball_ball.normal_damping_ratio << ", dp_sratio "
+    << m.ball_ball.shear_damping_ratio << ", dp_mode " << m.ball_ball.dashpot_mode
+    << " (sratio and mode: PFC defaults, study silent)\n";
+  o << "local damping alpha: " << m.local_damping << "\n";
+  o << "bond E-bar*: " << m.bond.effective_modulus_pa << " Pa, kratio-bar "
+    << m.bond.stiffness_ratio << ", pb_rmul " << m.bond.radius_multiplier << ", pb_mcf "
+    << m.bond.moment_factor << ", pb_ten " << m.bond.tensile_strength_pa << " Pa, pb_coh "
+    << m.bond.cohesion_pa << " Pa, pb_fa " << m.bond.friction_angle_deg
+    << " deg (rmul, mcf, fa: PFC defaults, study silent)\n";
+  o << "ball-wall E*: " << m.ball_wall.effective_modulus_pa << " Pa, mu " << m.ball_wall.friction
+    << " (choice, study silent)\n";
+  if (s.name == "clay") {
+    o << "clay: Table 2 kn = 1e4 read as the linear ball-wall stiffness at 5 mm (E*_wall = "
+         "1.27e6 Pa); bond stiffness 2.5e9 read as Pa/m (E-bar* = 1.25e7 Pa); bond strength "
+         "2e4 Pa borrowed from Table 1 (Table 2 gives none)\n";
+  }
+  if (s.name == "sandy_loam") {
+    o << "sandy_loam: Table 1 'bond normal and shear strength 2e4 Pa' read as pb_ten = pb_coh, "
+         "pb_fa 0\n";
+  }
+  return o.str();
+}
+
+}  // namespace furrow::scenarios

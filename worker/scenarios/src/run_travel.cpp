@@ -1,0 +1,296 @@
+// Travelling tools (disc, blade, hoe, user mesh): the tool enters the bin through its start
+// wall at y = 0, moves along +y at constant speed until its engaged front is one particle
+// diameter from the far wall, and the forces are averaged over the steady window defined by
+// the tool's position (docs/scenarios.md, "Steady window").
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "furrow/dem/mesh_io.h"
+#include "furrow/scenarios/bed.h"
+#include "furrow/scenarios/hoe.h"
+#include "furrow/scenarios/measure.h"
+#include "furrow/scenarios/run_common.h"
+#include "furrow/scenarios/stats.h"
+#include "furrow/scenarios/tools.h"
+
+namespace furrow::scenarios {
+namespace {
+
+using dem::Vec3;
+constexpr int kFlushEvery = 50;         // history samples per sink call
+constexpr int kHeightEvery = 5;         // history samples between throw-height scans
+constexpr double kHeightWindowM = 0.1;  // throw-height box: this far ahead of the tool front
+constexpr int kStatBlocks = 10;
+
+struct ToolSetup {
+  Placement place;
+  std::unique_ptr<dem::Wall> wall;
+  double station_spacing_m = 0.05;
+  std::string name;
+};
+
+ToolSetup setup_tool(const ScenarioSpec& spec, double zs, double dp, std::ostringstream& notes) {
+  ToolSetup t;
+  const Tool& tool = spec.tool;
+  switch (tool.kind) {
+    case ToolKind::kDisc: {
+      t.place = place_disc(tool.disc, spec.point, zs, -tool.disc.lateral_offset_m, 0.0, dp);
+      t.wall =
+          dem::make_disc(tool.disc.face_radius_m, tool.disc.back_radius_m, tool.disc.thickness_m);
+      t.station_spacing_m = 0.05;  // the study: sections every 50 mm
+      t.name = "disc";
+      notes << "disc: flat cutting face normal n = (cos g cos t, sin g cos t, -sin t), throw side "
+               "+x, furrow line x = "
+            << -tool.disc.lateral_offset_m << " m (off the bin centre line)\n";
+      break;
+    }
+    case ToolKind::kBlade: {
+      Vec3 half;
+      t.place = place_blade(tool.blade, spec.point, zs, 0.0, 0.0, dp, half);
+      t.wall = dem::make_block(half);
+      t.station_spacing_m = 0.025;
+      t.name = "blade";
+      break;
+    }
+    case ToolKind::kHoe: {
+      OpenerGeometry g = build_opener(tool.hoe);
+      for (const auto& a : g.assumptions) notes << "hoe: " << a << "\n";
+      t.wall = dem::make_mesh(g.triangles);
+      t.station_spacing_m = 0.025;  // the study: slices every 25 mm
+      t.name = "hoe";
+      // Body origin at the tip: place the tip at depth on the centre line.
+      t.place.pose.origin = {0, 0, zs - spec.point.depth_m};
+      t.place.spin_axis = {0, 0, 1};
+      t.place.furrow_point = t.place.pose.origin;
+      double lo = 0, hi = 0, xl = 0, xh = 0;
+      for (const auto& tri : g.triangles)
+        for (const Vec3& v : {tri.a, tri.b, tri.c}) {
+          if (v.z + t.place.pose.origin.z > zs + dp) continue;
+          lo = std::min(lo, v.y);
+          hi = std::max(hi, v.y);
+          xl = std::min(xl, v.x);
+          xh = std::max(xh, v.x);
+        }
+      t.place.behind_m = -lo;
+      t.place.ahead_m = hi;
+      t.place.x_lo_m = xl;
+      t.place.x_hi_m = xh;
+      break;
+    }
+    case ToolKind::kMesh: {
+      std::vector<dem::Triangle> tris =
+          dem::parse_stl(tool.mesh.stl, tool.mesh.unit_m, tool.mesh.name);
+      t.wall = dem::make_mesh(tris);
+      t.station_spacing_m = 0.025;
+      t.name = "mesh";
+      // The lowest vertex is the tip; it goes to depth on the centre line.
+      Vec3 tip{0, 0, INFINITY};
+      for (const auto& tri : tris)
+        for (const Vec3& v : {tri.a, tri.b, tri.c})
+          if (v.z < tip.z) tip = v;
+      t.place.pose.origin = Vec3{0, 0, zs - spec.point.depth_m} - tip;
+      t.place.spin_axis = {0, 0, 1};
+      t.place.furrow_point = {0, 0, zs - spec.point.depth_m};
+      double lo = 0, hi = 0, xl = 0, xh = 0;
+      for (const auto& tri : tris)
+        for (const Vec3& v0 : {tri.a, tri.b, tri.c}) {
+          const Vec3 v = v0 + t.place.pose.origin;
+          if (v.z > zs + dp) continue;
+          lo = std::min(lo, v.y);
+          hi = std::max(hi, v.y);
+          xl = std::min(xl, v.x);
+          xh = std::max(xh, v.x);
+        }
+      t.place.behind_m = -lo;
+      t.place.ahead_m = hi;
+      t.place.x_lo_m = xl;
+      t.place.x_hi_m = xh;
+      break;
+    }
+    case ToolKind::kVane:
+      throw std::logic_error("vane is not a travelling tool");
+  }
+  return t;
+}
+
+}  // namespace
+
+ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const RunOptions& options) {
+  ScenarioResult res;
+  std::ostringstream notes;
+  begin_result(spec, res, notes);
+  if (!(spec.point.speed_m_s > 0 && spec.point.speed_m_s <= 20))
+    throw std::invalid_argument("point.speed_m_s must be in (0, 20] m/s");
+  if (!(spec.history_every >= 1)) throw std::invalid_argument("history_every must be >= 1");
+
+  const Bed& bed = spec.bed;
+  const BedState st = prepare_bed_for(spec, sink, options, res);
+  const double zs = st.surface_z_m, dp = bed.soil.particle_diameter_m, L = bed.bin_length_m;
+  if (spec.point.depth_m >= zs)
+    throw std::invalid_argument("point.depth_m must be < bed.bed_depth_m");
+
+  dem::Simulation sim(run_params(spec));
+  load_bed(sim, bed, st, spec.effects.strength_depth_gradient_per_m);
+  res.bonds_installed = static_cast<std::int64_t>(sim.bonds().installed);
+  res.particles = static_cast<std::int64_t>(sim.size());
+
+  ToolSetup tool = setup_tool(spec, zs, dp, notes);
+  Placement& pl = tool.place;
+  // Start: engaged front one particle diameter before the start wall (outside the soil).
+  const double shift = -pl.ahead_m - dp - pl.furrow_point.y;
+  pl.pose.origin.y += shift;
+  pl.furrow_point.y += shift;
+  const double y_start = pl.furrow_point.y;
+  const double y_end = L - dp - pl.ahead_m;  // engaged front one diameter before the far wall
+  const double half_w = bed.bin_width_m / 2;
+  if (pl.x_lo_m < -half_w + dp || pl.x_hi_m > half_w - dp) {
+    std::ostringstream e;
+    e << "tool: engaged part spans x = [" << pl.x_lo_m << ", " << pl.x_hi_m
+      << "] m, outside the bin (|x| < " << half_w - dp << " m); change bed.bin_width_m or the "
+      << "lateral offset";
+    throw std::invalid_argument(e.str());
+  }
+  // Steady window of the reference point (the tool's lowest point).
+  double w0 = std::max(L / 3, pl.behind_m + 2 * dp),
+         w1 = std::min(2 * L / 3, L - pl.ahead_m - 2 * dp);
+  if (w1 <= w0) {
+    w0 = pl.behind_m + 2 * dp;
+    w1 = L - pl.ahead_m - 2 * dp;
+  }
+  if (w1 <= w0) {
+    std::ostringstream e;
+    e << "bed.bin_length_m = " << L << " m too short for this tool: the engaged part spans "
+      << pl.behind_m + pl.ahead_m << " m along travel";
+    throw std::invalid_argument(e.str());
+  }
+  res.metrics.push_back({"window_start_y_m", w0});
+  res.metrics.push_back({"window_end_y_m", w1});
+
+  dem::LinearContactParams mat = tool_material(spec);
+  dem::WallMotion motion;
+  motion.velocity = {0, spec.point.speed_m_s, 0};
+  motion.spin_axis = pl.spin_axis;
+  if (spec.tool.kind == ToolKind::kDisc) {
+    const DiscTool& d = spec.tool.disc;
+    motion.spin_rate =
+        d.imposed_spin_rad_s > 0 ? d.imposed_spin_rad_s : spec.point.speed_m_s / d.face_radius_m;
+    motion.free_spin = d.free_rolling || spec.effects.free_rolling_disc;
+    motion.moment_of_inertia = d.inertia_kg_m2;
+    motion.bearing_torque = std::max(d.bearing_torque_nm, spec.effects.bearing_torque_nm);
+    notes << "disc spin: "
+          << (motion.free_spin ? "free rolling on a bearing, initial " : "imposed ")
+          << motion.spin_rate << " rad/s about -n (lowest point moves backwards)";
+    if (motion.free_spin)
+      notes << ", bearing torque " << motion.bearing_torque << " N m, inertia "
+            << motion.moment_of_inertia << " kg m2";
+    notes << "\n";
+  }
+  const std::size_t wall = sim.add_wall(std::move(tool.wall), pl.pose, motion, mat);
+  const Vec3 origin0 = sim.wall_origin(wall);
+
+  const Snapshot before = snapshot(sim);
+  ThrowHeightTracker height(before, zs, spec.disturbed_threshold_m);
+  std::vector<HistorySample> pending;
+  std::vector<double> draft, vert, lat, torque;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double travel_total = y_end - y_start;
+  int sample_count = 0;
+  while (true) {
+    const double y_ref = y_start + (sim.wall_origin(wall).y - origin0.y);
+    if (y_ref >= y_end) break;
+    sim.step(static_cast<std::size_t>(spec.history_every));
+    if (sink.cancelled()) throw Cancelled{};
+    const dem::WallLoad load = sim.wall_load(wall, sim.wall_origin(wall));
+    HistorySample h;
+    h.step = static_cast<std::int64_t>(sim.stats().steps);
+    h.time_s = sim.time();
+    h.travel_m = sim.wall_origin(wall).y - origin0.y;
+    h.draft_n = -load.force.y;
+    h.vertical_n = load.force.z;
+    h.lateral_n = -load.force.x;
+    h.torque_nm = load.axial_torque;
+    h.spin_rad_s = load.spin_rate;
+    pending.push_back(h);
+    const double y_now = y_start + h.travel_m;
+    if (y_now >= w0 && y_now <= w1) {
+      draft.push_back(h.draft_n);
+      vert.push_back(h.vertical_n);
+      lat.push_back(h.lateral_n);
+      torque.push_back(h.torque_nm);
+      if (sample_count % kHeightEvery == 0) {
+        height.update(sim, y_now - dp, y_now + pl.ahead_m + kHeightWindowM, pl.x_lo_m - 2 * dp,
+                      pl.x_hi_m + 2 * dp);
+      }
+    }
+    ++sample_count;
+    if (static_cast<int>(pending.size()) >= kFlushEvery) {
+      sink.samples(pending);
+      pending.clear();
+      sink.progress(0.1 + 0.85 * std::clamp(h.travel_m / travel_total, 0.0, 1.0));
+    }
+  }
+  if (!pending.empty()) sink.samples(pending);
+  res.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.steps = static_cast<std::int64_t>(sim.stats().steps);
+  res.timestep_s = sim.timestep();
+  res.draft_n = block_stat(draft, kStatBlocks);
+  res.vertical_n = block_stat(vert, kStatBlocks);
+  res.lateral_n = block_stat(lat, kStatBlocks);
+  res.torque_nm = block_stat(torque, kStatBlocks);
+  const dem::BondCounts bc = sim.bonds();
+  res.bonds_broken_tension = static_cast<std::int64_t>(bc.broken_tension);
+  res.bonds_broken_shear = static_cast<std::int64_t>(bc.broken_shear);
+  res.throw_height_m = height.max_height();
+
+  // Disturbance measurements at stations the whole tool has passed.
+  const Snapshot after = snapshot(sim);
+  const std::vector<bool> moved = disturbed(before, after, spec.disturbed_threshold_m);
+  const double y_passed = y_end - pl.behind_m - dp;
+  ThrowSettings ts;
+  ts.furrow_x_m = pl.furrow_point.x;
+  ts.slice_thickness_m = std::max(0.01, dp);
+  ts.particle_diameter_m = dp;
+  for (double y = L / 3; y <= std::min(2 * L / 3, y_passed) + 1e-9; y += tool.station_spacing_m)
+    ts.stations_y_m.push_back(y);
+  if (ts.stations_y_m.empty() && y_passed > dp)
+    ts.stations_y_m.push_back(std::min(L / 3, y_passed));
+  if (!ts.stations_y_m.empty()) {
+    const ThrowResult tr = lateral_throw(after, moved, ts, EdgeRule{});
+    res.throw_left_m = tr.left_m_mean;
+    res.throw_right_m = tr.right_m_mean;
+    res.throw_total_m = tr.total_m_mean;
+    res.throw_station_y_m = tr.station_y_m;
+    res.throw_station_left_m = tr.left_m;
+    res.throw_station_right_m = tr.right_m;
+    // Sensitivity of the throw to the bulk-edge rule.
+    for (const EdgeRule& r : {EdgeRule{2, 2.5, 0}, EdgeRule{4, 2.5, 0}, EdgeRule{3, 2.0, 0},
+                              EdgeRule{3, 3.0, 0}, EdgeRule{3, 2.5, 95}, EdgeRule{3, 2.5, 98}}) {
+      const ThrowResult s = lateral_throw(after, moved, ts, r);
+      res.metrics.push_back({"throw_total_m_" + r.label(), s.total_m_mean});
+      res.metrics.push_back({"throw_right_m_" + r.label(), s.right_m_mean});
+    }
+    const double ylo = ts.stations_y_m.front() - ts.slice_thickness_m / 2;
+    const double yhi = ts.stations_y_m.back() + ts.slice_thickness_m / 2;
+    res.disturbed_area_m2 = disturbed_area(before, moved, ylo, yhi, st.solid_fraction);
+    const Profile prof =
+        surface_change(before, after, -half_w, half_w, ylo, std::max(yhi, ylo + dp), dp);
+    res.profile_x_m = prof.x_m;
+    res.profile_z_m = prof.dz_m;
+  }
+  std::size_t n_moved = 0;
+  for (bool m : moved) n_moved += m ? 1 : 0;
+  res.metrics.push_back({"disturbed_particles", static_cast<double>(n_moved)});
+  res.metrics.push_back({"furrow_x_m", pl.furrow_point.x});
+  notes << "steady window: reference (lowest tool point) y in [" << w0 << ", " << w1
+        << "] m; throw stations: " << ts.stations_y_m.size() << " every " << tool.station_spacing_m
+        << " m, slices " << ts.slice_thickness_m << " m thick; edge rule " << EdgeRule{}.label()
+        << "\n";
+  res.notes += notes.str();
+  sink.progress(1.0);
+  return res;
+}
+
+}  // namespace furrow::scenarios

@@ -1,0 +1,160 @@
+// Vane shear test (geometry.md): four vanes 16.5 x 50 x 2 mm as two crossed blocks centred on
+// the can axis, inserted at insertion_speed until their tops are flush with the surface, then
+// rotated at rotation_rpm through rotation_deg. Torque = -sum of the axial torques of the soil
+// on the vanes about the axis (PHYSICS.md section 8: exact sum of r x F), so a resisting
+// torque is positive.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "furrow/scenarios/run_common.h"
+#include "furrow/scenarios/stats.h"
+
+namespace furrow::scenarios {
+namespace {
+constexpr int kFlushEvery = 50;
+constexpr double kResidualFraction = 0.2;  // residual torque: mean over the last 20% of rotation
+}  // namespace
+
+ScenarioResult run_vane(const ScenarioSpec& spec, ProgressSink& sink, const RunOptions& options) {
+  ScenarioResult res;
+  std::ostringstream notes;
+  begin_result(spec, res, notes);
+  const VaneTool& v = spec.tool.vane;
+  if (v.blades != 4 && v.blades != 2)
+    throw std::invalid_argument(
+        "tool.vane.blades must be 2 or 4 (crossed blocks through the axis)");
+  if (!(v.blade_width_m > 0 && v.blade_height_m > 0 && v.blade_thickness_m > 0))
+    throw std::invalid_argument("tool.vane: blade sizes must be > 0 m");
+  if (!(v.insertion_speed_m_s > 0 && v.insertion_speed_m_s <= 10))
+    throw std::invalid_argument("tool.vane.insertion_speed_m_s must be in (0, 10] m/s");
+  if (!(v.rotation_rpm > 0 && v.rotation_rpm <= 600))
+    throw std::invalid_argument("tool.vane.rotation_rpm must be in (0, 600] rpm");
+  if (!(v.rotation_deg > 0 && v.rotation_deg <= 360))
+    throw std::invalid_argument("tool.vane.rotation_deg must be in (0, 360] deg");
+  if (!spec.bed.cylinder) throw std::invalid_argument("bed.cylinder must be true for the vane");
+  if (v.blade_width_m >= spec.bed.bin_width_m / 2)
+    throw std::invalid_argument("tool.vane.blade_width_m must be < the can radius");
+
+  const BedState st = prepare_bed_for(spec, sink, options, res);
+  const double zs = st.surface_z_m, dp = spec.bed.soil.particle_diameter_m;
+  if (v.blade_height_m >= zs)
+    throw std::invalid_argument("tool.vane.blade_height_m must be < bed depth");
+  dem::Simulation sim(run_params(spec));
+  load_bed(sim, spec.bed, st, spec.effects.strength_depth_gradient_per_m);
+  res.bonds_installed = static_cast<std::int64_t>(sim.bonds().installed);
+  res.particles = static_cast<std::int64_t>(sim.size());
+
+  // Start with the vane bottoms one particle diameter above the highest particle top.
+  double top = 0;
+  for (std::size_t i = 0; i < sim.size(); ++i)
+    top = std::max(top, sim.position(i).z + sim.radius(i));
+  const double z_start = top + dp + v.blade_height_m / 2;
+  const double z_flush = zs - v.blade_height_m / 2;  // tops flush with the original surface
+  const dem::Vec3 half{v.blade_width_m, v.blade_thickness_m / 2, v.blade_height_m / 2};
+  const dem::LinearContactParams mat = tool_material(spec);
+  std::vector<std::size_t> walls;
+  dem::WallMotion insert;
+  insert.velocity = {0, 0, -v.insertion_speed_m_s};
+  for (int k = 0; k < v.blades / 2; ++k) {
+    const double a = k * std::numbers::pi / 2;
+    dem::WallPose pose;
+    pose.origin = {0, 0, z_start};
+    pose.axis_x = {std::cos(a), std::sin(a), 0};
+    pose.axis_y = {-std::sin(a), std::cos(a), 0};
+    walls.push_back(sim.add_wall(dem::make_block(half), pose, insert, mat));
+  }
+  auto total = [&](dem::WallLoad& sum) {
+    sum = dem::WallLoad{};
+    for (std::size_t w : walls) {
+      const dem::WallLoad l = sim.wall_load(w, sim.wall_origin(w));
+      sum.force += l.force;
+      sum.axial_torque += l.axial_torque;
+      sum.spin_rate = l.spin_rate;
+      sum.contacts += l.contacts;
+    }
+  };
+  std::vector<HistorySample> pending;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double omega = v.rotation_rpm * 2 * std::numbers::pi / 60;
+  const double angle_total = v.rotation_deg * std::numbers::pi / 180;
+  const double insert_len = z_start - z_flush;
+  auto sample = [&](double progress_fraction, double angle) {
+    dem::WallLoad load;
+    total(load);
+    HistorySample h;
+    h.step = static_cast<std::int64_t>(sim.stats().steps);
+    h.time_s = sim.time();
+    h.travel_m = angle;  // vane: rotation angle in rad (insertion: 0)
+    h.vertical_n = load.force.z;
+    h.torque_nm = -load.axial_torque;
+    h.spin_rad_s = load.spin_rate;
+    pending.push_back(h);
+    if (static_cast<int>(pending.size()) >= kFlushEvery) {
+      sink.samples(pending);
+      pending.clear();
+      sink.progress(0.1 + 0.85 * progress_fraction);
+    }
+    return h;
+  };
+  // Insertion.
+  while (sim.wall_origin(walls[0]).z > z_flush) {
+    const double remaining = sim.wall_origin(walls[0]).z - z_flush;
+    const auto n = static_cast<std::size_t>(spec.history_every);
+    // Do not overshoot by more than one step: finish with single steps.
+    sim.step(remaining > v.insertion_speed_m_s * sim.timestep() * static_cast<double>(n) ? n : 1);
+    if (sink.cancelled()) throw Cancelled{};
+    sample(0.3 * (1 - remaining / insert_len), 0);
+  }
+  // Rotation about +z through the axis (each block's origin is on the axis).
+  dem::WallMotion rot;
+  rot.spin_axis = {0, 0, 1};
+  rot.spin_rate = omega;
+  for (std::size_t w : walls) sim.set_wall_motion(w, rot);
+  const double t_rot0 = sim.time();
+  std::vector<double> torque, angle;
+  while (omega * (sim.time() - t_rot0) < angle_total) {
+    sim.step(static_cast<std::size_t>(spec.history_every));
+    if (sink.cancelled()) throw Cancelled{};
+    const double a = omega * (sim.time() - t_rot0);
+    const HistorySample h = sample(0.3 + 0.7 * a / angle_total, a);
+    torque.push_back(h.torque_nm);
+    angle.push_back(a);
+  }
+  if (!pending.empty()) sink.samples(pending);
+  res.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.steps = static_cast<std::int64_t>(sim.stats().steps);
+  res.timestep_s = sim.timestep();
+  if (!torque.empty()) {
+    res.peak_torque_nm = *std::max_element(torque.begin(), torque.end());
+    const auto first =
+        static_cast<std::size_t>(static_cast<double>(torque.size()) * (1 - kResidualFraction));
+    double s = 0;
+    for (std::size_t i = first; i < torque.size(); ++i) s += torque[i];
+    res.residual_torque_nm = s / static_cast<double>(torque.size() - first);
+    res.torque_nm = block_stat(torque, 10);
+  }
+  const dem::BondCounts bc = sim.bonds();
+  res.bonds_broken_tension = static_cast<std::int64_t>(bc.broken_tension);
+  res.bonds_broken_shear = static_cast<std::int64_t>(bc.broken_shear);
+  // Shear strength from the torque for a cylinder of diameter D, height H, side plus the bottom
+  // end (top flush): T = pi D^2 (H/2 + D/12) tau (PHYSICS.md section 8).
+  const double D = 2 * v.blade_width_m, H = v.blade_height_m;
+  const double k = std::numbers::pi * D * D * (H / 2 + D / 12);
+  if (res.peak_torque_nm)
+    res.metrics.push_back({"peak_shear_strength_pa", *res.peak_torque_nm / k});
+  notes << "vane: " << v.blades << " blades as " << v.blades / 2 << " crossed blocks "
+        << 2 * v.blade_width_m << " x " << v.blade_thickness_m << " x " << v.blade_height_m
+        << " m; insertion " << v.insertion_speed_m_s << " m/s to flush; rotation " << v.rotation_rpm
+        << " rpm through " << v.rotation_deg
+        << " deg; torque = -sum axial torque about +z; residual = mean of the last "
+        << kResidualFraction * 100 << "% of the rotation; torque Stat over the whole rotation\n";
+  res.notes += notes.str();
+  sink.progress(1.0);
+  return res;
+}
+
+}  // namespace furrow::scenarios

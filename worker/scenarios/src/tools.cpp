@@ -1,0 +1,110 @@
+#include "furrow/scenarios/tools.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace furrow::scenarios {
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+using dem::Vec3;
+
+void engaged_extents(Placement& p, const std::vector<Vec3>& pts, double z_limit) {
+  p.behind_m = 0;
+  p.ahead_m = 0;
+  p.x_lo_m = p.furrow_point.x;
+  p.x_hi_m = p.furrow_point.x;
+  for (const Vec3& q : pts) {
+    if (q.z > z_limit) continue;
+    p.ahead_m = std::max(p.ahead_m, q.y - p.furrow_point.y);
+    p.behind_m = std::max(p.behind_m, p.furrow_point.y - q.y);
+    p.x_lo_m = std::min(p.x_lo_m, q.x);
+    p.x_hi_m = std::max(p.x_hi_m, q.x);
+  }
+}
+}  // namespace
+
+Vec3 disc_face_normal(double gang_deg, double tilt_deg) {
+  const double g = gang_deg * kDeg, t = tilt_deg * kDeg;
+  return {std::cos(g) * std::cos(t), std::sin(g) * std::cos(t), -std::sin(t)};
+}
+
+Placement place_disc(const DiscTool& disc, const OperatingPoint& op, double zs, double x_f,
+                     double y_f, double dp) {
+  if (!(op.gang_angle_deg >= -45 && op.gang_angle_deg <= 45))
+    throw std::invalid_argument("point.gang_angle_deg must be in [-45, 45] deg");
+  if (!(op.tilt_angle_deg >= -30 && op.tilt_angle_deg <= 30))
+    throw std::invalid_argument("point.tilt_angle_deg must be in [-30, 30] deg");
+  if (!(disc.face_radius_m > 0 && disc.back_radius_m > 0 &&
+        disc.back_radius_m <= disc.face_radius_m && disc.thickness_m > 0))
+    throw std::invalid_argument(
+        "tool.disc: need face_radius_m >= back_radius_m > 0 and thickness_m > 0");
+  if (!(op.depth_m > 0 && op.depth_m < disc.face_radius_m))
+    throw std::invalid_argument("point.depth_m must be in (0, face_radius_m)");
+  const Vec3 n = disc_face_normal(op.gang_angle_deg, op.tilt_angle_deg);
+  const double g = op.gang_angle_deg * kDeg, t = op.tilt_angle_deg * kDeg;
+  const Vec3 fwd{-std::sin(g), std::cos(g), 0};                    // horizontal diameter, forward
+  const Vec3 down = normalized(Vec3{0, 0, -1} - n * std::sin(t));  // projection of -z on the plane
+  const Vec3 bz = -n;
+  Placement p;
+  p.pose.axis_x = fwd;
+  p.pose.axis_y = cross(bz, fwd);
+  p.spin_axis = bz;
+  // Lowest rim point of the cutting face at depth, at (x_f, y_f).
+  const double R = disc.face_radius_m;
+  p.furrow_point = {x_f, y_f, zs - op.depth_m};
+  p.pose.origin = p.furrow_point - down * R;
+  // Sample both rims to find the engaged part (soil heaps up to ~one particle above z_s).
+  std::vector<Vec3> pts;
+  const Vec3 ex = fwd, ey = cross(bz, fwd);
+  for (int k = 0; k < 720; ++k) {
+    const double a = 2 * std::numbers::pi * k / 720;
+    const Vec3 radial = ex * std::cos(a) + ey * std::sin(a);
+    pts.push_back(p.pose.origin + radial * R);
+    pts.push_back(p.pose.origin + bz * disc.thickness_m + radial * disc.back_radius_m);
+  }
+  engaged_extents(p, pts, zs + dp);
+  return p;
+}
+
+Placement place_blade(const BladeTool& blade, const OperatingPoint& op, double zs, double x_f,
+                      double y_front, double dp, Vec3& half) {
+  if (!(blade.rake_deg >= 10 && blade.rake_deg <= 170))
+    throw std::invalid_argument("tool.blade.rake_deg must be in [10, 170] deg");
+  if (!(blade.width_m > 0 && blade.thickness_m > 0))
+    throw std::invalid_argument("tool.blade: width_m and thickness_m must be > 0");
+  if (!(op.depth_m > 0)) throw std::invalid_argument("point.depth_m must be > 0");
+  const double a = blade.rake_deg * kDeg;
+  const Vec3 bz{0, -std::cos(a), std::sin(a)};  // up the blade (leans back for alpha < 90)
+  const Vec3 by{0, std::sin(a), std::cos(a)};   // front face normal: forward and up
+  const double length = (2 * op.depth_m + 0.05) / std::sin(a);
+  half = {blade.width_m / 2, blade.thickness_m / 2, length / 2};
+  Placement p;
+  p.pose.axis_x = {1, 0, 0};
+  p.pose.axis_y = by;
+  p.spin_axis = {1, 0, 0};
+  // Bottom front edge (body (.., +t/2, -L/2)) at depth and at y_front.
+  const Vec3 edge_body_offset = by * half.y - bz * half.z;
+  const Vec3 edge{x_f, y_front, zs - op.depth_m};
+  p.pose.origin = edge - edge_body_offset;
+  // Lowest point: the bottom face's lower edge (front edge for alpha <= 90).
+  const Vec3 rear_edge = p.pose.origin - by * half.y - bz * half.z;
+  p.furrow_point = edge.z <= rear_edge.z ? edge : rear_edge;
+  p.furrow_point.x = x_f;
+  // The lowest edge (the rear one for alpha < 90) goes to depth.
+  const double lift = (zs - op.depth_m) - p.furrow_point.z;
+  p.pose.origin.z += lift;
+  p.furrow_point.z += lift;
+  std::vector<Vec3> pts;
+  for (int i = 0; i <= 200; ++i) {
+    const double s = -half.z + 2 * half.z * i / 200.0;
+    for (double sy : {-half.y, half.y})
+      for (double sx : {-half.x, half.x})
+        pts.push_back(p.pose.origin + Vec3{sx, 0, 0} + by * sy + bz * s);
+  }
+  engaged_extents(p, pts, zs + dp);
+  return p;
+}
+
+}  // namespace furrow::scenarios
