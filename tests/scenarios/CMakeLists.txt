@@ -3,3 +3,8 @@ furrow_test(NAME scenarios_unit_test LABEL unit
   SOURCES analytic_test.cpp stats_test.cpp presets_test.cpp hoe_test.cpp measure_test.cpp
           tools_test.cpp
   LIBS furrow_scenarios)
+
+furrow_test(NAME scenarios_bed_test LABEL physics SOURCES bed_test.cpp LIBS furrow_scenarios TIMEOUT 300)
+furrow_test(NAME scenarios_disc_test LABEL physics SOURCES disc_test.cpp LIBS furrow_scenarios THREADS 2 TIMEOUT 900)
+furrow_test(NAME scenarios_blade_test LABEL physics SOURCES blade_test.cpp LIBS furrow_scenarios THREADS 2 TIMEOUT 900)
+furrow_test(NAME scenarios_vane_test LABEL physics SOURCES vane_test.cpp LIBS furrow_scenarios THREADS 2 TIMEOUT 900)

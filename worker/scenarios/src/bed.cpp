@@ -2,6 +2,8 @@
 // trimmed, relaxed, cached by content hash (docs/scenarios.md, "Soil beds").
 #include "furrow/scenarios/bed.h"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -10,6 +12,8 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
+#include <unordered_map>
 
 #include "furrow/dem/version.h"
 
@@ -17,11 +21,11 @@ namespace furrow::scenarios {
 namespace {
 
 // Bump when the preparation algorithm changes (old cache files then stop matching).
-constexpr int kBedAlgorithmVersion = 1;
+constexpr int kBedAlgorithmVersion = 2;
 constexpr double kStudyParticles = 228978;
 constexpr double kStudyDiameter = 0.005;
 constexpr int kBatches = 3;                // the study poured 3 batches
-constexpr double kLatticeGap = 0.06;       // lattice spacing = d_max (1 + gap)
+constexpr double kPourFraction = 0.30;     // solid fraction of a freshly inserted batch
 constexpr double kFillFactor = 1.15;       // settled height / trim height to aim for
 constexpr double kSettledFraction = 0.58;  // poured random packing (for the particle count only)
 constexpr std::int64_t kMaxSettleSteps = 400000;
@@ -163,64 +167,88 @@ BedState prepare_bed(const Bed& b, const std::filesystem::path& cache_dir,
   const double r0 = b.soil.particle_diameter_m / 2;
   const double rmax = r0 * (1 + b.soil.size_spread);
   const double rho = b.soil.particle_density_kg_m3;
-  const double spacing = 2 * rmax * (1 + kLatticeGap);
-  const double jitter = 0.45 * (spacing - 2 * rmax);  // keeps lattice neighbours apart
-
-  // Lattice footprint inside the bin (one particle radius plus a gap from the walls).
-  const double half = b.bin_width_m / 2 - rmax - 0.5 * (spacing - 2 * rmax);
-  const int nx = static_cast<int>(std::floor(2 * half / spacing)) + 1;
-  const int ny = b.cylinder ? nx
-                            : static_cast<int>(std::floor(
-                                  (b.bin_length_m - 2 * rmax - (spacing - 2 * rmax)) / spacing)) +
-                                  1;
-  std::vector<std::pair<double, double>> columns;
-  for (int i = 0; i < nx; ++i) {
-    for (int j = 0; j < ny; ++j) {
-      const double x = -half + i * spacing;
-      const double y =
-          b.cylinder ? -half + j * spacing : rmax + 0.5 * (spacing - 2 * rmax) + j * spacing;
-      if (b.cylinder && std::hypot(x, y) > b.bin_width_m / 2 - rmax - jitter - 1e-9) continue;
-      columns.emplace_back(x, y);
-    }
-  }
-  if (columns.empty()) throw std::invalid_argument("bed: bin too small for the particle size");
+  // Random sequential insertion: each batch fills a band above the settled top at a solid
+  // fraction of kPourFraction (non-overlapping, from the seed), then falls and settles.
   const double area = b.cylinder ? std::numbers::pi * b.bin_width_m * b.bin_width_m / 4
                                  : b.bin_width_m * b.bin_length_m;
   const double vp =
       4.0 / 3.0 * std::numbers::pi * r0 * r0 * r0 * (1 + b.soil.size_spread * b.soil.size_spread);
   const auto target =
       static_cast<std::size_t>(kFillFactor * b.bed_depth_m * area * kSettledFraction / vp);
-  const std::size_t per_layer = columns.size();
-  const std::size_t layers = (target + per_layer - 1) / per_layer;
-  const std::size_t layers_per_batch = (layers + kBatches - 1) / kBatches;
+  const std::size_t per_batch = (target + kBatches - 1) / kBatches;
+  const double band = static_cast<double>(per_batch) * vp / (area * kPourFraction);
+  const double gap = 0.02 * rmax;  // clearance from the walls and between particles
 
   std::mt19937_64 rng(b.seed);
   dem::Simulation sim(settle_params(b));
   add_bin(sim, b);
   const double threshold = settle_threshold_per_particle_j(b);
   double top = 0;  // highest particle top so far
-  std::size_t layer = 0;
-  for (int batch = 0; batch < kBatches && layer < layers; ++batch) {
-    double z0 = top + rmax + 0.5 * (spacing - 2 * rmax);
-    double zmax = z0;
-    for (std::size_t l = 0; l < layers_per_batch && layer < layers; ++l, ++layer) {
-      const double z = z0 + static_cast<double>(l) * spacing;
-      for (const auto& [x, y] : columns) {
-        const double jx = jitter * (2 * uniform(rng) - 1), jy = jitter * (2 * uniform(rng) - 1),
-                     jz = jitter * (2 * uniform(rng) - 1);
-        const double r = r0 * (1 + b.soil.size_spread * (2 * uniform(rng) - 1));
-        sim.add_particle({x + jx, y + jy, z + jz}, r, rho);
-      }
-      zmax = z;
-    }
-    if (zmax + rmax > b.bin_height_m) {
+  for (int batch = 0; batch < kBatches; ++batch) {
+    const double z0 = top + gap, z1 = z0 + std::max(band, 2 * rmax + 2 * gap);
+    if (z1 > b.bin_height_m) {
       throw std::invalid_argument("bed: bin_height_m too low for the pour (needs " +
-                                  std::to_string(zmax + rmax) + " m)");
+                                  std::to_string(z1) + " m)");
     }
-    // Settle the batch: at least the free-fall time over its height twice over, then to the
-    // energy criterion (step cap kMaxSettleSteps).
+    // Hash grid of this batch's particles (cells of 2 rmax).
+    const double cell = 2 * rmax + gap;
+    std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
+    std::vector<dem::Vec3> placed;
+    std::vector<double> placed_r;
+    auto key = [cell](double x, double y, double z) {
+      const auto i = static_cast<std::int64_t>(std::floor(x / cell)) + 4096;
+      const auto j = static_cast<std::int64_t>(std::floor(y / cell)) + 4096;
+      const auto k = static_cast<std::int64_t>(std::floor(z / cell)) + 4096;
+      return (i * 8192 + j) * 8192 + k;
+    };
+    std::size_t misses = 0;
+    while (placed.size() < per_batch && misses < 200 * per_batch) {
+      const double r = r0 * (1 + b.soil.size_spread * (2 * uniform(rng) - 1));
+      const double m = r + gap;
+      dem::Vec3 c;
+      if (b.cylinder) {
+        const double R = b.bin_width_m / 2 - m;
+        c = {R * (2 * uniform(rng) - 1), R * (2 * uniform(rng) - 1), 0};
+        if (std::hypot(c.x, c.y) > R) {
+          ++misses;
+          continue;
+        }
+      } else {
+        c = {-b.bin_width_m / 2 + m + (b.bin_width_m - 2 * m) * uniform(rng),
+             m + (b.bin_length_m - 2 * m) * uniform(rng), 0};
+      }
+      c.z = z0 + m + (z1 - z0 - 2 * m) * uniform(rng);
+      bool ok = true;
+      const double fx = std::floor(c.x / cell), fy = std::floor(c.y / cell),
+                   fz = std::floor(c.z / cell);
+      for (int di = -1; di <= 1 && ok; ++di)
+        for (int dj = -1; dj <= 1 && ok; ++dj)
+          for (int dk = -1; dk <= 1 && ok; ++dk) {
+            auto it = grid.find(
+                key((fx + di + 0.5) * cell, (fy + dj + 0.5) * cell, (fz + dk + 0.5) * cell));
+            if (it == grid.end()) continue;
+            for (std::size_t q : it->second) {
+              const dem::Vec3 e = placed[q] - c;
+              const double s2 = r + placed_r[q] + gap;
+              if (dot(e, e) < s2 * s2) {
+                ok = false;
+                break;
+              }
+            }
+          }
+      if (!ok) {
+        ++misses;
+        continue;
+      }
+      grid[key(c.x, c.y, c.z)].push_back(placed.size());
+      placed.push_back(c);
+      placed_r.push_back(r);
+    }
+    for (std::size_t q = 0; q < placed.size(); ++q) sim.add_particle(placed[q], placed_r[q], rho);
+    // Settle the batch: at least the free-fall time over its height, then to the energy
+    // criterion (step cap kMaxSettleSteps).
     sim.step(1);
-    const double fall_s = 2 * std::sqrt(2 * std::max(zmax, spacing) / 9.81);
+    const double fall_s = std::sqrt(2 * z1 / 9.81);
     const auto min_steps = static_cast<std::int64_t>(fall_s / sim.timestep());
     bool met = false;
     st.settle_steps += settle(sim, threshold, min_steps, kMaxSettleSteps, met, cancelled);
@@ -283,7 +311,11 @@ std::size_t load_bed(dem::Simulation& sim, const Bed& b, const BedState& st,
 // File layout: 8-byte magic "FRWBED01", 16-byte hash, u64 count, doubles surface_z,
 // solid_fraction, u8 settled, i64 settle_steps, then count x (x, y, z, r) doubles.
 void write_bed_file(const std::filesystem::path& file, const BedState& st) {
-  const std::filesystem::path tmp = file.string() + ".tmp";
+  // A unique temporary name: two workers preparing the same bed at once each write their own
+  // file and the last rename wins (both hold the same bytes).
+  const std::filesystem::path tmp =
+      file.string() + ".tmp" + std::to_string(::getpid()) + "-" +
+      std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     if (!f) throw std::runtime_error("bed cache: cannot write " + tmp.string());

@@ -127,17 +127,12 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
   if (!(spec.history_every >= 1)) throw std::invalid_argument("history_every must be >= 1");
 
   const Bed& bed = spec.bed;
-  const BedState st = prepare_bed_for(spec, sink, options, res);
-  const double zs = st.surface_z_m, dp = bed.soil.particle_diameter_m, L = bed.bin_length_m;
-  if (spec.point.depth_m >= zs)
-    throw std::invalid_argument("point.depth_m must be < bed.bed_depth_m");
-
-  dem::Simulation sim(run_params(spec));
-  load_bed(sim, bed, st, spec.effects.strength_depth_gradient_per_m);
-  res.bonds_installed = static_cast<std::int64_t>(sim.bonds().installed);
-  res.particles = static_cast<std::int64_t>(sim.size());
-
+  // The surface is the trim height; the tool is set up (and validated) before the bed is made.
+  const double zs = bed.bed_depth_m, dp = bed.soil.particle_diameter_m, L = bed.bin_length_m;
+  if (!(spec.point.depth_m > 0 && spec.point.depth_m < zs))
+    throw std::invalid_argument("point.depth_m must be in (0, bed.bed_depth_m)");
   ToolSetup tool = setup_tool(spec, zs, dp, notes);
+
   Placement& pl = tool.place;
   // Start: engaged front one particle diameter before the start wall (outside the soil).
   const double shift = -pl.ahead_m - dp - pl.furrow_point.y;
@@ -168,6 +163,12 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
   }
   res.metrics.push_back({"window_start_y_m", w0});
   res.metrics.push_back({"window_end_y_m", w1});
+
+  const BedState st = prepare_bed_for(spec, sink, options, res);
+  dem::Simulation sim(run_params(spec));
+  load_bed(sim, bed, st, spec.effects.strength_depth_gradient_per_m);
+  res.bonds_installed = static_cast<std::int64_t>(sim.bonds().installed);
+  res.particles = static_cast<std::int64_t>(sim.size());
 
   dem::LinearContactParams mat = tool_material(spec);
   dem::WallMotion motion;

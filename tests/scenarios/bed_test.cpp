@@ -1,0 +1,83 @@
+// Bed preparation: deterministic from its inputs, cached by content hash, bit-identical reuse.
+#include "furrow/scenarios/bed.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "scenario_support.h"
+
+namespace furrow::scenarios {
+namespace {
+
+Bed small_bed(std::uint64_t seed) {
+  Bed b;
+  b.soil = sandy_loam(0.01);
+  b.bin_width_m = 0.08;
+  b.bin_length_m = 0.08;
+  b.bin_height_m = 0.1;
+  b.bed_depth_m = 0.04;
+  b.seed = seed;
+  return b;
+}
+
+bool identical(const BedState& a, const BedState& b) {
+  if (a.positions.size() != b.positions.size()) return false;
+  for (std::size_t i = 0; i < a.positions.size(); ++i)
+    if (!(a.positions[i] == b.positions[i]) || a.radii[i] != b.radii[i]) return false;
+  return a.surface_z_m == b.surface_z_m;
+}
+
+TEST(Bed, DeterministicAndCached) {
+  const Bed b = small_bed(7);
+  const BedState a1 = prepare_bed(b, {});
+  const BedState a2 = prepare_bed(b, {});
+  ASSERT_GT(a1.positions.size(), 50u);
+  EXPECT_TRUE(a1.settled);
+  EXPECT_TRUE(identical(a1, a2));  // bit-identical without the cache
+  EXPECT_EQ(a1.hash, a2.hash);
+
+  const auto dir = testing::cache_dir("bed_test");
+  std::filesystem::remove(dir / ("bed-" + a1.hash + ".bin"));
+  const BedState c1 = prepare_bed(b, dir);
+  EXPECT_FALSE(c1.from_cache);
+  const BedState c2 = prepare_bed(b, dir);
+  EXPECT_TRUE(c2.from_cache);
+  EXPECT_EQ(c2.prepare_seconds, 0);
+  EXPECT_TRUE(identical(a1, c2));  // the cached bed is the bed
+
+  // Every particle centre inside the bin and at or below the trim height.
+  for (const auto& p : a1.positions) {
+    EXPECT_LE(p.z, b.bed_depth_m);
+    EXPECT_LE(std::abs(p.x), b.bin_width_m / 2);
+  }
+  // A poured monodisperse bed: solid fraction between loose random (0.55) and dense random
+  // (0.64) packing, less the wall-layer deficit of a bin only 8 particles wide (~10%).
+  EXPECT_GT(a1.solid_fraction, 0.45);
+  EXPECT_LT(a1.solid_fraction, 0.645);
+}
+
+TEST(Bed, HashDependsOnInputs) {
+  const Bed b = small_bed(7);
+  EXPECT_NE(bed_hash(b), bed_hash(small_bed(8)));
+  Bed c = b;
+  c.soil.model.ball_ball.friction = 0.3;
+  EXPECT_NE(bed_hash(b), bed_hash(c));
+  Bed d = b;
+  d.soil.model.bond.tensile_strength_pa = 1;  // bonds are installed at load: same packing
+  EXPECT_EQ(bed_hash(b), bed_hash(d));
+}
+
+TEST(Bed, BadBinNamesTheField) {
+  Bed b = small_bed(1);
+  b.bed_depth_m = 0.5;
+  try {
+    prepare_bed(b, {});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bed_depth_m"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace furrow::scenarios

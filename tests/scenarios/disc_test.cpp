@@ -1,0 +1,85 @@
+// The disc at the test fidelity (10 mm spheres, 0.24 x 0.30 m bin): physics checks, not fits.
+// "Significantly" below means by more than 3 standard errors (block averages), so a check
+// fails only when the DEM noise cannot explain the result.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "scenario_support.h"
+
+namespace furrow::scenarios {
+namespace {
+
+using testing::RecordingSink;
+
+ScenarioResult run_disc(double gang, double depth, RecordingSink& sink) {
+  ScenarioSpec s = testing::disc_spec(gang, depth);
+  RunOptions o;
+  o.bed_cache_dir = testing::cache_dir("scenarios");
+  return run(s, sink, o);
+}
+
+double combined_se(const Stat& a, const Stat& b) {
+  return std::sqrt(a.standard_error * a.standard_error + b.standard_error * b.standard_error);
+}
+
+TEST(Disc, GangAngleTurnsTheLateralForce) {
+  RecordingSink s0, s30;
+  const ScenarioResult r0 = run_disc(0, 0.0375, s0);
+  const ScenarioResult r30 = run_disc(30, 0.0375, s30);
+  // Draft resists travel at both angles.
+  EXPECT_GT(r0.draft_n.mean - 3 * r0.draft_n.standard_error, 0) << r0.draft_n.mean;
+  EXPECT_GT(r30.draft_n.mean - 3 * r30.draft_n.standard_error, 0) << r30.draft_n.mean;
+  // At 30 deg the soil thrown to +x pushes the disc to -x (lateral > 0); at 0 deg only the
+  // bevel on the back (-x) face meets the soil, pushing the disc to +x (lateral < 0): the sign
+  // changes across the sweep, as in the study (-6.43 N at 0 deg, 101.64 N at 30 deg).
+  EXPECT_GT(r30.lateral_n.mean - 3 * r30.lateral_n.standard_error, 0) << r30.lateral_n.mean;
+  EXPECT_LT(r0.lateral_n.mean, 0) << r0.lateral_n.mean << " +- " << r0.lateral_n.standard_error;
+  EXPECT_GT(r30.draft_n.mean - r0.draft_n.mean, 3 * combined_se(r0.draft_n, r30.draft_n));
+  // The throw goes to the +x side at 30 deg.
+  ASSERT_TRUE(r30.throw_right_m && r30.throw_left_m);
+  EXPECT_GT(*r30.throw_right_m, *r30.throw_left_m);
+  // Bookkeeping: fidelity recorded, history in step order, progress complete, same bed.
+  EXPECT_EQ(r30.fidelity, "test");
+  EXPECT_EQ(r0.bed_hash, r30.bed_hash);
+  EXPECT_TRUE(r30.bed_from_cache);
+  ASSERT_GT(s30.history.size(), 100u);
+  for (std::size_t i = 1; i < s30.history.size(); ++i)
+    ASSERT_GT(s30.history[i].step, s30.history[i - 1].step);
+  EXPECT_DOUBLE_EQ(s30.last_progress, 1.0);
+  // Imposed spin v / R.
+  EXPECT_NEAR(s30.history.back().spin_rad_s, 2.22 / 0.1525, 1e-9);
+}
+
+TEST(Disc, AllForcesRiseWithDepth) {
+  RecordingSink a, b;
+  const ScenarioResult shallow = run_disc(10, 0.0125, a);
+  const ScenarioResult deep = run_disc(10, 0.05, b);
+  EXPECT_GT(deep.draft_n.mean - shallow.draft_n.mean,
+            3 * combined_se(deep.draft_n, shallow.draft_n));
+  EXPECT_GT(std::abs(deep.vertical_n.mean) - std::abs(shallow.vertical_n.mean),
+            3 * combined_se(deep.vertical_n, shallow.vertical_n));
+  EXPECT_GT(deep.lateral_n.mean - shallow.lateral_n.mean,
+            3 * combined_se(deep.lateral_n, shallow.lateral_n));
+}
+
+TEST(Disc, CancellationStopsTheRun) {
+  RecordingSink s;
+  s.cancel_after_samples = 50;
+  EXPECT_THROW(run_disc(10, 0.0375, s), Cancelled);
+}
+
+TEST(Disc, BadSpecNamesTheField) {
+  RecordingSink s;
+  ScenarioSpec spec = testing::disc_spec(10, 0.0375);
+  spec.point.gang_angle_deg = 80;
+  try {
+    run(spec, s, RunOptions{});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("gang_angle_deg"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace furrow::scenarios

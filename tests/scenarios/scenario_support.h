@@ -1,0 +1,49 @@
+#pragma once
+// Helpers for the scenario physics tests: a sink that records samples, and test-fidelity specs.
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "furrow/scenarios/presets.h"
+#include "furrow/scenarios/scenario.h"
+
+namespace furrow::scenarios::testing {
+
+struct RecordingSink : ProgressSink {
+  std::vector<HistorySample> history;
+  double last_progress = 0;
+  int cancel_after_samples = -1;
+  void progress(double f) override { last_progress = f; }
+  void samples(std::span<const HistorySample> s) override {
+    history.insert(history.end(), s.begin(), s.end());
+  }
+  bool cancelled() override {
+    return cancel_after_samples >= 0 && static_cast<int>(history.size()) >= cancel_after_samples;
+  }
+};
+
+// A cache directory shared by the tests of one binary (beds are reused across runs).
+inline std::filesystem::path cache_dir(const std::string& name) {
+  const char* b = std::getenv("FURROW_BUILD_DIR");
+  std::filesystem::path p =
+      b ? std::filesystem::path(b) / "test-beds" / name
+        : std::filesystem::temp_directory_path() / ("furrow-test-beds-" + name);
+  std::filesystem::create_directories(p);
+  return p;
+}
+
+inline ScenarioSpec disc_spec(double gang_deg, double depth_m) {
+  ScenarioSpec s;
+  s.fidelity = "test";
+  s.bed.soil = sandy_loam();
+  apply_fidelity(s.fidelity, ToolKind::kDisc, s.bed);
+  s.bed.soil = sandy_loam(s.bed.soil.particle_diameter_m);
+  s.tool.kind = ToolKind::kDisc;
+  s.point.gang_angle_deg = gang_deg;
+  s.point.depth_m = depth_m;
+  s.history_every = 10;
+  return s;
+}
+
+}  // namespace furrow::scenarios::testing
