@@ -30,25 +30,26 @@ bool identical(const BedState& a, const BedState& b) {
 
 TEST(Bed, DeterministicAndCached) {
   const Bed b = small_bed(7);
+  const auto dir = testing::cache_dir("bed_test");
   const BedState a1 = prepare_bed(b, {});
-  const BedState a2 = prepare_bed(b, {});
+  std::filesystem::remove(dir / ("bed-" + a1.hash + ".bin"));
+  const BedState c1 = prepare_bed(b, dir);  // prepared again (not cached yet), then written
   ASSERT_GT(a1.positions.size(), 50u);
   EXPECT_TRUE(a1.settled);
-  EXPECT_TRUE(identical(a1, a2));  // bit-identical without the cache
-  EXPECT_EQ(a1.hash, a2.hash);
-
-  const auto dir = testing::cache_dir("bed_test");
-  std::filesystem::remove(dir / ("bed-" + a1.hash + ".bin"));
-  const BedState c1 = prepare_bed(b, dir);
   EXPECT_FALSE(c1.from_cache);
+  EXPECT_TRUE(identical(a1, c1));  // bit-identical preparation
+  EXPECT_EQ(a1.hash, c1.hash);
   const BedState c2 = prepare_bed(b, dir);
   EXPECT_TRUE(c2.from_cache);
   EXPECT_EQ(c2.prepare_seconds, 0);
   EXPECT_TRUE(identical(a1, c2));  // the cached bed is the bed
 
-  // Every particle centre inside the bin and at or below the trim height.
+  // Every particle centre inside the bin and at or below the trim height, up to the elastic
+  // rebound of the unloaded top layer after trimming: the overlaps under the removed
+  // overburden, a few m g / kn = 1.4e-2 N / 1963 N/m = 7 um per layer; 0.05 d = 0.5 mm covers
+  // the whole bed depth.
   for (const auto& p : a1.positions) {
-    EXPECT_LE(p.z, b.bed_depth_m);
+    EXPECT_LE(p.z, b.bed_depth_m + 0.05 * b.soil.particle_diameter_m);
     EXPECT_LE(std::abs(p.x), b.bin_width_m / 2);
   }
   // A poured monodisperse bed: solid fraction between loose random (0.55) and dense random

@@ -33,6 +33,7 @@ ScenarioResult run_blade(double depth, double& solid_fraction) {
   s.tool.blade.rake_deg = 90;
   s.point.depth_m = depth;
   s.point.speed_m_s = 1.0;
+  s.timestep_safety = 0.8;  // PFC's default safety factor (as in disc_spec)
   testing::RecordingSink sink;
   RunOptions o;
   o.bed_cache_dir = testing::cache_dir("scenarios");

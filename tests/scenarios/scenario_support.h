@@ -43,6 +43,9 @@ inline ScenarioSpec disc_spec(double gang_deg, double depth_m) {
   s.point.gang_angle_deg = gang_deg;
   s.point.depth_m = depth_m;
   s.history_every = 10;
+  // PFC's default safety factor (PHYSICS.md section 5) on the engine's conservative estimate
+  // (stiffness sums with the dashpot factor): fewer steps for the tests.
+  s.timestep_safety = 0.8;
   return s;
 }
 

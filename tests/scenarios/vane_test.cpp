@@ -29,6 +29,7 @@ ScenarioResult run_vane_bed(double mu, double& solid_fraction) {
   s.tool.vane.insertion_speed_m_s = 0.25;
   s.tool.vane.rotation_rpm = 60;  // quasi-static still: tip speed 0.1 m/s, rho v^2 << gamma H
   s.tool.vane.rotation_deg = 30;
+  s.timestep_safety = 0.8;  // PFC's default safety factor (as in disc_spec)
   testing::RecordingSink sink;
   RunOptions o;
   o.bed_cache_dir = testing::cache_dir("scenarios");
