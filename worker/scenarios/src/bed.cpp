@@ -29,6 +29,9 @@ constexpr double kPourFraction = 0.30;     // solid fraction of a freshly insert
 constexpr double kFillFactor = 1.15;       // settled height / trim height to aim for
 constexpr double kSettledFraction = 0.58;  // poured random packing (for the particle count only)
 constexpr std::int64_t kMaxSettleSteps = 400000;
+// Physical-time cap per settling phase: a bed that has not met the criterion after this is
+// used as it is and flagged (BedState::settled = false, a WARNING in the notes).
+constexpr double kMaxSettleSeconds = 3.0;
 constexpr std::int64_t kCheckEvery = 100;
 
 // Portable uniform [0, 1): std distributions are implementation-defined, mt19937_64 is not.
@@ -82,7 +85,8 @@ std::int64_t settle(dem::Simulation& sim, double threshold, std::int64_t min_ste
                     std::int64_t max_steps, bool& met, const std::function<bool()>& cancelled) {
   std::int64_t n = 0;
   met = false;
-  while (n < max_steps) {
+  const double t0 = sim.time();
+  while (n < max_steps && sim.time() - t0 < kMaxSettleSeconds) {
     sim.step(kCheckEvery);
     n += kCheckEvery;
     if (cancelled && cancelled()) throw Cancelled{};
