@@ -1,0 +1,378 @@
+// Bed preparation: batches of jittered lattice particles poured into the bin, settled unbonded,
+// trimmed, relaxed, cached by content hash (docs/scenarios.md, "Soil beds").
+#include "furrow/scenarios/bed.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+#include <unordered_map>
+
+#include "furrow/dem/version.h"
+
+namespace furrow::scenarios {
+namespace {
+
+// Bump when the preparation algorithm changes (old cache files then stop matching).
+constexpr int kBedAlgorithmVersion = 2;
+constexpr double kStudyParticles = 228978;
+constexpr double kStudyDiameter = 0.005;
+constexpr int kBatches = 3;                // the study poured 3 batches
+constexpr double kPourFraction = 0.30;     // solid fraction of a freshly inserted batch
+constexpr double kFillFactor = 1.15;       // settled height / trim height to aim for
+constexpr double kSettledFraction = 0.58;  // poured random packing (for the particle count only)
+constexpr std::int64_t kMaxSettleSteps = 400000;
+// Physical-time cap per settling phase: a bed that has not met the criterion after this is
+// used as it is and flagged (BedState::settled = false, a WARNING in the notes).
+constexpr double kMaxSettleSeconds = 3.0;
+constexpr std::int64_t kCheckEvery = 100;
+
+// Portable uniform [0, 1): std distributions are implementation-defined, mt19937_64 is not.
+double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+void check_bed(const Bed& b) {
+  auto bad = [](const std::string& f, double v, const std::string& range) {
+    std::ostringstream o;
+    o << "bed." << f << " = " << v << " out of range " << range;
+    throw std::invalid_argument(o.str());
+  };
+  const double d = b.soil.particle_diameter_m;
+  if (!(d >= 1e-3 && d <= 0.05)) bad("soil.particle_diameter_m", d, "[0.001, 0.05] m");
+  if (!(b.bin_width_m >= 4 * d && b.bin_width_m <= 10))
+    bad("bin_width_m", b.bin_width_m, "[4 d, 10] m");
+  if (!b.cylinder && !(b.bin_length_m >= 4 * d && b.bin_length_m <= 20))
+    bad("bin_length_m", b.bin_length_m, "[4 d, 20] m");
+  if (!(b.bed_depth_m >= 2 * d && b.bed_depth_m <= b.bin_height_m))
+    bad("bed_depth_m", b.bed_depth_m, "[2 d, bin_height_m]");
+  if (!(b.soil.size_spread >= 0 && b.soil.size_spread <= 0.5))
+    bad("soil.size_spread", b.soil.size_spread, "[0, 0.5]");
+  if (!(b.soil.particle_density_kg_m3 > 0))
+    bad("soil.particle_density_kg_m3", b.soil.particle_density_kg_m3, "(0, inf)");
+  if (!(b.settle_energy_j > 0)) bad("settle_energy_j", b.settle_energy_j, "(0, inf) J");
+}
+
+void put(std::ostringstream& o, const char* k, double v) {
+  o << k << '=' << std::hexfloat << v << ';';
+}
+void put_linear(std::ostringstream& o, const char* k, const dem::LinearContactParams& p) {
+  o << k << '{';
+  put(o, "E", p.effective_modulus_pa);
+  put(o, "kr", p.stiffness_ratio);
+  put(o, "mu", p.friction);
+  put(o, "bn", p.normal_damping_ratio);
+  put(o, "bs", p.shear_damping_ratio);
+  put(o, "dp", p.dashpot_mode);
+  put(o, "ad", p.adhesion_pa);
+  o << '}';
+}
+
+// Settling model: the soil's contact model without bonds (beds are poured unbonded).
+dem::ModelParams settle_params(const Bed& b) {
+  dem::ModelParams p = b.soil.model;
+  p.bond = dem::ParallelBondParams{};  // modulus 0: no bonds while settling
+  return p;
+}
+
+// Steps until the mean kinetic energy per particle is below the threshold (or the cap).
+std::int64_t settle(dem::Simulation& sim, double threshold, std::int64_t min_steps,
+                    std::int64_t max_steps, bool& met, const std::function<bool()>& cancelled) {
+  std::int64_t n = 0;
+  met = false;
+  const double t0 = sim.time();
+  while (n < max_steps && sim.time() - t0 < kMaxSettleSeconds) {
+    sim.step(kCheckEvery);
+    n += kCheckEvery;
+    if (cancelled && cancelled()) throw Cancelled{};
+    if (n >= min_steps && sim.mean_mechanical_energy() < threshold) {
+      met = true;
+      break;
+    }
+  }
+  return n;
+}
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+}  // namespace
+
+double settle_threshold_per_particle_j(const Bed& b) {
+  const double s = b.soil.particle_diameter_m / kStudyDiameter;
+  return b.settle_energy_j / kStudyParticles * s * s * s;
+}
+
+std::string bed_hash(const Bed& b) {
+  std::ostringstream o;
+  o << "furrow-bed-v" << kBedAlgorithmVersion << ';' << dem::model_version() << ';';
+  put(o, "d", b.soil.particle_diameter_m);
+  put(o, "rho", b.soil.particle_density_kg_m3);
+  put(o, "spread", b.soil.size_spread);
+  put_linear(o, "bb", b.soil.model.ball_ball);
+  put_linear(o, "bw", b.soil.model.ball_wall);
+  put(o, "roll", b.soil.model.rolling.coefficient);
+  put(o, "rolld", b.soil.model.rolling.damping_ratio);
+  put(o, "alpha", b.soil.model.local_damping);
+  put(o, "gx", b.soil.model.gravity.x);
+  put(o, "gy", b.soil.model.gravity.y);
+  put(o, "gz", b.soil.model.gravity.z);
+  put(o, "dts", b.soil.model.timestep_safety);
+  put(o, "skin", b.soil.model.skin_fraction);
+  put(o, "W", b.bin_width_m);
+  put(o, "L", b.bin_length_m);
+  put(o, "H", b.bin_height_m);
+  put(o, "h", b.bed_depth_m);
+  put(o, "cyl", b.cylinder ? 1 : 0);
+  put(o, "E", b.settle_energy_j);
+  o << "seed=" << b.seed;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(o.str())));
+  return buf;
+}
+
+std::size_t add_bin(dem::Simulation& sim, const Bed& b) {
+  dem::WallPose pose;
+  if (b.cylinder) {
+    return sim.add_wall(dem::make_cylinder_interior(b.bin_width_m / 2, b.bin_height_m), pose, {},
+                        b.soil.model.ball_wall);
+  }
+  return sim.add_wall(
+      dem::make_box_interior({-b.bin_width_m / 2, 0, 0},
+                             {b.bin_width_m / 2, b.bin_length_m, b.bin_height_m}, true),
+      pose, {}, b.soil.model.ball_wall);
+}
+
+BedState prepare_bed(const Bed& b, const std::filesystem::path& cache_dir,
+                     const std::function<bool()>& cancelled,
+                     const std::function<void(double)>& progress) {
+  check_bed(b);
+  BedState st;
+  st.hash = bed_hash(b);
+  const std::filesystem::path file =
+      cache_dir.empty() ? std::filesystem::path{} : cache_dir / ("bed-" + st.hash + ".bin");
+  if (!file.empty() && read_bed_file(file, st)) {
+    st.from_cache = true;
+    st.prepare_seconds = 0;
+    return st;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const double r0 = b.soil.particle_diameter_m / 2;
+  const double rmax = r0 * (1 + b.soil.size_spread);
+  const double rho = b.soil.particle_density_kg_m3;
+  // Random sequential insertion: each batch fills a band above the settled top at a solid
+  // fraction of kPourFraction (non-overlapping, from the seed), then falls and settles.
+  const double area = b.cylinder ? std::numbers::pi * b.bin_width_m * b.bin_width_m / 4
+                                 : b.bin_width_m * b.bin_length_m;
+  const double vp =
+      4.0 / 3.0 * std::numbers::pi * r0 * r0 * r0 * (1 + b.soil.size_spread * b.soil.size_spread);
+  const auto target =
+      static_cast<std::size_t>(kFillFactor * b.bed_depth_m * area * kSettledFraction / vp);
+  const std::size_t per_batch = (target + kBatches - 1) / kBatches;
+  const double band = static_cast<double>(per_batch) * vp / (area * kPourFraction);
+  const double gap = 0.02 * rmax;  // clearance from the walls and between particles
+
+  std::mt19937_64 rng(b.seed);
+  dem::Simulation sim(settle_params(b));
+  add_bin(sim, b);
+  const double threshold = settle_threshold_per_particle_j(b);
+  double top = 0;  // highest particle top so far
+  for (int batch = 0; batch < kBatches; ++batch) {
+    const double z0 = top + gap, z1 = z0 + std::max(band, 2 * rmax + 2 * gap);
+    if (z1 > b.bin_height_m) {
+      throw std::invalid_argument("bed: bin_height_m too low for the pour (needs " +
+                                  std::to_string(z1) + " m)");
+    }
+    // Hash grid of this batch's particles (cells of 2 rmax).
+    const double cell = 2 * rmax + gap;
+    std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
+    std::vector<dem::Vec3> placed;
+    std::vector<double> placed_r;
+    auto key = [cell](double x, double y, double z) {
+      const auto i = static_cast<std::int64_t>(std::floor(x / cell)) + 4096;
+      const auto j = static_cast<std::int64_t>(std::floor(y / cell)) + 4096;
+      const auto k = static_cast<std::int64_t>(std::floor(z / cell)) + 4096;
+      return (i * 8192 + j) * 8192 + k;
+    };
+    std::size_t misses = 0;
+    while (placed.size() < per_batch && misses < 200 * per_batch) {
+      const double r = r0 * (1 + b.soil.size_spread * (2 * uniform(rng) - 1));
+      const double m = r + gap;
+      dem::Vec3 c;
+      if (b.cylinder) {
+        const double R = b.bin_width_m / 2 - m;
+        c = {R * (2 * uniform(rng) - 1), R * (2 * uniform(rng) - 1), 0};
+        if (std::hypot(c.x, c.y) > R) {
+          ++misses;
+          continue;
+        }
+      } else {
+        c = {-b.bin_width_m / 2 + m + (b.bin_width_m - 2 * m) * uniform(rng),
+             m + (b.bin_length_m - 2 * m) * uniform(rng), 0};
+      }
+      c.z = z0 + m + (z1 - z0 - 2 * m) * uniform(rng);
+      bool ok = true;
+      const double fx = std::floor(c.x / cell), fy = std::floor(c.y / cell),
+                   fz = std::floor(c.z / cell);
+      for (int di = -1; di <= 1 && ok; ++di)
+        for (int dj = -1; dj <= 1 && ok; ++dj)
+          for (int dk = -1; dk <= 1 && ok; ++dk) {
+            auto it = grid.find(
+                key((fx + di + 0.5) * cell, (fy + dj + 0.5) * cell, (fz + dk + 0.5) * cell));
+            if (it == grid.end()) continue;
+            for (std::size_t q : it->second) {
+              const dem::Vec3 e = placed[q] - c;
+              const double s2 = r + placed_r[q] + gap;
+              if (dot(e, e) < s2 * s2) {
+                ok = false;
+                break;
+              }
+            }
+          }
+      if (!ok) {
+        ++misses;
+        continue;
+      }
+      grid[key(c.x, c.y, c.z)].push_back(placed.size());
+      placed.push_back(c);
+      placed_r.push_back(r);
+    }
+    for (std::size_t q = 0; q < placed.size(); ++q) sim.add_particle(placed[q], placed_r[q], rho);
+    // Settle the batch: at least the free-fall time over its height, then to the energy
+    // criterion (step cap kMaxSettleSteps).
+    sim.step(1);
+    const double fall_s = std::sqrt(2 * z1 / 9.81);
+    const auto min_steps = static_cast<std::int64_t>(fall_s / sim.timestep());
+    bool met = false;
+    st.settle_steps += settle(sim, threshold, min_steps, kMaxSettleSteps, met, cancelled);
+    st.settled = met;
+    top = 0;
+    for (std::size_t i = 0; i < sim.size(); ++i)
+      top = std::max(top, sim.position(i).z + sim.radius(i));
+    if (progress) progress(0.8 * (batch + 1) / kBatches);
+  }
+  // Trim: delete particles whose centre is above the bed height (the study deleted "particles
+  // above 100 mm"), then relax to the criterion again.
+  const double h = b.bed_depth_m;
+  sim.remove_particles([h](const dem::Vec3& p, double) { return p.z > h; });
+  bool met = false;
+  st.settle_steps += settle(sim, threshold, 0, kMaxSettleSteps, met, cancelled);
+  st.settled = st.settled && met;
+  sim.zero_velocities();
+  if (progress) progress(1.0);
+
+  st.surface_z_m = h;
+  double vs = 0;
+  st.positions.reserve(sim.size());
+  st.radii.reserve(sim.size());
+  for (std::size_t k = 0; k < sim.size(); ++k) {
+    const std::size_t i = sim.index_of(k);  // stored in stable id order: independent of sorting
+    st.positions.push_back(sim.position(i));
+    st.radii.push_back(sim.radius(i));
+    const double r = sim.radius(i), z = sim.position(i).z;
+    // Volume below the surface (spherical cap clipping).
+    const double a = std::clamp(h - (z - r), 0.0, 2 * r);
+    vs += std::numbers::pi * a * a * (3 * r - a) / 3;
+  }
+  st.solid_fraction = vs / (area * h);
+  st.prepare_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!file.empty()) {
+    std::filesystem::create_directories(cache_dir);
+    write_bed_file(file, st);
+  }
+  return st;
+}
+
+std::size_t load_bed(dem::Simulation& sim, const Bed& b, const BedState& st,
+                     double strength_depth_gradient_per_m) {
+  const std::size_t bin = add_bin(sim, b);
+  for (std::size_t i = 0; i < st.positions.size(); ++i) {
+    sim.add_particle(st.positions[i], st.radii[i], b.soil.particle_density_kg_m3);
+  }
+  if (b.soil.model.bond.effective_modulus_pa > 0) {
+    const double zs = st.surface_z_m, g = strength_depth_gradient_per_m;
+    if (g != 0) {
+      sim.install_bonds(0.0,
+                        [zs, g](const dem::Vec3& m) { return 1 + g * std::max(0.0, zs - m.z); });
+    } else {
+      sim.install_bonds(0.0);
+    }
+  }
+  return bin;
+}
+
+// File layout: 8-byte magic "FRWBED01", 16-byte hash, u64 count, doubles surface_z,
+// solid_fraction, u8 settled, i64 settle_steps, then count x (x, y, z, r) doubles.
+void write_bed_file(const std::filesystem::path& file, const BedState& st) {
+  // A unique temporary name: two workers preparing the same bed at once each write their own
+  // file and the last rename wins (both hold the same bytes).
+  const std::filesystem::path tmp =
+      file.string() + ".tmp" + std::to_string(::getpid()) + "-" +
+      std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw std::runtime_error("bed cache: cannot write " + tmp.string());
+    auto w = [&f](const void* p, std::size_t n) {
+      f.write(static_cast<const char*>(p), static_cast<std::streamsize>(n));
+    };
+    w("FRWBED01", 8);
+    char hash[16] = {};
+    std::memcpy(hash, st.hash.data(), std::min<std::size_t>(16, st.hash.size()));
+    w(hash, 16);
+    const std::uint64_t n = st.positions.size();
+    w(&n, 8);
+    w(&st.surface_z_m, 8);
+    w(&st.solid_fraction, 8);
+    const std::uint8_t settled = st.settled ? 1 : 0;
+    w(&settled, 1);
+    w(&st.settle_steps, 8);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double v[4] = {st.positions[i].x, st.positions[i].y, st.positions[i].z, st.radii[i]};
+      w(v, sizeof v);
+    }
+    if (!f) throw std::runtime_error("bed cache: write failed " + tmp.string());
+  }
+  std::filesystem::rename(tmp, file);  // atomic: readers never see a half-written bed
+}
+
+bool read_bed_file(const std::filesystem::path& file, BedState& st) {
+  std::ifstream f(file, std::ios::binary);
+  if (!f) return false;
+  auto r = [&f](void* p, std::size_t n) {
+    f.read(static_cast<char*>(p), static_cast<std::streamsize>(n));
+    return static_cast<bool>(f);
+  };
+  char magic[8];
+  if (!r(magic, 8) || std::memcmp(magic, "FRWBED01", 8) != 0) return false;
+  char hash[16];
+  if (!r(hash, 16) || std::string(hash, 16) != st.hash) return false;
+  std::uint64_t n = 0;
+  std::uint8_t settled = 0;
+  if (!r(&n, 8) || !r(&st.surface_z_m, 8) || !r(&st.solid_fraction, 8) || !r(&settled, 1) ||
+      !r(&st.settle_steps, 8))
+    return false;
+  if (n > (1ull << 28)) return false;
+  st.settled = settled != 0;
+  st.positions.resize(n);
+  st.radii.resize(n);
+  for (std::uint64_t i = 0; i < n; ++i) {
+    double v[4];
+    if (!r(v, sizeof v)) return false;
+    st.positions[i] = {v[0], v[1], v[2]};
+    st.radii[i] = v[3];
+  }
+  return true;
+}
+
+}  // namespace furrow::scenarios
