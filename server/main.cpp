@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -173,6 +174,10 @@ int main(int argc, char** argv) {
       std::vector<std::string> args = {"--server=127.0.0.1:" + std::to_string(bound)};
       if (!tls_cert.empty()) args.push_back("--tls-ca=" + tls_cert);
       if (!bed_cache.empty()) args.push_back("--bed-cache=" + bed_cache);
+      // Share the cores between the local workers: N workers with the OpenMP default of one
+      // thread per core each would oversubscribe the machine N times.
+      const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+      args.push_back("--threads=" + std::to_string(std::max(1u, cores / static_cast<unsigned>(workers))));
       args.insert(args.end(), worker_args.begin(), worker_args.end());
       local =
           std::make_unique<furrow::server::LocalWorkers>(worker_binary, args, auth.worker_token());
