@@ -45,6 +45,7 @@ endif()
 
 add_subdirectory(worker/dem)
 add_subdirectory(worker/scenarios)
+add_subdirectory(loop)
 if(NOT FURROW_ENGINE_ONLY)
   add_subdirectory(proto)
   add_subdirectory(spec)

@@ -1,0 +1,61 @@
+#pragma once
+// The loop as a pure state machine. It never runs a simulation itself: next_batch() says which
+// simulations it needs, submit_results() takes their outputs, and report() gives the findings.
+// The server runs each batch as ordinary runs through its queue; run_loop() (driver.h) runs them
+// through a function. Stages: baseline + replicate seeds -> sensitivities of every candidate
+// (common random numbers; a step that stays below the noise is enlarged once) -> ranking and
+// decision -> Gauss-Newton iterations of the chosen effect -> final re-simulation on every seed.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "furrow/loop/dataset.h"
+#include "furrow/loop/report.h"
+#include "furrow/loop/sim_request.h"
+
+namespace furrow::loop {
+
+struct LoopOptions {
+  std::vector<std::string> effects;            // candidate names; empty = the whole registry
+  std::uint64_t base_seed = 1;                 // the common bed seed
+  int replicates = 3;                          // extra seeds base_seed+1 .. for model noise (>= 2)
+  double default_relative_uncertainty = 0.10;  // where a row gives no uncertainty
+  double alpha_residual = 0.01;                // chi-square test "residual is more than noise"
+  double alpha_add = 0.01;            // family level of the likelihood-ratio test to add an effect
+                                      // (Bonferroni: each effect is tested at alpha_add / #effects)
+  double ambiguity_bic_margin = 6;    // best must beat the second by this much BIC ("strong")
+  double min_snr = 3;                 // a sensitivity step must stand this far above the noise
+  double max_nonlinearity = 0.25;     // above: flagged nonlinear (fit still refined by real runs)
+  int max_fit_iterations = 3;         // Gauss-Newton steps with real simulations
+  double fit_tolerance_sigmas = 0.1;  // stop when a step is below this fraction of sigma_p
+  std::string fidelity = "test";
+};
+
+class LoopPlanner {
+ public:
+  // Throws std::invalid_argument on an empty dataset, unknown effect or bad option (the message
+  // names the option and its allowed range).
+  LoopPlanner(Dataset dataset, LoopOptions options);
+  ~LoopPlanner();
+  LoopPlanner(LoopPlanner&&) noexcept;
+  LoopPlanner& operator=(LoopPlanner&&) noexcept;
+
+  // The simulations needed next; empty when done(). Throws std::logic_error if the previous
+  // batch still has results outstanding.
+  std::vector<SimRequest> next_batch();
+  // Results of the current batch, in any order and any number of calls. Throws
+  // std::invalid_argument for an unknown id, a duplicate, or a missing output the dataset needs.
+  void submit_results(std::span<const SimResult> results);
+  bool done() const;
+  std::string stage() const;  // for progress displays
+  // Throws std::logic_error before done().
+  const LoopReport& report() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace furrow::loop

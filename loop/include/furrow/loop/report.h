@@ -1,0 +1,141 @@
+#pragma once
+// What a loop study found: plain data, serialisable to JSON and Markdown (src/report_*.cpp).
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "furrow/loop/outputs.h"
+#include "furrow/loop/sim_request.h"
+
+namespace furrow::loop {
+
+// One (row, output) comparison.
+struct Observation {
+  std::size_t row = 0;
+  std::string row_id;
+  std::string tool;
+  Output output = Output::kDraft;
+  double gang_deg = 0, tilt_deg = 0, depth_m = 0, speed_m_s = 0;  // mean over the row's points
+  double measured = 0;
+  double sigma_measured = 0;
+  bool sigma_defaulted = false;  // the row gave no uncertainty: default relative one applied
+  double model = 0;              // model value (mean over seeds)
+  double sigma_model = 0;        // model noise of `model` (from replicate seeds)
+  double sigma = 0;              // combined: sqrt(sigma_measured^2 + sigma_model^2)
+  double residual = 0;           // measured - model
+  double normalised = 0;         // residual / sigma
+};
+
+struct ChiSquareTest {
+  double chi2 = 0;
+  int dof = 0;
+  double p_value = 1;
+  double alpha = 0;
+  bool significant = false;  // p_value < alpha
+};
+
+struct OutputBias {
+  Output output = Output::kDraft;
+  int n = 0;
+  double mean_residual = 0;    // in the output's unit
+  double mean_normalised = 0;  // in sigmas
+  double z = 0;                // sum of normalised residuals / sqrt(n)
+};
+struct Trend {
+  Output output = Output::kDraft;
+  std::string variable;  // gang_deg, tilt_deg, depth_m, speed_m_s
+  int n = 0;
+  double slope = 0, slope_se = 0, t = 0;  // normalised residual per unit of the variable
+};
+struct ToolBias {
+  std::string tool;
+  Output output = Output::kDraft;
+  int n = 0;
+  double mean_normalised = 0, z = 0;
+};
+struct ResidualStructure {
+  std::vector<OutputBias> bias;
+  std::vector<Trend> trends;
+  std::vector<ToolBias> tools;
+  std::vector<std::string> notable;  // |z| or |t| above 2, in words
+};
+
+struct OutputError {
+  Output output = Output::kDraft;
+  int n = 0;
+  double rmse = 0;     // in-sample, output unit
+  double mare = 0;     // mean |residual| / |measured| (rows with measured != 0)
+  double rmse_cv = 0;  // leave-one-row-out (equal to in-sample when nothing is fitted)
+  double mare_cv = 0;
+};
+
+// A model state judged against the data.
+struct Assessment {
+  std::vector<Observation> observations;
+  ChiSquareTest test;
+  ResidualStructure structure;
+  std::vector<OutputError> errors;
+  double rms_normalised = 0;  // sqrt(chi2 / N)
+  double cv_chi2 = 0;         // leave-one-row-out chi-square (== chi2 without fitted parameter)
+};
+
+struct ModelNoise {
+  Output output = Output::kDraft;
+  int dof = 0;             // pooled degrees of freedom
+  double relative_sd = 0;  // pooled sd of one run / |mean|
+};
+
+// The screening of one effect (linearised around its reference with the sensitivity runs).
+struct EffectScore {
+  std::string name;
+  std::string status;  // "ok", "insensitive", "nonlinear", "not applicable"
+  double step = 0;     // step used (after any enlargement)
+  double snr = 0;      // size of the 2-step response over the model noise (root sum of squares)
+  double nonlinearity = 0;  // |y2 - 2 y1 + y0| / |y2 - y0| (sigma-weighted norms)
+  double parameter = 0, parameter_sigma = 0;
+  bool at_bound = false;
+  double chi2 = 0, delta_chi2 = 0;  // delta = baseline - effect
+  int parameters_charged = 1;
+  double lrt_p_value = 1;         // P(chi2_k >= delta_chi2)
+  double bic = 0, delta_bic = 0;  // delta = effect - baseline (negative = better)
+  double cv_chi2 = 0;
+  int rank = 0;  // 1 = best BIC
+};
+
+struct FitIteration {
+  int iteration = 0;
+  double parameter = 0;
+  double chi2 = 0;  // with the common-seed correction, against the final uncertainties
+};
+
+enum class Verdict {
+  kNoSignificantResidual,  // nothing more than noise; nothing added
+  kExplained,              // an effect was added and the residual is now consistent with noise
+  kAmbiguous,              // effects explain it but none beats the next by the margin
+  kUnexplained,            // significant residual that no registry effect removes
+};
+std::string_view verdict_name(Verdict v);
+
+struct LoopReport {
+  std::string dataset;
+  std::string fidelity;
+  std::map<std::string, std::string> options;  // every option, as text
+  std::string rules;                           // the decision rules, in words
+  std::vector<ModelNoise> model_noise;
+  Assessment before;
+  std::vector<EffectScore> ranking;  // best first
+  std::string decision;              // why the loop added what it added (or nothing)
+  std::optional<std::string> added_effect;
+  std::optional<double> fitted_parameter, fitted_sigma, fitted_low95, fitted_high95;
+  std::vector<FitIteration> fit;
+  std::optional<Assessment> after;
+  Verdict verdict = Verdict::kNoSignificantResidual;
+  std::string summary;                     // one paragraph
+  std::map<std::string, int> simulations;  // per purpose
+};
+
+std::string to_json(const LoopReport& report, int indent = 2);
+std::string to_markdown(const LoopReport& report);
+
+}  // namespace furrow::loop

@@ -1,0 +1,50 @@
+#pragma once
+// Internals shared by the planner's stages (not part of the public API).
+#include <span>
+#include <vector>
+
+#include "furrow/loop/dataset.h"
+#include "furrow/loop/effects.h"
+#include "furrow/loop/report.h"
+
+namespace furrow::loop::detail {
+
+// The flattened (row, output) observations of a dataset, with their measurement uncertainty.
+struct ObservationSet {
+  struct Key {
+    std::size_t row;
+    Output output;
+  };
+  std::vector<Key> keys;
+  std::vector<double> measured, sigma_measured;
+  std::vector<bool> defaulted;
+  std::vector<Observation> templates;  // row/point fields filled, model fields empty
+  std::size_t row_count = 0;
+  std::size_t size() const { return keys.size(); }
+};
+ObservationSet build_observations(const Dataset& ds, double default_relative_uncertainty);
+
+// Model noise from replicate seeds: per observation the sd of ONE run, pooling the relative
+// variance per output across observations (weighted by degrees of freedom) with each
+// observation's own sample variance, because 3-4 seeds alone give a very rough variance.
+struct NoiseEstimate {
+  std::vector<double> mean;       // per observation, mean over seeds
+  std::vector<double> sd_single;  // per observation, sd of one run
+  std::vector<ModelNoise> per_output;
+};
+NoiseEstimate estimate_noise(const ObservationSet& obs,
+                             const std::vector<std::vector<double>>& per_seed);
+
+// Judge a model state: residuals, chi-square test with dof = N - fitted, structure, errors.
+// `cv_model` are the leave-one-row-out predictions (== model when nothing was fitted).
+Assessment assess(const ObservationSet& obs, std::span<const double> model,
+                  std::span<const double> sigma_model, std::span<const double> cv_model,
+                  int fitted_parameters, double alpha);
+
+// Leave-one-row-out predictions of the linearised one-parameter model y = y0 + J d with
+// d in [lo, hi]; returns the predictions and adds the CV chi-square into `cv_chi2`.
+std::vector<double> loo_predictions(const ObservationSet& obs, std::span<const double> y0,
+                                    std::span<const double> jacobian, std::span<const double> sigma,
+                                    double lo, double hi, double& cv_chi2);
+
+}  // namespace furrow::loop::detail

@@ -1,0 +1,698 @@
+// The loop's state machine: which simulations come next, and what their results mean.
+#include "furrow/loop/planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "furrow/loop/effects.h"
+#include "furrow/loop/statistics.h"
+#include "internal.h"
+
+namespace furrow::loop {
+namespace {
+
+using Vec = std::vector<double>;
+
+enum class Stage { kBaseline, kSensitivity, kSensitivityRetry, kFit, kFinal, kDone };
+
+std::string stage_name(Stage s) {
+  switch (s) {
+    case Stage::kBaseline:
+      return "baseline";
+    case Stage::kSensitivity:
+      return "sensitivity";
+    case Stage::kSensitivityRetry:
+      return "sensitivity_retry";
+    case Stage::kFit:
+      return "fit";
+    case Stage::kFinal:
+      return "final";
+    case Stage::kDone:
+      return "done";
+  }
+  return "?";
+}
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
+double norm_over(const Vec& v, const Vec& sigma) {
+  double s = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (v[i] / sigma[i]) * (v[i] / sigma[i]);
+  return std::sqrt(s);
+}
+
+// One effect's sensitivity runs (all at the common seed) and its screening.
+struct Candidate {
+  const EffectInfo* info = nullptr;
+  double step = 0;
+  Vec y_ref, y1, y2;  // y_ref = common-seed baseline for continuous effects
+  bool retried = false;
+  EffectScore score;
+  Vec jacobian;  // per observation, d(model)/d(parameter)
+};
+
+// A simulated configuration: one (effect setting, seed), values per observation.
+struct Evaluation {
+  double parameter = 0;
+  Vec y;
+};
+
+}  // namespace
+
+struct LoopPlanner::State {
+  Dataset dataset;
+  LoopOptions options;
+  detail::ObservationSet obs;
+  std::vector<std::pair<std::size_t, std::size_t>> sub_points;  // (row, sub)
+  std::vector<Candidate> candidates;
+  Stage stage = Stage::kBaseline;
+  std::uint64_t next_id = 1;
+  std::vector<SimRequest> batch;
+  std::map<std::uint64_t, std::size_t> batch_index;
+  std::vector<std::optional<Outputs>> batch_results;
+  std::size_t outstanding = 0;
+  bool batch_issued = false;
+
+  // Baseline
+  std::vector<Vec> base_per_seed;  // [0] = common seed
+  detail::NoiseEstimate base_noise;
+  Vec sigma;  // combined sigma of the baseline judgement (measurement + model noise of the mean)
+  double chi2_base = 0;
+
+  // Fit
+  Candidate* chosen = nullptr;
+  std::vector<Evaluation> evaluations;  // common seed, effect on (for switch effects: all on)
+  std::vector<FitIteration> fit;
+  double current = 0;  // parameter of the pending fit iteration / final
+  double fit_sigma = 0;
+
+  LoopReport report;
+
+  std::vector<std::uint64_t> seeds() const {
+    std::vector<std::uint64_t> s;
+    for (int i = 0; i <= options.replicates; ++i) s.push_back(options.base_seed + i);
+    return s;
+  }
+
+  void add_requests(Purpose purpose, const EffectInfo* effect, double parameter, std::uint64_t seed,
+                    int iteration) {
+    for (const auto& [row, sub] : sub_points) {
+      SimRequest r;
+      r.id = next_id++;
+      r.purpose = purpose;
+      if (effect) {
+        r.effect = std::string(effect->name);
+        r.parameter = parameter;
+        r.effects = effects_with(*effect, parameter);
+      }
+      r.row = row;
+      r.sub_point = sub;
+      r.point = dataset.rows[row].points[sub];
+      r.seed = seed;
+      r.iteration = iteration;
+      r.fidelity = options.fidelity;
+      batch.push_back(std::move(r));
+    }
+  }
+
+  // Observation values for the configuration whose requests start at batch[first].
+  Vec values_from(std::size_t first) const {
+    std::map<std::pair<std::size_t, std::size_t>, const Outputs*> by_point;
+    for (std::size_t k = 0; k < sub_points.size(); ++k) {
+      const auto& req = batch[first + k];
+      by_point[{req.row, req.sub_point}] = &*batch_results[first + k];
+    }
+    Vec y(obs.size(), 0);
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      const auto& [row, output] = obs.keys[i];
+      const auto& points = dataset.rows[row].points;
+      double sum = 0;
+      for (std::size_t sub = 0; sub < points.size(); ++sub) {
+        const Outputs* out = by_point.at({row, sub});
+        const auto& v = (*out)[output];
+        if (!v) {
+          const auto& req = batch[first];
+          throw std::invalid_argument(
+              "simulation results for row '" + dataset.rows[row].id + "' (" +
+              std::string(purpose_name(req.purpose)) + ", seed " + std::to_string(req.seed) +
+              ") lack output " + std::string(output_name(output)) + " which the dataset measures");
+        }
+        sum += *v;
+      }
+      y[i] = sum / static_cast<double>(points.size());
+    }
+    return y;
+  }
+
+  // ---- stage: baseline -------------------------------------------------------------------
+  void plan_baseline() {
+    const auto s = seeds();
+    for (std::size_t k = 0; k < s.size(); ++k)
+      add_requests(k == 0 ? Purpose::kBaseline : Purpose::kReplicate, nullptr, 0, s[k], 0);
+  }
+
+  void finish_baseline() {
+    const std::size_t m = sub_points.size();
+    for (std::size_t k = 0; k <= static_cast<std::size_t>(options.replicates); ++k)
+      base_per_seed.push_back(values_from(k * m));
+    base_noise = detail::estimate_noise(obs, base_per_seed);
+    const double n_seeds = static_cast<double>(base_per_seed.size());
+    Vec sigma_model(obs.size());
+    sigma.assign(obs.size(), 0);
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      sigma_model[i] = base_noise.sd_single[i] / std::sqrt(n_seeds);
+      sigma[i] = std::hypot(obs.sigma_measured[i], sigma_model[i]);
+    }
+    report.model_noise = base_noise.per_output;
+    report.before = detail::assess(obs, base_noise.mean, sigma_model, base_noise.mean, 0,
+                                   options.alpha_residual);
+    chi2_base = report.before.test.chi2;
+    for (auto& c : candidates) {
+      c.step = c.info->fd_step;
+      orient_step(c);
+    }
+  }
+
+  // Keep reference + 2 step inside the plausible range (flip or shrink the step).
+  static void orient_step(Candidate& c) {
+    const auto& e = *c.info;
+    const double ref = e.is_switch ? e.reference : e.neutral;
+    if (ref + 2 * c.step > e.max) {
+      if (ref - 2 * c.step >= e.min)
+        c.step = -c.step;
+      else
+        c.step = (e.max - ref) / 2;
+    }
+  }
+
+  // ---- stage: sensitivity ----------------------------------------------------------------
+  void plan_sensitivity(bool retry) {
+    for (auto& c : candidates) {
+      if (retry && !c.retried) continue;
+      const auto& e = *c.info;
+      const double ref = e.is_switch ? e.reference : e.neutral;
+      if (e.is_switch && !retry)
+        add_requests(Purpose::kSensitivityRef, &e, ref, options.base_seed, 0);
+      add_requests(Purpose::kSensitivityStep1, &e, ref + c.step, options.base_seed, retry);
+      add_requests(Purpose::kSensitivityStep2, &e, ref + 2 * c.step, options.base_seed, retry);
+    }
+  }
+
+  void finish_sensitivity(bool retry) {
+    const std::size_t m = sub_points.size();
+    std::size_t at = 0;
+    for (auto& c : candidates) {
+      if (retry && !c.retried) continue;
+      if (c.info->is_switch && !retry) {
+        c.y_ref = values_from(at);
+        at += m;
+      } else if (!c.info->is_switch) {
+        c.y_ref = base_per_seed[0];
+      }
+      c.y1 = values_from(at);
+      c.y2 = values_from(at + m);
+      at += 2 * m;
+    }
+    bool any_retry = false;
+    for (auto& c : candidates) {
+      if (retry && !c.retried) continue;
+      Vec d2(obs.size());
+      for (std::size_t i = 0; i < obs.size(); ++i) d2[i] = c.y2[i] - c.y_ref[i];
+      const double snr = norm_over(d2, base_noise.sd_single);
+      const auto& e = *c.info;
+      const double ref = e.is_switch ? e.reference : e.neutral;
+      const double room = c.step > 0 ? (e.max - ref) / 2 : (ref - e.min) / 2;
+      const double bigger = std::min(4 * std::abs(c.step), room);
+      if (!retry && snr < options.min_snr && snr > 0 && bigger > 1.01 * std::abs(c.step)) {
+        c.step = c.step > 0 ? bigger : -bigger;
+        c.retried = true;
+        any_retry = true;
+      }
+    }
+    if (!retry && any_retry) {
+      stage = Stage::kSensitivityRetry;
+      return;
+    }
+    score_all();
+    decide();
+  }
+
+  void score(Candidate& c) {
+    const auto& e = *c.info;
+    const std::size_t n = obs.size();
+    const double ref = e.is_switch ? e.reference : e.neutral;
+    EffectScore& s = c.score;
+    s.name = std::string(e.name);
+    s.step = c.step;
+    s.parameters_charged = e.is_switch ? 2 : 1;
+    Vec d2(n), curv(n);
+    bool moves = false;
+    c.jacobian.assign(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      d2[i] = c.y2[i] - c.y_ref[i];
+      curv[i] = c.y2[i] - 2 * c.y1[i] + c.y_ref[i];
+      c.jacobian[i] = d2[i] / (2 * c.step);
+      moves = moves || c.y2[i] != c.y_ref[i] || c.y_ref[i] != base_per_seed[0][i];
+    }
+    s.snr = norm_over(d2, base_noise.sd_single);
+    const double d2n = norm_over(d2, sigma);
+    s.nonlinearity = d2n > 0 ? norm_over(curv, sigma) / d2n : 0;
+    if (!moves)
+      s.status = "not applicable";
+    else if (s.snr < options.min_snr)
+      s.status = "insensitive";
+    else if (s.nonlinearity > options.max_nonlinearity)
+      s.status = "nonlinear";
+    else
+      s.status = "ok";
+    // Linearised model around the reference: y(p) = ybar + (y_ref - y_base,common) + J (p - ref).
+    Vec a(n), b(n), y0(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      y0[i] = base_noise.mean[i] + (c.y_ref[i] - base_per_seed[0][i]);
+      a[i] = c.jacobian[i] / sigma[i];
+      b[i] = (obs.measured[i] - y0[i]) / sigma[i];
+    }
+    const LinearFit1 f = fit_one_parameter(a, b, e.min - ref, e.max - ref);
+    s.parameter = ref + f.delta;
+    s.at_bound = f.at_bound;
+    const double dof = std::max(1.0, static_cast<double>(n) - s.parameters_charged);
+    s.parameter_sigma = f.sigma * std::max(1.0, std::sqrt(f.chi2 / dof));
+    s.chi2 = f.chi2;
+    s.delta_chi2 = chi2_base - f.chi2;
+    s.lrt_p_value = chi_square_sf(std::max(0.0, s.delta_chi2), s.parameters_charged);
+    s.bic = f.chi2 + s.parameters_charged * std::log(static_cast<double>(n));
+    s.delta_bic = s.bic - chi2_base;
+    s.cv_chi2 = 0;
+    detail::loo_predictions(obs, y0, c.jacobian, sigma, e.min - ref, e.max - ref, s.cv_chi2);
+  }
+
+  void score_all() {
+    for (auto& c : candidates) score(c);
+    std::vector<EffectScore> ranking;
+    for (const auto& c : candidates) ranking.push_back(c.score);
+    std::stable_sort(ranking.begin(), ranking.end(),
+                     [](const EffectScore& x, const EffectScore& y) { return x.bic < y.bic; });
+    for (std::size_t k = 0; k < ranking.size(); ++k) ranking[k].rank = static_cast<int>(k + 1);
+    for (auto& c : candidates)
+      for (const auto& r : ranking)
+        if (r.name == c.score.name) c.score.rank = r.rank;
+    report.ranking = ranking;
+  }
+
+  static bool eligible(const EffectScore& s) { return s.status == "ok" || s.status == "nonlinear"; }
+
+  bool significant(const EffectScore& s) const {
+    const double level = options.alpha_add / static_cast<double>(candidates.size());
+    return eligible(s) && s.lrt_p_value < level && s.delta_bic < 0 &&
+           s.cv_chi2 < report.before.cv_chi2;
+  }
+
+  void decide() {
+    const EffectScore* best = nullptr;
+    const EffectScore* second = nullptr;
+    for (const auto& s : report.ranking) {
+      if (!eligible(s)) continue;
+      if (!best)
+        best = &s;
+      else if (!second)
+        second = &s;
+    }
+    std::ostringstream why;
+    if (!best || !significant(*best)) {
+      why << (best ? "best candidate " + best->name +
+                         " is not significant (LRT p = " + num(best->lrt_p_value) +
+                         ", delta BIC = " + num(best->delta_bic) + ", CV chi2 " +
+                         num(best->cv_chi2) + " vs baseline " + num(report.before.cv_chi2) + ")"
+                   : std::string("no candidate responds above the model noise"))
+          << "; nothing added.";
+      report.decision = why.str();
+      report.verdict =
+          report.before.test.significant ? Verdict::kUnexplained : Verdict::kNoSignificantResidual;
+      finish();
+      return;
+    }
+    if (second && second->bic - best->bic < options.ambiguity_bic_margin) {
+      why << best->name << " and " << second->name << " explain the residual about equally "
+          << "(BIC " << num(best->bic) << " vs " << num(second->bic) << ", margin "
+          << num(second->bic - best->bic) << " < " << num(options.ambiguity_bic_margin)
+          << "); the data cannot tell them apart, so nothing is added.";
+      report.decision = why.str();
+      report.verdict = Verdict::kAmbiguous;
+      finish();
+      return;
+    }
+    why << best->name << " explains the residual best: delta chi2 = " << num(best->delta_chi2)
+        << " (LRT p = " << num(best->lrt_p_value) << "), delta BIC = " << num(best->delta_bic)
+        << ", CV chi2 " << num(best->cv_chi2) << " vs baseline " << num(report.before.cv_chi2);
+    if (second)
+      why << "; next best " << second->name << " is " << num(second->bic - best->bic)
+          << " BIC behind";
+    why << ".";
+    report.decision = why.str();
+    for (auto& c : candidates)
+      if (c.score.name == best->name) chosen = &c;
+    report.added_effect = best->name;
+    const auto& e = *chosen->info;
+    const double ref = e.is_switch ? e.reference : e.neutral;
+    evaluations.push_back({ref, chosen->y_ref});
+    evaluations.push_back({ref + chosen->step, chosen->y1});
+    evaluations.push_back({ref + 2 * chosen->step, chosen->y2});
+    current = best->parameter;
+    fit_sigma = best->parameter_sigma;
+    stage = Stage::kFit;
+  }
+
+  // ---- stage: fit (Gauss-Newton with real simulations) -----------------------------------
+  // Model value at an evaluated parameter: baseline mean + common-seed difference, so the noise
+  // of the bed mostly cancels (common random numbers).
+  Vec corrected(const Vec& y_common) const {
+    Vec y(obs.size());
+    for (std::size_t i = 0; i < obs.size(); ++i)
+      y[i] = base_noise.mean[i] + (y_common[i] - base_per_seed[0][i]);
+    return y;
+  }
+
+  // Secant Jacobian at `p` from the evaluated point nearest to it but at least half a step away.
+  Vec secant_at(double p, const Vec& y_p) const {
+    const double min_gap = std::abs(chosen->step) / 2;
+    const Evaluation* other = nullptr;
+    for (const auto& ev : evaluations) {
+      const double gap = std::abs(ev.parameter - p);
+      if (gap < min_gap) continue;
+      if (!other || gap < std::abs(other->parameter - p)) other = &ev;
+    }
+    if (!other) return chosen->jacobian;
+    Vec j(obs.size());
+    for (std::size_t i = 0; i < obs.size(); ++i)
+      j[i] = (y_p[i] - other->y[i]) / (p - other->parameter);
+    return j;
+  }
+
+  void plan_fit() {
+    add_requests(Purpose::kFitIteration, chosen->info, current, options.base_seed,
+                 static_cast<int>(fit.size()) + 1);
+  }
+
+  void finish_fit() {
+    const auto& e = *chosen->info;
+    const Vec y_common = values_from(0);
+    const Vec y = corrected(y_common);
+    const Vec j = secant_at(current, y_common);
+    evaluations.push_back({current, y_common});
+    const std::size_t n = obs.size();
+    Vec a(n), b(n);
+    double chi2 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      a[i] = j[i] / sigma[i];
+      b[i] = (obs.measured[i] - y[i]) / sigma[i];
+      chi2 += b[i] * b[i];
+    }
+    fit.push_back({static_cast<int>(fit.size()) + 1, current, chi2});
+    const LinearFit1 f = fit_one_parameter(a, b, e.min - current, e.max - current);
+    const double next = current + f.delta;
+    fit_sigma = f.sigma;
+    const bool converged = std::abs(f.delta) < options.fit_tolerance_sigmas * f.sigma;
+    if (converged || static_cast<int>(fit.size()) >= options.max_fit_iterations) {
+      // Safeguard: if the last iterate is worse than an earlier one, Gauss-Newton overshot;
+      // keep the best simulated iterate instead of extrapolating from a bad one.
+      const auto best = std::min_element(
+          fit.begin(), fit.end(),
+          [](const FitIteration& x, const FitIteration& y) { return x.chi2 < y.chi2; });
+      current = best->iteration == fit.back().iteration ? next : best->parameter;
+      stage = Stage::kFinal;
+    } else {
+      current = next;
+    }
+  }
+
+  // ---- stage: final re-simulation --------------------------------------------------------
+  void plan_final() {
+    for (auto s : seeds()) add_requests(Purpose::kFinal, chosen->info, current, s, 0);
+  }
+
+  void finish_final() {
+    const auto& e = *chosen->info;
+    const std::size_t m = sub_points.size(), n = obs.size();
+    std::vector<Vec> per_seed;
+    for (std::size_t k = 0; k <= static_cast<std::size_t>(options.replicates); ++k)
+      per_seed.push_back(values_from(k * m));
+    const auto noise = detail::estimate_noise(obs, per_seed);
+    const double n_seeds = static_cast<double>(per_seed.size());
+    Vec sigma_model(n), sig(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      sigma_model[i] = noise.sd_single[i] / std::sqrt(n_seeds);
+      sig[i] = std::hypot(obs.sigma_measured[i], sigma_model[i]);
+    }
+    const Vec j = secant_at(current, per_seed[0]);
+    double cv_chi2 = 0;
+    const Vec cv =
+        detail::loo_predictions(obs, noise.mean, j, sig, e.min - current, e.max - current, cv_chi2);
+    const int k = chosen->score.parameters_charged;
+    Assessment after = detail::assess(obs, noise.mean, sigma_model, cv, k, options.alpha_residual);
+    double saa = 0;
+    for (std::size_t i = 0; i < n; ++i) saa += (j[i] / sig[i]) * (j[i] / sig[i]);
+    const double dof = std::max(1.0, static_cast<double>(n) - k);
+    const double s = saa > 0 ? std::max(1.0, std::sqrt(after.test.chi2 / dof)) / std::sqrt(saa)
+                             : std::numeric_limits<double>::infinity();
+    report.fitted_parameter = current;
+    report.fitted_sigma = s;
+    report.fitted_low95 = std::max(e.min, current - 1.96 * s);
+    report.fitted_high95 = std::min(e.max, current + 1.96 * s);
+    report.fit = fit;
+    report.verdict = after.test.significant ? Verdict::kUnexplained : Verdict::kExplained;
+    report.after = std::move(after);
+    finish();
+  }
+
+  void finish() {
+    stage = Stage::kDone;
+    std::ostringstream s;
+    const auto& b = report.before.test;
+    s << "Baseline: chi2 = " << num(b.chi2) << " on " << b.dof << " dof (p = " << num(b.p_value)
+      << "), " << (b.significant ? "more than noise" : "consistent with noise") << " at alpha "
+      << num(b.alpha) << ". ";
+    s << report.decision << " ";
+    if (report.after) {
+      const auto& a = report.after->test;
+      s << "After adding " << *report.added_effect << " = " << num(*report.fitted_parameter)
+        << " +- " << num(*report.fitted_sigma) << " " << chosen->info->unit
+        << ": chi2 = " << num(a.chi2) << " on " << a.dof << " dof (p = " << num(a.p_value)
+        << "); RMS residual " << num(report.before.rms_normalised) << " -> "
+        << num(report.after->rms_normalised) << " sigma. ";
+    }
+    switch (report.verdict) {
+      case Verdict::kNoSignificantResidual:
+        s << "Verdict: no significant residual; the model stands as it is.";
+        break;
+      case Verdict::kExplained:
+        s << "Verdict: explained by " << *report.added_effect << ".";
+        break;
+      case Verdict::kAmbiguous:
+        s << "Verdict: ambiguous; more measurements that separate the candidates are needed.";
+        break;
+      case Verdict::kUnexplained: {
+        s << "Verdict: unexplained; the residual is more than noise and no registry effect "
+             "removes it"
+          << (report.added_effect ? " (" + *report.added_effect +
+                                        " was the best available fit: do not read its "
+                                        "parameter as a measurement)"
+                                  : std::string())
+          << ". Remaining pattern: ";
+        const auto& st = report.after ? report.after->structure : report.before.structure;
+        if (st.notable.empty()) s << "no single bias or trend stands out";
+        for (std::size_t k = 0; k < st.notable.size(); ++k) s << (k ? "; " : "") << st.notable[k];
+        s << ".";
+        break;
+      }
+    }
+    report.summary = s.str();
+  }
+
+  void complete_batch() {
+    for (const auto& r : batch) ++report.simulations[std::string(purpose_name(r.purpose))];
+    switch (stage) {
+      case Stage::kBaseline:
+        finish_baseline();
+        stage = Stage::kSensitivity;
+        break;
+      case Stage::kSensitivity:
+        finish_sensitivity(false);
+        break;
+      case Stage::kSensitivityRetry:
+        finish_sensitivity(true);
+        break;
+      case Stage::kFit:
+        finish_fit();
+        break;
+      case Stage::kFinal:
+        finish_final();
+        break;
+      case Stage::kDone:
+        break;
+    }
+    batch.clear();
+    batch_index.clear();
+    batch_results.clear();
+    batch_issued = false;
+  }
+};
+
+LoopPlanner::LoopPlanner(Dataset dataset, LoopOptions options) : state_(std::make_unique<State>()) {
+  auto& s = *state_;
+  auto bad = [](const std::string& what) { throw std::invalid_argument("loop options: " + what); };
+  if (options.replicates < 2 || options.replicates > 100)
+    bad("replicates must be in [2, 100] (model noise needs several seeds)");
+  if (!(options.default_relative_uncertainty > 0 && options.default_relative_uncertainty <= 1))
+    bad("default_relative_uncertainty must be in (0, 1]");
+  for (auto [name, v] : {std::pair{"alpha_residual", options.alpha_residual},
+                         std::pair{"alpha_add", options.alpha_add}})
+    if (!(v > 0 && v < 0.5)) bad(std::string(name) + " must be in (0, 0.5)");
+  if (!(options.ambiguity_bic_margin >= 0)) bad("ambiguity_bic_margin must be >= 0");
+  if (!(options.min_snr > 0)) bad("min_snr must be > 0");
+  if (options.max_fit_iterations < 1 || options.max_fit_iterations > 20)
+    bad("max_fit_iterations must be in [1, 20]");
+  if (dataset.rows.empty()) throw std::invalid_argument("dataset " + dataset.name + " is empty");
+
+  s.obs = detail::build_observations(dataset, options.default_relative_uncertainty);
+  if (options.effects.empty())
+    for (const auto& e : effect_registry()) options.effects.emplace_back(e.name);
+  for (const auto& name : options.effects) {
+    Candidate c;
+    c.info = &find_effect(name);
+    for (const auto& other : s.candidates)
+      if (other.info == c.info) bad("effect '" + name + "' listed twice");
+    s.candidates.push_back(c);
+  }
+  for (std::size_t r = 0; r < dataset.rows.size(); ++r)
+    for (std::size_t k = 0; k < dataset.rows[r].points.size(); ++k) s.sub_points.push_back({r, k});
+  s.dataset = std::move(dataset);
+  s.options = std::move(options);
+
+  auto& rep = s.report;
+  const auto& o = s.options;
+  rep.dataset = s.dataset.name;
+  rep.fidelity = o.fidelity;
+  std::string names;
+  for (const auto& n : o.effects) names += (names.empty() ? "" : ",") + n;
+  rep.options = {{"effects", names},
+                 {"base_seed", std::to_string(o.base_seed)},
+                 {"replicates", std::to_string(o.replicates)},
+                 {"default_relative_uncertainty", num(o.default_relative_uncertainty)},
+                 {"alpha_residual", num(o.alpha_residual)},
+                 {"alpha_add", num(o.alpha_add)},
+                 {"ambiguity_bic_margin", num(o.ambiguity_bic_margin)},
+                 {"min_snr", num(o.min_snr)},
+                 {"max_nonlinearity", num(o.max_nonlinearity)},
+                 {"max_fit_iterations", std::to_string(o.max_fit_iterations)},
+                 {"fit_tolerance_sigmas", num(o.fit_tolerance_sigmas)},
+                 {"fidelity", o.fidelity}};
+  std::ostringstream rules;
+  rules << "Residuals are normalised by sqrt(sigma_measured^2 + sigma_model^2); sigma_measured is "
+           "the row's standard error (else sd/sqrt(count), else sd, else "
+        << num(o.default_relative_uncertainty)
+        << " x |value|); sigma_model is the replicate-seed sd of one run (pooled per output) "
+           "over sqrt(number of seeds). The residual is more than noise when P(chi2_N >= chi2) "
+           "< "
+        << num(o.alpha_residual)
+        << ". Each candidate is fitted (one parameter, clamped to its range) on its "
+           "common-seed finite-difference fingerprint; an effect is added only if its "
+           "likelihood-ratio test P(chi2_k >= delta chi2) < "
+        << num(o.alpha_add) << " / " << s.candidates.size()
+        << " (Bonferroni over the candidates), its BIC = chi2 + k ln N is below the baseline's "
+           "(k = 1, 2 for a switch effect) and its leave-one-row-out chi2 is below the "
+           "baseline's. If the second eligible candidate is within "
+        << num(o.ambiguity_bic_margin)
+        << " BIC of the best, the result is ambiguous and nothing is added. Candidates whose "
+           "2-step response is below "
+        << num(o.min_snr)
+        << " x the model noise (after one 4x step enlargement) are insensitive and cannot win. "
+           "After the fit, a residual still significant at the same alpha (dof N - k) is "
+           "unexplained.";
+  rep.rules = rules.str();
+}
+
+LoopPlanner::~LoopPlanner() = default;
+LoopPlanner::LoopPlanner(LoopPlanner&&) noexcept = default;
+LoopPlanner& LoopPlanner::operator=(LoopPlanner&&) noexcept = default;
+
+std::vector<SimRequest> LoopPlanner::next_batch() {
+  auto& s = *state_;
+  if (s.stage == Stage::kDone) return {};
+  if (s.batch_issued) {
+    if (s.outstanding > 0)
+      throw std::logic_error("loop: " + std::to_string(s.outstanding) +
+                             " results of the current batch are still outstanding");
+  }
+  s.batch.clear();
+  switch (s.stage) {
+    case Stage::kBaseline:
+      s.plan_baseline();
+      break;
+    case Stage::kSensitivity:
+      s.plan_sensitivity(false);
+      break;
+    case Stage::kSensitivityRetry:
+      s.plan_sensitivity(true);
+      break;
+    case Stage::kFit:
+      s.plan_fit();
+      break;
+    case Stage::kFinal:
+      s.plan_final();
+      break;
+    case Stage::kDone:
+      return {};
+  }
+  s.batch_index.clear();
+  for (std::size_t k = 0; k < s.batch.size(); ++k) s.batch_index[s.batch[k].id] = k;
+  s.batch_results.assign(s.batch.size(), std::nullopt);
+  s.outstanding = s.batch.size();
+  s.batch_issued = true;
+  return s.batch;
+}
+
+void LoopPlanner::submit_results(std::span<const SimResult> results) {
+  auto& s = *state_;
+  if (!s.batch_issued) throw std::logic_error("loop: no batch is waiting for results");
+  for (const auto& r : results) {
+    const auto it = s.batch_index.find(r.request_id);
+    if (it == s.batch_index.end())
+      throw std::invalid_argument("loop: result for unknown request id " +
+                                  std::to_string(r.request_id));
+    auto& slot = s.batch_results[it->second];
+    if (slot)
+      throw std::invalid_argument("loop: duplicate result for request id " +
+                                  std::to_string(r.request_id));
+    // Check before storing, so a bad result leaves the planner as it was.
+    const auto& req = s.batch[it->second];
+    const auto& row = s.dataset.rows[req.row];
+    for (std::size_t k = 0; k < kOutputCount; ++k)
+      if (row.measured[k] && !r.outputs.values[k])
+        throw std::invalid_argument(
+            "loop: result for request id " + std::to_string(r.request_id) + " (row '" + row.id +
+            "', " + std::string(purpose_name(req.purpose)) + ") lacks output " +
+            std::string(output_name(static_cast<Output>(k))) + " which the dataset measures");
+    slot = r.outputs;
+    --s.outstanding;
+  }
+  if (s.outstanding == 0) s.complete_batch();
+}
+
+bool LoopPlanner::done() const { return state_->stage == Stage::kDone; }
+std::string LoopPlanner::stage() const { return stage_name(state_->stage); }
+
+const LoopReport& LoopPlanner::report() const {
+  if (!done()) throw std::logic_error("loop: report() before the loop is done");
+  return state_->report;
+}
+
+}  // namespace furrow::loop

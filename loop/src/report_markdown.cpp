@@ -1,0 +1,123 @@
+// LoopReport -> Markdown, for `furrow loop report` and the HTML report.
+#include <cstdio>
+#include <sstream>
+
+#include "furrow/loop/report.h"
+
+namespace furrow::loop {
+namespace {
+
+std::string g(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+const OutputError* find_error(const Assessment& a, Output o) {
+  for (const auto& e : a.errors)
+    if (e.output == o) return &e;
+  return nullptr;
+}
+
+void residual_table(std::ostringstream& md, const Assessment& a) {
+  md << "| row | tool | output | gang deg | tilt deg | depth m | speed m/s | measured | sigma "
+        "meas | model | sigma model | residual | normalised |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& o : a.observations)
+    md << "| " << o.row_id << " | " << o.tool << " | " << output_name(o.output) << " | "
+       << g(o.gang_deg) << " | " << g(o.tilt_deg) << " | " << g(o.depth_m) << " | "
+       << g(o.speed_m_s) << " | " << g(o.measured) << " | " << g(o.sigma_measured)
+       << (o.sigma_defaulted ? " (default)" : "") << " | " << g(o.model) << " | "
+       << g(o.sigma_model) << " | " << g(o.residual) << " | " << g(o.normalised) << " |\n";
+}
+
+void structure(std::ostringstream& md, const Assessment& a) {
+  md << "Chi-square " << g(a.test.chi2) << " on " << a.test.dof << " dof, p = " << g(a.test.p_value)
+     << " (" << (a.test.significant ? "more than noise" : "consistent with noise") << " at alpha "
+     << g(a.test.alpha) << "); RMS normalised residual " << g(a.rms_normalised) << ".\n\n";
+  md << "| output | n | bias | bias / sigma | z |\n|---|---|---|---|---|\n";
+  for (const auto& b : a.structure.bias)
+    md << "| " << output_name(b.output) << " | " << b.n << " | " << g(b.mean_residual) << " | "
+       << g(b.mean_normalised) << " | " << g(b.z) << " |\n";
+  if (!a.structure.trends.empty()) {
+    md << "\nResidual (in sigmas) against each operating variable:\n\n"
+          "| output | variable | n | slope | se | t |\n|---|---|---|---|---|---|\n";
+    for (const auto& t : a.structure.trends)
+      md << "| " << output_name(t.output) << " | " << t.variable << " | " << t.n << " | "
+         << g(t.slope) << " | " << g(t.slope_se) << " | " << g(t.t) << " |\n";
+  }
+  if (!a.structure.tools.empty()) {
+    md << "\n| tool | output | n | mean / sigma | z |\n|---|---|---|---|---|\n";
+    for (const auto& t : a.structure.tools)
+      md << "| " << t.tool << " | " << output_name(t.output) << " | " << t.n << " | "
+         << g(t.mean_normalised) << " | " << g(t.z) << " |\n";
+  }
+  md << "\nNotable: " << (a.structure.notable.empty() ? std::string("none") : "") << "\n";
+  for (const auto& n : a.structure.notable) md << "- " << n << "\n";
+  md << "\n";
+}
+
+}  // namespace
+
+std::string to_markdown(const LoopReport& r) {
+  std::ostringstream md;
+  md << "# Loop report: " << r.dataset << "\n\n";
+  md << "Fidelity `" << r.fidelity << "`. Verdict: **" << verdict_name(r.verdict) << "**.\n\n"
+     << r.summary << "\n\n";
+  md << "## Error before and after\n\n"
+        "| output | n | RMSE before | RMSE after | RMSE after (CV) | MARE before | MARE after | "
+        "MARE after (CV) |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& b : r.before.errors) {
+    const OutputError* a = r.after ? find_error(*r.after, b.output) : nullptr;
+    auto pct = [](double v) { return g(100 * v) + " %"; };
+    md << "| " << output_name(b.output) << " | " << b.n << " | " << g(b.rmse) << " | "
+       << (a ? g(a->rmse) : "-") << " | " << (a ? g(a->rmse_cv) : "-") << " | " << pct(b.mare)
+       << " | " << (a ? pct(a->mare) : "-") << " | " << (a ? pct(a->mare_cv) : "-") << " |\n";
+  }
+  md << "\nBefore, nothing is fitted, so its cross-validated error equals the in-sample one.\n\n";
+  if (r.fitted_parameter)
+    md << "Fitted " << *r.added_effect << " = " << g(*r.fitted_parameter) << " +- "
+       << g(*r.fitted_sigma) << " (95 % interval " << g(*r.fitted_low95) << " .. "
+       << g(*r.fitted_high95) << ").\n\n";
+  md << "## Ranking of candidate effects\n\n" << r.decision << "\n\n";
+  md << "| rank | effect | status | step | SNR | nonlin. | parameter | sigma | delta chi2 | LRT p "
+        "| delta BIC | CV chi2 |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : r.ranking)
+    md << "| " << s.rank << " | " << s.name << " | " << s.status << " | " << g(s.step) << " | "
+       << g(s.snr) << " | " << g(s.nonlinearity) << " | " << g(s.parameter)
+       << (s.at_bound ? " (bound)" : "") << " | " << g(s.parameter_sigma) << " | "
+       << g(s.delta_chi2) << " | " << g(s.lrt_p_value) << " | " << g(s.delta_bic) << " | "
+       << g(s.cv_chi2) << " |\n";
+  md << "\nBaseline CV chi2 " << g(r.before.cv_chi2) << ".\n\n";
+  if (!r.fit.empty()) {
+    md << "Fit iterations (real simulations, common seed):\n\n| iteration | parameter | chi2 "
+          "|\n|---|---|---|\n";
+    for (const auto& f : r.fit)
+      md << "| " << f.iteration << " | " << g(f.parameter) << " | " << g(f.chi2) << " |\n";
+    md << "\n";
+  }
+  md << "## Before: residuals and structure\n\n";
+  structure(md, r.before);
+  residual_table(md, r.before);
+  if (r.after) {
+    md << "\n## After: residuals and structure\n\n";
+    structure(md, *r.after);
+    residual_table(md, *r.after);
+  }
+  md << "\n## Model noise (replicate seeds)\n\n| output | dof | relative sd of one run "
+        "|\n|---|---|---|\n";
+  for (const auto& m : r.model_noise)
+    md << "| " << output_name(m.output) << " | " << m.dof << " | " << g(m.relative_sd) << " |\n";
+  md << "\n## Simulations\n\n";
+  for (const auto& [purpose, n] : r.simulations) md << "- " << purpose << ": " << n << "\n";
+  md << "\n## Rules\n\n" << r.rules << "\n\nOptions: ";
+  bool first = true;
+  for (const auto& [k, v] : r.options) {
+    md << (first ? "" : ", ") << k << " = " << v;
+    first = false;
+  }
+  md << ".\n";
+  return md.str();
+}
+
+}  // namespace furrow::loop
