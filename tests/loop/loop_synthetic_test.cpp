@@ -1,0 +1,159 @@
+// The loop's statistics end to end on a SYNTHETIC ANALYTIC SIMULATOR (synthetic_model.h: a
+// closed-form response with a known, distinct fingerprint per effect, plus seeded model noise).
+// The data are made by the same model with one effect switched on at a value the loop is not
+// given, plus measurement noise of a stated size (4 %); the loop must find that effect, recover
+// its parameter, and cut the error; with no effect it must add nothing; with an effect outside
+// the registry it must say "unexplained" and claim nothing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "furrow/loop/driver.h"
+#include "furrow/loop/effects.h"
+#include "synthetic_data.h"
+
+namespace furrow::loop {
+namespace {
+
+using testing::SyntheticModel;
+
+struct Injected {
+  const char* effect;
+  double value;
+};
+
+LoopReport run_synthetic(const Dataset& ds, const SyntheticModel& model) {
+  LoopPlanner planner(ds, LoopOptions{});
+  return run_loop(planner, model);
+}
+
+// RMS over the observations of (truth - baseline) / sigma_measured for the noise-free model: the
+// size of the injected effect in measurement sigmas (what the loop should remove).
+double injected_size_sigmas(const Dataset& ds, const SyntheticModel& model,
+                            const scenarios::Effects& truth) {
+  double s = 0;
+  int n = 0;
+  for (const auto& row : ds.rows) {
+    const auto base = model.expected(row.points[0], {});
+    const auto with = model.expected(row.points[0], truth);
+    for (std::size_t i = 0; i < kOutputCount; ++i) {
+      if (!row.measured[i]) continue;
+      const double d = (*with.values[i] - *base.values[i]) / *row.measured[i]->standard_error;
+      s += d * d;
+      ++n;
+    }
+  }
+  return std::sqrt(s / n);
+}
+
+// Each case runs the loop on kDatasets independent noise draws (different measurement-noise
+// seeds), so the coverage of the reported interval is tested as a rate, not on one lucky draw.
+constexpr int kDatasets = 10;
+
+class RecoversInjectedEffect : public ::testing::TestWithParam<Injected> {};
+
+TEST_P(RecoversInjectedEffect, RanksFirstFitsWithinUncertaintyAndCutsError) {
+  const auto [name, value] = GetParam();
+  const auto& info = find_effect(name);
+  const scenarios::Effects truth = effects_with(info, value);
+  const SyntheticModel model;
+  int covered = 0;
+  for (int k = 0; k < kDatasets; ++k) {
+    const Dataset ds = testing::synthetic_dataset(model, truth, 1000 + k, name);
+    // The injected effect is a clear signal: at least 3 measurement sigmas RMS over the points.
+    ASSERT_GT(injected_size_sigmas(ds, model, truth), 3.0) << name;
+    const LoopReport r = run_synthetic(ds, model);
+    if (k == 0) std::cout << to_markdown(r) << "\n";
+    EXPECT_TRUE(r.before.test.significant) << k;
+    ASSERT_TRUE(r.added_effect.has_value()) << k << ": " << r.summary;
+    EXPECT_EQ(*r.added_effect, name) << k;
+    EXPECT_EQ(r.ranking.front().name, name) << k;
+    EXPECT_EQ(r.verdict, Verdict::kExplained) << k << ": " << r.summary;
+    ASSERT_TRUE(r.fitted_parameter && r.fitted_low95 && r.fitted_high95 && r.after);
+    covered += *r.fitted_low95 <= value && value <= *r.fitted_high95;
+    // Error cut: with the right effect the normalised residuals are N(0,1) up to the small
+    // parameter-dependent model noise, so their RMS is about 1 (the 99 % chi-square bound for
+    // N = 68 is sqrt(98/68) = 1.2; 1.3 allows for the noise the common seed cannot cancel). The
+    // RMS before is at least sqrt(1 + 3^2) = 3.2, so the cut is at least 3.2 / 1.3 = 2.4: the
+    // test asks for a factor 2 on the normalised RMS and on the cross-validated chi-square.
+    EXPECT_LT(r.after->rms_normalised, 1.3) << k;
+    EXPECT_GT(r.before.rms_normalised / r.after->rms_normalised, 2.0) << k;
+    EXPECT_LT(r.after->cv_chi2, 0.5 * r.before.cv_chi2) << k;
+  }
+  // The true value lies inside the reported 95 % interval: for a calibrated interval the number
+  // of hits is Binomial(10, 0.95), and P(hits <= 7) = 1.2 %, so at least 8 of 10 must hit.
+  EXPECT_GE(covered, 8) << name;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Effects, RecoversInjectedEffect,
+    ::testing::Values(Injected{"rolling_resistance", 0.12}, Injected{"tool_friction", 1.4},
+                      Injected{"tool_adhesion", 4500}, Injected{"free_rolling_disc", 0.6},
+                      Injected{"strength_depth_gradient", 12}, Injected{"rate_damping", 0.35}),
+    [](const auto& info) { return std::string(info.param.effect); });
+
+TEST(LoopSynthetic, NoiseOnlyAddsNothing) {
+  // Each draw adds an effect with probability <= alpha_add = 1 % (Bonferroni over the six
+  // candidates) and calls the baseline residual significant with probability alpha_residual =
+  // 1 %; over 10 draws P(two or more false alarms) < 2 %, so at most one is tolerated.
+  const SyntheticModel model;
+  int added = 0, significant = 0;
+  for (int k = 0; k < kDatasets; ++k) {
+    const Dataset ds = testing::synthetic_dataset(model, {}, 4000 + k, "noise_only");
+    const LoopReport r = run_synthetic(ds, model);
+    if (k == 0) std::cout << r.summary << "\n";
+    added += r.added_effect.has_value();
+    significant += r.before.test.significant;
+    if (!r.added_effect) {
+      EXPECT_FALSE(r.after.has_value());
+      EXPECT_NE(r.verdict, Verdict::kExplained);
+    }
+  }
+  EXPECT_LE(added, 1);
+  EXPECT_LE(significant, 1);
+}
+
+TEST(LoopSynthetic, EffectOutsideRegistryIsUnexplained) {
+  SyntheticModel truth_model;
+  truth_model.hidden_coarse_particles = true;
+  const SyntheticModel model;  // the loop's simulator lacks the hidden effect
+  for (int k = 0; k < kDatasets; ++k) {
+    const Dataset ds = testing::synthetic_dataset(truth_model, {}, 5000 + k, "hidden_size");
+    const LoopReport r = run_synthetic(ds, model);
+    if (k == 0) std::cout << to_markdown(r) << "\n";
+    EXPECT_TRUE(r.before.test.significant) << k;
+    EXPECT_EQ(r.verdict, Verdict::kUnexplained) << k << ": " << r.summary;
+    EXPECT_NE(r.summary.find("unexplained"), std::string::npos);
+    // Whatever was fitted as the best available is not claimed: the residual stays significant.
+    if (r.after) {
+      EXPECT_TRUE(r.after->test.significant);
+    }
+  }
+}
+
+TEST(LoopSynthetic, IndistinguishableEffectsAreAmbiguous) {
+  // Draft only, disc at one depth and speed, gang angle swept: rolling resistance, tool friction
+  // and rate damping all scale the draft by a constant factor here (synthetic_model.h), so the
+  // data cannot tell them apart and the loop must say so instead of naming a winner.
+  const SyntheticModel model;
+  const auto truth = effects_with(find_effect("rolling_resistance"), 0.12);
+  Dataset ds = testing::synthetic_dataset(model, truth, 6000, "gang_only");
+  std::vector<DatasetRow> rows;
+  for (auto& row : ds.rows) {
+    const auto& p = row.points[0];
+    if (p.tool != "disc" || p.depth_m != 0.0375 || p.speed_m_s != 2.22 || p.tilt_deg != 0) continue;
+    for (std::size_t i = 0; i < kOutputCount; ++i)
+      if (i != static_cast<std::size_t>(Output::kDraft)) row.measured[i].reset();
+    rows.push_back(row);
+  }
+  ds.rows = rows;
+  ASSERT_EQ(ds.rows.size(), 4u);
+  const LoopReport r = run_synthetic(ds, model);
+  std::cout << r.summary << "\n";
+  EXPECT_EQ(r.verdict, Verdict::kAmbiguous) << r.summary;
+  EXPECT_FALSE(r.added_effect.has_value());
+}
+
+}  // namespace
+}  // namespace furrow::loop
