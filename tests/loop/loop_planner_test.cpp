@@ -1,2 +1,125 @@
+// The planner's protocol: batches, purposes, seeds, common random numbers, averaged rows and the
+// errors a caller (the server's queue glue) can make.
 #include <gtest/gtest.h>
-int main() { return 0; }
+
+#include <map>
+#include <set>
+
+#include "furrow/loop/driver.h"
+#include "furrow/loop/effects.h"
+#include "furrow/loop/planner.h"
+#include "synthetic_data.h"
+
+namespace furrow::loop {
+namespace {
+
+Dataset small_dataset() {
+  return testing::synthetic_dataset(testing::SyntheticModel{}, {}, 1, "small");
+}
+
+TEST(LoopPlanner, FirstBatchIsBaselineAndReplicatesOfEverySubPoint) {
+  Dataset ds = small_dataset();
+  ds.rows[0].points = {ds.rows[0].points[0], ds.rows[0].points[0]};  // a 2-point mean row
+  ds.rows[0].points[1].tilt_deg = 20;
+  LoopOptions o;
+  o.replicates = 3;
+  LoopPlanner p(ds, o);
+  EXPECT_EQ(p.stage(), "baseline");
+  const auto batch = p.next_batch();
+  const std::size_t sub_points = ds.rows.size() + 1;
+  ASSERT_EQ(batch.size(), sub_points * 4);
+  std::map<std::uint64_t, int> per_seed;
+  std::set<std::uint64_t> ids;
+  for (const auto& r : batch) {
+    ++per_seed[r.seed];
+    ids.insert(r.id);
+    EXPECT_TRUE(r.effect.empty());
+    EXPECT_EQ(r.purpose, r.seed == o.base_seed ? Purpose::kBaseline : Purpose::kReplicate);
+    EXPECT_EQ(r.fidelity, "test");
+  }
+  EXPECT_EQ(ids.size(), batch.size());
+  EXPECT_EQ(per_seed.size(), 4u);
+  for (const auto& [seed, n] : per_seed) EXPECT_EQ(n, static_cast<int>(sub_points)) << seed;
+  EXPECT_THROW(p.next_batch(), std::logic_error);  // results outstanding
+  EXPECT_THROW(p.report(), std::logic_error);
+}
+
+TEST(LoopPlanner, SensitivityUsesTheCommonSeedAndTwoSteps) {
+  const testing::SyntheticModel model;
+  LoopPlanner p(small_dataset(), LoopOptions{});
+  auto batch = p.next_batch();
+  std::vector<SimResult> results;
+  for (const auto& r : batch) results.push_back({r.id, model(r)});
+  p.submit_results(results);
+  EXPECT_EQ(p.stage(), "sensitivity");
+  batch = p.next_batch();
+  std::map<std::string, std::set<double>> params;
+  for (const auto& r : batch) {
+    EXPECT_EQ(r.seed, LoopOptions{}.base_seed);  // common random numbers
+    params[r.effect].insert(r.parameter);
+    const auto& e = find_effect(r.effect);
+    const double ref = e.is_switch ? e.reference : e.neutral;
+    if (r.purpose == Purpose::kSensitivityStep1) {
+      EXPECT_DOUBLE_EQ(r.parameter, ref + e.fd_step);
+    }
+    if (r.purpose == Purpose::kSensitivityStep2) {
+      EXPECT_DOUBLE_EQ(r.parameter, ref + 2 * e.fd_step);
+    }
+    if (r.purpose == Purpose::kSensitivityRef) {
+      EXPECT_TRUE(e.is_switch);
+    }
+  }
+  EXPECT_EQ(params.size(), effect_registry().size());
+  EXPECT_EQ(params["free_rolling_disc"].size(), 3u);   // reference (on) + two steps
+  EXPECT_EQ(params["rolling_resistance"].size(), 2u);  // neutral is the baseline run itself
+}
+
+TEST(LoopPlanner, RejectsBadResultsAndOptions) {
+  const testing::SyntheticModel model;
+  LoopPlanner p(small_dataset(), LoopOptions{});
+  EXPECT_THROW(p.submit_results(std::vector<SimResult>{}), std::logic_error);  // no batch yet
+  const auto batch = p.next_batch();
+  EXPECT_THROW(p.submit_results(std::vector<SimResult>{{999999, {}}}), std::invalid_argument);
+  Outputs missing = model(batch[0]);
+  missing[Output::kDraft].reset();
+  try {
+    p.submit_results(std::vector<SimResult>{{batch[0].id, missing}});
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("lacks output draft_n"), std::string::npos);
+  }
+  // The planner is unchanged by the refused result: the good one is still accepted.
+  p.submit_results(std::vector<SimResult>{{batch[0].id, model(batch[0])}});
+  EXPECT_THROW(p.submit_results(std::vector<SimResult>{{batch[0].id, model(batch[0])}}),
+               std::invalid_argument);  // duplicate
+
+  LoopOptions bad;
+  bad.effects = {"rolling_resistance", "moisture"};
+  EXPECT_THROW(LoopPlanner(small_dataset(), bad), std::invalid_argument);
+  bad = {};
+  bad.replicates = 1;
+  EXPECT_THROW(LoopPlanner(small_dataset(), bad), std::invalid_argument);
+}
+
+TEST(LoopPlanner, ReportSerialisesToJsonAndMarkdown) {
+  const testing::SyntheticModel model;
+  const auto truth = effects_with(find_effect("rolling_resistance"), 0.12);
+  LoopPlanner p(testing::synthetic_dataset(model, truth, 3, "rr"), LoopOptions{});
+  std::vector<std::string> stages;
+  const LoopReport r =
+      run_loop(p, model, [&](const std::string& stage, std::size_t) { stages.push_back(stage); });
+  EXPECT_EQ(stages.front(), "baseline");
+  EXPECT_EQ(stages.back(), "final");
+  const std::string json = to_json(r);
+  for (const char* key : {"\"verdict\": \"explained\"", "\"added_effect\": \"rolling_resistance\"",
+                          "\"ranking\"", "\"before\"", "\"after\"", "\"rmse_cv\"", "\"low95\""})
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  const std::string md = to_markdown(r);
+  for (const char* key : {"# Loop report: rr", "## Error before and after", "## Ranking",
+                          "| 1 | rolling_resistance |", "## Rules"})
+    EXPECT_NE(md.find(key), std::string::npos) << key;
+  EXPECT_EQ(r.simulations.at("final"), 4 * 17);  // every point on every seed
+}
+
+}  // namespace
+}  // namespace furrow::loop
