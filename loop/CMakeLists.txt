@@ -14,3 +14,4 @@ target_include_directories(furrow_loop PUBLIC
   ${PROJECT_SOURCE_DIR}/worker/dem/include)
 target_link_libraries(furrow_loop PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
 furrow_warnings(furrow_loop)
+add_subdirectory(scenario_simulator)

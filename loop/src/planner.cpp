@@ -327,6 +327,21 @@ struct LoopPlanner::State {
         second = &s;
     }
     std::ostringstream why;
+    if (static_cast<int>(obs.row_count) < options.min_rows_to_add) {
+      why << "the dataset has " << obs.row_count << " measured row(s), fewer than "
+          << options.min_rows_to_add
+          << ": leave-one-row-out cross-validation has nothing to hold out against, so no "
+             "effect can be added from it (the ranking shows which effects could close the "
+             "gap)";
+      if (best)
+        why << "; best candidate " << best->name << " (delta chi2 " << num(best->delta_chi2) << ")";
+      why << ".";
+      report.decision = why.str();
+      report.verdict =
+          report.before.test.significant ? Verdict::kUnexplained : Verdict::kNoSignificantResidual;
+      finish();
+      return;
+    }
     if (!best || !significant(*best)) {
       why << (best ? "best candidate " + best->name +
                          " is not significant (LRT p = " + num(best->lrt_p_value) +
@@ -558,6 +573,7 @@ LoopPlanner::LoopPlanner(Dataset dataset, LoopOptions options) : state_(std::mak
     if (!(v > 0 && v < 0.5)) bad(std::string(name) + " must be in (0, 0.5)");
   if (!(options.ambiguity_bic_margin >= 0)) bad("ambiguity_bic_margin must be >= 0");
   if (!(options.min_snr > 0)) bad("min_snr must be > 0");
+  if (options.min_rows_to_add < 2) bad("min_rows_to_add must be >= 2");
   if (options.max_fit_iterations < 1 || options.max_fit_iterations > 20)
     bad("max_fit_iterations must be in [1, 20]");
   if (dataset.rows.empty()) throw std::invalid_argument("dataset " + dataset.name + " is empty");
@@ -592,6 +608,7 @@ LoopPlanner::LoopPlanner(Dataset dataset, LoopOptions options) : state_(std::mak
                  {"ambiguity_bic_margin", num(o.ambiguity_bic_margin)},
                  {"min_snr", num(o.min_snr)},
                  {"max_nonlinearity", num(o.max_nonlinearity)},
+                 {"min_rows_to_add", std::to_string(o.min_rows_to_add)},
                  {"max_fit_iterations", std::to_string(o.max_fit_iterations)},
                  {"fit_tolerance_sigmas", num(o.fit_tolerance_sigmas)},
                  {"fidelity", o.fidelity}};
@@ -609,7 +626,8 @@ LoopPlanner::LoopPlanner(Dataset dataset, LoopOptions options) : state_(std::mak
         << num(o.alpha_add) << " / " << s.candidates.size()
         << " (Bonferroni over the candidates), its BIC = chi2 + k ln N is below the baseline's "
            "(k = 1, 2 for a switch effect) and its leave-one-row-out chi2 is below the "
-           "baseline's. If the second eligible candidate is within "
+           "baseline's, and the dataset has at least "
+        << o.min_rows_to_add << " rows. If the second eligible candidate is within "
         << num(o.ambiguity_bic_margin)
         << " BIC of the best, the result is ambiguous and nothing is added. Candidates whose "
            "2-step response is below "

@@ -2,6 +2,7 @@
 // errors a caller (the server's queue glue) can make.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <map>
 #include <set>
 
@@ -119,6 +120,31 @@ TEST(LoopPlanner, ReportSerialisesToJsonAndMarkdown) {
                           "| 1 | rolling_resistance |", "## Rules"})
     EXPECT_NE(md.find(key), std::string::npos) << key;
   EXPECT_EQ(r.simulations.at("final"), 4 * 17);  // every point on every seed
+}
+
+}  // namespace
+}  // namespace furrow::loop
+
+namespace furrow::loop {
+namespace {
+
+// The shipped disc dataset has one row: the loop must refuse to add an effect from it (nothing
+// to cross-validate against), whatever the simulator says. The synthetic simulator stands in for
+// furrow here: this tests the rule and the averaged-row bookkeeping, not the physics.
+TEST(ShippedDatasets, OneRowCannotAddAnEffect) {
+  const char* src = std::getenv("FURROW_SOURCE_DIR");
+  ASSERT_NE(src, nullptr);
+  const Dataset ds = read_dataset_file(std::string(src) + "/datasets/disc_soilbin_tilt_mean.csv");
+  LoopPlanner p(ds, LoopOptions{});
+  const LoopReport r = run_loop(p, testing::SyntheticModel{});
+  EXPECT_FALSE(r.added_effect.has_value());
+  EXPECT_NE(r.decision.find("fewer than 3"), std::string::npos) << r.decision;
+  EXPECT_EQ(r.simulations.at("baseline"), 3);   // three tilts on the common seed
+  EXPECT_EQ(r.simulations.at("replicate"), 9);  // and on three more seeds
+  ASSERT_EQ(r.before.observations.size(), 2u);
+  EXPECT_TRUE(r.before.observations[0].sigma_defaulted);  // no sd/se in the source: 10 %
+  EXPECT_DOUBLE_EQ(r.before.observations[0].sigma_measured, 1.8);
+  EXPECT_DOUBLE_EQ(r.before.observations[0].tilt_deg, 10);  // mean of 0, 10, 20
 }
 
 }  // namespace

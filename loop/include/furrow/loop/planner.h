@@ -28,6 +28,7 @@ struct LoopOptions {
   double ambiguity_bic_margin = 6;    // best must beat the second by this much BIC ("strong")
   double min_snr = 3;                 // a sensitivity step must stand this far above the noise
   double max_nonlinearity = 0.25;     // above: flagged nonlinear (fit still refined by real runs)
+  int min_rows_to_add = 3;            // fewer measured rows cannot cross-validate an effect
   int max_fit_iterations = 3;         // Gauss-Newton steps with real simulations
   double fit_tolerance_sigmas = 0.1;  // stop when a step is below this fraction of sigma_p
   std::string fidelity = "test";
