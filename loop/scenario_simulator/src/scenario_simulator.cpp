@@ -34,9 +34,9 @@ scenarios::ScenarioSpec scenario_spec_for(const SimRequest& r) {
     throw std::invalid_argument("loop request " + std::to_string(r.id) + ": tool '" + tool +
                                 "' unknown; valid: disc, hoe/<preset>, blade, vane");
   }
-  const std::string soil =
-      r.point.soil.empty() ? (s.tool.kind == ToolKind::kDisc ? "sandy_loam" : "clay")
-                           : r.point.soil;
+  const std::string soil = r.point.soil.empty()
+                               ? (s.tool.kind == ToolKind::kDisc ? "sandy_loam" : "clay")
+                               : r.point.soil;
   s.fidelity = r.fidelity;
   scenarios::apply_fidelity(s.fidelity, s.tool.kind, s.bed);
   s.bed.soil = scenarios::soil_preset(soil, s.bed.soil.particle_diameter_m);
