@@ -467,6 +467,23 @@ struct LoopPlanner::State {
       sigma_model[i] = noise.sd_single[i] / std::sqrt(n_seeds);
       sig[i] = std::hypot(obs.sigma_measured[i], sigma_model[i]);
     }
+    std::map<Output, std::pair<double, double>> crn;  // output -> (sum var(diff), sum 2 var(y))
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec d(per_seed.size());
+      double md = 0;
+      for (std::size_t k = 0; k < per_seed.size(); ++k) {
+        d[k] = per_seed[k][i] - base_per_seed[k][i];
+        md += d[k] / n_seeds;
+      }
+      double vd = 0;
+      for (double x : d) vd += (x - md) * (x - md) / (n_seeds - 1);
+      auto& [num_v, den_v] = crn[obs.keys[i].output];
+      num_v += vd;
+      den_v += 2 * base_noise.sd_single[i] * base_noise.sd_single[i];
+    }
+    for (const auto& [output, nd] : crn)
+      if (nd.second > 0)
+        report.crn_noise_ratio[std::string(output_name(output))] = std::sqrt(nd.first / nd.second);
     const Vec j = secant_at(current, per_seed[0]);
     double cv_chi2 = 0;
     const Vec cv =

@@ -120,6 +120,7 @@ std::string to_json(const LoopReport& r, int indent) {
   j["verdict"] = verdict_name(r.verdict);
   j["summary"] = r.summary;
   j["simulations"] = r.simulations;
+  j["crn_noise_ratio"] = r.crn_noise_ratio;
   return j.dump(indent);
 }
 

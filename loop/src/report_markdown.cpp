@@ -108,6 +108,15 @@ std::string to_markdown(const LoopReport& r) {
         "|\n|---|---|---|\n";
   for (const auto& m : r.model_noise)
     md << "| " << output_name(m.output) << " | " << m.dof << " | " << g(m.relative_sd) << " |\n";
+  if (!r.crn_noise_ratio.empty()) {
+    md << "\nCommon-random-number noise ratio (0 = bed noise cancels in differences, 1 = none): ";
+    bool first_crn = true;
+    for (const auto& [o, v] : r.crn_noise_ratio) {
+      md << (first_crn ? "" : ", ") << o << " " << g(v);
+      first_crn = false;
+    }
+    md << ".\n";
+  }
   md << "\n## Simulations\n\n";
   for (const auto& [purpose, n] : r.simulations) md << "- " << purpose << ": " << n << "\n";
   md << "\n## Rules\n\n" << r.rules << "\n\nOptions: ";

@@ -2,6 +2,7 @@
 // errors a caller (the server's queue glue) can make.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <map>
 #include <set>
@@ -120,6 +121,14 @@ TEST(LoopPlanner, ReportSerialisesToJsonAndMarkdown) {
                           "| 1 | rolling_resistance |", "## Rules"})
     EXPECT_NE(md.find(key), std::string::npos) << key;
   EXPECT_EQ(r.simulations.at("final"), 4 * 17);  // every point on every seed
+  // Common random numbers: the synthetic noise is 3 % shared by a seed plus 0.5 % that changes
+  // with the parameter, so sd(diff) / (sqrt 2 sd(one run)) = 0.5 / sqrt(3^2 + 0.5^2) = 0.164.
+  // Estimated from 4 seeds x 17 points (51 dof) plus the noise of sd(one run): within x/ 1.5.
+  const double crn = 0.005 / std::hypot(0.03, 0.005);
+  for (const char* o : {"draft_n", "vertical_n", "throw_total_m"}) {
+    EXPECT_GT(r.crn_noise_ratio.at(o), crn / 1.5) << o;
+    EXPECT_LT(r.crn_noise_ratio.at(o), crn * 1.5) << o;
+  }
 }
 
 }  // namespace

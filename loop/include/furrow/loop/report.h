@@ -133,6 +133,10 @@ struct LoopReport {
   Verdict verdict = Verdict::kNoSignificantResidual;
   std::string summary;                     // one paragraph
   std::map<std::string, int> simulations;  // per purpose
+  // How well common random numbers cancel the bed noise, per output, from the final runs: sd over
+  // seeds of (fitted - baseline) on the same seed, over sqrt(2) x the sd of one run. 0: perfect
+  // cancellation; about 1: none (the sensitivities were then as noisy as independent runs).
+  std::map<std::string, double> crn_noise_ratio;
 };
 
 std::string to_json(const LoopReport& report, int indent = 2);
