@@ -2,6 +2,7 @@
 #include "furrow/loop/planner.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -72,7 +73,12 @@ struct LoopPlanner::State {
   Dataset dataset;
   LoopOptions options;
   detail::ObservationSet obs;
-  std::vector<std::pair<std::size_t, std::size_t>> sub_points;  // (row, sub)
+  // Distinct operating points (rows sharing a point share its runs), the first (row, sub) using
+  // each, the points of each row, and the outputs each point's runs must deliver.
+  std::vector<PointSpec> points;
+  std::vector<std::pair<std::size_t, std::size_t>> point_origin;
+  std::vector<std::vector<std::size_t>> row_points;
+  std::vector<std::array<bool, kOutputCount>> point_needs;
   std::vector<Candidate> candidates;
   Stage stage = Stage::kBaseline;
   std::uint64_t next_id = 1;
@@ -105,7 +111,8 @@ struct LoopPlanner::State {
 
   void add_requests(Purpose purpose, const EffectInfo* effect, double parameter, std::uint64_t seed,
                     int iteration) {
-    for (const auto& [row, sub] : sub_points) {
+    for (std::size_t u = 0; u < points.size(); ++u) {
+      const auto [row, sub] = point_origin[u];
       SimRequest r;
       r.id = next_id++;
       r.purpose = purpose;
@@ -114,9 +121,10 @@ struct LoopPlanner::State {
         r.parameter = parameter;
         r.effects = effects_with(*effect, parameter);
       }
+      r.point_index = u;
       r.row = row;
       r.sub_point = sub;
-      r.point = dataset.rows[row].points[sub];
+      r.point = points[u];
       r.seed = seed;
       r.iteration = iteration;
       r.fidelity = options.fidelity;
@@ -126,18 +134,13 @@ struct LoopPlanner::State {
 
   // Observation values for the configuration whose requests start at batch[first].
   Vec values_from(std::size_t first) const {
-    std::map<std::pair<std::size_t, std::size_t>, const Outputs*> by_point;
-    for (std::size_t k = 0; k < sub_points.size(); ++k) {
-      const auto& req = batch[first + k];
-      by_point[{req.row, req.sub_point}] = &*batch_results[first + k];
-    }
     Vec y(obs.size(), 0);
     for (std::size_t i = 0; i < obs.size(); ++i) {
       const auto& [row, output] = obs.keys[i];
-      const auto& points = dataset.rows[row].points;
+      const auto& used = row_points[row];
       double sum = 0;
-      for (std::size_t sub = 0; sub < points.size(); ++sub) {
-        const Outputs* out = by_point.at({row, sub});
+      for (std::size_t u : used) {
+        const Outputs* out = &*batch_results[first + u];
         const auto& v = (*out)[output];
         if (!v) {
           const auto& req = batch[first];
@@ -148,7 +151,7 @@ struct LoopPlanner::State {
         }
         sum += *v;
       }
-      y[i] = sum / static_cast<double>(points.size());
+      y[i] = sum / static_cast<double>(used.size());
     }
     return y;
   }
@@ -161,7 +164,7 @@ struct LoopPlanner::State {
   }
 
   void finish_baseline() {
-    const std::size_t m = sub_points.size();
+    const std::size_t m = points.size();
     for (std::size_t k = 0; k <= static_cast<std::size_t>(options.replicates); ++k)
       base_per_seed.push_back(values_from(k * m));
     base_noise = detail::estimate_noise(obs, base_per_seed);
@@ -208,7 +211,7 @@ struct LoopPlanner::State {
   }
 
   void finish_sensitivity(bool retry) {
-    const std::size_t m = sub_points.size();
+    const std::size_t m = points.size();
     std::size_t at = 0;
     for (auto& c : candidates) {
       if (retry && !c.retried) continue;
@@ -456,7 +459,7 @@ struct LoopPlanner::State {
 
   void finish_final() {
     const auto& e = *chosen->info;
-    const std::size_t m = sub_points.size(), n = obs.size();
+    const std::size_t m = points.size(), n = obs.size();
     std::vector<Vec> per_seed;
     for (std::size_t k = 0; k <= static_cast<std::size_t>(options.replicates); ++k)
       per_seed.push_back(values_from(k * m));
@@ -606,7 +609,24 @@ LoopPlanner::LoopPlanner(Dataset dataset, LoopOptions options) : state_(std::mak
     s.candidates.push_back(c);
   }
   for (std::size_t r = 0; r < dataset.rows.size(); ++r)
-    for (std::size_t k = 0; k < dataset.rows[r].points.size(); ++k) s.sub_points.push_back({r, k});
+    for (std::size_t k = 0; k < dataset.rows[r].points.size(); ++k) {
+      const PointSpec& p = dataset.rows[r].points[k];
+      std::size_t u = 0;
+      while (u < s.points.size() &&
+             !(s.points[u].tool == p.tool && s.points[u].soil == p.soil &&
+               s.points[u].gang_deg == p.gang_deg && s.points[u].tilt_deg == p.tilt_deg &&
+               s.points[u].depth_m == p.depth_m && s.points[u].speed_m_s == p.speed_m_s))
+        ++u;
+      if (u == s.points.size()) {
+        s.points.push_back(p);
+        s.point_origin.push_back({r, k});
+        s.point_needs.push_back({});
+      }
+      if (s.row_points.size() <= r) s.row_points.resize(r + 1);
+      s.row_points[r].push_back(u);
+      for (std::size_t o = 0; o < kOutputCount; ++o)
+        if (dataset.rows[r].measured[o]) s.point_needs[u][o] = true;
+    }
   s.dataset = std::move(dataset);
   s.options = std::move(options);
 
@@ -711,7 +731,7 @@ void LoopPlanner::submit_results(std::span<const SimResult> results) {
     const auto& req = s.batch[it->second];
     const auto& row = s.dataset.rows[req.row];
     for (std::size_t k = 0; k < kOutputCount; ++k)
-      if (row.measured[k] && !r.outputs.values[k])
+      if (s.point_needs[req.point_index][k] && !r.outputs.values[k])
         throw std::invalid_argument(
             "loop: result for request id " + std::to_string(r.request_id) + " (row '" + row.id +
             "', " + std::string(purpose_name(req.purpose)) + ") lacks output " +

@@ -46,6 +46,18 @@ TEST(LoopPlanner, FirstBatchIsBaselineAndReplicatesOfEverySubPoint) {
   EXPECT_THROW(p.report(), std::logic_error);
 }
 
+TEST(LoopPlanner, RowsSharingAPointShareItsRuns) {
+  // Three field zones at one operating point (like Table 3) need one run per seed, not three.
+  Dataset ds = small_dataset();
+  ds.rows.resize(3);
+  ds.rows[1].points = ds.rows[0].points;
+  ds.rows[2].points = ds.rows[0].points;
+  LoopPlanner p(ds, LoopOptions{});
+  const auto batch = p.next_batch();
+  EXPECT_EQ(batch.size(), 4u);  // one point x 4 seeds
+  for (const auto& r : batch) EXPECT_EQ(r.point_index, 0u);
+}
+
 TEST(LoopPlanner, SensitivityUsesTheCommonSeedAndTwoSteps) {
   const testing::SyntheticModel model;
   LoopPlanner p(small_dataset(), LoopOptions{});

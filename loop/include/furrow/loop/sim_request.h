@@ -29,8 +29,11 @@ struct SimRequest {
   std::string effect;          // registry name; empty for the baseline model
   double parameter = 0;        // the effect's parameter (meaningless when effect is empty)
   scenarios::Effects effects;  // all candidate effects, neutral except `effect`
-  std::size_t row = 0;         // dataset row
-  std::size_t sub_point = 0;   // index into the row's points
+  // Rows that share an operating point share its runs: point_index numbers the distinct points;
+  // row and sub_point name the first row (and its point) that uses it, for labels.
+  std::size_t point_index = 0;
+  std::size_t row = 0;
+  std::size_t sub_point = 0;
   PointSpec point;
   std::uint64_t seed = 1;  // bed seed
   int iteration = 0;       // fit iteration (kFitIteration), sensitivity round otherwise
