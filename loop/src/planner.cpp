@@ -45,6 +45,24 @@ std::string num(double v) {
   return os.str();
 }
 
+// The non-neutral fields of an Effects, for the report ("none" = furrow's baseline).
+std::string describe(const scenarios::Effects& e) {
+  const scenarios::Effects n;
+  std::ostringstream os;
+  auto add = [&](const char* name, double v, double neutral) {
+    if (v != neutral) os << (os.tellp() > 0 ? ", " : "") << name << " = " << v;
+  };
+  add("rolling_resistance", e.rolling_resistance, n.rolling_resistance);
+  add("tool_friction_factor", e.tool_friction_factor, n.tool_friction_factor);
+  add("tool_adhesion_pa", e.tool_adhesion_pa, n.tool_adhesion_pa);
+  if (e.free_rolling_disc) os << (os.tellp() > 0 ? ", " : "") << "free_rolling_disc";
+  add("bearing_torque_nm", e.bearing_torque_nm, n.bearing_torque_nm);
+  add("strength_depth_gradient_per_m", e.strength_depth_gradient_per_m,
+      n.strength_depth_gradient_per_m);
+  add("rate_damping_per_m_s", e.rate_damping_per_m_s, n.rate_damping_per_m_s);
+  return os.tellp() > 0 ? os.str() : "none";
+}
+
 double norm_over(const Vec& v, const Vec& sigma) {
   double s = 0;
   for (std::size_t i = 0; i < v.size(); ++i) s += (v[i] / sigma[i]) * (v[i] / sigma[i]);
@@ -116,10 +134,11 @@ struct LoopPlanner::State {
       SimRequest r;
       r.id = next_id++;
       r.purpose = purpose;
+      r.effects = options.base_effects;
       if (effect) {
         r.effect = std::string(effect->name);
         r.parameter = parameter;
-        r.effects = effects_with(*effect, parameter);
+        effect->apply(r.effects, parameter);
       }
       r.point_index = u;
       r.row = row;
@@ -648,7 +667,8 @@ LoopPlanner::LoopPlanner(Dataset dataset, LoopOptions options) : state_(std::mak
                  {"min_rows_to_add", std::to_string(o.min_rows_to_add)},
                  {"max_fit_iterations", std::to_string(o.max_fit_iterations)},
                  {"fit_tolerance_sigmas", num(o.fit_tolerance_sigmas)},
-                 {"fidelity", o.fidelity}};
+                 {"fidelity", o.fidelity},
+                 {"base_effects", describe(o.base_effects)}};
   std::ostringstream rules;
   rules << "Residuals are normalised by sqrt(sigma_measured^2 + sigma_model^2); sigma_measured is "
            "the row's standard error (else sd/sqrt(count), else sd, else "

@@ -58,6 +58,25 @@ TEST(LoopPlanner, RowsSharingAPointShareItsRuns) {
   for (const auto& r : batch) EXPECT_EQ(r.point_index, 0u);
 }
 
+TEST(LoopPlanner, SecondEffectBuildsOnTheFirst) {
+  // A second round keeps the first effect's fitted value in every request's effects.
+  LoopOptions o;
+  o.base_effects = effects_with(find_effect("rolling_resistance"), 0.12);
+  o.effects = {"tool_adhesion"};
+  const testing::SyntheticModel model;
+  LoopPlanner p(small_dataset(), o);
+  auto batch = p.next_batch();
+  for (const auto& r : batch) EXPECT_EQ(r.effects.rolling_resistance, 0.12);
+  std::vector<SimResult> results;
+  for (const auto& r : batch) results.push_back({r.id, model(r)});
+  p.submit_results(results);
+  batch = p.next_batch();
+  for (const auto& r : batch) {
+    EXPECT_EQ(r.effects.rolling_resistance, 0.12);
+    EXPECT_EQ(r.effects.tool_adhesion_pa, r.parameter);
+  }
+}
+
 TEST(LoopPlanner, SensitivityUsesTheCommonSeedAndTwoSteps) {
   const testing::SyntheticModel model;
   LoopPlanner p(small_dataset(), LoopOptions{});

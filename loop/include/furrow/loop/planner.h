@@ -32,6 +32,9 @@ struct LoopOptions {
   int max_fit_iterations = 3;         // Gauss-Newton steps with real simulations
   double fit_tolerance_sigmas = 0.1;  // stop when a step is below this fraction of sigma_p
   std::string fidelity = "test";
+  // The current model's effects (neutral = furrow's baseline). A second effect follows the same
+  // way: run a new planner with the first effect's fitted value here and the rest as candidates.
+  scenarios::Effects base_effects;
 };
 
 class LoopPlanner {
