@@ -107,6 +107,38 @@ TEST(LoopPlanner, SensitivityUsesTheCommonSeedAndTwoSteps) {
   EXPECT_EQ(params["rolling_resistance"].size(), 2u);  // neutral is the baseline run itself
 }
 
+TEST(LoopPlanner, StepBelowNoiseIsEnlargedOnceThenInsensitive) {
+  // An impossible signal-to-noise demand: every candidate gets one retry with a 4x step (as far
+  // as its range allows), then is "insensitive" and cannot be added.
+  LoopOptions o;
+  o.min_snr = 1e9;
+  const testing::SyntheticModel model;
+  const auto truth = effects_with(find_effect("rolling_resistance"), 0.12);
+  LoopPlanner p(testing::synthetic_dataset(model, truth, 5, "x"), o);
+  std::vector<std::string> stages;
+  std::map<std::string, std::set<double>> retry_params;
+  while (!p.done()) {
+    stages.push_back(p.stage());
+    const auto batch = p.next_batch();
+    std::vector<SimResult> results;
+    for (const auto& r : batch) {
+      if (stages.back() == "sensitivity_retry") retry_params[r.effect].insert(r.parameter);
+      results.push_back({r.id, model(r)});
+    }
+    p.submit_results(results);
+  }
+  ASSERT_EQ(stages.size(), 3u);
+  EXPECT_EQ(stages[2], "sensitivity_retry");
+  // rolling_resistance: range 0..0.3, step 0.05: 4x = 0.2 > room (0.3 - 0)/2 = 0.15.
+  EXPECT_EQ(retry_params["rolling_resistance"], (std::set<double>{0.15, 0.3}));
+  // tool_adhesion: step 1500 Pa, 4x = 6000 > room 5000.
+  EXPECT_EQ(retry_params["tool_adhesion"], (std::set<double>{5000, 10000}));
+  const auto& r = p.report();
+  for (const auto& s : r.ranking) EXPECT_EQ(s.status, "insensitive") << s.name;
+  EXPECT_FALSE(r.added_effect.has_value());
+  EXPECT_EQ(r.verdict, Verdict::kUnexplained);  // the injected residual is there, unattributed
+}
+
 TEST(LoopPlanner, RejectsBadResultsAndOptions) {
   const testing::SyntheticModel model;
   LoopPlanner p(small_dataset(), LoopOptions{});
