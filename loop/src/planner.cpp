@@ -538,7 +538,8 @@ struct LoopPlanner::State {
     if (report.after) {
       const auto& a = report.after->test;
       s << "After adding " << *report.added_effect << " = " << num(*report.fitted_parameter)
-        << " +- " << num(*report.fitted_sigma) << " " << chosen->info->unit
+        << " +- " << num(*report.fitted_sigma)
+        << (chosen->info->unit == "1" ? std::string() : " " + std::string(chosen->info->unit))
         << ": chi2 = " << num(a.chi2) << " on " << a.dof << " dof (p = " << num(a.p_value)
         << "); RMS residual " << num(report.before.rms_normalised) << " -> "
         << num(report.after->rms_normalised) << " sigma. ";
