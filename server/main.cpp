@@ -7,8 +7,8 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
-#include <cstdio>
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -177,7 +177,8 @@ int main(int argc, char** argv) {
       // Share the cores between the local workers: N workers with the OpenMP default of one
       // thread per core each would oversubscribe the machine N times.
       const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-      args.push_back("--threads=" + std::to_string(std::max(1u, cores / static_cast<unsigned>(workers))));
+      args.push_back("--threads=" +
+                     std::to_string(std::max(1u, cores / static_cast<unsigned>(workers))));
       args.insert(args.end(), worker_args.begin(), worker_args.end());
       local =
           std::make_unique<furrow::server::LocalWorkers>(worker_binary, args, auth.worker_token());

@@ -3,8 +3,8 @@
 #include <stdexcept>
 
 #include "furrow/dem/version.h"
-#include "furrow/spec/expand.h"
 #include "furrow/scenarios/presets.h"
+#include "furrow/spec/expand.h"
 
 namespace furrow::worker {
 namespace {

@@ -2,10 +2,9 @@
 // worker/run_spec_convert.{h,cpp}.
 #include <stdexcept>
 
-#include "runner.h"
-
 #include "furrow/scenarios/scenario.h"
 #include "run_spec_convert.h"
+#include "runner.h"
 
 namespace furrow::worker {
 namespace {
