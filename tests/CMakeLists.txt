@@ -3,14 +3,14 @@
 # under the sanitizers).
 include(GoogleTest)
 
-# furrow_test(NAME n LABEL l[;slow] SOURCES ... LIBS ... [THREADS t] [TIMEOUT s])
+# furrow_test(NAME n LABEL l [slow] SOURCES ... LIBS ... [THREADS t] [TIMEOUT s])
 # "slow" marks tests that the sanitizer pass of CI skips (whole scenario runs: minutes under
 # ASan). One gtest executable registered as ONE ctest test (so a test binary's fixtures run once).
 # OMP_NUM_THREADS is set per test: ctest -j2 with two OpenMP threads per test would
 # oversubscribe the two cores CI has; a passive wait policy keeps idle OpenMP threads from
 # spinning on a busy machine (a 2-thread test went from 22 s to 0.7 s at load 17).
 function(furrow_test)
-  cmake_parse_arguments(T "" "NAME;LABEL;THREADS;TIMEOUT" "SOURCES;LIBS;ARGS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;THREADS;TIMEOUT" "LABEL;SOURCES;LIBS;ARGS" ${ARGN})
   if(NOT T_THREADS)
     set(T_THREADS 1)
   endif()
