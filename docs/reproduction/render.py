@@ -25,7 +25,8 @@ def read_csv(name):
 
 def latest_runs(db, study_name):
     row = db.execute(
-        "SELECT study_id, fidelity, seed FROM study_overview WHERE name = ? AND state = 'succeeded' "
+        "SELECT study_id, fidelity, seed FROM study_overview WHERE name = ? "
+        "AND state IN ('succeeded', 'failed') "
         "ORDER BY created_unix_ms DESC LIMIT 1", (study_name,)).fetchone()
     if row is None:
         return None, []
@@ -33,6 +34,13 @@ def latest_runs(db, study_name):
         "SELECT * FROM run_results WHERE study_id = ? AND state = 'succeeded' ORDER BY run_index",
         (row["study_id"],)).fetchall()
     return row, runs
+
+
+def failures(db, study):
+    """Failed runs are listed with their error, never left out silently."""
+    rows = db.execute("SELECT label, error FROM run_results WHERE study_id = ? AND state = 'failed' "
+                      "ORDER BY run_index", (study["study_id"],)).fetchall()
+    return [f"- not computed: `{r['label']}`: {r['error']}" for r in rows]
 
 
 def rel(a, b):
@@ -87,6 +95,7 @@ def section_disc(db, out):
                        f"{num(abs(r['vertical_n']) if r['vertical_n'] is not None else None)} | "
                        f"{num(pfc_value(pfc, 'tilt', 'vertical_force', tilt_deg=t))} | "
                        f"{num(r['lateral_n'])} | {num(r['throw_total_m'] and 1000 * r['throw_total_m'], '{:.0f}')} |")
+        out.extend([""] + failures(db, study))
         d = [r["draft_n"] for r in runs if r["draft_n"] is not None]
         v = [abs(r["vertical_n"]) for r in runs if r["vertical_n"] is not None]
         if d and v:
@@ -117,6 +126,7 @@ def section_disc(db, out):
                        f"{num(abs(r['vertical_n']) if r['vertical_n'] is not None else None)} | "
                        f"{num(pfc_value(pfc, pfc_study, 'vertical_force', **pt))} | "
                        f"{num(r['lateral_n'])} | {num(pfc_value(pfc, pfc_study, 'lateral_force', **pt))} |")
+        out.extend([""] + failures(db, study))
         d = [r["draft_n"] for r in runs]
         rising = all(b >= a for a, b in zip(d, d[1:]))
         out.append("")
