@@ -318,6 +318,12 @@ void Store::touch_study_running(const std::string& study_id) {
   s.run();
 }
 
+void Store::delete_lease(const std::string& token) {
+  Stmt d(db_, "DELETE FROM leases WHERE lease_token = ?");
+  d.bind(1, token);
+  d.run();
+}
+
 LeaseStatus Store::lookup(const std::string& token) {
   LeaseStatus st;
   Stmt s(db_,
@@ -355,9 +361,7 @@ LeaseStatus Store::check(const std::string& token) {
   Transaction tx(db_);
   LeaseStatus st = lookup(token);
   if (st.code == LeaseStatus::kCancelled) {
-    Stmt d(db_, "DELETE FROM leases WHERE lease_token = ?");
-    d.bind(1, token);
-    d.run();
+    delete_lease(token);
   }
   tx.commit();
   return st;
@@ -378,9 +382,7 @@ LeaseStatus Store::renew(const std::string& token, std::optional<double> progres
       p.run();
     }
   } else if (st.code == LeaseStatus::kCancelled) {
-    Stmt d(db_, "DELETE FROM leases WHERE lease_token = ?");
-    d.bind(1, token);
-    d.run();
+    delete_lease(token);
   }
   tx.commit();
   return st;
@@ -440,9 +442,7 @@ LeaseStatus Store::complete(const std::string& token, const furrow::v1::RunSumma
   LeaseStatus st = lookup(token);
   if (st.code != LeaseStatus::kOk) {
     if (st.code == LeaseStatus::kCancelled) {
-      Stmt d(db_, "DELETE FROM leases WHERE lease_token = ?");
-      d.bind(1, token);
-      d.run();
+      delete_lease(token);
     }
     tx.commit();
     return st;
@@ -486,9 +486,7 @@ LeaseStatus Store::complete(const std::string& token, const furrow::v1::RunSumma
          "attempt = ?");
   a.bind(1, now).bind(2, st.run_id).bind(3, st.attempt);
   a.run();
-  Stmt d(db_, "DELETE FROM leases WHERE lease_token = ?");
-  d.bind(1, token);
-  d.run();
+  delete_lease(token);
   st.study_finished = finish_study_if_done(st.study_id);
   tx.commit();
   return st;
@@ -500,9 +498,7 @@ LeaseStatus Store::fail(const std::string& token, const std::string& error, bool
   LeaseStatus st = lookup(token);
   if (st.code != LeaseStatus::kOk) {
     if (st.code == LeaseStatus::kCancelled) {
-      Stmt d(db_, "DELETE FROM leases WHERE lease_token = ?");
-      d.bind(1, token);
-      d.run();
+      delete_lease(token);
     }
     tx.commit();
     return st;
@@ -513,9 +509,7 @@ LeaseStatus Store::fail(const std::string& token, const std::string& error, bool
   a.bind(1, retryable ? "handed back" : "failed").bind(2, error).bind(3, now_ms());
   a.bind(4, st.run_id).bind(5, st.attempt);
   a.run();
-  Stmt d(db_, "DELETE FROM leases WHERE lease_token = ?");
-  d.bind(1, token);
-  d.run();
+  delete_lease(token);
   if (retryable) {
     requeue_or_fail(st.run_id, error, true);
   } else {

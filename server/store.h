@@ -85,6 +85,8 @@ class Store {
  private:
   // All with mu_ held and inside a transaction.
   LeaseStatus lookup(const std::string& token);
+  // Removes a lease row (the run is finished, failed, handed back or cancelled).
+  void delete_lease(const std::string& token);
   void expire_one(const std::string& run_id, std::int64_t attempt, const std::string& reason);
   void requeue_or_fail(const std::string& run_id, const std::string& reason, bool handback);
   bool finish_study_if_done(const std::string& study_id);
