@@ -21,6 +21,7 @@
 #include "furrow/spec/spec_io.h"
 #include "furrow/v1/dataset_service.grpc.pb.h"
 #include "furrow/v1/study_service.grpc.pb.h"
+#include "loop_report.h"
 
 namespace v1 = furrow::v1;
 
@@ -490,6 +491,8 @@ void write_report(const Conn& c, const std::string& study_id, const std::string&
     h << svg_plot("Furrow profiles at mid-bin (soil surface after the pass)", "x_m", "z_m",
                   profiles, true);
   }
+  h << furrow::client::validation_html(res.study().analysis_json());
+  h << furrow::client::loop_html(res.study().analysis_json());
   h << "<h2>Runs</h2><table><tr><th>run</th><th>label</th><th>state</th><th>draft_n</"
        "th><th>vertical_n</th>"
        "<th>lateral_n</th><th>fidelity</th><th>seed</th><th>model</th></tr>";
@@ -561,6 +564,12 @@ int main(int argc, char** argv) {
   dadd->add_option("--description", description);
   dadd->add_option("--soil-preset", soil_preset, "soil of the measurements (sandy_loam, clay)");
   auto* dlist = dataset->add_subcommand("list", "list datasets");
+  auto* loop_cmd = app.add_subcommand("loop", "loop studies (closing the loop with data)");
+  loop_cmd->require_subcommand(1);
+  auto* loop_report = loop_cmd->add_subcommand("report", "a loop study's report (Markdown)");
+  loop_report->add_option("STUDY", study_id)->required();
+  bool loop_json = false;
+  loop_report->add_flag("--json", loop_json, "the stored report JSON instead");
   auto* report = app.add_subcommand("report", "write one self-contained HTML report");
   report->add_option("STUDY", study_id)->required();
   report->add_option("-o,--output", output, "file (default STUDY.html)");
@@ -636,6 +645,7 @@ int main(int argc, char** argv) {
       std::cout << s.study_id() << "  " << s.spec().name() << "  " << state_name(s.state()) << "  "
                 << s.runs_done() << "/" << s.runs_total() << " done, " << s.runs_failed()
                 << " failed\n";
+      if (!s.loop_stage().empty()) std::cout << "loop stage: " << s.loop_stage() << "\n";
       std::vector<std::vector<std::string>> rows;
       for (const auto& r : res.runs()) {
         rows.push_back({r.run_id(), r.spec().label(), state_name(r.state()),
@@ -722,6 +732,7 @@ int main(int argc, char** argv) {
         }
       } else {
         print_table(head, rows);
+        std::cout << furrow::client::validation_text(res.study().analysis_json());
       }
       return 0;
     }
@@ -800,6 +811,15 @@ int main(int argc, char** argv) {
         for (const auto& d : resp.datasets())
           rows.push_back({d.dataset_id(), d.name(), d.description()});
         print_table({"dataset", "name", "description"}, rows);
+      }
+      return 0;
+    }
+    if (*loop_report) {
+      const auto res = fetch_results(c, study_id);
+      try {
+        std::cout << furrow::client::loop_report_text(res.study().analysis_json(), loop_json);
+      } catch (const std::runtime_error& e) {
+        throw Failure{study_id + ": " + e.what()};
       }
       return 0;
     }

@@ -5,6 +5,9 @@ add_library(furrow_server_core STATIC
   schema.cpp
   store.cpp
   analysis.cpp
+  analysis_validation.cpp
+  loop_convert.cpp
+  loop_orchestrator.cpp
   hub.cpp
   auth.cpp
   study_service.cpp
@@ -12,7 +15,7 @@ add_library(furrow_server_core STATIC
   worker_service.cpp
   local_workers.cpp)
 target_include_directories(furrow_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(furrow_server_core PUBLIC furrow_spec SQLite::SQLite3 spdlog::spdlog
+target_link_libraries(furrow_server_core PUBLIC furrow_spec furrow_loop SQLite::SQLite3 spdlog::spdlog
   nlohmann_json::nlohmann_json)
 furrow_warnings(furrow_server_core)
 

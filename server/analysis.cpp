@@ -232,14 +232,11 @@ std::string analyse(const furrow::v1::StudySpec& spec, const std::vector<furrow:
       a["calibration"] = calibration(spec, runs);
       break;
     case furrow::v1::STUDY_KIND_VALIDATION:
-      // Place for the validation errors (per output, per row): added with the validation work.
-      a["validation"] = {{"status", "not_implemented"},
-                         {"dataset_id", spec.validation_dataset_id()},
-                         {"rows", dataset ? dataset->rows_size() : 0}};
+      a["validation"] = validation_section(spec, runs, dataset);
       break;
     case furrow::v1::STUDY_KIND_LOOP:
-      // Place for the loop report (DESIGN.md "Closing the loop"): added by the loop work.
-      a["loop"] = {{"status", "not_implemented"}, {"dataset_id", spec.loop().dataset_id()}};
+      // Replaced by the loop orchestration's section (report or failure) when the loop ends.
+      a["loop"] = {{"status", "pending"}, {"dataset_id", spec.loop().dataset_id()}};
       break;
     default:
       break;

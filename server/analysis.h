@@ -1,9 +1,9 @@
 #pragma once
 // A finished study's analysis, stored as Study.analysis_json (format in docs/service.md).
 // Each study kind has its own section; sweeps get trend fits, comparisons rankings,
-// calibrations a torque-modulus line. The validation and loop sections are filled by
-// server/analysis_validation.cpp and the loop orchestration when those land; until then they say
-// so ("status": "not_implemented") rather than inventing numbers.
+// calibrations a torque-modulus line, validations the errors per row and output
+// (server/analysis_validation.cpp); a loop study's section is the loop orchestration's report
+// (server/loop_orchestrator.cpp).
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -15,6 +15,12 @@ namespace furrow::server {
 
 std::string analyse(const furrow::v1::StudySpec& spec, const std::vector<furrow::v1::Run>& runs,
                     const furrow::v1::Dataset* dataset);
+
+// The validation section: per dataset row and measured output, and per output (see the file's
+// comment for the conventions).
+nlohmann::json validation_section(const furrow::v1::StudySpec& spec,
+                                  const std::vector<furrow::v1::Run>& runs,
+                                  const furrow::v1::Dataset* dataset);
 
 // Least-squares polynomial fit y = c0 + c1 x (+ c2 x^2); empty when underdetermined.
 struct PolyFit {

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "local_workers.h"
+#include "loop_orchestrator.h"
 #include "services.h"
 
 namespace {
@@ -103,6 +104,11 @@ int main(int argc, char** argv) {
     store.grace_leases();  // workers of a previous server process get time to reconnect
     furrow::server::Hub hub(watch_buffer);
     furrow::server::Shared shared(store, hub, auth);
+    furrow::server::LoopOrchestrator loops(store);
+    shared.loops = &loops;
+    if (const int n = loops.recover(); n > 0) {
+      spdlog::info("{} loop studies carried on after the restart", n);
+    }
     furrow::server::StudyServiceImpl study(shared);
     furrow::server::DatasetServiceImpl datasets(shared);
     furrow::server::WorkerServiceImpl worker(shared);

@@ -143,7 +143,20 @@ SELECT s.study_id, s.name, s.kind, s.fidelity, s.seed, s.priority,
 FROM studies s;
 )sql";
 
-const char* const kMigrations[] = {kV1};
+// Loop studies (docs/service.md "Loop studies"): each run remembers the loop planner's request
+// it answers (id, purpose, batch) so a restarted server can rebuild the planner by replaying the
+// stored results batch by batch; the study shows the planner's stage. Purely additive.
+constexpr const char* kV2LoopState = R"sql(
+ALTER TABLE runs ADD COLUMN loop_request_id INTEGER;
+ALTER TABLE runs ADD COLUMN loop_purpose TEXT NOT NULL DEFAULT '';
+ALTER TABLE runs ADD COLUMN loop_batch INTEGER;
+ALTER TABLE studies ADD COLUMN loop_stage TEXT NOT NULL DEFAULT '';
+CREATE INDEX runs_loop_batch ON runs(study_id, loop_batch);
+)sql";
+
+const char* const kMigrations[] = {kV1, kV2LoopState};
+static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion,
+              "one migration per schema version");
 
 }  // namespace
 

@@ -15,8 +15,11 @@ namespace furrow::server {
 
 // What the services share: the store, the watchers, auth, and a signal that wakes long-polling
 // Lease calls when work may have appeared.
+class LoopOrchestrator;
+
 struct Shared {
   Store& store;
+  LoopOrchestrator* loops = nullptr;  // loop studies (server/loop_orchestrator.h); null: refused
   Hub& hub;
   const Auth& auth;
   std::mutex work_mu;

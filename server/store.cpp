@@ -65,36 +65,122 @@ Store::Submitted Store::submit(const furrow::v1::StudySpec& spec,
   }
   ins.bind_blob(10, spec.SerializeAsString()).bind(11, static_cast<int>(runs.size())).bind(12, now);
   ins.run();
+  insert_runs(study_id, seq, spec.priority(), 0, runs, nullptr);
+  if (runs.empty()) finish_study_if_done(study_id);
+  tx.commit();
+  return {study_id, false};
+}
+
+void Store::insert_runs(const std::string& study_id, std::int64_t seq, int priority,
+                        int first_index, const std::vector<furrow::v1::RunSpec>& runs,
+                        const std::vector<LoopRun>* loop) {
+  const std::int64_t now = now_ms();
   Stmt r(db_,
          "INSERT INTO runs (run_id, study_id, idx, label, tool, tool_kind, fidelity, seed, "
          "gang_angle_deg, tilt_angle_deg, depth_m, speed_m_s, spec, priority, queue_seq, state, "
-         "updated_unix_ms) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-  for (size_t i = 0; i < runs.size(); ++i) {
-    const auto& rs = runs[i];
+         "updated_unix_ms, loop_request_id, loop_purpose, loop_batch) "
+         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  const size_t n = loop ? loop->size() : runs.size();
+  for (size_t k = 0; k < n; ++k) {
+    const auto& rs = loop ? (*loop)[k].spec : runs[k];
+    const std::int64_t i = first_index + static_cast<std::int64_t>(k);
     r.reset();
-    r.bind(1, study_id + "-r" + std::to_string(i)).bind(2, study_id).bind(3, static_cast<int>(i));
+    r.bind(1, study_id + "-r" + std::to_string(i)).bind(2, study_id).bind(3, i);
     r.bind(4, rs.label()).bind(5, furrow::spec::tool_name(rs.tool()));
     r.bind(6, furrow::spec::tool_kind(rs.tool()));
     r.bind(7, furrow::spec::fidelity_name(rs.fidelity()));
     r.bind(8, static_cast<std::int64_t>(rs.seed()));
     r.bind(9, rs.point().gang_angle_deg()).bind(10, rs.point().tilt_angle_deg());
     r.bind(11, rs.point().depth_m()).bind(12, rs.point().speed_m_s());
-    r.bind_blob(13, rs.SerializeAsString()).bind(14, spec.priority());
+    r.bind_blob(13, rs.SerializeAsString()).bind(14, priority);
     // FIFO within a priority: by study, then by index within the study.
-    r.bind(15, seq * 100000 + static_cast<std::int64_t>(i));
+    r.bind(15, seq * 100000 + i);
     r.bind(16, furrow::v1::RUN_STATE_QUEUED).bind(17, now);
+    if (loop) {
+      r.bind(18, static_cast<std::int64_t>((*loop)[k].request_id)).bind(19, (*loop)[k].purpose);
+      r.bind(20, (*loop)[k].batch);
+    } else {
+      r.bind_null(18).bind(19, "").bind_null(20);
+    }
     r.run();
   }
-  if (runs.empty()) finish_study_if_done(study_id);
+}
+
+Store::Submitted Store::submit_loop(const furrow::v1::StudySpec& spec,
+                                    const std::vector<LoopRun>& runs, const std::string& key,
+                                    const std::string& stage) {
+  std::vector<furrow::v1::RunSpec> none;
+  Submitted out;
+  {
+    // Reuses submit() for the study row, then replaces its (empty) run list.
+    std::lock_guard lock(mu_);
+    Transaction tx(db_);
+    if (!key.empty()) {
+      Stmt s(db_, "SELECT study_id FROM studies WHERE idempotency_key = ?");
+      s.bind(1, key);
+      if (s.step()) return {s.text(0), true};
+    }
+    std::int64_t seq = 1;
+    {
+      Stmt s(db_, "SELECT COALESCE(MAX(seq), 0) + 1 FROM studies");
+      if (s.step()) seq = s.i64(0);
+    }
+    out.study_id = random_id("st-", 12);
+    Stmt ins(db_,
+             "INSERT INTO studies (study_id, seq, name, kind, fidelity, seed, priority, state, "
+             "idempotency_key, spec, runs_total, created_unix_ms, loop_stage) "
+             "VALUES (?, ?, ?, 'loop', ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    ins.bind(1, out.study_id).bind(2, seq).bind(3, spec.name());
+    ins.bind(4, furrow::spec::fidelity_name(spec.fidelity()));
+    ins.bind(5, static_cast<std::int64_t>(spec.seed())).bind(6, spec.priority());
+    ins.bind(7, furrow::v1::STUDY_STATE_QUEUED);
+    if (key.empty()) {
+      ins.bind_null(8);
+    } else {
+      ins.bind(8, key);
+    }
+    ins.bind_blob(9, spec.SerializeAsString()).bind(10, static_cast<int>(runs.size()));
+    ins.bind(11, now_ms()).bind(12, stage);
+    ins.run();
+    insert_runs(out.study_id, seq, spec.priority(), 0, none, &runs);
+    tx.commit();
+  }
+  return out;
+}
+
+void Store::set_loop_hook(LoopHook hook) {
+  std::lock_guard lock(mu_);
+  loop_hook_ = std::move(hook);
+}
+
+std::vector<std::string> Store::active_loop_studies() {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, "SELECT study_id FROM studies WHERE kind = 'loop' AND state IN (1, 2) ORDER BY seq");
+  std::vector<std::string> ids;
+  while (s.step()) ids.push_back(s.text(0));
+  return ids;
+}
+
+void Store::fail_loop_study(const std::string& study_id, const std::string& section_json) {
+  std::lock_guard lock(mu_);
+  Transaction tx(db_);
+  end_loop(study_id, true, section_json, "");
   tx.commit();
-  return {study_id, false};
+}
+
+bool Store::poke(const std::string& study_id) {
+  std::lock_guard lock(mu_);
+  Transaction tx(db_);
+  const bool finished = finish_study_if_done(study_id);
+  tx.commit();
+  return finished;
 }
 
 Study Store::study_locked(const std::string& id, bool* found) {
   Study st;
   Stmt s(
       db_,
-      "SELECT study_id, spec, state, created_unix_ms, runs_total, analysis_json, "
+      "SELECT study_id, spec, state, created_unix_ms, runs_total, analysis_json, loop_stage, "
       "(SELECT COUNT(*) FROM runs r WHERE r.study_id = studies.study_id AND r.state IN (3, 4, 5)), "
       "(SELECT COUNT(*) FROM runs r WHERE r.study_id = studies.study_id AND r.state = 4) "
       "FROM studies WHERE study_id = ?");
@@ -107,8 +193,9 @@ Study Store::study_locked(const std::string& id, bool* found) {
   st.set_created_unix_ms(s.i64(3));
   st.set_runs_total(static_cast<int>(s.i64(4)));
   st.set_analysis_json(s.text(5));
-  st.set_runs_done(static_cast<int>(s.i64(6)));
-  st.set_runs_failed(static_cast<int>(s.i64(7)));
+  st.set_loop_stage(s.text(6));
+  st.set_runs_done(static_cast<int>(s.i64(7)));
+  st.set_runs_failed(static_cast<int>(s.i64(8)));
   return st;
 }
 
@@ -148,7 +235,8 @@ furrow::v1::ListStudiesResponse Store::list(const furrow::v1::ListStudiesRequest
 namespace {
 constexpr const char* kRunColumns =
     "SELECT r.run_id, r.study_id, r.idx, r.spec, r.state, r.attempts, r.progress, r.error, "
-    "r.worker, m.summary FROM runs r LEFT JOIN summaries m ON m.run_id = r.run_id ";
+    "r.worker, m.summary, r.loop_request_id, r.loop_purpose, r.loop_batch "
+    "FROM runs r LEFT JOIN summaries m ON m.run_id = r.run_id ";
 
 Run run_from(const Stmt& s, bool with_spec) {
   Run r;
@@ -162,6 +250,9 @@ Run run_from(const Stmt& s, bool with_spec) {
   r.set_error(s.text(7));
   r.set_worker(s.text(8));
   if (!s.is_null(9)) r.mutable_summary()->ParseFromString(s.blob(9));
+  if (!s.is_null(10)) r.set_loop_request_id(static_cast<std::uint64_t>(s.i64(10)));
+  r.set_loop_purpose(s.text(11));
+  if (!s.is_null(12)) r.set_loop_batch(static_cast<int>(s.i64(12)));
   return r;
 }
 }  // namespace
@@ -593,6 +684,11 @@ void Store::grace_leases() {
 }
 
 bool Store::finish_study_if_done(const std::string& study_id) {
+  if (loop_hook_) {
+    Stmt k(db_, "SELECT kind FROM studies WHERE study_id = ?");
+    k.bind(1, study_id);
+    if (k.step() && k.text(0) == "loop") return advance_loop(study_id);
+  }
   Stmt s(db_,
          "SELECT state, (SELECT COUNT(*) FROM runs WHERE study_id = ? AND state IN (1, 2)), "
          "(SELECT COUNT(*) FROM runs WHERE study_id = ? AND state = 4) "
@@ -635,6 +731,105 @@ bool Store::finish_study_if_done(const std::string& study_id) {
   rep.bind(1, study_id).bind(2, analysis).bind(3, now_ms());
   rep.run();
   return true;
+}
+
+// A loop study's runs finish batch by batch: when none is pending (or one failed for good), the
+// orchestration's hook submits the batch to the planner and answers with the next batch, the
+// report, or the failure, all written in the caller's transaction.
+bool Store::advance_loop(const std::string& study_id) {
+  Stmt s(db_,
+         "SELECT state, (SELECT COUNT(*) FROM runs WHERE study_id = ? AND state IN (1, 2)), "
+         "(SELECT COUNT(*) FROM runs WHERE study_id = ? AND state = 4), seq, priority "
+         "FROM studies WHERE study_id = ?");
+  s.bind(1, study_id).bind(2, study_id).bind(3, study_id);
+  if (!s.step()) return false;
+  const auto state = s.i64(0);
+  if (state != furrow::v1::STUDY_STATE_QUEUED && state != furrow::v1::STUDY_STATE_RUNNING) {
+    return false;
+  }
+  const bool failed = s.i64(2) > 0;
+  if (s.i64(1) > 0 && !failed) return false;  // the batch is still running
+  const std::int64_t seq = s.i64(3);
+  const int priority = static_cast<int>(s.i64(4));
+  bool found = false;
+  const Study st = study_locked(study_id, &found);
+  std::vector<Run> all;
+  {
+    Stmt r(db_, std::string(kRunColumns) + "WHERE r.study_id = ? ORDER BY r.idx");
+    r.bind(1, study_id);
+    while (r.step()) all.push_back(run_from(r, true));
+  }
+  LoopAdvance next;
+  try {
+    next = loop_hook_(st, all);
+  } catch (const std::exception& e) {
+    next.kind = LoopAdvance::kFail;
+    next.section_json = nlohmann::json{{"status", "failed"}, {"reason", e.what()}}.dump();
+  }
+  switch (next.kind) {
+    case LoopAdvance::kWait:
+      return false;
+    case LoopAdvance::kRuns: {
+      std::vector<furrow::v1::RunSpec> none;
+      insert_runs(study_id, seq, priority, static_cast<int>(all.size()), none, &next.runs);
+      Stmt u(db_, "UPDATE studies SET runs_total = ?, loop_stage = ? WHERE study_id = ?");
+      u.bind(1, static_cast<int>(all.size() + next.runs.size())).bind(2, next.stage);
+      u.bind(3, study_id);
+      u.run();
+      return false;
+    }
+    case LoopAdvance::kDone:
+      end_loop(study_id, false, next.section_json, next.markdown);
+      return true;
+    case LoopAdvance::kFail:
+      end_loop(study_id, true, next.section_json, "");
+      return true;
+  }
+  return false;
+}
+
+void Store::end_loop(const std::string& study_id, bool failed, const std::string& section_json,
+                     const std::string& markdown) {
+  const std::int64_t now = now_ms();
+  // A failed loop cannot go on: whatever is still queued or leased is cancelled (workers on a
+  // leased run learn it on their next report).
+  Stmt c(db_,
+         "UPDATE runs SET state = 5, error = 'the loop study failed', updated_unix_ms = ? "
+         "WHERE study_id = ? AND state IN (1, 2)");
+  c.bind(1, now).bind(2, study_id);
+  c.run();
+  bool found = false;
+  Study st = study_locked(study_id, &found);
+  if (!found) return;
+  std::vector<Run> all;
+  {
+    Stmt r(db_, std::string(kRunColumns) + "WHERE r.study_id = ? ORDER BY r.idx");
+    r.bind(1, study_id);
+    while (r.step()) all.push_back(run_from(r, true));
+  }
+  nlohmann::json a = nlohmann::json::parse(analyse(st.spec(), all, nullptr));
+  a["loop"] = nlohmann::json::parse(section_json);
+  const std::string analysis = a.dump();
+  Stmt u(db_,
+         "UPDATE studies SET state = ?, finished_unix_ms = ?, analysis_json = ?, loop_stage = ?, "
+         "runs_total = ? WHERE study_id = ?");
+  u.bind(1, failed ? furrow::v1::STUDY_STATE_FAILED : furrow::v1::STUDY_STATE_SUCCEEDED);
+  u.bind(2, now).bind(3, analysis).bind(4, failed ? "failed" : "done");
+  u.bind(5, static_cast<int>(all.size())).bind(6, study_id);
+  u.run();
+  Stmt rep(db_,
+           "INSERT OR REPLACE INTO reports (study_id, kind, body, created_unix_ms) "
+           "VALUES (?, ?, ?, ?)");
+  rep.bind(1, study_id).bind(2, "analysis").bind(3, analysis).bind(4, now);
+  rep.run();
+  if (!markdown.empty()) {
+    rep.reset();
+    rep.bind(1, study_id).bind(2, "loop_markdown").bind(3, markdown).bind(4, now);
+    rep.run();
+    rep.reset();
+    rep.bind(1, study_id).bind(2, "loop_json").bind(3, a["loop"]["report"].dump(2)).bind(4, now);
+    rep.run();
+  }
 }
 
 }  // namespace furrow::server

@@ -3,6 +3,7 @@
 // is consistent after kill -9 at any instant and a restarted server carries on from it.
 // Thread-safe: one connection behind one mutex (SQLite serialises writers anyway).
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -38,6 +39,29 @@ struct LeaseStatus {
   bool study_finished = false;  // this call finished the study (its analysis is stored)
 };
 
+// One run of a loop study: the planner's request it answers (docs/service.md "Loop studies").
+struct LoopRun {
+  furrow::v1::RunSpec spec;
+  std::uint64_t request_id = 0;
+  std::string purpose;
+  int batch = 0;
+};
+
+// What the loop orchestration says when every run of a loop study's current batch has finished
+// (or one has failed): queue the next batch, finish the study with the report, fail it, or wait
+// (no planner registered yet: the submit or the restart replay is still setting it up).
+struct LoopAdvance {
+  enum Kind { kRuns, kDone, kFail, kWait } kind = kWait;
+  std::vector<LoopRun> runs;  // kRuns: the next batch
+  std::string stage;          // the planner's stage after this step
+  std::string section_json;   // kDone / kFail: the analysis "loop" section
+  std::string markdown;       // kDone: the report as Markdown
+};
+// Called with the store's lock held, inside the transaction that completed (or failed) the run,
+// so the next batch is inserted in that same transaction. Must not call back into the Store.
+using LoopHook = std::function<LoopAdvance(const furrow::v1::Study& study,
+                                           const std::vector<furrow::v1::Run>& runs)>;
+
 class Store {
  public:
   Store(const std::string& path, StoreOptions options);
@@ -51,6 +75,17 @@ class Store {
   };
   Submitted submit(const furrow::v1::StudySpec& spec, const std::vector<furrow::v1::RunSpec>& runs,
                    const std::string& idempotency_key);
+  // A loop study: its first batch, with the planner's request ids and purposes.
+  Submitted submit_loop(const furrow::v1::StudySpec& spec, const std::vector<LoopRun>& runs,
+                        const std::string& idempotency_key, const std::string& stage);
+  void set_loop_hook(LoopHook hook);
+  // Loop studies still queued or running (for the restart replay).
+  std::vector<std::string> active_loop_studies();
+  // Fails a loop study now (replay mismatch): cancels its pending runs, stores the reason.
+  void fail_loop_study(const std::string& study_id, const std::string& section_json);
+  // Re-checks a study (after its planner was registered): advances or finishes it if its current
+  // batch is complete. Returns true when the study finished.
+  bool poke(const std::string& study_id);
   std::optional<furrow::v1::Study> study(const std::string& study_id);
   furrow::v1::ListStudiesResponse list(const furrow::v1::ListStudiesRequest& request);
   std::vector<furrow::v1::Run> runs(const std::string& study_id, bool with_spec = true);
@@ -90,10 +125,16 @@ class Store {
   void expire_one(const std::string& run_id, std::int64_t attempt, const std::string& reason);
   void requeue_or_fail(const std::string& run_id, const std::string& reason, bool handback);
   bool finish_study_if_done(const std::string& study_id);
+  bool advance_loop(const std::string& study_id);
+  void insert_runs(const std::string& study_id, std::int64_t seq, int priority, int first_index,
+                   const std::vector<furrow::v1::RunSpec>& runs, const std::vector<LoopRun>* loop);
+  void end_loop(const std::string& study_id, bool failed, const std::string& section_json,
+                const std::string& markdown);
   void touch_study_running(const std::string& study_id);
   furrow::v1::Study study_locked(const std::string& study_id, bool* found);
 
   StoreOptions options_;
+  LoopHook loop_hook_;
   std::mutex mu_;
   Db db_;
 };

@@ -2,6 +2,7 @@
 
 #include "furrow/spec/expand.h"
 #include "furrow/spec/validate.h"
+#include "loop_orchestrator.h"
 #include "services.h"
 
 namespace furrow::server {
@@ -56,6 +57,20 @@ Status StudyServiceImpl::SubmitStudy(grpc::ServerContext* ctx, const v1::SubmitS
         return {StatusCode::INVALID_ARGUMENT,
                 field + ": no dataset '" + id + "' (furrow dataset list)"};
       }
+    }
+    if (kind == v1::STUDY_KIND_LOOP) {
+      // The loop's batches come from its planner, not from expand().
+      if (s_.loops == nullptr) {
+        return {StatusCode::UNIMPLEMENTED, "this server does not run loop studies"};
+      }
+      const auto done = s_.loops->submit(req->spec(), *dataset, req->idempotency_key());
+      resp->set_study_id(done.study_id);
+      resp->set_existing(done.existing);
+      if (!done.existing) {
+        spdlog::info("loop study {} submitted ({})", done.study_id, req->spec().name());
+      }
+      s_.work_changed();
+      return Status::OK;
     }
     runs = furrow::spec::expand(req->spec(), dataset ? &*dataset : nullptr);
     for (size_t i = 0; i < runs.size(); ++i) {

@@ -141,6 +141,7 @@ Status WorkerServiceImpl::Complete(grpc::ServerContext* ctx, const v1::CompleteR
   spdlog::info("run {} attempt {} succeeded", st.run_id, st.attempt);
   s_.publish_run(st.run_id, true);
   if (st.study_finished) spdlog::info("study {} finished", st.study_id);
+  s_.work_changed();  // a loop study may have queued its next batch
   resp->set_ok(true);
   return Status::OK;
 }

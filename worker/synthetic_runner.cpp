@@ -2,28 +2,19 @@
 // restart), so they do not depend on the physics. Its force history is a smooth made-up function
 // of the operating point plus deterministic pseudo-noise from the seed: the same spec gives the
 // same numbers on any worker, which is what the service tests need. It is NOT a model of soil;
-// its results say fidelity "synthetic" and model_version "synthetic-test-double".
+// its results say fidelity "synthetic" and model_version "synthetic-test-double". The response,
+// including its documented closed-form dependence on each model effect (so a loop study can run
+// through the service against it), is in synthetic_response.h.
 #include <chrono>
 #include <cmath>
 #include <thread>
 
+#include "run_spec_convert.h"
 #include "runner.h"
+#include "synthetic_response.h"
 
 namespace furrow::worker {
 namespace {
-
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
-double noise(std::uint64_t seed, std::int64_t step, int channel) {
-  const auto h = splitmix((seed * 0x100000001b3ull) ^ (static_cast<std::uint64_t>(step) * 8 +
-                                                       static_cast<std::uint64_t>(channel)));
-  return static_cast<double>(h >> 11) / static_cast<double>(1ull << 53) * 2 - 1;  // [-1, 1)
-}
 
 furrow::v1::Stat block_stat(const std::vector<double>& v) {
   furrow::v1::Stat s;
@@ -61,11 +52,16 @@ class SyntheticRunner final : public Runner {
     const int every =
         spec.measure().history_every_n_steps() > 0 ? spec.measure().history_every_n_steps() : 10;
     const auto& p = spec.point();
-    const double speed = p.speed_m_s() > 0 ? p.speed_m_s() : 1;
-    const double depth = p.depth_m() > 0 ? p.depth_m() : 0.05;
-    // Made-up but smooth in every axis, so trend fits have something to fit.
-    const double level = 2000 * depth * (1 + 0.02 * p.gang_angle_deg()) * (1 + 0.1 * speed) *
-                         (1 + 0.005 * p.tilt_angle_deg());
+    synthetic::Input in;
+    in.disc = spec.tool().has_disc();
+    in.gang_deg = p.gang_angle_deg();
+    in.tilt_deg = p.tilt_angle_deg();
+    in.depth_m = p.depth_m();
+    in.speed_m_s = p.speed_m_s();
+    in.seed = spec.seed();
+    if (spec.model().effects_size() > 0) in.effects = to_scenario(spec).effects;
+    const synthetic::Levels level = synthetic::levels(in);
+    const double speed = level.speed;
     constexpr double kDt = 1e-5;  // nominal step, s
     std::vector<furrow::v1::HistorySample> batch;
     std::vector<double> draft, vertical, lateral;
@@ -75,16 +71,15 @@ class SyntheticRunner final : public Runner {
     for (std::int64_t step = 0; step < total; step += every) {
       if (sink.cancelled()) throw RunCancelled{};
       const double t = static_cast<double>(step) * kDt;
-      const double ramp = std::min(1.0, 4.0 * static_cast<double>(step) / total);
+      const synthetic::Sample v = synthetic::sample(level, spec.seed(), step, total);
       furrow::v1::HistorySample h;
       h.set_step(step);
       h.set_time_s(t);
       h.set_tool_travel_m(speed * t);
-      h.set_draft_n(level * ramp * (1 + 0.05 * noise(spec.seed(), step, 0)));
-      h.set_vertical_n(-0.4 * level * ramp * (1 + 0.05 * noise(spec.seed(), step, 1)));
-      h.set_lateral_n(0.01 * p.gang_angle_deg() * level * ramp *
-                      (1 + 0.05 * noise(spec.seed(), step, 2)));
-      if (step * 2 >= total) {  // steady half
+      h.set_draft_n(v.draft);
+      h.set_vertical_n(v.vertical);
+      h.set_lateral_n(v.lateral);
+      if (synthetic::steady(step, total)) {
         draft.push_back(h.draft_n());
         vertical.push_back(h.vertical_n());
         lateral.push_back(h.lateral_n());
@@ -104,7 +99,7 @@ class SyntheticRunner final : public Runner {
     *s.mutable_draft_n() = block_stat(draft);
     *s.mutable_vertical_n() = block_stat(vertical);
     *s.mutable_lateral_n() = block_stat(lateral);
-    s.set_throw_total_m(0.001 * level);
+    s.set_throw_total_m(level.throw_total);
     s.set_steps(total);
     s.set_timestep_s(kDt);
     s.set_run_seconds(

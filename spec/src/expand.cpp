@@ -68,8 +68,8 @@ std::vector<std::pair<OperatingPoint, std::string>> grid_points(const StudySpec&
   return points;
 }
 
-// A dataset row names its tool as "disc", "vane" or a hoe preset: use the study's own tool of
-// that kind (so its geometry applies), else the preset.
+}  // namespace
+
 furrow::v1::Tool tool_for_row(const StudySpec& s, const std::string& name) {
   for (const auto& t : s.tools()) {
     if (tool_kind(t) == name) return t;
@@ -85,8 +85,6 @@ furrow::v1::Tool tool_for_row(const StudySpec& s, const std::string& name) {
   }
   return t;
 }
-
-}  // namespace
 
 std::string tool_kind(const furrow::v1::Tool& t) {
   switch (t.kind_case()) {

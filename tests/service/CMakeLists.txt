@@ -11,3 +11,10 @@ foreach(t sweep_test crash_test protocol_test)
     LIBS furrow_proto SQLite::SQLite3 TIMEOUT 120)
   add_dependencies(service_${t} ${FURROW_SERVICE_BINARIES})
 endforeach()
+
+# Loop and validation studies through the service (the synthetic runner's effect response,
+# worker/synthetic_response.h, computed in-process for the reference planner).
+furrow_test(NAME service_loop_test LABEL service SOURCES loop_service_test.cpp
+  LIBS furrow_server_core furrow_proto SQLite::SQLite3 TIMEOUT 180)
+target_include_directories(service_loop_test PRIVATE ${PROJECT_SOURCE_DIR}/worker)
+add_dependencies(service_loop_test ${FURROW_SERVICE_BINARIES})

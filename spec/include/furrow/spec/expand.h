@@ -15,6 +15,11 @@ namespace furrow::spec {
 std::vector<furrow::v1::RunSpec> expand(const furrow::v1::StudySpec& spec,
                                         const furrow::v1::Dataset* dataset = nullptr);
 
+// The tool for a dataset row that names its tool as "disc", "vane" or a hoe preset: the study's
+// own tool of that kind (so its geometry applies), else the preset. (The loop orchestration uses
+// it for the loop's later stages.)
+furrow::v1::Tool tool_for_row(const furrow::v1::StudySpec& spec, const std::string& name);
+
 // Which operating-point axes a sweep varies ("gang_angle_deg", ...), in grid order.
 std::vector<std::string> swept_axes(const furrow::v1::StudySpec& spec);
 

@@ -1,0 +1,219 @@
+#include "loop_convert.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "furrow/loop/effects.h"
+#include "furrow/spec/expand.h"
+#include "furrow/spec/spec_version.h"
+#include "furrow/spec/validate.h"
+
+namespace furrow::server {
+
+namespace v1 = furrow::v1;
+using furrow::spec::InvalidSpec;
+
+namespace {
+
+std::string loop_tool(const std::string& name) {
+  if (name == "disc" || name == "blade" || name == "vane") return name;
+  if (name.rfind("hoe/", 0) == 0) return name;
+  if (name.rfind("hoe:", 0) == 0) return "hoe/" + name.substr(4);
+  return "hoe/" + name;
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+loop::Dataset loop_dataset(const v1::Dataset& d) {
+  loop::Dataset out;
+  out.name = d.name().empty() ? d.dataset_id() : d.name();
+  if (!d.description().empty()) out.comments.push_back(d.description());
+  const std::string soil = d.soil().preset();
+  for (int i = 0; i < d.rows_size(); ++i) {
+    const auto& row = d.rows(i);
+    loop::DatasetRow r;
+    r.id = "row" + std::to_string(i);
+    r.line = i + 1;
+    loop::PointSpec p;
+    p.tool = loop_tool(row.tool());
+    p.soil = soil;
+    p.gang_deg = row.point().gang_angle_deg();
+    p.tilt_deg = row.point().tilt_angle_deg();
+    p.depth_m = row.point().depth_m();
+    p.speed_m_s = row.point().speed_m_s();
+    r.points.push_back(p);
+    for (int j = 0; j < row.measurements_size(); ++j) {
+      const auto& m = row.measurements(j);
+      loop::Output o{};
+      try {
+        o = loop::output_from_name(m.output());
+      } catch (const std::invalid_argument& e) {
+        const std::string field = "dataset.rows[" + std::to_string(i) + "].measurements[" +
+                                  std::to_string(j) + "].output";
+        throw InvalidSpec(field, field + ": " + e.what());
+      }
+      loop::Measurement lm;
+      lm.value = m.value();
+      if (m.sd() > 0) lm.sd = m.sd();
+      if (m.standard_error() > 0) lm.standard_error = m.standard_error();
+      if (m.count() > 0) lm.count = m.count();
+      r.measured[static_cast<std::size_t>(o)] = lm;
+    }
+    out.rows.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::string effect_registry_name(v1::Effect e) {
+  switch (e) {
+    case v1::EFFECT_ROLLING_RESISTANCE:
+      return "rolling_resistance";
+    case v1::EFFECT_SOIL_TOOL_FRICTION:
+      return "tool_friction";
+    case v1::EFFECT_SOIL_TOOL_ADHESION:
+      return "tool_adhesion";
+    case v1::EFFECT_FREE_ROLLING_DISC:
+      return "free_rolling_disc";
+    case v1::EFFECT_STRENGTH_DEPTH_GRADIENT:
+      return "strength_depth_gradient";
+    case v1::EFFECT_RATE_DAMPING:
+      return "rate_damping";
+    default:
+      return "";
+  }
+}
+
+scenarios::Effects effects_from_proto(const v1::ModelOptions& model) {
+  // The same meaning as the worker's conversion (worker/run_spec_convert.cpp).
+  scenarios::Effects fx;
+  for (const auto& e : model.effects()) {
+    switch (e.effect()) {
+      case v1::EFFECT_ROLLING_RESISTANCE:
+        fx.rolling_resistance = e.value();
+        break;
+      case v1::EFFECT_SOIL_TOOL_FRICTION:
+        fx.tool_friction_factor = e.value();
+        break;
+      case v1::EFFECT_SOIL_TOOL_ADHESION:
+        fx.tool_adhesion_pa = e.value();
+        break;
+      case v1::EFFECT_FREE_ROLLING_DISC:
+        fx.free_rolling_disc = e.value() >= 0;
+        fx.bearing_torque_nm = e.value() >= 0 ? e.value() : 0;
+        break;
+      case v1::EFFECT_STRENGTH_DEPTH_GRADIENT:
+        fx.strength_depth_gradient_per_m = e.value();
+        break;
+      case v1::EFFECT_RATE_DAMPING:
+        fx.rate_damping_per_m_s = e.value();
+        break;
+      default:
+        break;
+    }
+  }
+  return fx;
+}
+
+void effects_to_proto(const scenarios::Effects& fx, v1::ModelOptions* model) {
+  model->clear_effects();
+  const scenarios::Effects neutral;
+  auto add = [&](v1::Effect e, double value) {
+    auto* s = model->add_effects();
+    s->set_effect(e);
+    s->set_value(value);
+  };
+  if (fx.rolling_resistance != neutral.rolling_resistance)
+    add(v1::EFFECT_ROLLING_RESISTANCE, fx.rolling_resistance);
+  if (fx.tool_friction_factor != neutral.tool_friction_factor)
+    add(v1::EFFECT_SOIL_TOOL_FRICTION, fx.tool_friction_factor);
+  if (fx.tool_adhesion_pa != neutral.tool_adhesion_pa)
+    add(v1::EFFECT_SOIL_TOOL_ADHESION, fx.tool_adhesion_pa);
+  if (fx.free_rolling_disc) add(v1::EFFECT_FREE_ROLLING_DISC, fx.bearing_torque_nm);
+  if (fx.strength_depth_gradient_per_m != neutral.strength_depth_gradient_per_m)
+    add(v1::EFFECT_STRENGTH_DEPTH_GRADIENT, fx.strength_depth_gradient_per_m);
+  if (fx.rate_damping_per_m_s != neutral.rate_damping_per_m_s)
+    add(v1::EFFECT_RATE_DAMPING, fx.rate_damping_per_m_s);
+}
+
+loop::LoopOptions loop_options(const v1::StudySpec& spec) {
+  const auto& l = spec.loop();
+  loop::LoopOptions o;
+  for (int i = 0; i < l.candidates_size(); ++i) {
+    const std::string name = effect_registry_name(l.candidates(i));
+    const std::string field = "loop.candidates[" + std::to_string(i) + "]";
+    if (name.empty()) throw InvalidSpec(field, field + ": unknown or unset effect");
+    o.effects.push_back(name);
+  }
+  const int beds = l.replicate_seeds() == 0 ? 4 : l.replicate_seeds();
+  if (beds < 3 || beds > 8) {
+    throw InvalidSpec("loop.replicate_seeds",
+                      "loop.replicate_seeds: " + std::to_string(l.replicate_seeds()) +
+                          " beds per point; a loop study needs 3 .. 8 (the base seed and at least "
+                          "two more for the model-noise estimate), 0 for the default 4");
+  }
+  o.replicates = beds - 1;
+  if (l.default_relative_uncertainty() != 0) {
+    o.default_relative_uncertainty = l.default_relative_uncertainty();
+  }
+  if (l.max_effects() > 1) {
+    throw InvalidSpec("loop.max_effects",
+                      "loop.max_effects: " + std::to_string(l.max_effects()) +
+                          "; this server adds at most one effect per loop study (allowed 0 .. 1). "
+                          "For a second effect, submit a new loop study with the first effect's "
+                          "fitted value in model.effects");
+  }
+  o.base_seed = spec.seed();
+  o.fidelity = furrow::spec::fidelity_name(spec.fidelity());
+  o.base_effects = effects_from_proto(spec.model());
+  return o;
+}
+
+v1::RunSpec run_spec_for(const v1::StudySpec& s, const v1::Dataset& d, const loop::SimRequest& r) {
+  v1::RunSpec run;
+  run.set_spec_version(furrow::spec::kSpecVersion);
+  *run.mutable_soil() = s.has_soil() ? s.soil() : d.soil();
+  run.set_fidelity(s.fidelity());
+  run.set_seed(r.seed);
+  *run.mutable_model() = s.model();
+  effects_to_proto(r.effects, run.mutable_model());
+  *run.mutable_measure() = s.measure();
+  const std::string row_tool =
+      r.row < static_cast<std::size_t>(d.rows_size()) ? d.rows(static_cast<int>(r.row)).tool() : "";
+  *run.mutable_tool() = furrow::spec::tool_for_row(s, row_tool);
+  auto* p = run.mutable_point();
+  p->set_gang_angle_deg(r.point.gang_deg);
+  p->set_tilt_angle_deg(r.point.tilt_deg);
+  p->set_depth_m(r.point.depth_m);
+  p->set_speed_m_s(r.point.speed_m_s);
+  std::string label = "loop " + std::string(loop::purpose_name(r.purpose));
+  if (!r.effect.empty()) label += " " + r.effect + "=" + fmt(r.parameter);
+  label +=
+      " row=" + std::to_string(r.row) + " tool=" + row_tool + " seed=" + std::to_string(r.seed);
+  run.set_label(label);
+  return run;
+}
+
+loop::Outputs outputs_from_summary(const v1::RunSummary& m) {
+  loop::Outputs o;
+  using loop::Output;
+  if (m.has_draft_n()) o[Output::kDraft] = m.draft_n().mean();
+  if (m.has_vertical_n()) o[Output::kVertical] = std::abs(m.vertical_n().mean());
+  if (m.has_lateral_n()) o[Output::kLateral] = m.lateral_n().mean();
+  auto set = [&](Output out, double v) {
+    if (v != 0) o[out] = v;
+  };
+  set(Output::kThrowTotal, m.throw_total_m());
+  set(Output::kThrowLeft, m.throw_left_m());
+  set(Output::kThrowRight, m.throw_right_m());
+  set(Output::kThrowHeight, m.throw_height_m());
+  set(Output::kPeakTorque, m.peak_torque_nm());
+  return o;
+}
+
+}  // namespace furrow::server

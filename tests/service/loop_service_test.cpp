@@ -1,0 +1,374 @@
+// Loop and validation studies through the service: a real furrow-server and synthetic
+// furrow-worker processes on loopback. The workers' synthetic runner (worker/synthetic_response.h,
+// a labelled TEST DOUBLE, not physics) responds to each model effect in a documented closed form,
+// so a dataset generated from it with one effect switched on has a residual the loop can trace.
+// The same response computed in-process drives the same planner: the service must reproduce it
+// exactly (same runs, same purposes, same report), also across a kill -9 of the server.
+#include <sqlite3.h>
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "furrow/loop/driver.h"
+#include "harness.h"
+#include "loop_convert.h"
+#include "synthetic_response.h"
+
+namespace {
+
+using namespace furrow::test;
+namespace v1 = furrow::v1;
+namespace loop = furrow::loop;
+namespace synthetic = furrow::worker::synthetic;
+using nlohmann::json;
+
+constexpr int kSteps = 400;  // synthetic steps per run (--synthetic-steps)
+constexpr int kEvery = 20;   // measure.history_every_n_steps
+constexpr double kTrueRollingResistance = 0.08;
+
+std::vector<std::string> worker_argv(const std::string& address, const std::string& name) {
+  return {(build_dir() / "worker" / "furrow-worker").string(),
+          "--server=" + address,
+          "--name=" + name,
+          "--runner=synthetic",
+          "--synthetic-steps=" + std::to_string(kSteps),
+          "--synthetic-seconds=0.01",
+          "--wait-ms=200"};
+}
+
+synthetic::Means response(const std::string& tool, const v1::OperatingPoint& p,
+                          const furrow::scenarios::Effects& e, std::uint64_t seed) {
+  synthetic::Input in;
+  in.disc = tool == "disc";
+  in.gang_deg = p.gang_angle_deg();
+  in.tilt_deg = p.tilt_angle_deg();
+  in.depth_m = p.depth_m();
+  in.speed_m_s = p.speed_m_s();
+  in.effects = e;
+  in.seed = seed;
+  return synthetic::means(in, kSteps, kEvery);
+}
+
+// "Measured" data: the synthetic response with rolling resistance switched on at a value the
+// loop is not told, on a bed seed the loop never uses, with a stated 2 % standard error.
+v1::Dataset measured_dataset() {
+  v1::Dataset d;
+  d.set_name("synthetic rolling resistance");
+  d.set_description("synthetic response with rolling_resistance = 0.08 (test data)");
+  d.mutable_soil()->set_preset("sandy_loam");
+  furrow::scenarios::Effects truth;
+  truth.rolling_resistance = kTrueRollingResistance;
+  for (double depth : {0.025, 0.0375, 0.05}) {
+    for (double speed : {1.5, 3.0}) {
+      auto* row = d.add_rows();
+      row->set_tool("disc");
+      row->mutable_point()->set_gang_angle_deg(10);
+      row->mutable_point()->set_depth_m(depth);
+      row->mutable_point()->set_speed_m_s(speed);
+      const auto m = response("disc", row->point(), truth, 777);
+      for (auto [name, value] :
+           {std::pair{"draft_n", m.draft}, std::pair{"vertical_n", std::abs(m.vertical)}}) {
+        auto* x = row->add_measurements();
+        x->set_output(name);
+        x->set_value(value);
+        x->set_standard_error(0.02 * value);
+      }
+    }
+  }
+  return d;
+}
+
+v1::StudySpec loop_spec(const std::string& dataset_id) {
+  v1::StudySpec s;
+  s.set_name("service loop test");
+  s.set_kind(v1::STUDY_KIND_LOOP);
+  s.set_fidelity(v1::FIDELITY_TEST);
+  s.set_seed(5);
+  s.mutable_soil()->set_preset("sandy_loam");
+  s.add_tools()->mutable_disc();
+  s.mutable_measure()->set_history_every_n_steps(kEvery);
+  auto* l = s.mutable_loop();
+  l->set_dataset_id(dataset_id);
+  l->add_candidates(v1::EFFECT_ROLLING_RESISTANCE);
+  l->add_candidates(v1::EFFECT_RATE_DAMPING);
+  l->set_replicate_seeds(3);
+  return s;
+}
+
+struct Client {
+  std::unique_ptr<v1::StudyService::Stub> studies;
+  std::unique_ptr<v1::DatasetService::Stub> datasets;
+  explicit Client(const Server& s)
+      : studies(v1::StudyService::NewStub(s.channel())),
+        datasets(v1::DatasetService::NewStub(s.channel())) {}
+
+  v1::Dataset upload(const v1::Dataset& d) {
+    v1::AddDatasetRequest req;
+    *req.mutable_dataset() = d;
+    v1::AddDatasetResponse resp;
+    grpc::ClientContext ctx;
+    with_token(ctx, "");
+    const auto st = datasets->AddDataset(&ctx, req, &resp);
+    EXPECT_TRUE(st.ok()) << st.error_message();
+    v1::GetDatasetRequest g;
+    g.set_dataset_id(resp.dataset_id());
+    v1::Dataset stored;
+    grpc::ClientContext ctx2;
+    with_token(ctx2, "");
+    EXPECT_TRUE(datasets->GetDataset(&ctx2, g, &stored).ok());
+    return stored;
+  }
+  grpc::Status submit(const v1::StudySpec& spec, std::string* id) {
+    v1::SubmitStudyRequest req;
+    *req.mutable_spec() = spec;
+    v1::SubmitStudyResponse resp;
+    grpc::ClientContext ctx;
+    with_token(ctx, "");
+    const auto st = studies->SubmitStudy(&ctx, req, &resp);
+    *id = resp.study_id();
+    return st;
+  }
+  v1::GetResultsResponse results(const std::string& id) {
+    v1::GetResultsRequest req;
+    req.set_study_id(id);
+    v1::GetResultsResponse resp;
+    grpc::ClientContext ctx;
+    with_token(ctx, "");
+    EXPECT_TRUE(studies->GetResults(&ctx, req, &resp).ok());
+    return resp;
+  }
+  v1::Study study(const std::string& id) {
+    v1::GetStudyRequest req;
+    req.set_study_id(id);
+    v1::Study st;
+    grpc::ClientContext ctx;
+    with_token(ctx, "");
+    studies->GetStudy(&ctx, req, &st);
+    return st;
+  }
+};
+
+// The same planner driven in-process with the same synthetic response.
+struct InProcess {
+  loop::LoopReport report;
+  std::map<std::string, int> purposes;
+  int runs = 0;
+};
+InProcess drive_in_process(const v1::StudySpec& spec, const v1::Dataset& dataset) {
+  loop::LoopPlanner planner(furrow::server::loop_dataset(dataset),
+                            furrow::server::loop_options(spec));
+  InProcess out;
+  const auto sim = [&](const loop::SimRequest& r) {
+    ++out.runs;
+    ++out.purposes[std::string(loop::purpose_name(r.purpose))];
+    // Exactly what furrow::server::outputs_from_summary makes of the synthetic worker's summary.
+    const auto m = response(r.point.tool, furrow::server::run_spec_for(spec, dataset, r).point(),
+                            r.effects, r.seed);
+    loop::Outputs o;
+    o[loop::Output::kDraft] = m.draft;
+    o[loop::Output::kVertical] = std::abs(m.vertical);
+    o[loop::Output::kLateral] = m.lateral;
+    if (m.throw_total != 0) o[loop::Output::kThrowTotal] = m.throw_total;
+    return o;
+  };
+  out.report = loop::run_loop(planner, sim);
+  return out;
+}
+
+std::map<std::string, int> stored_purposes(const v1::GetResultsResponse& res) {
+  std::map<std::string, int> p;
+  for (const auto& r : res.runs()) ++p[r.loop_purpose()];
+  return p;
+}
+
+TEST(ServiceLoop, LoopStudyRunsThroughTheQueueExactlyAsThePlannerInProcess) {
+  TempDir dir;
+  Server server(dir.path(), {"--lease-seconds=5"});
+  Client c(server);
+  const v1::Dataset ds = c.upload(measured_dataset());
+  const v1::StudySpec spec = loop_spec(ds.dataset_id());
+  Process w1(worker_argv(server.address(), "w1"), dir.path() / "w1.log");
+  Process w2(worker_argv(server.address(), "w2"), dir.path() / "w2.log");
+  std::string id;
+  const auto st = c.submit(spec, &id);
+  ASSERT_TRUE(st.ok()) << st.error_message();
+  EXPECT_EQ(c.study(id).loop_stage(), "baseline");
+  const auto done = wait_study(*c.studies, id, 90);
+  ASSERT_EQ(done.state(), v1::STUDY_STATE_SUCCEEDED)
+      << done.analysis_json() << server.process().log();
+  EXPECT_EQ(done.loop_stage(), "done");
+  const json analysis = json::parse(done.analysis_json());
+  ASSERT_EQ(analysis["loop"]["status"], "done") << analysis.dump(2);
+  const json& report = analysis["loop"]["report"];
+  // The effect the data was generated with is the one the loop adds.
+  EXPECT_EQ(report["added_effect"], "rolling_resistance") << analysis["loop"]["markdown"];
+  EXPECT_NE(analysis["loop"]["markdown"].get<std::string>().find("rolling_resistance"),
+            std::string::npos);
+
+  const InProcess ref = drive_in_process(spec, ds);
+  const auto res = c.results(id);
+  std::cout << "loop through the service: " << res.runs_size() << " runs in "
+            << analysis["loop"]["batches"] << " batches, verdict " << report["verdict"]
+            << ", fitted " << report["fitted"].dump() << " (data: "
+            << kTrueRollingResistance << ")\n";
+  EXPECT_EQ(res.runs_size(), ref.runs);
+  EXPECT_EQ(done.runs_total(), ref.runs);
+  EXPECT_EQ(stored_purposes(res), ref.purposes);
+  for (const auto& r : res.runs()) {
+    EXPECT_EQ(r.state(), v1::RUN_STATE_SUCCEEDED) << r.run_id();
+    EXPECT_EQ(r.summary().fidelity(), "synthetic");
+  }
+  // Bit-identical inputs give the identical report (every number, every decision).
+  EXPECT_EQ(report, json::parse(loop::to_json(ref.report)));
+}
+
+TEST(ServiceLoop, ServerKilledBetweenBatchesCarriesOnWithTheSameReportAndNoDuplicates) {
+  TempDir dir;
+  Server server(dir.path(), {"--lease-seconds=2"});
+  Client c(server);
+  const v1::Dataset ds = c.upload(measured_dataset());
+  const v1::StudySpec spec = loop_spec(ds.dataset_id());
+  std::string id;
+  ASSERT_TRUE(c.submit(spec, &id).ok());
+  const int first_batch = c.study(id).runs_total();
+  Process w1(worker_argv(server.address(), "w1"), dir.path() / "w1.log");
+  Process w2(worker_argv(server.address(), "w2"), dir.path() / "w2.log");
+  // Between batches: the second batch is queued (the first one's results were submitted).
+  ASSERT_TRUE(wait_for([&] { return c.study(id).runs_total() > first_batch; }, 30));
+  const int port = server.port();
+  server.process().stop(SIGKILL);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  server.start(port);
+  Client c2(server);
+  const auto done = wait_study(*c2.studies, id, 90);
+  ASSERT_EQ(done.state(), v1::STUDY_STATE_SUCCEEDED)
+      << done.analysis_json() << server.process().log();
+  EXPECT_NE(server.process().log().find("planner rebuilt by replaying"), std::string::npos);
+  const InProcess ref = drive_in_process(spec, ds);
+  const auto res = c2.results(id);
+  EXPECT_EQ(res.runs_size(), ref.runs);
+  EXPECT_EQ(stored_purposes(res), ref.purposes);
+  std::set<std::uint64_t> ids;
+  for (const auto& r : res.runs()) ids.insert(r.loop_request_id());
+  EXPECT_EQ(static_cast<int>(ids.size()), res.runs_size()) << "a loop request stored twice";
+  const json analysis = json::parse(done.analysis_json());
+  EXPECT_EQ(analysis["loop"]["report"], json::parse(loop::to_json(ref.report)));
+}
+
+TEST(ServiceValidation, ValidationErrorsEqualTheValuesRecomputedFromStoredSummaries) {
+  TempDir dir;
+  Server server(dir.path(), {});
+  Client c(server);
+  v1::Dataset data = measured_dataset();
+  // One row without an uncertainty: the stated default relative uncertainty applies.
+  data.mutable_rows(0)->mutable_measurements(0)->set_standard_error(0);
+  const v1::Dataset ds = c.upload(data);
+  v1::StudySpec spec = loop_spec("");
+  spec.clear_loop();
+  spec.set_kind(v1::STUDY_KIND_VALIDATION);
+  spec.set_validation_dataset_id(ds.dataset_id());
+  Process w1(worker_argv(server.address(), "w1"), dir.path() / "w1.log");
+  std::string id;
+  ASSERT_TRUE(c.submit(spec, &id).ok());
+  const auto done = wait_study(*c.studies, id, 60);
+  ASSERT_EQ(done.state(), v1::STUDY_STATE_SUCCEEDED) << server.process().log();
+  const json v = json::parse(done.analysis_json())["validation"];
+  ASSERT_EQ(v["status"], "done") << v.dump(2);
+  EXPECT_EQ(v["fidelity"], "test");
+  EXPECT_EQ(v["seed"], 5);
+  EXPECT_EQ(v["model_versions"], json::array({"synthetic-test-double"}));
+  const auto res = c.results(id);
+  ASSERT_EQ(res.runs_size(), ds.rows_size());
+  // Recompute from the stored summaries (run i simulates row i).
+  struct Acc {
+    int n = 0;
+    double ss = 0, rel = 0, chi2 = 0;
+  };
+  std::map<std::string, Acc> acc;
+  int defaulted = 0;
+  for (int i = 0; i < ds.rows_size(); ++i) {
+    const auto& s = res.runs(i).summary();
+    for (const auto& m : ds.rows(i).measurements()) {
+      const double sim =
+          m.output() == "draft_n" ? s.draft_n().mean() : std::abs(s.vertical_n().mean());
+      const double se =
+          m.output() == "draft_n" ? s.draft_n().standard_error() : s.vertical_n().standard_error();
+      double u = m.standard_error();
+      if (u == 0) {
+        u = 0.1 * std::abs(m.value());  // the stated default
+        ++defaulted;
+      }
+      const double r = m.value() - sim;
+      Acc& a = acc[m.output()];
+      ++a.n;
+      a.ss += r * r;
+      a.rel += std::abs(r) / std::abs(m.value());
+      a.chi2 += r * r / (u * u + se * se);
+    }
+  }
+  EXPECT_EQ(defaulted, 1);
+  int rows_defaulted = 0;
+  for (const auto& row : v["rows"]) {
+    if (row["uncertainty_source"] == "default_relative") ++rows_defaulted;
+  }
+  EXPECT_EQ(rows_defaulted, 1);
+  ASSERT_EQ(v["outputs"].size(), 2u);
+  for (const auto& o : v["outputs"]) {
+    const Acc& a = acc.at(o["output"].get<std::string>());
+    // Same formulas on the same doubles: only the summation order may differ (1e-12 relative).
+    EXPECT_EQ(o["n"], a.n);
+    EXPECT_NEAR(o["rmse"].get<double>(), std::sqrt(a.ss / a.n), 1e-12 * std::sqrt(a.ss / a.n));
+    EXPECT_NEAR(o["mare"].get<double>(), a.rel / a.n, 1e-12 * a.rel / a.n);
+    EXPECT_NEAR(o["chi2_per_dof"].get<double>(), a.chi2 / a.n, 1e-12 * a.chi2 / a.n);
+  }
+  // The data has rolling resistance the model lacks: draft is under-predicted everywhere.
+  for (const auto& row : v["rows"]) {
+    if (row["output"] == "draft_n") {
+      EXPECT_GT(row["residual"].get<double>(), 0);
+    }
+  }
+}
+
+int count_studies(const std::filesystem::path& db_path) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(db, "SELECT (SELECT COUNT(*) FROM studies) + (SELECT COUNT(*) FROM runs)", -1,
+                     &st, nullptr);
+  const int n = sqlite3_step(st) == SQLITE_ROW ? sqlite3_column_int(st, 0) : -1;
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return n;
+}
+
+TEST(ServiceLoop, BadLoopSpecsAreInvalidArgumentNamingTheFieldAndStoreNothing) {
+  TempDir dir;
+  Server server(dir.path(), {});
+  Client c(server);
+  const v1::Dataset ds = c.upload(measured_dataset());
+  struct Case {
+    std::string field;
+    std::function<void(v1::StudySpec&)> edit;
+  };
+  const std::vector<Case> cases = {
+      {"loop.dataset_id", [](v1::StudySpec& s) { s.mutable_loop()->set_dataset_id("ds-nope"); }},
+      {"loop.replicate_seeds", [](v1::StudySpec& s) { s.mutable_loop()->set_replicate_seeds(9); }},
+      {"loop.replicate_seeds", [](v1::StudySpec& s) { s.mutable_loop()->set_replicate_seeds(2); }},
+      {"loop.max_effects", [](v1::StudySpec& s) { s.mutable_loop()->set_max_effects(2); }},
+      {"loop.candidates[0]",
+       [](v1::StudySpec& s) { s.mutable_loop()->set_candidates(0, static_cast<v1::Effect>(42)); }},
+  };
+  for (const auto& k : cases) {
+    v1::StudySpec spec = loop_spec(ds.dataset_id());
+    k.edit(spec);
+    std::string id;
+    const auto st = c.submit(spec, &id);
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << k.field;
+    EXPECT_NE(st.error_message().find(k.field), std::string::npos)
+        << k.field << ": " << st.error_message();
+  }
+  EXPECT_EQ(count_studies(server.db()), 0);
+}
+
+}  // namespace
