@@ -210,8 +210,8 @@ TEST(ServiceLoop, LoopStudyRunsThroughTheQueueExactlyAsThePlannerInProcess) {
   const auto res = c.results(id);
   std::cout << "loop through the service: " << res.runs_size() << " runs in "
             << analysis["loop"]["batches"] << " batches, verdict " << report["verdict"]
-            << ", fitted " << report["fitted"].dump() << " (data: "
-            << kTrueRollingResistance << ")\n";
+            << ", fitted " << report["fitted"].dump() << " (data: " << kTrueRollingResistance
+            << ")\n";
   EXPECT_EQ(res.runs_size(), ref.runs);
   EXPECT_EQ(done.runs_total(), ref.runs);
   EXPECT_EQ(stored_purposes(res), ref.purposes);
@@ -221,6 +221,29 @@ TEST(ServiceLoop, LoopStudyRunsThroughTheQueueExactlyAsThePlannerInProcess) {
   }
   // Bit-identical inputs give the identical report (every number, every decision).
   EXPECT_EQ(report, json::parse(loop::to_json(ref.report)));
+
+  // The CLI: `loop report` prints the stored Markdown (or JSON); the HTML report has the loop
+  // section with its tables and residual plots.
+  const std::string cli =
+      (build_dir() / "client" / "furrow").string() + " --server=" + server.address();
+  const auto [rc, md] = run_command(cli + " loop report " + id);
+  EXPECT_EQ(rc, 0) << md;
+  EXPECT_EQ(md, analysis["loop"]["markdown"].get<std::string>());
+  const auto [jrc, js] = run_command(cli + " loop report --json " + id);
+  EXPECT_EQ(jrc, 0) << js;
+  EXPECT_EQ(json::parse(js), report);
+  const auto html_path = dir.path() / "loop.html";
+  const auto [hrc, hout] = run_command(cli + " report " + id + " -o " + html_path.string());
+  ASSERT_EQ(hrc, 0) << hout;
+  const std::string html = slurp(html_path);
+  EXPECT_NE(html.find("Closing the loop"), std::string::npos);
+  EXPECT_NE(html.find("Error before and after"), std::string::npos);
+  EXPECT_NE(html.find("draft_n against depth_m"), std::string::npos);  // a residual plot
+  EXPECT_NE(html.find("draft_n against speed_m_s"), std::string::npos);
+  EXPECT_EQ(html.find("draft_n against gang_deg"), std::string::npos);  // gang is not varied
+  // A study that is not a loop: one clear line, non-zero exit.
+  const auto [brc, bout] = run_command(cli + " loop report st-nope");
+  EXPECT_NE(brc, 0);
 }
 
 TEST(ServiceLoop, ServerKilledBetweenBatchesCarriesOnWithTheSameReportAndNoDuplicates) {
@@ -322,6 +345,15 @@ TEST(ServiceValidation, ValidationErrorsEqualTheValuesRecomputedFromStoredSummar
     EXPECT_NEAR(o["mare"].get<double>(), a.rel / a.n, 1e-12 * a.rel / a.n);
     EXPECT_NEAR(o["chi2_per_dof"].get<double>(), a.chi2 / a.n, 1e-12 * a.chi2 / a.n);
   }
+  const std::string cli =
+      (build_dir() / "client" / "furrow").string() + " --server=" + server.address();
+  const auto [rc, table] = run_command(cli + " results " + id);
+  EXPECT_EQ(rc, 0) << table;
+  EXPECT_NE(table.find("Error per output"), std::string::npos) << table;
+  EXPECT_NE(table.find("default_relative"), std::string::npos) << table;
+  const auto html_path = dir.path() / "validation.html";
+  ASSERT_EQ(run_command(cli + " report " + id + " -o " + html_path.string()).first, 0);
+  EXPECT_NE(slurp(html_path).find("Validation against the dataset"), std::string::npos);
   // The data has rolling resistance the model lacks: draft is under-predicted everywhere.
   for (const auto& row : v["rows"]) {
     if (row["output"] == "draft_n") {
