@@ -362,6 +362,50 @@ TEST(ServiceValidation, ValidationErrorsEqualTheValuesRecomputedFromStoredSummar
   }
 }
 
+TEST(ServiceLoop, AFailedRunFailsTheLoopStudyWithTheReasonAndCancelsTheRest) {
+  TempDir dir;
+  Server server(dir.path(), {});
+  Client c(server);
+  const v1::Dataset ds = c.upload(measured_dataset());
+  std::string id;
+  ASSERT_TRUE(c.submit(loop_spec(ds.dataset_id()), &id).ok());
+  // A worker (here the test itself, on the worker protocol) fails one run for good.
+  auto workers = v1::WorkerService::NewStub(server.channel());
+  v1::LeaseResponse lease;
+  {
+    grpc::ClientContext ctx;
+    with_token(ctx, "");
+    v1::LeaseRequest req;
+    req.set_worker_name("failing");
+    ASSERT_TRUE(workers->Lease(&ctx, req, &lease).ok());
+    ASSERT_TRUE(lease.has_run());
+  }
+  {
+    grpc::ClientContext ctx;
+    with_token(ctx, "");
+    v1::FailRequest req;
+    req.set_lease_token(lease.lease_token());
+    req.set_error("bed preparation exploded");
+    req.set_retryable(false);
+    v1::Ack ack;
+    ASSERT_TRUE(workers->Fail(&ctx, req, &ack).ok());
+  }
+  const auto st = c.study(id);
+  EXPECT_EQ(st.state(), v1::STUDY_STATE_FAILED);
+  const json loop_section = json::parse(st.analysis_json())["loop"];
+  EXPECT_EQ(loop_section["status"], "failed");
+  const std::string reason = loop_section["reason"];
+  EXPECT_NE(reason.find(lease.run_id()), std::string::npos) << reason;
+  EXPECT_NE(reason.find("bed preparation exploded"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("baseline"), std::string::npos) << reason;
+  // Nothing of the study is left in the queue.
+  const auto res = c.results(id);
+  for (const auto& r : res.runs()) {
+    EXPECT_TRUE(r.state() == v1::RUN_STATE_FAILED || r.state() == v1::RUN_STATE_CANCELLED)
+        << r.run_id();
+  }
+}
+
 int count_studies(const std::filesystem::path& db_path) {
   sqlite3* db = nullptr;
   sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
