@@ -406,6 +406,41 @@ TEST(ServiceLoop, AFailedRunFailsTheLoopStudyWithTheReasonAndCancelsTheRest) {
   }
 }
 
+void exec_sql(const std::filesystem::path& db_path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  sqlite3_open(db_path.c_str(), &db);
+  char* err = nullptr;
+  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
+  sqlite3_free(err);
+  sqlite3_close(db);
+}
+
+TEST(ServiceLoop, ARestartWhoseReplayDoesNotMatchTheStoredRunsFailsTheStudyLoudly) {
+  TempDir dir;
+  Server server(dir.path(), {});
+  Client c(server);
+  const v1::Dataset ds = c.upload(measured_dataset());
+  std::string good, bad;
+  ASSERT_TRUE(c.submit(loop_spec(ds.dataset_id()), &good).ok());
+  ASSERT_TRUE(c.submit(loop_spec(ds.dataset_id()), &bad).ok());
+  const int port = server.port();
+  server.process().stop(SIGKILL);
+  // The stored first batch of one study no longer is what the planner asks for.
+  exec_sql(server.db(), "UPDATE runs SET loop_purpose = 'final' WHERE run_id = '" + bad + "-r0'");
+  server.start(port);
+  Client c2(server);
+  const auto b = wait_study(*c2.studies, bad, 10);
+  ASSERT_EQ(b.state(), v1::STUDY_STATE_FAILED);
+  const std::string reason = json::parse(b.analysis_json())["loop"]["reason"];
+  EXPECT_NE(reason.find("replay after restart"), std::string::npos) << reason;
+  EXPECT_NE(reason.find(bad + "-r0"), std::string::npos) << reason;
+  EXPECT_NE(server.process().log().find("replay after restart failed"), std::string::npos);
+  // The untouched study was replayed and waits for workers as before.
+  const auto g = c2.study(good);
+  EXPECT_EQ(g.state(), v1::STUDY_STATE_QUEUED);
+  EXPECT_EQ(g.loop_stage(), "baseline");
+}
+
 int count_studies(const std::filesystem::path& db_path) {
   sqlite3* db = nullptr;
   sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
