@@ -144,6 +144,11 @@ LoopAdvance LoopOrchestrator::advance(const v1::Study& study, const std::vector<
   }
 }
 
+void LoopOrchestrator::forget(const std::string& study_id) {
+  std::lock_guard lock(mu_);
+  active_.erase(study_id);
+}
+
 int LoopOrchestrator::recover() {
   int rebuilt = 0;
   for (const auto& id : store_.active_loop_studies()) {

@@ -31,6 +31,9 @@ class LoopOrchestrator {
   // number of planners rebuilt; a study whose replay does not match is failed with the reason.
   int recover();
 
+  // Drops a cancelled study's planner (nothing more will be submitted to it).
+  void forget(const std::string& study_id);
+
   // The hook (public for tests): see LoopHook in store.h.
   LoopAdvance advance(const furrow::v1::Study& study, const std::vector<furrow::v1::Run>& runs);
 

@@ -121,6 +121,7 @@ Status StudyServiceImpl::CancelStudy(grpc::ServerContext* ctx, const v1::CancelS
     return {StatusCode::NOT_FOUND, "no study '" + req->study_id() + "'"};
   }
   resp->set_runs_cancelled(s_.store.cancel(req->study_id()));
+  if (s_.loops != nullptr) s_.loops->forget(req->study_id());
   for (const auto& r : s_.store.runs(req->study_id(), false)) {
     if (r.state() == v1::RUN_STATE_CANCELLED) s_.publish_run(r.run_id(), false);
   }
