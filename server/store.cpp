@@ -112,7 +112,7 @@ Store::Submitted Store::submit_loop(const furrow::v1::StudySpec& spec,
   std::vector<furrow::v1::RunSpec> none;
   Submitted out;
   {
-    // Reuses submit() for the study row, then replaces its (empty) run list.
+    // As submit(), with the loop's tags on every run and the planner's stage on the study.
     std::lock_guard lock(mu_);
     Transaction tx(db_);
     if (!key.empty()) {
