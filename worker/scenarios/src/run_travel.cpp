@@ -12,6 +12,7 @@
 #include "furrow/scenarios/bed.h"
 #include "furrow/scenarios/hoe.h"
 #include "furrow/scenarios/measure.h"
+#include "furrow/scenarios/pictures.h"
 #include "furrow/scenarios/run_common.h"
 #include "furrow/scenarios/stats.h"
 #include "furrow/scenarios/tools.h"
@@ -280,7 +281,17 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
         surface_change(before, after, -half_w, half_w, ylo, std::max(yhi, ylo + dp), dp);
     res.profile_x_m = prof.x_m;
     res.profile_z_m = prof.dz_m;
+    const SurfaceProfiles abs_prof =
+        surface_profiles(before, after, -half_w, half_w, ylo, std::max(yhi, ylo + dp), dp);
+    res.profile_before_z_m = abs_prof.before_z_m;
+    res.profile_after_z_m = abs_prof.after_z_m;
+    res.profile_y_lo_m = ylo;
+    res.profile_y_hi_m = std::max(yhi, ylo + dp);
   }
+  add_pictures(spec, before, after, moved, sim.time(), res);
+  res.tool_path_x_m = pl.furrow_point.x;
+  res.travel_start_y_m = y_start;
+  res.travel_end_y_m = y_end;
   std::size_t n_moved = 0;
   for (bool m : moved) n_moved += m ? 1 : 0;
   res.metrics.push_back({"disturbed_particles", static_cast<double>(n_moved)});

@@ -116,6 +116,21 @@ struct ScenarioSpec {
   double disturbed_threshold_m = 0.005;
   bool undamped_tool_run = false;  // local damping off during the tool run
   double timestep_safety = 0.5;
+  // Added by the artefacts branch (pictures.h): top-view raster cell, and whether to keep the
+  // final particle state as a VTK snapshot (ScenarioResult::snapshot_vtp).
+  double picture_cell_m = 0.005;
+  bool snapshot = false;
+};
+
+// Top-view raster of disturbed soil over the bin (pictures.h says how each array is made).
+// Cell (ix, iy) spans x0 + [ix, ix+1) cell, y0 + [iy, iy+1) cell; index iy * nx + ix.
+struct TopView {
+  double x0_m = 0, y0_m = 0, cell_m = 0.005;
+  int nx = 0, ny = 0;
+  std::vector<std::uint8_t> top_disturbed;  // 1: the column's highest particle is disturbed
+  std::vector<float> disturbed_fraction;    // disturbed / all particles in the column
+  std::vector<float> surface_rise_m;        // top of the column after minus before
+  int disturbed_cells() const;              // cells with top_disturbed == 1
 };
 
 struct HistorySample {
@@ -157,6 +172,15 @@ struct ScenarioResult {
   bool bed_from_cache = false;
   std::vector<NamedValue> metrics;  // extra measurements and rule sensitivities
   std::vector<double> throw_station_y_m, throw_station_left_m, throw_station_right_m;
+  // Added by the artefacts branch (pictures.h; empty / 0 for the vane):
+  TopView top_view;                                           // nx == 0: none
+  std::vector<double> profile_before_z_m, profile_after_z_m;  // absolute, at profile_x_m
+  double profile_y_lo_m = 0, profile_y_hi_m = 0;              // y range the profiles average
+  double surface_z_m = 0;                                     // trimmed bed surface
+  double tool_path_x_m = 0;                                   // furrow centre line
+  double travel_start_y_m = 0, travel_end_y_m = 0;            // tool reference point, along +y
+  double disturbed_threshold_m = 0;
+  std::string snapshot_vtp;  // final state (VTK XML PolyData) when spec.snapshot
 };
 
 // Callbacks from a running scenario (called on the scenario's thread).
