@@ -10,7 +10,9 @@ add_library(furrow_server_core STATIC
   study_service.cpp
   dataset_service.cpp
   worker_service.cpp
-  local_workers.cpp)
+  local_workers.cpp
+  snapshot_store.cpp
+  snapshot_service.cpp)
 target_include_directories(furrow_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(furrow_server_core PUBLIC furrow_spec SQLite::SQLite3 spdlog::spdlog
   nlohmann_json::nlohmann_json)

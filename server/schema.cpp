@@ -143,7 +143,21 @@ SELECT s.study_id, s.name, s.kind, s.fidelity, s.seed, s.priority,
 FROM studies s;
 )sql";
 
-const char* const kMigrations[] = {kV1};
+// Artefacts: one VTK snapshot per run attempt (MeasureSpec.snapshots), uploaded by the worker
+// on its lease before Complete; StudyService.GetSnapshot serves the succeeded attempt's.
+constexpr const char* kV2Artefacts = R"sql(
+CREATE TABLE snapshots (
+  run_id TEXT NOT NULL REFERENCES runs(run_id),
+  attempt INTEGER NOT NULL,
+  format TEXT NOT NULL,
+  bytes INTEGER NOT NULL,
+  data BLOB NOT NULL,
+  created_unix_ms INTEGER NOT NULL,
+  PRIMARY KEY (run_id, attempt)
+);
+)sql";
+
+const char* const kMigrations[] = {kV1, kV2Artefacts};
 
 }  // namespace
 

@@ -47,6 +47,8 @@ class StudyServiceImpl final : public furrow::v1::StudyService::Service {
                           furrow::v1::GetResultsResponse*) override;
   grpc::Status GetHistory(grpc::ServerContext*, const furrow::v1::GetHistoryRequest*,
                           grpc::ServerWriter<furrow::v1::HistoryChunk>*) override;
+  grpc::Status GetSnapshot(grpc::ServerContext*, const furrow::v1::GetSnapshotRequest*,
+                           grpc::ServerWriter<furrow::v1::SnapshotChunk>*) override;
 
  private:
   Shared& s_;
@@ -78,6 +80,8 @@ class WorkerServiceImpl final : public furrow::v1::WorkerService::Service {
                         furrow::v1::Ack*) override;
   grpc::Status Fail(grpc::ServerContext*, const furrow::v1::FailRequest*,
                     furrow::v1::Ack*) override;
+  grpc::Status UploadSnapshot(grpc::ServerContext*, grpc::ServerReader<furrow::v1::SnapshotChunk>*,
+                              furrow::v1::Ack*) override;
 
  private:
   Shared& s_;

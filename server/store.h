@@ -75,6 +75,15 @@ class Store {
   LeaseStatus complete(const std::string& token, const furrow::v1::RunSummary& summary,
                        std::int64_t chunks);
   LeaseStatus fail(const std::string& token, const std::string& error, bool retryable);
+  // Snapshots (server/snapshot_store.cpp): stored for the lease's attempt (replacing an earlier
+  // upload of the same attempt); served for the run's succeeded attempt only.
+  LeaseStatus put_snapshot(const std::string& token, const std::string& format,
+                           const std::string& data);
+  struct StoredSnapshot {
+    std::string format, data;
+    std::int64_t attempt = 0;
+  };
+  std::optional<StoredSnapshot> snapshot(const std::string& run_id);
 
   // Requeues (or fails, after max_attempts) every run whose lease deadline has passed; returns
   // the affected run ids.

@@ -16,6 +16,7 @@
 
 #include "lease_session.h"
 #include "runner.h"
+#include "snapshot_upload.h"
 
 namespace v1 = furrow::v1;
 
@@ -33,6 +34,11 @@ class Sink final : public furrow::worker::RunSink {
     s_.add_samples(std::move(samples));
   }
   bool cancelled() override { return g_stop || s_.cancelled() || s_.lost(); }
+  void snapshot(std::string format, std::string data) override {
+    snapshot_format = std::move(format);
+    snapshot_data = std::move(data);
+  }
+  std::string snapshot_format, snapshot_data;
 
  private:
   furrow::worker::LeaseSession& s_;
@@ -222,6 +228,22 @@ int main(int argc, char** argv) {
       v1::CompleteRequest c;
       c.set_lease_token(lease.lease_token());
       *c.mutable_summary() = summary;
+      if (!sink.snapshot_data.empty()) {
+        const auto up = with_retry(
+            [&] {
+              return furrow::worker::upload_snapshot(*stub, setup, lease.lease_token(),
+                                                     sink.snapshot_format, sink.snapshot_data);
+            },
+            60000);
+        if (up.ok()) {
+          c.mutable_summary()->set_has_snapshot(true);
+          spdlog::info("run {}: snapshot uploaded ({} bytes)", lease.run_id(),
+                       sink.snapshot_data.size());
+        } else {
+          // The run's measurements stand without it; export says the snapshot is missing.
+          spdlog::warn("run {}: snapshot not stored: {}", lease.run_id(), up.error_message());
+        }
+      }
       c.set_chunks(session.chunks());
       v1::Ack ack;
       const auto s = with_retry(

@@ -5,6 +5,7 @@
 #include "furrow/dem/version.h"
 #include "furrow/scenarios/presets.h"
 #include "furrow/spec/expand.h"
+#include "summary_pictures.h"
 
 namespace furrow::worker {
 namespace {
@@ -173,6 +174,7 @@ scenarios::ScenarioSpec to_scenario(const v1::RunSpec& run) {
   if (run.measure().history_every_n_steps() > 0)
     spec.history_every = run.measure().history_every_n_steps();
   set_if_positive(run.measure().disturbed_threshold_m(), spec.disturbed_threshold_m);
+  spec.snapshot = run.measure().snapshots();
   return spec;
 }
 
@@ -214,6 +216,7 @@ v1::RunSummary to_summary(const scenarios::ScenarioResult& r, const scenarios::S
   s.set_seed(seed);
   s.set_bed_hash(r.bed_hash);
   s.set_notes(r.notes);
+  add_pictures(r, s);
   return s;
 }
 

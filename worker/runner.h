@@ -19,6 +19,12 @@ class RunSink {
   virtual void progress(double fraction) = 0;
   virtual void samples(std::vector<furrow::v1::HistorySample> samples) = 0;  // in step order
   virtual bool cancelled() = 0;
+  // The run's final particle state (format "vtp"), when its MeasureSpec.snapshots is set; called
+  // at most once, after the last samples. The worker uploads it before Complete.
+  virtual void snapshot(std::string format, std::string data) {
+    (void)format;
+    (void)data;
+  }
 };
 
 // Thrown out of Runner::run when RunSink::cancelled() turned true.

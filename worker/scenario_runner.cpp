@@ -45,7 +45,9 @@ class ScenarioRunner final : public Runner {
     options.bed_cache_dir = o_.bed_cache_dir;
     options.threads = o_.threads;
     try {
-      return to_summary(furrow::scenarios::run(scenario, adapter, options), scenario, spec.seed());
+      furrow::scenarios::ScenarioResult result = furrow::scenarios::run(scenario, adapter, options);
+      if (!result.snapshot_vtp.empty()) sink.snapshot("vtp", std::move(result.snapshot_vtp));
+      return to_summary(result, scenario, spec.seed());
     } catch (const furrow::scenarios::Cancelled&) {
       throw RunCancelled{};
     }

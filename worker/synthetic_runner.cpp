@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "runner.h"
+#include "synthetic_pictures.h"
 
 namespace furrow::worker {
 namespace {
@@ -114,6 +115,9 @@ class SyntheticRunner final : public Runner {
     s.set_seed(spec.seed());
     s.set_bed_hash("synthetic");
     s.set_notes("synthetic runner: a deterministic test double for the service tests, not physics");
+    SyntheticArtefacts art = synthetic_artefacts(spec, s);
+    s.set_particles(art.particles);
+    if (!art.snapshot_vtp.empty()) sink.snapshot("vtp", std::move(art.snapshot_vtp));
     return s;
   }
 
