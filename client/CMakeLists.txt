@@ -1,3 +1,9 @@
-add_executable(furrow main.cpp)
-target_link_libraries(furrow PRIVATE furrow_spec CLI11::CLI11)
+# The disturbance pictures (SVG) are a small library so unit tests can parse what the CLI draws.
+add_library(furrow_client_pictures STATIC pictures.cpp)
+target_include_directories(furrow_client_pictures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(furrow_client_pictures PUBLIC furrow_proto)
+furrow_warnings(furrow_client_pictures)
+
+add_executable(furrow main.cpp export.cpp)
+target_link_libraries(furrow PRIVATE furrow_spec furrow_client_pictures CLI11::CLI11)
 furrow_warnings(furrow)

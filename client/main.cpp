@@ -17,10 +17,12 @@
 #include <sstream>
 #include <thread>
 
+#include "export.h"
 #include "furrow/spec/expand.h"
 #include "furrow/spec/spec_io.h"
 #include "furrow/v1/dataset_service.grpc.pb.h"
 #include "furrow/v1/study_service.grpc.pb.h"
+#include "pictures.h"
 
 namespace v1 = furrow::v1;
 
@@ -391,6 +393,23 @@ v1::GetResultsResponse fetch_results(const Conn& c, const std::string& study_id)
   return resp;
 }
 
+// Per run: the top view of disturbed soil and the furrow cross-section (client/pictures.cpp).
+std::string run_pictures_html(const v1::GetResultsResponse& res) {
+  std::ostringstream h;
+  bool any = false;
+  for (const auto& r : res.runs()) {
+    if (r.state() != v1::RUN_STATE_SUCCEEDED) continue;
+    if (!furrow::client::has_top_view(r) && !furrow::client::has_cross_section(r)) continue;
+    if (!any) h << "<h2>Disturbance pictures per run</h2>";
+    any = true;
+    h << "<h3>" << esc(r.spec().label()) << "</h3><p>" << esc(furrow::client::provenance(r))
+      << "</p>";
+    if (furrow::client::has_top_view(r)) h << furrow::client::top_view_svg(r);
+    if (furrow::client::has_cross_section(r)) h << furrow::client::cross_section_svg(r);
+  }
+  return h.str();
+}
+
 void write_report(const Conn& c, const std::string& study_id, const std::string& path) {
   const auto res = fetch_results(c, study_id);
   const auto& spec = res.study().spec();
@@ -490,6 +509,7 @@ void write_report(const Conn& c, const std::string& study_id, const std::string&
     h << svg_plot("Furrow profiles at mid-bin (soil surface after the pass)", "x_m", "z_m",
                   profiles, true);
   }
+  h << run_pictures_html(res);
   h << "<h2>Runs</h2><table><tr><th>run</th><th>label</th><th>state</th><th>draft_n</"
        "th><th>vertical_n</th>"
        "<th>lateral_n</th><th>fidelity</th><th>seed</th><th>model</th></tr>";
@@ -548,9 +568,11 @@ int main(int argc, char** argv) {
   auto* history = app.add_subcommand("history", "a run's stored force history as CSV");
   history->add_option("RUN", run_id)->required();
   auto* exp = app.add_subcommand(
-      "export", "write a run's history (CSV), summary and spec (JSON) into a directory");
+      "export",
+      "write a run's history (CSV), summary and spec (JSON), disturbance pictures (SVG) and VTK "
+      "snapshot into a directory");
   exp->add_option("RUN", run_id)->required();
-  exp->add_option("-o,--output", output, "directory (default: the run id)");
+  exp->add_option("-o,--output,--dir", output, "directory (default: the run id)");
   auto* cancel = app.add_subcommand("cancel", "cancel a study's queued and running runs");
   cancel->add_option("STUDY", study_id)->required();
   auto* dataset = app.add_subcommand("dataset", "measured datasets");
@@ -736,33 +758,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*exp) {
-      // The study id is the run id without its "-r<index>" suffix.
-      const auto cut = run_id.rfind("-r");
-      if (cut == std::string::npos) throw Failure{"RUN: not a run id (STUDY-r<index>)"};
-      const auto res = fetch_results(c, run_id.substr(0, cut));
-      const v1::Run* run = nullptr;
-      for (const auto& r : res.runs()) {
-        if (r.run_id() == run_id) run = &r;
-      }
-      if (run == nullptr) throw Failure{"not found: no run '" + run_id + "'"};
       if (output.empty()) output = run_id;
-      std::filesystem::create_directories(output);
-      {
-        std::ofstream csv(std::filesystem::path(output) / "history.csv");
-        csv << "step,time_s,tool_travel_m,draft_n,vertical_n,lateral_n,torque_nm,spin_rad_s\n";
-        for (const auto& h : fetch_history(c, run_id)) {
-          csv << h.step() << "," << num(h.time_s()) << "," << num(h.tool_travel_m()) << ","
-              << num(h.draft_n()) << "," << num(h.vertical_n()) << "," << num(h.lateral_n()) << ","
-              << num(h.torque_nm()) << "," << num(h.spin_rad_s()) << "\n";
-        }
-      }
-      std::ofstream(std::filesystem::path(output) / "run.json")
-          << furrow::spec::to_json(*run) << "\n";
-      // VTK snapshots (MeasureSpec.snapshots) are kept by the worker; the v1 API has no RPC
-      // that serves them yet, so export says so instead of writing an empty file.
-      if (run->spec().measure().snapshots()) {
-        std::fprintf(stderr, "furrow: note: VTK snapshots are not served by the v1 API yet\n");
-      }
+      furrow::client::export_run(
+          c.channel, [&c](grpc::ClientContext& ctx, int timeout_s) { c.setup(ctx, timeout_s); },
+          run_id, output);
       std::cout << output << "\n";
       return 0;
     }

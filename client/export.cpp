@@ -1,0 +1,119 @@
+#include "export.h"
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include "furrow/spec/spec_io.h"
+#include "furrow/v1/study_service.grpc.pb.h"
+#include "pictures.h"
+
+namespace furrow::client {
+namespace v1 = furrow::v1;
+namespace {
+
+void ok_or_throw(const grpc::Status& st, const std::string& what) {
+  if (st.ok()) return;
+  const char* kind = st.error_code() == grpc::StatusCode::NOT_FOUND           ? "not found"
+                     : st.error_code() == grpc::StatusCode::UNAVAILABLE       ? "server unavailable"
+                     : st.error_code() == grpc::StatusCode::PERMISSION_DENIED ? "permission denied"
+                     : st.error_code() == grpc::StatusCode::UNAUTHENTICATED   ? "unauthenticated"
+                                                                              : "error";
+  throw std::runtime_error(std::string(kind) + ": " + what + ": " + st.error_message());
+}
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+void write_file(const std::filesystem::path& p, const std::string& text,
+                std::vector<std::filesystem::path>& written) {
+  std::ofstream out(p, std::ios::binary);
+  if (!out || !(out << text) || !out.flush())
+    throw std::runtime_error("cannot write " + p.string());
+  written.push_back(p);
+}
+
+}  // namespace
+
+std::string fetch_snapshot(const std::shared_ptr<grpc::Channel>& channel, const CallSetup& setup,
+                           const std::string& run_id) {
+  auto stub = v1::StudyService::NewStub(channel);
+  grpc::ClientContext ctx;
+  setup(ctx, 300);
+  v1::GetSnapshotRequest req;
+  req.set_run_id(run_id);
+  auto reader = stub->GetSnapshot(&ctx, req);
+  std::string data;
+  std::int64_t total = -1;
+  v1::SnapshotChunk c;
+  while (reader->Read(&c)) {
+    if (c.offset() != static_cast<std::int64_t>(data.size()))
+      throw std::runtime_error("snapshot of " + run_id + ": chunk out of order");
+    total = c.total_bytes();
+    data += c.data();
+  }
+  ok_or_throw(reader->Finish(), "snapshot of " + run_id);
+  if (static_cast<std::int64_t>(data.size()) != total)
+    throw std::runtime_error("snapshot of " + run_id + ": " + std::to_string(data.size()) +
+                             " bytes of " + std::to_string(total) + " arrived");
+  return data;
+}
+
+std::vector<std::filesystem::path> export_run(const std::shared_ptr<grpc::Channel>& channel,
+                                              const CallSetup& setup, const std::string& run_id,
+                                              const std::filesystem::path& dir) {
+  // The study id is the run id without its "-r<index>" suffix.
+  const auto cut = run_id.rfind("-r");
+  if (cut == std::string::npos) throw std::runtime_error("RUN: not a run id (STUDY-r<index>)");
+  auto stub = v1::StudyService::NewStub(channel);
+  v1::GetResultsResponse res;
+  {
+    grpc::ClientContext ctx;
+    setup(ctx, 60);
+    v1::GetResultsRequest req;
+    req.set_study_id(run_id.substr(0, cut));
+    ok_or_throw(stub->GetResults(&ctx, req, &res), "run " + run_id);
+  }
+  const v1::Run* run = nullptr;
+  for (const auto& r : res.runs())
+    if (r.run_id() == run_id) run = &r;
+  if (run == nullptr) throw std::runtime_error("not found: no run '" + run_id + "'");
+
+  std::filesystem::create_directories(dir);
+  std::vector<std::filesystem::path> written;
+  {
+    grpc::ClientContext ctx;
+    setup(ctx, 120);
+    v1::GetHistoryRequest req;
+    req.set_run_id(run_id);
+    auto reader = stub->GetHistory(&ctx, req);
+    std::string csv =
+        "step,time_s,tool_travel_m,draft_n,vertical_n,lateral_n,torque_nm,spin_rad_s\n";
+    v1::HistoryChunk chunk;
+    while (reader->Read(&chunk))
+      for (const auto& h : chunk.samples())
+        csv += std::to_string(h.step()) + "," + num(h.time_s()) + "," + num(h.tool_travel_m()) +
+               "," + num(h.draft_n()) + "," + num(h.vertical_n()) + "," + num(h.lateral_n()) + "," +
+               num(h.torque_nm()) + "," + num(h.spin_rad_s()) + "\n";
+    ok_or_throw(reader->Finish(), "history of " + run_id);
+    write_file(dir / "history.csv", csv, written);
+  }
+  write_file(dir / "run.json", furrow::spec::to_json(*run) + "\n", written);
+  if (run->state() == v1::RUN_STATE_SUCCEEDED) {
+    if (has_top_view(*run)) write_file(dir / "top_view.svg", top_view_svg(*run), written);
+    if (has_cross_section(*run))
+      write_file(dir / "cross_section.svg", cross_section_svg(*run), written);
+    if (run->summary().has_snapshot()) {
+      write_file(dir / "snapshot.vtp", fetch_snapshot(channel, setup, run_id), written);
+    } else if (run->spec().measure().snapshots()) {
+      std::fprintf(stderr, "furrow: note: run %s asked for a snapshot but none was stored\n",
+                   run_id.c_str());
+    }
+  }
+  return written;
+}
+
+}  // namespace furrow::client

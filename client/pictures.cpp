@@ -1,0 +1,224 @@
+// SVG for the disturbance pictures. Plain strings, no dependencies beyond the proto: the report
+// embeds them inline, export writes them as files, and tests parse them as XML.
+#include "pictures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+namespace furrow::client {
+namespace v1 = furrow::v1;
+namespace {
+
+std::string esc(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else if (c == '"')
+      o += "&quot;";
+    else
+      o += c;
+  }
+  return o;
+}
+
+std::string num(double v, const char* fmt = "%.4g") {
+  char b[32];
+  std::snprintf(b, sizeof b, fmt, v);
+  return b;
+}
+
+// Round tick positions (1, 2, 5 x 10^k) covering [lo, hi].
+std::vector<double> ticks(double lo, double hi) {
+  const double span = hi - lo;
+  if (!(span > 0)) return {lo};
+  const double raw = span / 5, mag = std::pow(10, std::floor(std::log10(raw)));
+  double step = mag;
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (raw <= m * mag) {
+      step = m * mag;
+      break;
+    }
+  std::vector<double> t;
+  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * span; v += step)
+    t.push_back(std::abs(v) < 1e-12 * span ? 0.0 : v);
+  return t;
+}
+
+// A plot frame: data box [x0, x1] x [y0, y1] mapped onto the pixel box.
+struct Frame {
+  double x0, x1, y0, y1;
+  double left = 70, top = 40, width = 600, height = 300;
+  double px(double x) const { return left + (x - x0) / (x1 - x0) * width; }
+  double py(double y) const { return top + height - (y - y0) / (y1 - y0) * height; }
+};
+
+void axes(std::ostringstream& s, const Frame& f, const std::string& xlabel,
+          const std::string& ylabel, double xscale, double yscale) {
+  s << "<rect x='" << f.left << "' y='" << f.top << "' width='" << f.width << "' height='"
+    << f.height << "' fill='none' stroke='#333'/>\n";
+  for (double t : ticks(f.x0, f.x1)) {
+    s << "<line x1='" << f.px(t) << "' y1='" << f.top + f.height << "' x2='" << f.px(t) << "' y2='"
+      << f.top + f.height + 5 << "' stroke='#333'/><text x='" << f.px(t) << "' y='"
+      << f.top + f.height + 18 << "' font-size='11' text-anchor='middle'>" << num(t * xscale)
+      << "</text>\n";
+  }
+  for (double t : ticks(f.y0, f.y1)) {
+    s << "<line x1='" << f.left - 5 << "' y1='" << f.py(t) << "' x2='" << f.left << "' y2='"
+      << f.py(t) << "' stroke='#333'/><text x='" << f.left - 8 << "' y='" << f.py(t) + 4
+      << "' font-size='11' text-anchor='end'>" << num(t * yscale) << "</text>\n";
+  }
+  s << "<text x='" << f.left + f.width / 2 << "' y='" << f.top + f.height + 36
+    << "' font-size='12' text-anchor='middle'>" << esc(xlabel) << "</text>\n";
+  s << "<text x='16' y='" << f.top + f.height / 2 << "' font-size='12' text-anchor='middle' "
+    << "transform='rotate(-90 16 " << f.top + f.height / 2 << ")'>" << esc(ylabel) << "</text>\n";
+}
+
+std::string open_svg(double w, double h, const std::string& title) {
+  std::ostringstream s;
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h
+    << "' viewBox='0 0 " << w << " " << h << "' font-family='sans-serif'>\n<title>" << esc(title)
+    << "</title>\n";
+  return s.str();
+}
+
+}  // namespace
+
+std::string provenance(const v1::Run& run) {
+  const auto& m = run.summary();
+  return "run " + run.run_id() + " (" + run.spec().label() + "): fidelity " + m.fidelity() +
+         ", seed " + std::to_string(m.seed()) + ", model " + m.model_version();
+}
+
+bool has_top_view(const v1::Run& run) {
+  const auto& t = run.summary().top_view();
+  return t.nx() > 0 && t.ny() > 0;
+}
+bool has_cross_section(const v1::Run& run) {
+  const auto& m = run.summary();
+  return m.furrow_profile_x_m_size() > 0 &&
+         m.furrow_profile_before_z_m_size() == m.furrow_profile_x_m_size() &&
+         m.furrow_profile_after_z_m_size() == m.furrow_profile_x_m_size();
+}
+
+std::string top_view_svg(const v1::Run& run) {
+  const auto& m = run.summary();
+  const v1::TopView& t = m.top_view();
+  const long n = static_cast<long>(t.nx()) * t.ny();
+  if (t.nx() <= 0 || t.ny() <= 0 || !(t.cell_m() > 0) ||
+      static_cast<long>(t.top_disturbed().size()) != n)
+    throw std::invalid_argument("top_view: raster of run " + run.run_id() + " is inconsistent");
+  // Travel (y) runs left to right, lateral x bottom to top; equal scales so the bin is true to
+  // shape.
+  Frame f{t.y0_m(), t.y0_m() + t.ny() * t.cell_m(), t.x0_m(), t.x0_m() + t.nx() * t.cell_m()};
+  f.width = 640;
+  f.height = std::clamp(f.width * (f.y1 - f.y0) / (f.x1 - f.x0), 120.0, 640.0);
+  const double cw = f.width / t.ny(), ch = f.height / t.nx();
+  std::ostringstream s;
+  s << open_svg(f.left + f.width + 30, f.top + f.height + 90,
+                "Top view of disturbed soil, " + provenance(run));
+  s << "<rect x='" << f.left << "' y='" << f.top << "' width='" << f.width << "' height='"
+    << f.height << "' fill='#f4f1ea'/>\n<g fill='#e8772e' stroke='none'>\n";
+  const std::string& d = t.top_disturbed();
+  int cells = 0;
+  for (int ix = 0; ix < t.nx(); ++ix) {
+    int iy = 0;
+    while (iy < t.ny()) {
+      if (d[static_cast<std::size_t>(iy) * t.nx() + ix] != 1) {
+        ++iy;
+        continue;
+      }
+      int end = iy;
+      while (end < t.ny() && d[static_cast<std::size_t>(end) * t.nx() + ix] == 1) ++end;
+      // Row ix spans x0 + [ix, ix+1) cell: its top edge in pixels is py(x0 + (ix+1) cell).
+      s << "<rect class='disturbed' data-cells='" << end - iy << "' x='"
+        << num(f.px(t.y0_m() + iy * t.cell_m()), "%.2f") << "' y='"
+        << num(f.py(t.x0_m() + (ix + 1) * t.cell_m()), "%.2f") << "' width='"
+        << num(cw * (end - iy), "%.2f") << "' height='" << num(ch, "%.2f") << "'/>\n";
+      cells += end - iy;
+      iy = end;
+    }
+  }
+  s << "</g>\n";
+  // Tool path: the furrow centre line from the start to the end of travel, arrow = direction.
+  const double ys = std::max(m.travel_start_y_m(), f.x0), ye = std::min(m.travel_end_y_m(), f.x1);
+  if (ye > ys) {
+    const double yp = f.py(m.tool_path_x_m());
+    s << "<defs><marker id='arrow' markerWidth='10' markerHeight='8' refX='9' refY='4' "
+         "orient='auto'><path d='M0,0 L10,4 L0,8 z' fill='#1f4e9c'/></marker></defs>\n"
+      << "<line class='tool-path' x1='" << f.px(ys) << "' y1='" << yp << "' x2='" << f.px(ye)
+      << "' y2='" << yp
+      << "' stroke='#1f4e9c' stroke-width='1.5' stroke-dasharray='6 4' "
+         "marker-end='url(#arrow)'/>\n<text x='"
+      << f.px(ye) - 4 << "' y='" << yp - 6
+      << "' font-size='11' fill='#1f4e9c' text-anchor='end'>tool path, travel +y</text>\n";
+  }
+  axes(s, f, "y, along travel (m)", "x, lateral (m)", 1, 1);
+  s << "<text x='" << f.left << "' y='24' font-size='13'>Top view: soil displaced more than "
+    << num(m.disturbed_threshold_m() * 1000) << " mm (orange), " << cells << " of " << n
+    << " cells of " << num(t.cell_m() * 1000) << " mm</text>\n";
+  s << "<text x='" << f.left << "' y='" << f.top + f.height + 56 << "' font-size='11'>"
+    << esc(provenance(run)) << "</text>\n</svg>\n";
+  return s.str();
+}
+
+std::string cross_section_svg(const v1::Run& run) {
+  const auto& m = run.summary();
+  if (!has_cross_section(run))
+    throw std::invalid_argument("cross_section: run " + run.run_id() + " has no profiles");
+  const int n = m.furrow_profile_x_m_size();
+  double zlo = INFINITY, zhi = -INFINITY;
+  for (int i = 0; i < n; ++i)
+    for (double z : {m.furrow_profile_before_z_m(i), m.furrow_profile_after_z_m(i)})
+      if (std::isfinite(z)) {
+        zlo = std::min(zlo, z);
+        zhi = std::max(zhi, z);
+      }
+  const double depth = run.spec().point().depth_m();
+  if (depth > 0 && m.surface_z_m() > 0) zlo = std::min(zlo, m.surface_z_m() - depth);
+  if (!std::isfinite(zlo)) zlo = zhi = 0;
+  const double pad = std::max(0.005, 0.1 * (zhi - zlo));
+  Frame f{m.furrow_profile_x_m(0), m.furrow_profile_x_m(n - 1), zlo - pad, zhi + pad};
+  if (!(f.x1 > f.x0)) f.x1 = f.x0 + 1e-3;
+  std::ostringstream s;
+  s << open_svg(f.left + f.width + 30, f.top + f.height + 90,
+                "Furrow cross-section, " + provenance(run));
+  auto line = [&](const char* cls, const google::protobuf::RepeatedField<double>& z,
+                  const char* style) {
+    s << "<polyline class='" << cls << "' fill='none' " << style << " points='";
+    for (int i = 0; i < n; ++i)
+      if (std::isfinite(z[i]))
+        s << num(f.px(m.furrow_profile_x_m(i)), "%.2f") << "," << num(f.py(z[i]), "%.2f") << " ";
+    s << "'/>\n";
+  };
+  line("before", m.furrow_profile_before_z_m(), "stroke='#888' stroke-dasharray='5 3'");
+  line("after", m.furrow_profile_after_z_m(), "stroke='#8a4b16' stroke-width='2'");
+  // The tool: its path (furrow centre line) and the working depth below the surface.
+  if (m.tool_path_x_m() >= f.x0 && m.tool_path_x_m() <= f.x1) {
+    s << "<line class='tool-path' x1='" << f.px(m.tool_path_x_m()) << "' y1='" << f.top << "' x2='"
+      << f.px(m.tool_path_x_m()) << "' y2='" << f.top + f.height
+      << "' stroke='#1f4e9c' stroke-dasharray='2 3'/>\n";
+    if (depth > 0 && m.surface_z_m() > 0)
+      s << "<circle cx='" << f.px(m.tool_path_x_m()) << "' cy='" << f.py(m.surface_z_m() - depth)
+        << "' r='4' fill='#1f4e9c'/><text x='" << f.px(m.tool_path_x_m()) + 8 << "' y='"
+        << f.py(m.surface_z_m() - depth) + 4 << "' font-size='11' fill='#1f4e9c'>tool depth "
+        << num(depth * 1000) << " mm; travel into the page (+y)</text>\n";
+  }
+  axes(s, f, "x, lateral (mm)", "surface height z (mm)", 1000, 1000);
+  s << "<text x='" << f.left
+    << "' y='24' font-size='13'>Furrow cross-section: surface before "
+       "(dashed) and after (solid), mean over y = "
+    << num(m.profile_y_lo_m() * 1000) << " .. " << num(m.profile_y_hi_m() * 1000) << " mm</text>\n";
+  s << "<text x='" << f.left << "' y='" << f.top + f.height + 56 << "' font-size='11'>"
+    << esc(provenance(run)) << "</text>\n</svg>\n";
+  return s.str();
+}
+
+}  // namespace furrow::client
