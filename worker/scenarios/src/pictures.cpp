@@ -86,8 +86,9 @@ TopView top_view(const Snapshot& before, const Snapshot& after, const std::vecto
 SurfaceProfiles surface_profiles(const Snapshot& before, const Snapshot& after, double x_lo,
                                  double x_hi, double y_lo, double y_hi, double bin_m) {
   if (!(bin_m > 0)) throw std::invalid_argument("surface_profiles: bin_m must be > 0 m");
-  const int nx = std::max(1, static_cast<int>(std::floor((x_hi - x_lo) / bin_m)));
-  const int ny = std::max(1, static_cast<int>(std::floor((y_hi - y_lo) / bin_m)));
+  // Whole bins only; the epsilon keeps an exact multiple (0.06 / 0.005) from losing a bin.
+  const int nx = std::max(1, static_cast<int>(std::floor((x_hi - x_lo) / bin_m + 1e-9)));
+  const int ny = std::max(1, static_cast<int>(std::floor((y_hi - y_lo) / bin_m + 1e-9)));
   auto mean_tops = [&](const Snapshot& s) {
     std::vector<double> top(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), -INFINITY);
     for (std::size_t i = 0; i < s.positions.size(); ++i) {

@@ -1,0 +1,218 @@
+// Disturbance pictures from a synthetic displaced-particle set whose disturbed cells are known by
+// construction: the raster (scenarios/pictures.h), its conversion into the RunSummary
+// (worker/summary_pictures.cpp) and the SVG the CLI draws (client/pictures.cpp). Exact counts:
+// every particle sits at a cell centre, so no particle is near a cell edge and nothing depends on
+// rounding.
+#include "furrow/scenarios/pictures.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "pictures.h"
+#include "summary_pictures.h"
+#include "xml_check.h"
+
+namespace {
+
+using furrow::scenarios::Snapshot;
+namespace sc = furrow::scenarios;
+namespace v1 = furrow::v1;
+
+constexpr double kCell = 0.005, kR = 0.0025, kThreshold = 0.005;
+constexpr int kNx = 12, kNy = 20;  // a 60 mm x 100 mm patch of bin, x in [-30, 30) mm
+
+// Two layers of particles, one per column per layer, at cell centres.
+struct Bed {
+  Snapshot before, after;
+  std::size_t index(int ix, int iy, int layer) const {
+    return static_cast<std::size_t>((layer * kNy + iy) * kNx + ix);
+  }
+};
+
+Bed lattice() {
+  Bed b;
+  for (int layer = 0; layer < 2; ++layer)
+    for (int iy = 0; iy < kNy; ++iy)
+      for (int ix = 0; ix < kNx; ++ix) {
+        b.before.positions.push_back(
+            {-0.03 + (ix + 0.5) * kCell, (iy + 0.5) * kCell, kR + layer * 2 * kR});
+        b.before.radii.push_back(kR);
+      }
+  b.after = b.before;
+  return b;
+}
+
+// The known disturbance: top particles of columns ix 3..5, iy 2..9 lifted 8 mm (24 cells);
+// a bottom particle at (8, 15) pushed down 6 mm (disturbed but covered: not seen from above);
+// a top particle at (10, 4) lifted 4 mm (below the threshold: not disturbed).
+Bed disturbed_bed() {
+  Bed b = lattice();
+  for (int ix = 3; ix <= 5; ++ix)
+    for (int iy = 2; iy <= 9; ++iy) b.after.positions[b.index(ix, iy, 1)].z += 0.008;
+  b.after.positions[b.index(8, 15, 0)].z -= 0.006;
+  b.after.positions[b.index(10, 4, 1)].z += 0.004;
+  return b;
+}
+
+sc::TopView raster(const Bed& b) {
+  const auto moved = sc::disturbed(b.before, b.after, kThreshold);
+  return sc::top_view(b.before, b.after, moved, -0.03, 0.03, 0.0, kNy * kCell, kCell);
+}
+
+TEST(TopViewRaster, KnownDisturbedCellsFromSyntheticParticles) {
+  const Bed b = disturbed_bed();
+  const sc::TopView t = raster(b);
+  ASSERT_EQ(t.nx, kNx);
+  ASSERT_EQ(t.ny, kNy);
+  EXPECT_EQ(t.disturbed_cells(), 24);
+  for (int iy = 0; iy < kNy; ++iy)
+    for (int ix = 0; ix < kNx; ++ix) {
+      const auto k = static_cast<std::size_t>(iy * kNx + ix);
+      const bool lifted = ix >= 3 && ix <= 5 && iy >= 2 && iy <= 9;
+      EXPECT_EQ(t.top_disturbed[k], lifted ? 1 : 0) << ix << "," << iy;
+      // Two particles per column: one of two disturbed in the lifted and the covered cells.
+      const bool covered = ix == 8 && iy == 15;
+      EXPECT_FLOAT_EQ(t.disturbed_fraction[k], lifted || covered ? 0.5f : 0.0f) << ix << "," << iy;
+      // Rise = top after - top before: 8 mm where lifted, 4 mm at (10, 4), 0 elsewhere (the
+      // covered particle moved down under an unmoved top).
+      const double rise = lifted ? 0.008 : (ix == 10 && iy == 4 ? 0.004 : 0.0);
+      EXPECT_NEAR(t.surface_rise_m[k], rise, 1e-6) << ix << "," << iy;  // float storage
+    }
+}
+
+TEST(TopViewRaster, BinsByFinalPositionSeenFromAbove) {
+  // A top particle thrown sideways by one cell lands in the neighbouring column, on top of it:
+  // that column now shows disturbed soil, and the column it left shows its bottom particle.
+  Bed b = lattice();
+  b.after.positions[b.index(2, 2, 1)].x += kCell;  // to the centre of column 3
+  b.after.positions[b.index(2, 2, 1)].z += 0.01;   // above that column's own top particle
+  const sc::TopView t = raster(b);
+  EXPECT_EQ(t.disturbed_cells(), 1);
+  EXPECT_EQ(t.top_disturbed[2 * kNx + 3], 1);
+  EXPECT_EQ(t.top_disturbed[2 * kNx + 2], 0);
+  EXPECT_NEAR(t.surface_rise_m[2 * kNx + 2], -2 * kR, 1e-6);  // lost its top particle
+}
+
+TEST(TopViewRaster, RejectsBadCellSize) {
+  const Bed b = lattice();
+  const auto moved = sc::disturbed(b.before, b.after, kThreshold);
+  EXPECT_THROW(sc::top_view(b.before, b.after, moved, -0.03, 0.03, 0, 0.1, 0.0),
+               std::invalid_argument);
+  EXPECT_THROW(sc::top_view(b.before, b.after, moved, -0.03, 0.03, 0, 0.1, 1e-6),
+               std::invalid_argument);  // 6e3 x 1e5 cells: a unit mistake, not a picture
+}
+
+v1::Run run_with_pictures() {
+  const Bed b = disturbed_bed();
+  sc::ScenarioResult r;
+  r.top_view = raster(b);
+  const auto prof = sc::surface_profiles(b.before, b.after, -0.03, 0.03, 0.0, kNy * kCell, kCell);
+  r.profile_x_m = prof.x_m;
+  r.profile_before_z_m = prof.before_z_m;
+  r.profile_after_z_m = prof.after_z_m;
+  r.profile_z_m.assign(prof.x_m.size(), 0.0);
+  r.surface_z_m = 4 * kR;
+  r.tool_path_x_m = -0.0125;
+  r.travel_start_y_m = -0.01;
+  r.travel_end_y_m = 0.09;
+  r.disturbed_threshold_m = kThreshold;
+  v1::Run run;
+  run.set_run_id("st-test-r0");
+  run.set_state(v1::RUN_STATE_SUCCEEDED);
+  run.mutable_spec()->set_label("disc gang 30");
+  run.mutable_spec()->mutable_point()->set_depth_m(0.004);
+  v1::RunSummary& s = *run.mutable_summary();
+  for (double x : r.profile_x_m) s.add_furrow_profile_x_m(x);
+  for (double z : r.profile_z_m) s.add_furrow_profile_z_m(z);
+  s.set_fidelity("test");
+  s.set_seed(7);
+  s.set_model_version("furrow-dem 9.9");
+  furrow::worker::add_pictures(r, s);
+  return run;
+}
+
+TEST(PictureSvg, TopViewIsWellFormedAndShowsExactlyTheDisturbedCells) {
+  const v1::Run run = run_with_pictures();
+  ASSERT_TRUE(furrow::client::has_top_view(run));
+  const std::string svg = furrow::client::top_view_svg(run);
+  const auto doc = furrow::test::parse_xml(svg);
+  ASSERT_TRUE(doc.ok) << doc.error;
+  ASSERT_EQ(doc.elements.front().name, "svg");
+  int cells = 0, rects = 0;
+  for (const auto* e : doc.named("rect")) {
+    const auto c = e->attributes.find("class");
+    if (c == e->attributes.end() || c->second != "disturbed") continue;
+    ++rects;
+    cells += std::stoi(e->attributes.at("data-cells"));
+  }
+  EXPECT_EQ(cells, 24);
+  EXPECT_EQ(rects, 3);  // rows ix 3..5, each one run of 8 cells along travel
+  // Tool path with its direction, axes with units, and the provenance in the caption.
+  EXPECT_EQ(doc.named("line").empty(), false);
+  EXPECT_NE(svg.find("class='tool-path'"), std::string::npos);
+  EXPECT_NE(svg.find("travel +y"), std::string::npos);
+  EXPECT_NE(svg.find("y, along travel (m)"), std::string::npos);
+  EXPECT_NE(svg.find("x, lateral (m)"), std::string::npos);
+  EXPECT_NE(svg.find("fidelity test, seed 7, model furrow-dem 9.9"), std::string::npos);
+  EXPECT_NE(svg.find("more than 5 mm"), std::string::npos);
+}
+
+TEST(PictureSvg, CrossSectionIsWellFormedWithBeforeAndAfterSurfaces) {
+  const v1::Run run = run_with_pictures();
+  ASSERT_TRUE(furrow::client::has_cross_section(run));
+  const std::string svg = furrow::client::cross_section_svg(run);
+  const auto doc = furrow::test::parse_xml(svg);
+  ASSERT_TRUE(doc.ok) << doc.error;
+  std::map<std::string, int> points;
+  for (const auto* e : doc.named("polyline")) {
+    std::istringstream in(e->attributes.at("points"));
+    std::string p;
+    int n = 0;
+    while (in >> p) ++n;
+    points[e->attributes.at("class")] = n;
+  }
+  EXPECT_EQ(points["before"], kNx);  // one vertex per x bin
+  EXPECT_EQ(points["after"], kNx);
+  EXPECT_NE(svg.find("x, lateral (mm)"), std::string::npos);
+  EXPECT_NE(svg.find("surface height z (mm)"), std::string::npos);
+  EXPECT_NE(svg.find("fidelity test, seed 7"), std::string::npos);
+  // The before surface is the flat bed top: 10 mm everywhere; after: lifted columns 3..5 by
+  // 8 mm in 8 of 20 y bins, so their mean top is 10 + 8 * 8 / 20 = 13.2 mm.
+  const auto& s = run.summary();
+  for (int i = 0; i < kNx; ++i) {
+    EXPECT_NEAR(s.furrow_profile_before_z_m(i), 0.010, 1e-12);
+    const double expect = (i >= 3 && i <= 5) ? 0.0132 : (i == 10 ? 0.010 + 0.004 / 20 : 0.010);
+    EXPECT_NEAR(s.furrow_profile_after_z_m(i), expect, 1e-12) << i;
+  }
+}
+
+TEST(SnapshotVtp, WellFormedWithOnePointPerParticleAndTheDisturbedFlag) {
+  const Bed b = disturbed_bed();
+  const auto moved = sc::disturbed(b.before, b.after, kThreshold);
+  const std::string vtp = sc::snapshot_vtp(b.before, b.after, moved, 1.25);
+  const auto doc = furrow::test::parse_xml(vtp);
+  ASSERT_TRUE(doc.ok) << doc.error;
+  const auto pieces = doc.named("Piece");
+  ASSERT_EQ(pieces.size(), 1u);
+  EXPECT_EQ(pieces[0]->attributes.at("NumberOfPoints"), std::to_string(2 * kNx * kNy));
+  int flagged = -1;
+  bool displacement = false;
+  for (const auto* e : doc.named("DataArray")) {
+    if (e->attributes.at("Name") == "displacement") displacement = true;
+    if (e->attributes.at("Name") != "disturbed") continue;
+    std::istringstream in(e->text);
+    int v = 0, n = 0;
+    flagged = 0;
+    while (in >> v) {
+      ++n;
+      flagged += v;
+    }
+    EXPECT_EQ(n, 2 * kNx * kNy);
+  }
+  EXPECT_TRUE(displacement);
+  EXPECT_EQ(flagged, 24 + 1);  // the lifted tops and the covered bottom particle
+}
+
+}  // namespace
