@@ -32,3 +32,10 @@ add_test(NAME e2e_python_client
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_client.py
           --stubs ${FURROW_PY_OUT} --build ${CMAKE_BINARY_DIR})
 set_tests_properties(e2e_python_client PROPERTIES LABELS e2e TIMEOUT 120)
+
+# deploy/local/demo end to end on the built tree: 2 gang angles, 2 workers, fidelity from
+# FURROW_DEMO_FIDELITY (default test; a cheaper one can be named there). Minutes: label slow.
+add_test(NAME e2e_demo COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/demo_test.sh ${CMAKE_SOURCE_DIR}
+  ${CMAKE_BINARY_DIR})
+set_tests_properties(e2e_demo PROPERTIES LABELS "e2e;slow" TIMEOUT 1200
+  ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
