@@ -128,8 +128,10 @@ void add_pictures(const ScenarioSpec& spec, const Snapshot& before, const Snapsh
                   const std::vector<bool>& moved, double time_s, ScenarioResult& res) {
   const Bed& bed = spec.bed;
   const double half_w = bed.bin_width_m / 2;
-  res.top_view =
-      top_view(before, after, moved, -half_w, half_w, 0.0, bed.bin_length_m, spec.picture_cell_m);
+  // Cells no smaller than a particle: finer cells over coarse particles would show empty
+  // columns between them as undisturbed soil.
+  const double cell = std::max(spec.picture_cell_m, bed.soil.particle_diameter_m);
+  res.top_view = top_view(before, after, moved, -half_w, half_w, 0.0, bed.bin_length_m, cell);
   res.surface_z_m = bed.bed_depth_m;
   res.disturbed_threshold_m = spec.disturbed_threshold_m;
   if (spec.snapshot) res.snapshot_vtp = snapshot_vtp(before, after, moved, time_s);

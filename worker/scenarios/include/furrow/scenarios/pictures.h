@@ -42,8 +42,9 @@ std::string snapshot_vtp(const Snapshot& before, const Snapshot& after,
 
 namespace furrow::scenarios {
 
-// Fills res.top_view (over the whole bin, cells of spec.picture_cell_m), surface_z_m,
-// disturbed_threshold_m and, when spec.snapshot, snapshot_vtp. Called by the travelling runs.
+// Fills res.top_view (over the whole bin, cells of max(spec.picture_cell_m, particle diameter)),
+// surface_z_m, disturbed_threshold_m and, when spec.snapshot, snapshot_vtp. Called by the
+// travelling runs.
 void add_pictures(const ScenarioSpec& spec, const Snapshot& before, const Snapshot& after,
                   const std::vector<bool>& moved, double time_s, ScenarioResult& res);
 
