@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "furrow/scenarios/pictures.h"
 #include "furrow/scenarios/run_common.h"
 #include "furrow/scenarios/stats.h"
 
@@ -45,6 +46,7 @@ ScenarioResult run_vane(const ScenarioSpec& spec, ProgressSink& sink, const RunO
     throw std::invalid_argument("tool.vane.blade_height_m must be < bed depth");
   dem::Simulation sim(run_params(spec));
   load_bed(sim, spec.bed, st, spec.effects.strength_depth_gradient_per_m);
+  const Snapshot before = snapshot(sim);  // for the optional VTK snapshot at the end
   res.bonds_installed = static_cast<std::int64_t>(sim.bonds().installed);
   res.particles = static_cast<std::int64_t>(sim.size());
 
@@ -153,6 +155,12 @@ ScenarioResult run_vane(const ScenarioSpec& spec, ProgressSink& sink, const RunO
         << " deg; torque = -sum axial torque about +z; residual = mean of the last "
         << kResidualFraction * 100 << "% of the rotation; torque Stat over the whole rotation\n";
   res.notes += notes.str();
+  if (spec.snapshot) {
+    const Snapshot after = snapshot(sim);
+    res.snapshot_vtp = snapshot_vtp(
+        before, after, disturbed(before, after, spec.disturbed_threshold_m), sim.time());
+  }
+  res.disturbed_threshold_m = spec.disturbed_threshold_m;
   sink.progress(1.0);
   return res;
 }
