@@ -38,6 +38,10 @@ html="$tmp/$study.html"
 [ -s "$html" ] || fail "no HTML report at $html"
 grep -q '<svg' "$html" || fail "report has no SVG plots"
 grep -q 'Disturbance pictures per run' "$html" || fail "report has no disturbance pictures"
+views=$(grep -o 'Top view: soil displaced' "$html" | wc -l)
+[ "$views" = 2 ] || fail "report: expected a top view per run (2), found $views"
+sections=$(grep -o 'Furrow cross-section: surface before' "$html" | wc -l)
+[ "$sections" = 2 ] || fail "report: expected a cross-section per run (2), found $sections"
 [ "$(wc -l <"$csv")" = 3 ] || fail "CSV: expected a header and 2 rows"
 
 # Lateral force by gang angle from the CSV (columns found by name).
