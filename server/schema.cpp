@@ -154,7 +154,21 @@ ALTER TABLE studies ADD COLUMN loop_stage TEXT NOT NULL DEFAULT '';
 CREATE INDEX runs_loop_batch ON runs(study_id, loop_batch);
 )sql";
 
-const char* const kMigrations[] = {kV1, kV2LoopState};
+// Artefacts: one VTK snapshot per run attempt (MeasureSpec.snapshots), uploaded by the worker
+// on its lease before Complete; StudyService.GetSnapshot serves the succeeded attempt's.
+constexpr const char* kV3Artefacts = R"sql(
+CREATE TABLE snapshots (
+  run_id TEXT NOT NULL REFERENCES runs(run_id),
+  attempt INTEGER NOT NULL,
+  format TEXT NOT NULL,
+  bytes INTEGER NOT NULL,
+  data BLOB NOT NULL,
+  created_unix_ms INTEGER NOT NULL,
+  PRIMARY KEY (run_id, attempt)
+);
+)sql";
+
+const char* const kMigrations[] = {kV1, kV2LoopState, kV3Artefacts};
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion,
               "one migration per schema version");
 

@@ -11,6 +11,7 @@
 
 #include "run_spec_convert.h"
 #include "runner.h"
+#include "synthetic_pictures.h"
 #include "synthetic_response.h"
 
 namespace furrow::worker {
@@ -109,6 +110,9 @@ class SyntheticRunner final : public Runner {
     s.set_seed(spec.seed());
     s.set_bed_hash("synthetic");
     s.set_notes("synthetic runner: a deterministic test double for the service tests, not physics");
+    SyntheticArtefacts art = synthetic_artefacts(spec, s);
+    s.set_particles(art.particles);
+    if (!art.snapshot_vtp.empty()) sink.snapshot("vtp", std::move(art.snapshot_vtp));
     return s;
   }
 
