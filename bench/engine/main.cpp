@@ -74,7 +74,9 @@ int main(int argc, char** argv) {
   const std::size_t steps = argc > 3 ? std::strtoul(argv[3], nullptr, 10) : (big ? 1000 : 3000);
   const std::size_t settle_max = argc > 4 ? std::strtoul(argv[4], nullptr, 10) : 20000;
   const double lx = big ? 0.6 : 0.25, ly = big ? 0.4 : 0.15, pitch = 0.0055;
-  const int nz = big ? 38 : 29;  // lattice layers (settles to a bed about 0.11 m deep)
+  // 29 lattice layers in both bins (BENCH.md): the study's bed, about 0.11 m deep once settled;
+  // N = 109 x 72 x 29 = 227,592 in the big bin (0.6 x 0.4 m), as the peers' decks build it.
+  const int nz = 29;
   const ModelParams p = bench_params();
 
   // --- settle once ---
