@@ -28,22 +28,38 @@ void Impl::integrate() {
   double max_d2 = 0;
   std::vector<double>& damp_work = damping_work_;
   if (energy_on) damp_work.resize(n);
+  const double* acc = C.acc.data();
+  const double* slot = C.slot.data();
+  const std::uint32_t* sstart = C.second_start.data();
+  const std::uint32_t* wfirst = wc.first.data();
+  const double* wf = wc.f.data();
+  const double* wt = wc.t.data();
+  const double* mass = p.mass.data();
+  const double* inv_mass = p.inv_mass.data();
+  const double* inv_inertia = p.inv_inertia.data();
+  const double* applied = p.any_applied ? p.applied.data() : nullptr;
+  double* dwork = energy_on ? damp_work.data() : nullptr;
 #pragma omp parallel for schedule(static) reduction(max : max_d2)
   for (std::int64_t i = 0; i < n; ++i) {
-    const double* a = &C.acc[6 * i];
-    Vec3 f{a[0], a[1], a[2]}, t{a[3], a[4], a[5]};
-    for (std::uint32_t k = C.second_start[i]; k < C.second_start[i + 1]; ++k) {
-      const double* o = &C.slot[6 * k];  // zero for inactive pairs
-      f += Vec3{o[0], o[1], o[2]};
-      t += Vec3{o[3], o[4], o[5]};
+    const double* a = &acc[6 * i];
+    double f0 = a[0], f1 = a[1], f2 = a[2], t0 = a[3], t1 = a[4], t2 = a[5];
+    for (std::uint32_t k = sstart[i]; k < sstart[i + 1]; ++k) {
+      const double* o = &slot[6 * std::size_t{k}];  // zero for inactive pairs
+      f0 += o[0];
+      f1 += o[1];
+      f2 += o[2];
+      t0 += o[3];
+      t1 += o[4];
+      t2 += o[5];
     }
-    for (std::uint32_t c = wc.first[i]; c < wc.first[i + 1]; ++c) {
-      f += load3(wc.f, c);
-      t += load3(wc.t, c);
+    Vec3 f{f0, f1, f2}, t{t0, t1, t2};
+    for (std::uint32_t c = wfirst[i]; c < wfirst[i + 1]; ++c) {
+      f += Vec3{wf[3 * c], wf[3 * c + 1], wf[3 * c + 2]};
+      t += Vec3{wt[3 * c], wt[3 * c + 1], wt[3 * c + 2]};
     }
-    const double m = p.mass[i];
+    const double m = mass[i];
     f += g * m;
-    if (p.any_applied) f += load3(p.applied, i);
+    if (applied) f += Vec3{applied[3 * i], applied[3 * i + 1], applied[3 * i + 2]};
     const Vec3 v0{v[3 * i], v[3 * i + 1], v[3 * i + 2]};
     const Vec3 w0{w[3 * i], w[3 * i + 1], w[3 * i + 2]};
     Vec3 fd{}, td{};
@@ -53,11 +69,11 @@ void Impl::integrate() {
       td = {-alpha * std::abs(t.x) * sgn(w0.x), -alpha * std::abs(t.y) * sgn(w0.y),
             -alpha * std::abs(t.z) * sgn(w0.z)};
     }
-    const Vec3 v1 = v0 + (f + fd) * (h * p.inv_mass[i]);
-    const Vec3 w1 = w0 + (t + td) * (h * p.inv_inertia[i]);
-    if (energy_on) {
+    const Vec3 v1 = v0 + (f + fd) * (h * inv_mass[i]);
+    const Vec3 w1 = w0 + (t + td) * (h * inv_inertia[i]);
+    if (dwork) {
       // work of the damping force over the step with the mid-step velocity
-      damp_work[i] = -(dot(fd, v0 + v1) + dot(td, w0 + w1)) * 0.5 * h;
+      dwork[i] = -(dot(fd, v0 + v1) + dot(td, w0 + w1)) * 0.5 * h;
     }
     v[3 * i] = v1.x;
     v[3 * i + 1] = v1.y;
@@ -65,12 +81,13 @@ void Impl::integrate() {
     w[3 * i] = w1.x;
     w[3 * i + 1] = w1.y;
     w[3 * i + 2] = w1.z;
-    double d2 = 0;
-    for (int k = 0; k < 3; ++k) {
-      x[3 * i + k] += h * v[3 * i + k];
-      const double d = x[3 * i + k] - ref[3 * i + k];
-      d2 += d * d;
-    }
+    const double x0 = x[3 * i] + h * v1.x, x1 = x[3 * i + 1] + h * v1.y,
+                 x2 = x[3 * i + 2] + h * v1.z;
+    x[3 * i] = x0;
+    x[3 * i + 1] = x1;
+    x[3 * i + 2] = x2;
+    const double d0 = x0 - ref[3 * i], d1 = x1 - ref[3 * i + 1], d2c = x2 - ref[3 * i + 2];
+    const double d2 = d0 * d0 + d1 * d1 + d2c * d2c;
     if (d2 > max_d2) max_d2 = d2;
   }
   if (energy_on) {

@@ -105,6 +105,23 @@ struct WallState {
   WallLoad load;      // last step, moment about the origin
 };
 
+// Buffers the neighbour rebuild reuses from one rebuild to the next: keeping their capacity avoids
+// fresh pages (page faults, kernel zeroing) every rebuild, and the old pair list's live history
+// is copied out compactly so that the pair arrays themselves are overwritten in place (one copy
+// of the pair list in memory, not two).
+struct RebuildScratch {
+  std::vector<std::uint32_t> head;             // CSR by smaller stable id into the live entries
+  std::vector<std::uint32_t> entry_other;      // larger stable id of each live old pair
+  std::vector<std::int32_t> entry_bond;        // its bond
+  std::vector<std::uint8_t> entry_active;      // its active flag
+  std::vector<double> entry_hist, entry_roll;  // its history (6, 3 per entry)
+  std::vector<std::uint32_t> cell, order, count, fill;
+  std::vector<double> perm_d;
+  std::vector<std::uint32_t> perm_u;
+  std::vector<std::vector<std::uint32_t>> local_j;  // per thread
+  std::vector<std::uint32_t> xstart, xj;            // intact bonds by smaller index
+};
+
 struct Impl {
   ModelParams params;
   Particles p;
@@ -121,6 +138,10 @@ struct Impl {
   std::vector<double> damping_work_;  // per particle, this step (energy tracking)
   double max_disp_ = 0;               // largest particle displacement since the last build
   double skin_ = 0;                   // Verlet skin (m), set at each build
+  RebuildScratch scratch_;
+  // All particles share one radius and one mass (checked at each rebuild): the ball-ball law's
+  // constants are then the same for every contact and computed once per pass.
+  bool uniform_ = false;
 
   // neighbour/build.cpp
   void rebuild(double extra_cutoff = 0.0);

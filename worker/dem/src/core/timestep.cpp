@@ -23,6 +23,11 @@ double dashpot_factor(const LinearContactParams& c, double rate_per_m_s) {
   return 1.0 / (d * d);
 }
 
+// Stiffness pair q adds to its particles: translation t (both), rotation rot_i and rot_j.
+struct PairStiffness {
+  double t = 0, rot_i = 0, rot_j = 0;
+};
+
 }  // namespace
 
 void Impl::estimate_timestep() {
@@ -30,55 +35,67 @@ void Impl::estimate_timestep() {
   const LinearContactParams& bb = params.ball_ball;
   const double mu_r = params.rolling.coefficient;
   const double f_bb = dashpot_factor(bb, params.rate_damping_per_m_s);
-  std::vector<double> kt(n, 0.0), kr(n, 0.0);
-  for (std::size_t q = 0; q < pairs.size(); ++q) {
+  auto pair_k = [&](std::size_t q) {
+    PairStiffness k;
     const std::uint32_t i = pairs.i[q], j = pairs.j[q];
     const Vec3 d = load3(p.pos, j) - load3(p.pos, i);
     const double ri = p.radius[i], rj = p.radius[j], rs = ri + rj;
     const std::int32_t b = pairs.bond[q];
     const bool bonded = b >= 0 && bonds[b].state == 3;
     const bool touching = dot(d, d) < rs * rs;
-    if (!touching && !bonded) continue;
-    double t = 0, rot_i = 0, rot_j = 0;
+    if (!touching && !bonded) return k;
     if (touching) {
       const double rmin = std::min(ri, rj);
       const double kn = std::numbers::pi * bb.effective_modulus_pa * rmin * rmin / rs;
       const double ks = kn / bb.stiffness_ratio;
-      t += std::max(kn, ks) * f_bb;
-      rot_i += ks * f_bb * ri * ri;
-      rot_j += ks * f_bb * rj * rj;
+      k.t += std::max(kn, ks) * f_bb;
+      k.rot_i += ks * f_bb * ri * ri;
+      k.rot_j += ks * f_bb * rj * rj;
       if (mu_r > 0) {
         const double rr = ri * rj / rs, k_roll = 2.25 * kn * mu_r * mu_r * rr * rr;
-        rot_i += k_roll;
-        rot_j += k_roll;
+        k.rot_i += k_roll;
+        k.rot_j += k_roll;
       }
     }
     if (bonded) {
       const Bond& bd = bonds[b];
-      t += std::max(bd.kn_a, bd.ks_a);
+      k.t += std::max(bd.kn_a, bd.ks_a);
       const double kb = std::max(bd.kn_i, bd.ks_j);
-      rot_i += bd.ks_a * ri * ri + kb;
-      rot_j += bd.ks_a * rj * rj + kb;
+      k.rot_i += bd.ks_a * ri * ri + kb;
+      k.rot_j += bd.ks_a * rj * rj + kb;
     }
-    kt[i] += t;
-    kt[j] += t;
-    kr[i] += rot_i;
-    kr[j] += rot_j;
-  }
-  for (std::size_t c = 0; c < wc.size(); ++c) {
-    const std::uint32_t i = wc.particle[c];
-    const LinearContactParams& m = walls[wc.wall[c]].material;
-    const double r = p.radius[i], fw = dashpot_factor(m, params.rate_damping_per_m_s);
-    const double kn = std::numbers::pi * m.effective_modulus_pa * r, ks = kn / m.stiffness_ratio;
-    for (int k = 0; k < kWallSlots; ++k) {
-      if (!wc.slots[c * kWallSlots + k].used) continue;
-      kt[i] += std::max(kn, ks) * fw;
-      kr[i] += ks * fw * r * r + (mu_r > 0 ? 2.25 * kn * mu_r * mu_r * r * r : 0.0);
-    }
-  }
+    return k;
+  };
   double crit = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i) {
+  const std::int64_t sn = static_cast<std::int64_t>(n);
+  // Per particle, in a fixed order (its own pairs, the pairs where it is the second piece, its
+  // wall candidates): parallel and the same for any thread count. A pair is evaluated from both
+  // sides (twice), which costs less than a serial pass.
+#pragma omp parallel for schedule(static) reduction(min : crit)
+  for (std::int64_t si = 0; si < sn; ++si) {
+    const std::size_t i = static_cast<std::size_t>(si);
+    double kt = 0, kr = 0;
+    for (std::uint32_t q = pairs.first[i]; q < pairs.first[i + 1]; ++q) {
+      const PairStiffness k = pair_k(q);
+      kt += k.t;
+      kr += k.rot_i;
+    }
+    for (std::uint32_t s = pairs.second_start[i]; s < pairs.second_start[i + 1]; ++s) {
+      const PairStiffness k = pair_k(pairs.second_pair[s]);
+      kt += k.t;
+      kr += k.rot_j;
+    }
     const double r = p.radius[i];
+    for (std::uint32_t c = wc.first[i]; c < wc.first[i + 1]; ++c) {
+      const LinearContactParams& m = walls[wc.wall[c]].material;
+      const double fw = dashpot_factor(m, params.rate_damping_per_m_s);
+      const double kn = std::numbers::pi * m.effective_modulus_pa * r, ks = kn / m.stiffness_ratio;
+      for (int k = 0; k < kWallSlots; ++k) {
+        if (!wc.slots[c * kWallSlots + k].used) continue;
+        kt += std::max(kn, ks) * fw;
+        kr += ks * fw * r * r + (mu_r > 0 ? 2.25 * kn * mu_r * mu_r * r * r : 0.0);
+      }
+    }
     // floor: one contact of the stiffest kind this ball can meet
     double ft =
         std::max(std::numbers::pi * bb.effective_modulus_pa * r / 2,
@@ -86,17 +103,16 @@ void Impl::estimate_timestep() {
         f_bb;
     double fr =
         std::numbers::pi * bb.effective_modulus_pa * r / 2 / bb.stiffness_ratio * f_bb * r * r;
-    const LinearContactParams* mats[1] = {&params.ball_wall};
     for (std::size_t w = 0; w <= walls.size(); ++w) {
-      const LinearContactParams& m = w < walls.size() ? walls[w].material : *mats[0];
+      const LinearContactParams& m = w < walls.size() ? walls[w].material : params.ball_wall;
       const double fw = dashpot_factor(m, params.rate_damping_per_m_s);
       const double kn = std::numbers::pi * m.effective_modulus_pa * r, ks = kn / m.stiffness_ratio;
       ft = std::max(ft, std::max(kn, ks) * fw);
       fr = std::max(fr, ks * fw * r * r);
     }
     const double m = p.mass[i], inertia = 1.0 / p.inv_inertia[i];
-    crit = std::min(crit, std::sqrt(m / std::max(kt[i], ft)));
-    crit = std::min(crit, std::sqrt(inertia / std::max(kr[i], fr)));
+    crit = std::min(crit, std::sqrt(m / std::max(kt, ft)));
+    crit = std::min(crit, std::sqrt(inertia / std::max(kr, fr)));
   }
   if (!std::isfinite(crit)) crit = 1e-4;  // no particles: the step is irrelevant
   stats.critical_timestep = crit;

@@ -11,17 +11,21 @@
 namespace furrow::dem::detail {
 namespace {
 
+// Reorders a per-particle array (stride values each) into the sorted order, through a reused
+// scratch buffer; parallel (each output element is written once).
 template <class T>
-void permute(std::vector<T>& a, const std::vector<std::uint32_t>& order, int stride) {
-  std::vector<T> out(a.size());
-  for (std::size_t k = 0; k < order.size(); ++k)
-    for (int c = 0; c < stride; ++c) out[stride * k + c] = a[stride * order[k] + c];
-  a.swap(out);
+void permute(std::vector<T>& a, const std::vector<std::uint32_t>& order, int stride,
+             std::vector<T>& tmp) {
+  tmp.resize(a.size());
+  const std::int64_t n = static_cast<std::int64_t>(order.size());
+  const std::uint32_t* o = order.data();
+  const T* src = a.data();
+  T* dst = tmp.data();
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < n; ++k)
+    for (int c = 0; c < stride; ++c) dst[stride * k + c] = src[stride * o[k] + c];
+  a.swap(tmp);
 }
-
-struct OldEntry {
-  std::uint32_t other, pair;
-};
 
 }  // namespace
 
@@ -29,24 +33,37 @@ void Impl::rebuild(double extra_cutoff) {
   const std::size_t n = p.size();
   skin_ = skin();
   const double pad = std::max(skin_, extra_cutoff);
+  RebuildScratch& S = scratch_;
+  const bool roll_on = params.rolling.coefficient > 0;
+  const bool old_roll = !pairs.roll.empty();
 
-  // 1. live history of the old list, keyed by the smaller stable id
-  Pairs old = std::move(pairs);
-  pairs = Pairs{};
-  std::vector<std::uint32_t> head(n + 1, 0);
-  auto live = [&](std::size_t q) {
-    return old.active[q] || (old.bond[q] >= 0 && bonds[old.bond[q]].state == 3);
-  };
-  for (std::size_t q = 0; q < old.size(); ++q)
-    if (live(q)) ++head[std::min(p.id[old.i[q]], p.id[old.j[q]]) + 1];
-  for (std::size_t k = 0; k < n; ++k) head[k + 1] += head[k];
-  std::vector<OldEntry> entries(head[n]);
+  // 1. live history of the old list (touching or bonded), copied out compactly and keyed by the
+  // smaller stable id; the pair arrays are then free to be overwritten in place.
   {
-    std::vector<std::uint32_t> fill(head.begin(), head.end() - 1);
-    for (std::size_t q = 0; q < old.size(); ++q) {
+    const std::size_t np_old = pairs.size();
+    auto live = [&](std::size_t q) {
+      return pairs.active[q] || (pairs.bond[q] >= 0 && bonds[pairs.bond[q]].state == 3);
+    };
+    S.head.assign(n + 1, 0);
+    for (std::size_t q = 0; q < np_old; ++q)
+      if (live(q)) ++S.head[std::min(p.id[pairs.i[q]], p.id[pairs.j[q]]) + 1];
+    for (std::size_t k = 0; k < n; ++k) S.head[k + 1] += S.head[k];
+    const std::size_t ne = S.head[n];
+    S.entry_other.resize(ne);
+    S.entry_bond.resize(ne);
+    S.entry_active.resize(ne);
+    S.entry_hist.resize(6 * ne);
+    S.entry_roll.resize(old_roll ? 3 * ne : 0);
+    S.fill.assign(S.head.begin(), S.head.end() - 1);
+    for (std::size_t q = 0; q < np_old; ++q) {
       if (!live(q)) continue;
-      const std::uint32_t a = p.id[old.i[q]], b = p.id[old.j[q]];
-      entries[fill[std::min(a, b)]++] = {std::max(a, b), static_cast<std::uint32_t>(q)};
+      const std::uint32_t a = p.id[pairs.i[q]], b = p.id[pairs.j[q]];
+      const std::uint32_t e = S.fill[std::min(a, b)]++;
+      S.entry_other[e] = std::max(a, b);
+      S.entry_bond[e] = pairs.bond[q];
+      S.entry_active[e] = pairs.active[q];
+      std::copy_n(&pairs.hist[6 * q], 6, &S.entry_hist[6 * e]);
+      if (old_roll) std::copy_n(&pairs.roll[3 * q], 3, &S.entry_roll[3 * e]);
     }
   }
 
@@ -56,43 +73,50 @@ void Impl::rebuild(double extra_cutoff) {
   CellGrid grid;
   grid.fit(p.pos, n, 2 * rmax + pad);
   const std::int64_t ncell = grid.cells();
-  std::vector<std::uint32_t> cell(n);
+  std::vector<std::uint32_t>& cell = S.cell;
+  cell.resize(n);
   grid.start.assign(ncell + 1, 0);
   for (std::size_t k = 0; k < n; ++k) {
     cell[k] = static_cast<std::uint32_t>(grid.cell_of(&p.pos[3 * k]));
     ++grid.start[cell[k] + 1];
   }
   for (std::int64_t c = 0; c < ncell; ++c) grid.start[c + 1] += grid.start[c];
-  std::vector<std::uint32_t> order(n);
+  std::vector<std::uint32_t>& order = S.order;
+  order.resize(n);
   {
-    std::vector<std::uint32_t> fill(grid.start.begin(), grid.start.end() - 1);
-    for (std::size_t k = 0; k < n; ++k) order[fill[cell[k]]++] = static_cast<std::uint32_t>(k);
+    S.fill.assign(grid.start.begin(), grid.start.end() - 1);
+    for (std::size_t k = 0; k < n; ++k) order[S.fill[cell[k]]++] = static_cast<std::uint32_t>(k);
   }
-  permute(p.pos, order, 3);
-  permute(p.vel, order, 3);
-  permute(p.spin, order, 3);
-  permute(p.applied, order, 3);
-  permute(p.radius, order, 1);
-  permute(p.mass, order, 1);
-  permute(p.inv_mass, order, 1);
-  permute(p.inv_inertia, order, 1);
-  permute(p.id, order, 1);
-  permute(cell, order, 1);
+  permute(p.pos, order, 3, S.perm_d);
+  permute(p.vel, order, 3, S.perm_d);
+  permute(p.spin, order, 3, S.perm_d);
+  permute(p.applied, order, 3, S.perm_d);
+  permute(p.radius, order, 1, S.perm_d);
+  permute(p.mass, order, 1, S.perm_d);
+  permute(p.inv_mass, order, 1, S.perm_d);
+  permute(p.inv_inertia, order, 1, S.perm_d);
+  permute(p.id, order, 1, S.perm_u);
+  permute(cell, order, 1, S.perm_u);
   p.index.resize(n);
   for (std::size_t k = 0; k < n; ++k) p.index[p.id[k]] = static_cast<std::uint32_t>(k);
+  uniform_ = n > 0;
+  for (std::size_t k = 1; k < n && uniform_; ++k)
+    uniform_ = p.radius[k] == p.radius[0] && p.mass[k] == p.mass[0];
 
   // 3. intact bonds, by the smaller new index (kept whatever the gap)
-  std::vector<std::uint32_t> xstart(n + 1, 0), xj;
+  std::vector<std::uint32_t>& xstart = S.xstart;
+  std::vector<std::uint32_t>& xj = S.xj;
+  xstart.assign(n + 1, 0);
   for (const Bond& b : bonds)
     if (b.state == 3) ++xstart[std::min(p.index[b.id_a], p.index[b.id_b]) + 1];
   for (std::size_t k = 0; k < n; ++k) xstart[k + 1] += xstart[k];
   xj.resize(xstart[n]);
   {
-    std::vector<std::uint32_t> fill(xstart.begin(), xstart.end() - 1);
+    S.fill.assign(xstart.begin(), xstart.end() - 1);
     for (const Bond& b : bonds) {
       if (b.state != 3) continue;
       const std::uint32_t a = p.index[b.id_a], c = p.index[b.id_b];
-      xj[fill[std::min(a, c)]++] = std::max(a, c);
+      xj[S.fill[std::min(a, c)]++] = std::max(a, c);
     }
   }
 
@@ -101,24 +125,31 @@ void Impl::rebuild(double extra_cutoff) {
   static const int kFwd[13][3] = {{0, 0, 1},  {0, 1, -1}, {0, 1, 0},  {0, 1, 1}, {1, -1, -1},
                                   {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0}, {1, 0, 1},
                                   {1, 1, -1}, {1, 1, 0},  {1, 1, 1}};  // (dz, dy, dx) > 0
-  std::vector<std::uint32_t> count(n, 0);
-  std::vector<std::vector<std::uint32_t>> local_j;
+  std::vector<std::uint32_t>& count = S.count;
+  count.resize(n);
+  std::vector<std::vector<std::uint32_t>>& local_j = S.local_j;
+  std::vector<std::size_t> offset;
 #pragma omp parallel
   {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
 #pragma omp single
-    local_j.resize(nt);
+    {
+      local_j.resize(nt);
+      offset.assign(nt + 1, 0);
+    }
     const std::size_t b0 = n * t / nt, b1 = n * (t + 1) / nt;
     std::vector<std::uint32_t>& out = local_j[t];
-    out.reserve((b1 - b0) * 8);
+    out.clear();
+    const double* pos = p.pos.data();
+    const double* rad = p.radius.data();
     for (std::size_t i = b0; i < b1; ++i) {
-      const double* xi = &p.pos[3 * i];
-      const double ri = p.radius[i];
+      const double* xi = &pos[3 * i];
+      const double ri = rad[i];
       const std::size_t begin = out.size();
       auto consider = [&](std::uint32_t j) {
-        const double dx = p.pos[3 * j] - xi[0], dy = p.pos[3 * j + 1] - xi[1],
-                     dz = p.pos[3 * j + 2] - xi[2];
-        const double cut = ri + p.radius[j] + pad;
+        const double dx = pos[3 * j] - xi[0], dy = pos[3 * j + 1] - xi[1],
+                     dz = pos[3 * j + 2] - xi[2];
+        const double cut = ri + rad[j] + pad;
         if (dx * dx + dy * dy + dz * dz < cut * cut) out.push_back(j);
       };
       const std::int64_t c = cell[i];
@@ -140,65 +171,96 @@ void Impl::rebuild(double extra_cutoff) {
       }
       count[i] = static_cast<std::uint32_t>(out.size() - begin);
     }
-  }
-  pairs.first.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) pairs.first[i + 1] = pairs.first[i] + count[i];
-  const std::size_t np = pairs.first[n];
-  pairs.i.resize(np);
-  pairs.j.resize(np);
-  {
-    std::size_t off = 0;
-    for (auto& v : local_j) {
-      std::copy(v.begin(), v.end(), pairs.j.begin() + off);
-      off += v.size();
+#pragma omp barrier
+#pragma omp single
+    {
+      for (int k = 0; k < nt; ++k) offset[k + 1] = offset[k] + local_j[k].size();
+      pairs.first.resize(n + 1);
+      pairs.first[0] = 0;
+      for (std::size_t i = 0; i < n; ++i) pairs.first[i + 1] = pairs.first[i] + count[i];
+      const std::size_t np = pairs.first[n];
+      // sized in place: the capacity of the last list is reused; every slot is written below
+      pairs.i.resize(np);
+      pairs.j.resize(np);
+      pairs.hist.resize(6 * np);
+      pairs.roll.resize(roll_on ? 3 * np : 0);
+      pairs.bond.resize(np);
+      pairs.active.resize(np);
+      pairs.slot.resize(6 * np);
+      pairs.second_pos.resize(np);
+      pairs.second_pair.resize(np);
+      pairs.acc.resize(6 * n);
+      if (params.track_energy) {
+        pairs.e_fric.assign(np, 0.0);
+        pairs.e_dash.assign(np, 0.0);
+      } else {
+        pairs.e_fric.clear();
+        pairs.e_dash.clear();
+      }
     }
+    // each thread copies its own j range and fills i for its particles (first touch by the
+    // thread that uses the range in the contact pass)
+    std::copy(out.begin(), out.end(), pairs.j.begin() + static_cast<std::ptrdiff_t>(offset[t]));
+    for (std::size_t i = b0; i < b1; ++i)
+      std::fill(pairs.i.begin() + pairs.first[i], pairs.i.begin() + pairs.first[i + 1],
+                static_cast<std::uint32_t>(i));
   }
-  for (std::size_t i = 0; i < n; ++i)
-    std::fill(pairs.i.begin() + pairs.first[i], pairs.i.begin() + pairs.first[i + 1],
-              static_cast<std::uint32_t>(i));
+  const std::size_t np = pairs.first[n];
 
-  // 5. history carried over by stable ids
-  const bool roll_on = params.rolling.coefficient > 0;
-  pairs.hist.assign(6 * np, 0.0);
-  if (roll_on) pairs.roll.assign(3 * np, 0.0);
-  pairs.bond.assign(np, -1);
-  pairs.active.assign(np, 0);
-  pairs.slot.assign(6 * np, 0.0);
-  pairs.acc.assign(6 * n, 0.0);
-  if (params.track_energy) {
-    pairs.e_fric.assign(np, 0.0);
-    pairs.e_dash.assign(np, 0.0);
-  }
-  const bool old_roll = !old.roll.empty();
+  // 5. history carried over by stable ids (every pair's history written: copied or zero)
   const std::int64_t snp = static_cast<std::int64_t>(np);
 #pragma omp parallel for schedule(static)
   for (std::int64_t q = 0; q < snp; ++q) {
     const std::uint32_t a = p.id[pairs.i[q]], b = p.id[pairs.j[q]];
     const std::uint32_t lo = std::min(a, b), hi = std::max(a, b);
-    for (std::uint32_t e = head[lo]; e < head[lo + 1]; ++e) {
-      if (entries[e].other != hi) continue;
-      const std::uint32_t o = entries[e].pair;
-      for (int k = 0; k < 6; ++k) pairs.hist[6 * q + k] = old.hist[6 * o + k];
-      if (roll_on && old_roll)
-        for (int k = 0; k < 3; ++k) pairs.roll[3 * q + k] = old.roll[3 * o + k];
-      pairs.bond[q] = old.bond[o];
-      pairs.active[q] = old.active[o];
+    double* h = &pairs.hist[6 * q];
+    double* r = roll_on ? &pairs.roll[3 * q] : nullptr;
+    std::int32_t bond = -1;
+    std::uint8_t act = 0;
+    bool found = false;
+    for (std::uint32_t e = S.head[lo]; e < S.head[lo + 1]; ++e) {
+      if (S.entry_other[e] != hi) continue;
+      std::copy_n(&S.entry_hist[6 * e], 6, h);
+      if (r) {
+        if (old_roll)
+          std::copy_n(&S.entry_roll[3 * e], 3, r);
+        else
+          std::fill_n(r, 3, 0.0);
+      }
+      bond = S.entry_bond[e];
+      act = S.entry_active[e];
+      found = true;
       break;
     }
+    if (!found) {
+      std::fill_n(h, 6, 0.0);
+      if (r) std::fill_n(r, 3, 0.0);
+    }
+    pairs.bond[q] = bond;
+    pairs.active[q] = act;
   }
 
   // 6. CSR of the pairs in which a particle is the second piece (fixed order for the gather)
   pairs.second_start.assign(n + 1, 0);
   for (std::size_t q = 0; q < np; ++q) ++pairs.second_start[pairs.j[q] + 1];
   for (std::size_t k = 0; k < n; ++k) pairs.second_start[k + 1] += pairs.second_start[k];
-  pairs.second_pair.resize(np);
-  pairs.second_pos.resize(np);
   {
-    std::vector<std::uint32_t> fill(pairs.second_start.begin(), pairs.second_start.end() - 1);
+    S.fill.assign(pairs.second_start.begin(), pairs.second_start.end() - 1);
     for (std::size_t q = 0; q < np; ++q) {
-      pairs.second_pos[q] = fill[pairs.j[q]];
-      pairs.second_pair[fill[pairs.j[q]]++] = static_cast<std::uint32_t>(q);
+      const std::uint32_t k = S.fill[pairs.j[q]]++;
+      pairs.second_pos[q] = k;
+      pairs.second_pair[k] = static_cast<std::uint32_t>(q);
     }
+  }
+  // force slots zero until the contact pass writes them (inactive pairs stay zero); zeroed by
+  // particle in the gather's order, by the thread that gathers them
+  {
+    const std::int64_t sn = static_cast<std::int64_t>(n);
+    double* slot = pairs.slot.data();
+    const std::uint32_t* ss = pairs.second_start.data();
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < sn; ++i)
+      std::fill(slot + 6 * std::size_t{ss[i]}, slot + 6 * std::size_t{ss[i + 1]}, 0.0);
   }
 
   p.ref_pos = p.pos;
