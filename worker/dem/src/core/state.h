@@ -116,7 +116,7 @@ struct RebuildScratch {
   std::vector<std::uint8_t> entry_active;      // its active flag
   std::vector<double> entry_hist, entry_roll;  // its history (6, 3 per entry)
   std::vector<std::uint32_t> cell, order, count, fill;
-  std::vector<double> perm_d;
+  std::vector<double> perm_d3, perm_d1;  // one per stride, so capacities stay put
   std::vector<std::uint32_t> perm_u;
   std::vector<std::vector<std::uint32_t>> local_j;  // per thread
   std::vector<std::uint32_t> xstart, xj;            // intact bonds by smaller index

@@ -87,14 +87,14 @@ void Impl::rebuild(double extra_cutoff) {
     S.fill.assign(grid.start.begin(), grid.start.end() - 1);
     for (std::size_t k = 0; k < n; ++k) order[S.fill[cell[k]]++] = static_cast<std::uint32_t>(k);
   }
-  permute(p.pos, order, 3, S.perm_d);
-  permute(p.vel, order, 3, S.perm_d);
-  permute(p.spin, order, 3, S.perm_d);
-  permute(p.applied, order, 3, S.perm_d);
-  permute(p.radius, order, 1, S.perm_d);
-  permute(p.mass, order, 1, S.perm_d);
-  permute(p.inv_mass, order, 1, S.perm_d);
-  permute(p.inv_inertia, order, 1, S.perm_d);
+  permute(p.pos, order, 3, S.perm_d3);
+  permute(p.vel, order, 3, S.perm_d3);
+  permute(p.spin, order, 3, S.perm_d3);
+  permute(p.applied, order, 3, S.perm_d3);
+  permute(p.radius, order, 1, S.perm_d1);
+  permute(p.mass, order, 1, S.perm_d1);
+  permute(p.inv_mass, order, 1, S.perm_d1);
+  permute(p.inv_inertia, order, 1, S.perm_d1);
   permute(p.id, order, 1, S.perm_u);
   permute(cell, order, 1, S.perm_u);
   p.index.resize(n);
