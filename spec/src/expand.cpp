@@ -113,6 +113,8 @@ std::string tool_name(const furrow::v1::Tool& t) {
 
 std::string fidelity_name(furrow::v1::Fidelity f) {
   switch (f) {
+    case furrow::v1::FIDELITY_MINI:
+      return "mini";
     case furrow::v1::FIDELITY_TEST:
       return "test";
     case furrow::v1::FIDELITY_MEDIUM:

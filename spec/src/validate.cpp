@@ -191,7 +191,8 @@ void check_measure(const furrow::v1::MeasureSpec& m, const std::string& p) {
 
 void check_fidelity(Fidelity f, const std::string& p) {
   if (!furrow::v1::Fidelity_IsValid(f)) {
-    fail(p, "unknown fidelity " + std::to_string(f) + "; allowed: test, coarse, medium, paper");
+    fail(p,
+         "unknown fidelity " + std::to_string(f) + "; allowed: mini, test, coarse, medium, paper");
   }
 }
 
@@ -225,6 +226,11 @@ std::int64_t estimated_particles(const furrow::v1::Soil& soil, Fidelity fidelity
   // particle diameter overrides the fidelity's.
   double d = 0.010, width = 0.4, length = 0.6;
   switch (fidelity) {
+    case furrow::v1::FIDELITY_MINI:
+      d = 0.020;
+      width = 0.24;
+      length = 0.3;
+      break;
     case furrow::v1::FIDELITY_TEST:
       width = 0.2;
       length = 0.3;

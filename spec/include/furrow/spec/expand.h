@@ -22,7 +22,7 @@ std::vector<std::string> swept_axes(const furrow::v1::StudySpec& spec);
 std::string tool_kind(const furrow::v1::Tool& tool);
 // A short human name: the kind, plus the preset or mesh name where there is one.
 std::string tool_name(const furrow::v1::Tool& tool);
-// The fidelity as users write it: "test", "coarse", "medium", "paper".
+// The fidelity as users write it: "mini", "test", "coarse", "medium", "paper".
 std::string fidelity_name(furrow::v1::Fidelity fidelity);
 
 }  // namespace furrow::spec
