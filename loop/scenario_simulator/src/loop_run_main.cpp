@@ -74,8 +74,13 @@ int main(int argc, char** argv) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::cerr << "  run " << ++done << " (" << purpose_name(r.purpose) << ", row " << r.row
                 << ", " << (r.effect.empty() ? "baseline" : r.effect) << " "
-                << (r.effect.empty() ? 0.0 : r.parameter) << ", seed " << r.seed << ") at " << s
-                << " s\n";
+                << (r.effect.empty() ? 0.0 : r.parameter) << ", seed " << r.seed << ", tilt "
+                << r.point.tilt_deg << ") at " << s << " s:";
+      // Every output, so a study stopped early still leaves its evidence in the log.
+      for (std::size_t k = 0; k < kOutputCount; ++k)
+        if (out.values[k])
+          std::cerr << " " << output_name(static_cast<Output>(k)) << " " << *out.values[k];
+      std::cerr << "\n";
       return out;
     };
     const LoopReport report =

@@ -1,0 +1,204 @@
+// The loop on REAL furrow simulations at the `mini` fidelity (20 mm spheres, the real DEM and
+// soil parameters unchanged; docs/scenarios.md). Label loop, in CI: each ctest entry runs ONE
+// case (--gtest_filter), one thread each, so ctest -j2 runs two at once; the beds are built once
+// per seed by the two LoopMiniBeds entries (a ctest fixture) and read from the cache after.
+//
+// "Measured" data: furrow itself on a bed seed the loop never uses (kMeasuredSeed; the loop uses
+// 1 .. 1 + replicates), with one effect on at a value the loop is not told. Bed-to-bed scatter is
+// therefore the measurement noise, and the stated uncertainty is its size (Design below).
+//
+// Two tools, chosen from probes (numbers below; docs/loop.md "Loop tests at the mini fidelity"):
+// - the 100 mm vertical blade (its footprint along travel is its thickness, so its bin is 0.2 m
+//   long and a run takes ~3 s) at depths 40 and 60 mm (2 and 3 particle diameters) and speeds
+//   2.22 and 4.44 m/s. Its forces scatter ~15 % from bed to bed at this fidelity;
+// - the study's disc (gang 10 deg, 2.22 m/s) at depths 40, 50 and 60 mm: ~10 s a run, but its
+//   draft scatters only ~6 % from bed to bed (it engages twice as many particles).
+// FINDING (probes, same bed, effect at the top of its range vs baseline): at this fidelity only
+// rolling resistance (blade: draft +38 %, vertical +120 % at 0.2) and the strength-depth
+// gradient (disc: draft +25 % / +42 %, vertical +61 % / +36 % at 15 /m, two beds) stand clear of
+// the bed noise. Tool friction x2 (disc draft +8 %, blade vertical +21 % / +8 %), tool adhesion
+// 8 kPa (blade draft -8 %, within noise), rate damping 0.5 s/m (disc draft +8 % / +2 %, blade
+// vertical -38 % / +5 %) and the free-rolling disc (disc lateral -26 % / -43 %, lateral scatter
+// ~30 %) are at or below one bed-to-bed sigma per point, so with 3 - 4 points they cannot be told
+// apart from noise here: they are NOT tested at mini (they need the test fidelity or more points).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <initializer_list>
+#include <iostream>
+#include <sstream>
+
+#include "furrow/loop/effects.h"
+#include "furrow/loop/scenario_simulator.h"
+
+namespace furrow::loop {
+namespace {
+
+constexpr std::uint64_t kMeasuredSeed = 101;
+constexpr int kReplicates = 2;  // seeds 1, 2, 3 for the model
+
+// The stated uncertainty of one "measured" value: the relative sd of one mini run over bed seeds.
+// Blade (probes at 50 mm, seeds 1 and 2): draft 1183 / 1408 N at 2.22 m/s, 497 / 624 N at
+// 1 m/s, vertical 245 / 277 N; pairs under the effects alike: about 13 - 15 % for one run, both
+// outputs. Disc (50 mm, gang 10, seeds 1 and 2, five model states): draft pairs differ by an rms
+// 8.4 % (sd of one run 6 %), vertical pairs by 20 % (sd 14 %). A smaller stated value would make
+// bed noise look like an effect; a larger one would hide the effects.
+struct Design {
+  std::string tool;
+  std::vector<PointSpec> points;
+  double draft_rel = 0, vertical_rel = 0;  // stated relative uncertainty
+};
+
+Design blade() {
+  Design d{"blade", {}, 0.15, 0.15};
+  for (double depth : {0.04, 0.06})
+    for (double speed : {2.22, 4.44})
+      d.points.push_back(PointSpec{"blade", "sandy_loam", 0, 0, depth, speed});
+  return d;
+}
+
+Design disc() {
+  Design d{"disc", {}, 0.06, 0.15};
+  for (double depth : {0.04, 0.05, 0.06})
+    d.points.push_back(PointSpec{"disc", "sandy_loam", 10, 0, depth, 2.22});
+  return d;
+}
+
+ScenarioSimulatorOptions sim_options() {
+  ScenarioSimulatorOptions o;
+  const char* b = std::getenv("FURROW_BUILD_DIR");
+  o.run.bed_cache_dir = std::filesystem::path(b ? b : "/tmp") / "test-beds" / "loop-mini";
+  o.run.threads = 1;
+  std::filesystem::create_directories(o.run.bed_cache_dir);
+  return o;
+}
+
+SimRequest request(const PointSpec& point, std::uint64_t seed) {
+  SimRequest r;
+  r.point = point;
+  r.seed = seed;
+  r.fidelity = "mini";
+  return r;
+}
+
+// The dataset furrow "measures" with `truth` on (and `hidden` applied to the spec: an effect
+// outside the registry).
+Dataset furrow_dataset(const Design& design, const scenarios::Effects& truth,
+                       const std::function<void(scenarios::ScenarioSpec&)>& hidden = {}) {
+  ScenarioSimulatorOptions o = sim_options();
+  if (hidden) o.customise = [&](const SimRequest&, scenarios::ScenarioSpec& s) { hidden(s); };
+  const Simulator sim = make_scenario_simulator(o);
+  Dataset ds;
+  ds.name = "furrow_generated_mini";
+  for (const PointSpec& p : design.points) {
+    DatasetRow row;
+    std::ostringstream id;  // (not string +: GCC 12 warns falsely about it under -O3)
+    id << "d" << static_cast<int>(p.depth_m * 1000) << "_v" << static_cast<int>(p.speed_m_s * 100);
+    row.id = id.str();
+    row.points = {p};
+    SimRequest r = request(p, kMeasuredSeed);
+    r.effects = truth;
+    const Outputs y = sim(r);
+    for (Output out : {Output::kDraft, Output::kVertical}) {
+      Measurement m;
+      m.value = *y[out];
+      m.standard_error =
+          (out == Output::kDraft ? design.draft_rel : design.vertical_rel) * std::abs(m.value);
+      row.measured[static_cast<std::size_t>(out)] = m;
+    }
+    ds.rows.push_back(row);
+  }
+  return ds;
+}
+
+LoopReport run(const Dataset& ds, const std::vector<std::string>& candidates) {
+  LoopOptions o;
+  o.effects = candidates;
+  o.replicates = kReplicates;
+  o.max_fit_iterations = 2;
+  o.fidelity = "mini";
+  LoopPlanner planner(ds, o);
+  const LoopReport r = run_loop(planner, make_scenario_simulator(sim_options()));
+  std::cout << to_markdown(r) << "\n";
+  return r;
+}
+
+// The candidates every case offers the loop.
+// The candidates every case offers the loop (the two recoverable effects and the two cheapest
+// rivals: tool friction and rate damping).
+const std::vector<std::string> kCandidates = {"rolling_resistance", "tool_friction",
+                                              "strength_depth_gradient", "rate_damping"};
+
+// Recovery: the loop adds `name` (so it ranked first and passed the Bonferroni LRT, BIC and
+// cross-validation rules), the truth lies in its reported 95 % interval, and the normalised RMS
+// error falls by at least kCut. A correct fit leaves noise, rms_after ~ 1; the baseline's is
+// ~ sqrt(1 + (effect / sigma)^2), so each truth below is chosen to give an effect of at least
+// ~2.5 sigma per observation (sigma = stated and model noise combined, ~17 % for the blade,
+// ~7 % for the disc draft), i.e. rms_before >= ~2.7 and a cut of 2 with margin. (A first run
+// with rolling resistance 0.15 gave rms 1.42 -> 0.53: the effect on the measured bed was
+// smaller than on the probe bed; 0.15 was too weak for this cut, so the truth is now 0.25.)
+constexpr double kCut = 2.0;
+void expect_recovers(const Design& design, const std::string& name, double truth) {
+  const LoopReport r =
+      run(furrow_dataset(design, effects_with(find_effect(name), truth)), kCandidates);
+  ASSERT_FALSE(r.ranking.empty());
+  EXPECT_EQ(r.ranking.front().name, name) << r.summary;
+  ASSERT_TRUE(r.added_effect.has_value()) << r.summary;
+  EXPECT_EQ(*r.added_effect, name) << r.summary;
+  ASSERT_TRUE(r.fitted_low95 && r.fitted_high95);
+  EXPECT_LE(*r.fitted_low95, truth) << r.summary;
+  EXPECT_GE(*r.fitted_high95, truth) << r.summary;
+  ASSERT_TRUE(r.after.has_value());
+  EXPECT_GE(r.before.rms_normalised / r.after->rms_normalised, kCut) << r.summary;
+}
+
+// Builds (or finds) the beds every case uses (seeds 1, 2, 3 and the measured 101; one set per
+// tool's bin), so the cases read them from the cache. Four entries so two cores build at once.
+void build_beds(const Design& design, std::initializer_list<std::uint64_t> seeds) {
+  const Simulator sim = make_scenario_simulator(sim_options());
+  for (std::uint64_t seed : seeds)
+    EXPECT_TRUE(sim(request(design.points[0], seed))[Output::kDraft]);
+}
+TEST(LoopMiniBeds, Blade1And2) { build_beds(blade(), {1, 2}); }
+TEST(LoopMiniBeds, Blade3And101) { build_beds(blade(), {3, kMeasuredSeed}); }
+TEST(LoopMiniBeds, Disc1And2) { build_beds(disc(), {1, 2}); }
+TEST(LoopMiniBeds, Disc3And101) { build_beds(disc(), {3, kMeasuredSeed}); }
+
+// Rolling resistance 0.25 (range 0 .. 0.3): the probes gave +38 % draft and +120 % vertical at
+// 0.2 on the same bed (2 - 7 sigma). Blade.
+TEST(LoopMini, RecoversRollingResistance) { expect_recovers(blade(), "rolling_resistance", 0.25); }
+
+// Strength rising with depth, 12 /m (range -5 .. 20): the probes gave disc draft +25 / +42 % at
+// 15 /m, 4 - 7 draft sigmas per point, growing with depth. Disc.
+TEST(LoopMini, RecoversStrengthDepthGradient) {
+  expect_recovers(disc(), "strength_depth_gradient", 12);
+}
+
+// Noise only: the "measured" bed differs from the model's beds, nothing else. With the stated
+// uncertainty equal to the bed scatter the baseline is consistent with noise (false alarm rate
+// alpha_residual = 1 %) and no effect passes the Bonferroni test (family rate 1 %).
+TEST(LoopMini, NoiseOnlyAddsNothing) {
+  const LoopReport r = run(furrow_dataset(blade(), {}), kCandidates);
+  EXPECT_FALSE(r.added_effect.has_value()) << r.summary;
+  EXPECT_NE(r.verdict, Verdict::kExplained) << r.summary;
+}
+
+// Outside the registry: particles twice as dense in the "measured" soil (more inertia: force
+// rising with density times speed squared, and more weight on the vertical, unlike any registry
+// effect's fingerprint). The residual must be reported (significant at alpha 0.01) and no
+// registry effect may be claimed as its explanation. FINDING: 50 % denser particles were not
+// enough at this fidelity: chi2 = 19.9 on 8 dof, p = 0.011, i.e. hidden in the bed noise of four
+// blade points; twice the density is the smallest round factor expected to stand clear of it.
+TEST(LoopMini, DenserParticlesAreNotClaimed) {
+  const LoopReport r = run(
+      furrow_dataset(blade(), {},
+                     [](scenarios::ScenarioSpec& s) { s.bed.soil.particle_density_kg_m3 *= 2.0; }),
+      kCandidates);
+  EXPECT_TRUE(r.before.test.significant) << r.summary;
+  EXPECT_NE(r.verdict, Verdict::kExplained) << r.summary;
+  EXPECT_NE(r.verdict, Verdict::kNoSignificantResidual) << r.summary;
+}
+
+}  // namespace
+}  // namespace furrow::loop
