@@ -11,7 +11,8 @@
 // change a.
 // On an incline theta (gravity tilted), at rest: F = m g sin(theta), and the moment balance
 // F R <= mu_r R m g cos(theta) holds iff tan(theta) <= mu_r; otherwise the sphere rolls with
-// a = (5/7) g (sin(theta) - mu_r cos(theta)) (needs Coulomb mu >= (2/7)(tan - mu_r), met here).
+// a = (5/7) g (sin(theta) - mu_r cos(theta)), with friction F = m g ((2/7) sin + (5/7) mu_r cos),
+// so it needs Coulomb mu >= (2/7) tan(theta) + (5/7) mu_r = 0.11 here (0.5 used).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -91,7 +92,7 @@ TEST(RollingResistance, FlatPlaneDecelerationAndStoppingDistance) {
 
 // Incline with tan(theta) = 0.8 mu_r (holds) and 1.2 mu_r (rolls).
 // Held: the sphere only deflects the springs, x_static = theta_el R + F/ks with theta_el =
-// m g sin(theta) R / k_r (3e-7 + 1.4e-8 m); a linear step response with damping ratios >= 0.3
+// m g sin(theta) R / k_r (3.1e-7 + 7e-9 m); a linear step response with damping ratios >= 0.3
 // peaks below twice its static value, so |x| < 3 x_static at all times (margin for the coupling
 // of the rolling and shear springs through the contact point), and the velocity is 0.
 // Rolls: starting from rest, the rolling spring is elastic (moment below M_max) until it has
