@@ -89,6 +89,24 @@ TEST(Analytic, NarrowTineWidensAndRakeRaisesDraft) {
   EXPECT_LT(wedge_forces(s, t).draft_n, plain);
 }
 
+// The McKyes inertia term is rho v^2 with rho = gamma / g: scaling gamma and g together by N (a
+// centrifuge) scales P exactly by N at v = 0 and keeps the momentum term rho v^2 d w N_acc
+// unchanged, i.e. P(N gamma, N g, v) = N P(gamma, g, v / sqrt(N)) (the N_acc term then carries
+// N rho (v^2 / N)); both sides minimise the same function of beta, so equal to rounding.
+TEST(Analytic, InertiaUsesTheMassDensityAtAnyGravity) {
+  WedgeSoil s;
+  WedgeTool t;
+  t.speed_m_s = 2.0;
+  t.narrow_tine = true;
+  const double one = wedge_forces(s, t).p_n;
+  s.unit_weight_n_m3 *= 10;
+  s.gravity_m_s2 *= 10;
+  t.speed_m_s = 2.0 * std::sqrt(10.0);
+  EXPECT_NEAR(wedge_forces(s, t).p_n / one, 10.0, 1e-9);
+  s.gravity_m_s2 = 0;
+  EXPECT_THROW(wedge_forces(s, t), std::invalid_argument);
+}
+
 TEST(Analytic, RejectsBadInput) {
   WedgeSoil s;
   WedgeTool t;

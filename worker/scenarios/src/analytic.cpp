@@ -10,7 +10,6 @@ namespace furrow::scenarios {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kG = 9.81;
 double cot(double x) { return std::cos(x) / std::sin(x); }
 
 struct Widths {
@@ -31,7 +30,8 @@ double p_total(const WedgeSoil& s, const WedgeTool& t, double beta_deg) {
   const double d = t.depth_m;
   return w.soil * (s.unit_weight_n_m3 * d * d * f.n_gamma + s.cohesion_pa * d * f.n_c +
                    s.adhesion_pa * d * f.n_ca + s.surcharge_pa * d * f.n_q) +
-         (s.unit_weight_n_m3 * t.speed_m_s * t.speed_m_s / kG) * d * w.inertia * f.n_acc;
+         (s.unit_weight_n_m3 / s.gravity_m_s2 * t.speed_m_s * t.speed_m_s) * d * w.inertia *
+             f.n_acc;
 }
 
 }  // namespace
@@ -56,6 +56,7 @@ WedgeForces wedge_forces(const WedgeSoil& s, const WedgeTool& t) {
                                 std::to_string(t.rake_deg));
   if (!(t.depth_m > 0)) throw std::invalid_argument("depth_m must be > 0 m");
   if (!(t.width_m > 0)) throw std::invalid_argument("width_m must be > 0 m");
+  if (!(s.gravity_m_s2 > 0)) throw std::invalid_argument("gravity_m_s2 must be > 0 m/s^2");
   if (!(s.friction_angle_deg >= 0 && s.friction_angle_deg < 89))
     throw std::invalid_argument("friction_angle_deg must be in [0, 89) deg");
   // Coarse scan (the minimum over beta is where the wedge fails; D_beta may change sign for

@@ -12,6 +12,9 @@ struct WedgeSoil {
   double surcharge_pa = 0;              // q
   double friction_angle_deg = 35;       // phi (internal)
   double tool_friction_angle_deg = 20;  // delta (soil-tool)
+  // g in gamma = rho g: the inertia term uses the mass density gamma / g, so a test at raised
+  // gravity (centrifuge scaling, tests/scenarios/blade_test.cpp) keeps the right inertia.
+  double gravity_m_s2 = 9.81;
 };
 
 struct WedgeTool {
