@@ -210,6 +210,77 @@ def section_vane(db, out):
                    f"value for the clay preset).\n")
 
 
+DIRECT = os.path.join(HERE, "direct")
+
+
+def read_direct(name):
+    path = os.path.join(DIRECT, name)
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="") as f:
+        return [r for r in csv.DictReader(f) if not r[next(iter(r))].startswith("#")]
+
+
+def fnum(r, k):
+    v = r.get(k, "")
+    return None if v in ("", None) else float(v)
+
+
+def section_direct(out):
+    """Runs made with the scenario runner directly (docs/reproduction/direct/README.md), not
+    through the service: each row carries its fidelity, seed and wall time."""
+    blade = read_direct("blade.csv")
+    out.append("## Blade against the planar wedge (scenario runner, direct)\n")
+    if not blade:
+        out.append("Not run yet (`docs/reproduction/direct/blade.csv`).\n")
+    else:
+        out.append("*Scenario runner run directly (`docs/reproduction/direct/README.md`); the study has "
+                   "no PFC blade numbers, so the reference is the McKyes / Godwin-Spoor wedge "
+                   "(PHYSICS.md section 10) at phi = 21 / 28 / 35 deg (delta = 13.3 / 26.6 / 26.6 deg), "
+                   "with gamma from the bed's solid fraction. Relative error against phi = 28 deg.*\n")
+        out.append("| rake (deg) | depth (mm) | width (mm) | speed (m/s) | gravity (g) | soil | draft furrow (N) | wedge phi 21 / 28 / 35 (N) | vs phi 28 | fidelity | seed | particles | wall (s) |")
+        out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+        for r in blade:
+            d = fnum(r, "draft_n")
+            w = [fnum(r, k) for k in ("wedge_phi21_n", "wedge_phi28_n", "wedge_phi35_n")]
+            out.append(f"| {float(r['rake_deg']):g} | {1000 * float(r['depth_m']):g} | {1000 * float(r['width_m']):g} | "
+                       f"{float(r['speed_m_s']):g} | {float(r['gravity_g']):g} | {r['soil']} | "
+                       f"{num(d)} ± {num(fnum(r, 'draft_se_n'))} | {' / '.join(num(x, '{:.1f}') for x in w)} | "
+                       f"{rel(d, w[1])} | `{r['fidelity']}` | {r['seed']} | {r['particles']} | {num(fnum(r, 'run_s'), '{:.0f}')} |")
+        out.append("")
+    hoe = read_direct("hoe.csv")
+    out.append("## Hoe openers (scenario runner, direct)\n")
+    if not hoe:
+        out.append("Not run yet (`docs/reproduction/direct/hoe.csv`).\n")
+        return
+    pfc = read_csv("hoe_pfc_model.csv")
+
+    def p(opener, q):
+        for r in pfc:
+            if r["opener"] == opener and r["quantity"] == q and r["value"]:
+                return float(r["value"])
+        return None
+
+    out.append("| opener | depth (mm) | speed (m/s) | draft furrow (N) | vertical furrow (N) | vertical PFC (N) | vs PFC | lateral furrow (N) | throw furrow (mm) | throw PFC (mm) | throw field (mm) | vs field | throw height furrow (mm) | fidelity | seed | wall (s) |")
+    out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    field = {r["zone"]: r for r in read_csv("hoe_field_measured.csv")}
+    for r in hoe:
+        o = r["opener"]
+        v = fnum(r, "vertical_n")
+        v = None if v is None else abs(v)
+        t = fnum(r, "throw_total_m")
+        t = None if t is None else 1000 * t
+        h = fnum(r, "throw_height_m")
+        f = float(field["average"]["soil_throw_mm"]) if o == "single_shoot_spread" else None
+        out.append(f"| {o} | {1000 * float(r['depth_m']):g} | {float(r['speed_m_s']):g} | "
+                   f"{num(fnum(r, 'draft_n'))} ± {num(fnum(r, 'draft_se_n'))} | {num(v)} | "
+                   f"{num(p(o, 'vertical_force'))} | {rel(v, p(o, 'vertical_force'))} | {num(fnum(r, 'lateral_n'))} | "
+                   f"{num(t, '{:.0f}')} | {num(p(o, 'soil_throw_total'), '{:.0f}')} | {num(f, '{:.1f}')} | {rel(t, f)} | "
+                   f"{num(None if h is None else 1000 * h, '{:.0f}')} | `{r['fidelity']}` | {r['seed']} | "
+                   f"{num(fnum(r, 'run_s'), '{:.0f}')} |")
+    out.append("")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--db", required=True, help="furrow SQLite store")
@@ -225,6 +296,7 @@ def main():
     section_vane(db, out)
     section_disc(db, out)
     section_hoe(db, out)
+    section_direct(out)
     print("\n".join(out))
 
 

@@ -6,3 +6,8 @@ add_library(furrow_scenarios STATIC
 target_include_directories(furrow_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(furrow_scenarios PUBLIC furrow_dem)
 furrow_warnings(furrow_scenarios)
+
+# furrow-scenario-probe: one scenario run from key-value arguments (docs/reproduction/direct/).
+add_executable(furrow-scenario-probe probe/scenario_probe.cpp)
+target_link_libraries(furrow-scenario-probe PRIVATE furrow_scenarios)
+furrow_warnings(furrow-scenario-probe)

@@ -1,0 +1,134 @@
+// One scenario run from key-value arguments, printing one RESULT line (and, for the blade, the
+// planar wedge at the literature phi range): the direct-runner numbers in
+// docs/reproduction/direct/ were made with it (keys: docs/reproduction/direct/README.md). Not
+// part of the service.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "furrow/scenarios/analytic.h"
+#include "furrow/scenarios/hoe.h"
+#include "furrow/scenarios/presets.h"
+#include "furrow/scenarios/scenario.h"
+using namespace furrow::scenarios;
+struct Sink : ProgressSink {
+  std::vector<HistorySample> h;
+  void progress(double) override {}
+  void samples(std::span<const HistorySample> s) override { h.insert(h.end(), s.begin(), s.end()); }
+  bool cancelled() override { return false; }
+};
+int main(int argc, char** argv) {
+  std::map<std::string, std::string> a;
+  for (int i = 1; i + 1 < argc; i += 2) a[argv[i]] = argv[i + 1];
+  auto g = [&](const char* k, double def) { return a.count(k) ? std::atof(a[k].c_str()) : def; };
+  auto gs = [&](const char* k, std::string def) { return a.count(k) ? a[k] : def; };
+  ScenarioSpec s;
+  s.fidelity = gs("fid", "test");
+  std::string tool = gs("tool", "blade");
+  ToolKind k = tool == "vane" ? ToolKind::kVane : tool == "hoe" ? ToolKind::kHoe : ToolKind::kBlade;
+  apply_fidelity(s.fidelity, k, s.bed);
+  double dp = g("dp", s.bed.soil.particle_diameter_m);
+  std::string soil = gs("soil", "sandy_loam");
+  s.bed.soil = soil == "clay" ? clay(dp, g("E", 5.692e7)) : sandy_loam(dp);
+  if (a.count("E") && soil != "clay") {
+    s.bed.soil.model.ball_ball.effective_modulus_pa = g("E", 0);
+    s.bed.soil.model.ball_wall.effective_modulus_pa = g("E", 0);
+  }
+  if (!g("bond", 0) && soil != "clay" && !g("keepbond", 0))
+    s.bed.soil.model.bond = furrow::dem::ParallelBondParams{};
+  if (a.count("mu")) {
+    s.bed.soil.model.ball_ball.friction = g("mu", 0.5);
+    s.bed.soil.model.ball_wall.friction = g("muw", g("mu", 0.5));
+  }
+  if (a.count("beta")) {
+    s.bed.soil.model.ball_ball.normal_damping_ratio = g("beta", 1.0);
+    s.bed.soil.model.ball_wall.normal_damping_ratio = g("betaw", g("beta", 1.0));
+  }
+  if (a.count("alpha")) s.bed.soil.model.local_damping = g("alpha", 0.5);
+  if (a.count("binw")) s.bed.bin_width_m = g("binw", 0);
+  if (a.count("binl")) s.bed.bin_length_m = g("binl", 0);
+  if (a.count("bedd")) s.bed.bed_depth_m = g("bedd", 0);
+  if (a.count("binh")) s.bed.bin_height_m = g("binh", 0);
+  s.bed.seed = (std::uint64_t)g("seed", 1);
+  s.bed.soil.model.gravity.z = -9.81 * g("G", 1.0);
+  s.tool.kind = k;
+  if (k == ToolKind::kHoe) s.tool.hoe = hoe_preset(gs("preset", "single_shoot_spread"));
+  s.tool.blade.width_m = g("w", 0.06);
+  s.tool.blade.rake_deg = g("rake", 90);
+  s.point.depth_m = g("d", 0.025);
+  s.point.speed_m_s = g("v", 1.0);
+  s.tool.vane.insertion_speed_m_s = g("vins", 0.25);
+  s.tool.vane.rotation_rpm = g("rpm", 60);
+  s.tool.vane.rotation_deg = g("rot", 30);
+  s.timestep_safety = g("safety", 0.8);
+  s.undamped_tool_run = g("undamped", 0) != 0;
+  s.history_every = (int)g("every", 10);
+  Sink sink;
+  RunOptions o;
+  o.bed_cache_dir = gs("cache", "/tmp/sp/beds");
+  o.threads = (int)g("threads", 1);
+  ScenarioResult r = run(s, sink, o);
+  if (!sink.h.empty()) {
+    int nb = 8;
+    double tmax = sink.h.back().travel_m;
+    std::printf("HIST");
+    for (int b = 0; b < nb; ++b) {
+      double sd = 0, st = 0;
+      int n = 0;
+      for (auto& x : sink.h) {
+        double f = x.travel_m / tmax;
+        if (f >= b / (double)nb && f < (b + 1) / (double)nb) {
+          sd += (k == ToolKind::kVane ? x.torque_nm : x.draft_n);
+          st += x.travel_m;
+          ++n;
+        }
+      }
+      std::printf(" [%.3f: %.4f]", n ? st / n : 0, n ? sd / n : 0);
+    }
+    std::printf("\n");
+  }
+  double sf = 0;
+  for (auto& m : r.metrics)
+    if (m.name == "bed_solid_fraction") sf = m.value;
+  std::printf(
+      "THROW total %.4f height %.4f left %.4f right %.4f lat %.3f bonds %lld broken %lld/%lld\n",
+      r.throw_total_m.value_or(-1), r.throw_height_m.value_or(-1), r.throw_left_m.value_or(-1),
+      r.throw_right_m.value_or(-1), r.lateral_n.mean, (long long)r.bonds_installed,
+      (long long)r.bonds_broken_tension, (long long)r.bonds_broken_shear);
+  if (k == ToolKind::kBlade) {
+    const double gz = 9.81 * g("G", 1.0);
+    const double deg = 180 / 3.141592653589793,
+                 mu_w = std::atan(s.bed.soil.model.ball_wall.friction) * deg;
+    std::printf("WEDGE");
+    for (const auto& [phi, del] :
+         {std::pair{21.0, mu_w / 2}, std::pair{28.0, mu_w}, std::pair{35.0, mu_w}}) {
+      WedgeSoil ws;
+      ws.unit_weight_n_m3 = s.bed.soil.particle_density_kg_m3 * sf * gz;
+      ws.gravity_m_s2 = gz;
+      ws.friction_angle_deg = phi;
+      ws.tool_friction_angle_deg = del;
+      WedgeTool wt;
+      wt.rake_deg = s.tool.blade.rake_deg;
+      wt.depth_m = s.point.depth_m;
+      wt.width_m = s.tool.blade.width_m;
+      wt.speed_m_s = s.point.speed_m_s;
+      wt.narrow_tine = true;
+      const WedgeForces wf = wedge_forces(ws, wt);
+      std::printf(" phi%g_delta%.1f %.3f %.3f", phi, del, wf.draft_n, wf.vertical_n);
+    }
+    std::printf("\n");
+  }
+  std::printf(
+      "RESULT tool=%s dp=%g d=%g v=%g rake=%g mu=%g beta=%g alpha=%g | draft %.3f se %.3f vert "
+      "%.3f | torque %.5f se %.5f peak %.5f | sf %.4f n %lld steps %lld dt %.3g bed %.1fs run "
+      "%.1fs\n",
+      tool.c_str(), dp, s.point.depth_m, s.point.speed_m_s, s.tool.blade.rake_deg, g("mu", 0.5),
+      g("beta", 1), g("alpha", 0.5), r.draft_n.mean, r.draft_n.standard_error, r.vertical_n.mean,
+      r.torque_nm.mean, r.torque_nm.standard_error, r.peak_torque_nm.value_or(0), sf,
+      (long long)r.particles, (long long)r.steps, r.timestep_s, r.bed_seconds, r.run_seconds);
+}
