@@ -1,21 +1,49 @@
-// Vane in a frictionless, unbonded bed. With mu = 0 on every contact the vane faces feel only
-// normal forces, and a bed of frictionless spheres shears at a macroscopic friction coefficient
-// of about 0.1 (Peyneau & Roux 2008, quasi-static frictionless sphere packings). A
-// Coulomb material with tan(phi) = mu* on the cylinder swept by the vane (radius a, height H,
-// side and bottom end, lateral stress = vertical stress gamma z) resists with at most
-//   T* = mu* gamma (pi a^2 H^2 + 2 pi a^3 H / 3),
-// so the mean torque must stay below T* with mu* = 0.2 (twice the frictionless-sphere value:
-// 10 mm spheres give only 1.6 particles per vane width). The same bed with mu = 0.5 must exceed
-// that bound, so the check can fail.
+// Vane in a frictionless, unbonded bed against the Coulomb limit torque of a frictionless
+// sphere packing (docs/scenarios.md, "Physics checks").
+//
+// Theory. With mu = 0 on every contact the vane faces feel only normal forces, but a packing of
+// frictionless spheres still shears at a macroscopic friction coefficient mu* = 0.10 +- 0.01 in
+// the quasi-static limit (Peyneau & Roux 2008, Phys. Rev. E 78, 011307), so the torque is not
+// zero. A Coulomb material (tan phi* = mu*) failing on the cylinder swept by the vane (radius a_s,
+// height H, side plus the bottom end; the top is flush with the free surface) under the
+// hydrostatic vertical stress gamma z and a lateral stress K gamma z resists with
+//   T(mu*, K, a_s) = mu* gamma (K pi a_s^2 H^2 + 2 pi a_s^3 H / 3)
+// (side: integral of mu* K gamma z over 2 pi a_s dz times a_s; end: mu* gamma H over the disc,
+// integral of r over 2 pi r dr). Bounds, each end taken at its extreme:
+//  - mu* in [0.09, 0.11] (the quoted +-0.01);
+//  - K between Rankine's active and passive values for phi*, K_a = (1 - sin phi*)/(1 + sin
+//    phi*) = 0.84 and K_p = 1/K_a = 1.25 (phi* = atan 0.11);
+//  - a_s in [a, a + d]: the vane pushes grains whose centres lie up to one radius beyond its
+//    tip, so the carried body ends between a (continuum limit) and a + d (the outer edge of the
+//    grains touching the tip); 10 mm grains make this the largest uncertainty (a = 1.65 d).
+// Validity: quasi-static, i.e. the contacts' dashpot and inertial forces small against the
+// elastic ones. The normal dashpot (beta = 1) of this soft soil (E* = 2.5e5 Pa) outweighs the
+// spring once the grains' approach speed exceeds u_v = p / (2 pi beta sqrt(rho E* / 48)), the
+// speed at which c_n u equals the contact force p d^2 (c_n = 2 beta sqrt(m_c k_n), k_n = pi d
+// E*/4, m_c = rho pi d^3/12): at mid-vane depth p = gamma H/2 = 0.4 kPa, u_v = 17 mm/s, about
+// twice the vane's tip speed at 6 rpm (10 mm/s) and a sixth of it at 60 rpm (104 mm/s), where
+// the old form of this test measured 0.034 N m, four times the bound: a rate effect, not the
+// Coulomb limit. At 6 rpm the grains' approach speeds are a fraction of the tip speed, and the
+// measured steady torque was within 10 % of the 2 rpm value (2026-12-14), so 6 rpm is taken as
+// quasi-static. The inertial number I = gamma-dot d / sqrt(p/rho) is about 0.03 there (shear
+// rate tip speed / d).
+// Checked: the frictionless bed's steady torque (residual: mean over the last 20 % of the
+// rotation, after the vane has engaged) lies within [T(0.09, K_a, a), T(0.11, K_p, a + d)];
+// the same bed with mu = 0.5 (macroscopic friction about 0.4, four times mu*) must exceed the
+// upper bound, so the check can fail.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "scenario_support.h"
 
 namespace furrow::scenarios {
 namespace {
+
+constexpr double kRpm = 6;
+constexpr double kRotationDeg = 20;  // engaged after ~6 deg (the insertion leaves gaps at faces)
 
 ScenarioResult run_vane_bed(double mu, double& solid_fraction) {
   ScenarioSpec s;
@@ -27,8 +55,8 @@ ScenarioResult run_vane_bed(double mu, double& solid_fraction) {
   s.bed.soil.model.ball_wall.friction = mu;
   s.tool.kind = ToolKind::kVane;
   s.tool.vane.insertion_speed_m_s = 0.25;
-  s.tool.vane.rotation_rpm = 60;  // quasi-static still: tip speed 0.1 m/s, rho v^2 << gamma H
-  s.tool.vane.rotation_deg = 30;
+  s.tool.vane.rotation_rpm = kRpm;
+  s.tool.vane.rotation_deg = kRotationDeg;
   s.timestep_safety = 0.8;  // PFC's default safety factor (as in disc_spec)
   testing::RecordingSink sink;
   RunOptions o;
@@ -39,22 +67,30 @@ ScenarioResult run_vane_bed(double mu, double& solid_fraction) {
   return r;
 }
 
-// KNOWN FAILURE, disabled so CI stays green until it is understood (measured 2026-12-14):
-// frictionless bed mean torque 0.034 N m against the bound 0.0084 N m (the frictional bed did
-// exceed the bound). Candidates: local damping (alpha = 0.5) and the beta = 1 dashpots resist
-// the flow around the vane even without friction, so the bed is not the frictionless Coulomb
-// material the bound assumes; 60 rpm may not be quasi-static for a damped bed.
-// Run with --gtest_also_run_disabled_tests.
-TEST(Vane, DISABLED_FrictionlessBedGivesNearZeroTorque) {
+double coulomb_torque(double mu, double k, double a, double gamma) {
+  const double H = 0.05, pi = std::numbers::pi;
+  return mu * gamma * (k * pi * a * a * H * H + 2 * pi * a * a * a * H / 3);
+}
+
+TEST(Vane, FrictionlessBedTorqueWithinTheCoulombLimitOfFrictionlessSpheres) {
   double phi0 = 0, phi1 = 0;
   const ScenarioResult frictionless = run_vane_bed(0.0, phi0);
   const ScenarioResult frictional = run_vane_bed(0.5, phi1);
-  const double gamma = 2650 * phi0 * 9.81, a = 0.0165, H = 0.05;
-  const double bound =
-      0.2 * gamma * (std::numbers::pi * a * a * H * H + 2 * std::numbers::pi * a * a * a * H / 3);
-  ASSERT_TRUE(frictionless.peak_torque_nm.has_value());
-  EXPECT_LT(std::abs(frictionless.torque_nm.mean), bound) << "bound " << bound;
-  EXPECT_GT(frictional.torque_nm.mean, bound) << "bound " << bound;
+  const double gamma = 2650 * phi0 * 9.81, a = 0.0165, d = 0.01;
+  const double sin_phi = std::sin(std::atan(0.11));
+  const double k_a = (1 - sin_phi) / (1 + sin_phi), k_p = 1 / k_a;
+  const double lo = coulomb_torque(0.09, k_a, a, gamma);
+  const double hi = coulomb_torque(0.11, k_p, a + d, gamma);
+  ASSERT_TRUE(frictionless.residual_torque_nm.has_value());
+  ASSERT_TRUE(frictional.residual_torque_nm.has_value());
+  std::printf(
+      "frictionless residual %.5f N m (mean %.5f, peak %.5f), mu 0.5 residual %.5f N m, "
+      "band [%.5f, %.5f], solid fraction %.4f\n",
+      *frictionless.residual_torque_nm, frictionless.torque_nm.mean,
+      frictionless.peak_torque_nm.value_or(0), *frictional.residual_torque_nm, lo, hi, phi0);
+  EXPECT_GT(*frictionless.residual_torque_nm, lo) << "band [" << lo << ", " << hi << "] N m";
+  EXPECT_LT(*frictionless.residual_torque_nm, hi) << "band [" << lo << ", " << hi << "] N m";
+  EXPECT_GT(*frictional.residual_torque_nm, hi) << "upper bound " << hi << " N m";
 }
 
 }  // namespace
