@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+
+#include "furrow/scenarios/hoe.h"
 
 namespace furrow::scenarios {
 namespace {
@@ -59,6 +62,39 @@ TEST(Tools, BladeEdgeAtDepth) {
   EXPECT_NEAR(half.x, b.width_m / 2, 1e-15);
   EXPECT_THROW(place_blade(b, OperatingPoint{0, 0, -1, 1}, 0.1, 0, 0, 0.01, half),
                std::invalid_argument);
+}
+
+// The sharp blade: closed and outward, tip and bottom at depth, volume = w t L (a prism of
+// cross-section t L: the parallelogram of the two faces), and no face but the working face
+// looks forward (the block's square end looked forward and down at rake < 90).
+TEST(Tools, SharpBladeHasNoBluntForwardFace) {
+  for (double rake : {30.0, 60.0, 90.0}) {
+    BladeTool b;
+    b.rake_deg = rake;
+    OperatingPoint op;
+    op.depth_m = 0.05;
+    const BladeMesh m = sharp_blade(b, op, 0.1, 0, 0.3, 0.01);
+    const MeshCheck c = check_closed_outward(m.triangles);
+    EXPECT_TRUE(c.closed && c.outward) << rake;
+    const double a = rake * kDeg, length = (2 * op.depth_m + 0.05) / std::sin(a);
+    // Cross-section in (along the face, behind it): (0, 0), (L, 0), (L, t), (t cot a, t), a
+    // trapezoid of area t (L - t cot(a) / 2).
+    EXPECT_NEAR(c.volume_m3, b.width_m * b.thickness_m * (length - b.thickness_m / std::tan(a) / 2),
+                1e-12)
+        << rake;
+    const dem::Vec3 n_face{0, std::sin(a), std::cos(a)};
+    double z_min = INFINITY;
+    for (const auto& t : m.triangles) {
+      const dem::Vec3 nrm = normalized(cross(t.b - t.a, t.c - t.a));
+      if (nrm.y > 1e-9) {
+        EXPECT_NEAR(dot(nrm, n_face), 1, 1e-9) << rake;
+      }
+      for (const dem::Vec3& v : {t.a, t.b, t.c}) z_min = std::min(z_min, v.z);
+    }
+    EXPECT_NEAR(z_min + m.place.pose.origin.z, 0.05, 1e-12) << rake;
+    EXPECT_NEAR(m.place.furrow_point.z, 0.05, 1e-12);
+    EXPECT_NEAR(m.place.ahead_m, 0, 1e-12);  // the tip is the front-most point
+  }
 }
 
 }  // namespace

@@ -48,11 +48,14 @@ ToolSetup setup_tool(const ScenarioSpec& spec, double zs, double dp, std::ostrin
       break;
     }
     case ToolKind::kBlade: {
-      Vec3 half;
-      t.place = place_blade(tool.blade, spec.point, zs, 0.0, 0.0, dp, half);
-      t.wall = dem::make_block(half);
+      BladeMesh b = sharp_blade(tool.blade, spec.point, zs, 0.0, 0.0, dp);
+      t.place = b.place;
+      t.wall = dem::make_mesh(std::move(b.triangles));
       t.station_spacing_m = 0.025;
       t.name = "blade";
+      notes << "blade: sharp prism (horizontal bottom from the tip, zero clearance), rake "
+            << tool.blade.rake_deg << " deg, width " << tool.blade.width_m << " m, thickness "
+            << tool.blade.thickness_m << " m\n";
       break;
     }
     case ToolKind::kHoe: {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 namespace furrow::scenarios {
 namespace {
@@ -105,6 +106,56 @@ Placement place_blade(const BladeTool& blade, const OperatingPoint& op, double z
   }
   engaged_extents(p, pts, zs + dp);
   return p;
+}
+
+BladeMesh sharp_blade(const BladeTool& blade, const OperatingPoint& op, double zs, double x_f,
+                      double y_front, double dp) {
+  Vec3 half;
+  // Validates the inputs and gives the length; its pose is not used.
+  (void)place_blade(blade, op, zs, x_f, y_front, dp, half);
+  const double a = blade.rake_deg * kDeg, t = blade.thickness_m, w2 = blade.width_m / 2;
+  const double length = 2 * half.z;
+  const Vec3 up{0, -std::cos(a), std::sin(a)};  // up the working face
+  // Cross-section (x = 0): tip, top of the working face, top of the back face, back of the
+  // bottom. The back face is the working face moved t along -n, n = (0, sin a, cos a); it meets
+  // the tip's level t / sin(a) behind the tip, and its top (square to the face) is
+  // (length - t cot a) up from there.
+  const Vec3 tip{0, 0, 0}, front_top = up * length, back_bottom{0, -t / std::sin(a), 0};
+  const Vec3 back_top = back_bottom + up * (length - t * std::cos(a) / std::sin(a));
+  const Vec3 ring[4] = {tip, front_top, back_top, back_bottom};
+  const Vec3 dx{w2, 0, 0};
+  BladeMesh m;
+  auto quad = [&](const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& p3) {
+    m.triangles.push_back({p0, p1, p2});
+    m.triangles.push_back({p0, p2, p3});
+  };
+  for (int i = 0; i < 4; ++i) {
+    const Vec3 &p = ring[i], &q = ring[(i + 1) % 4];
+    quad(p - dx, q - dx, q + dx, p + dx);
+  }
+  quad(ring[0] + dx, ring[1] + dx, ring[2] + dx, ring[3] + dx);
+  quad(ring[3] - dx, ring[2] - dx, ring[1] - dx, ring[0] - dx);
+  // Orientation: flip every triangle if the signed volume is negative.
+  double vol = 0;
+  for (const auto& tr : m.triangles) vol += dot(tr.a, cross(tr.b, tr.c));
+  if (vol < 0)
+    for (auto& tr : m.triangles) std::swap(tr.b, tr.c);
+  Placement& p = m.place;
+  p.pose.origin = {x_f, y_front, zs - op.depth_m};
+  p.pose.axis_x = {1, 0, 0};
+  p.pose.axis_y = {0, 1, 0};
+  p.spin_axis = {1, 0, 0};
+  p.furrow_point = p.pose.origin;
+  std::vector<Vec3> pts;
+  for (int i = 0; i <= 200; ++i) {
+    const double f = i / 200.0;
+    for (double sx : {-w2, w2}) {
+      pts.push_back(p.pose.origin + Vec3{sx, 0, 0} + front_top * f);
+      pts.push_back(p.pose.origin + Vec3{sx, 0, 0} + back_bottom + (back_top - back_bottom) * f);
+    }
+  }
+  engaged_extents(p, pts, zs + dp);
+  return m;
 }
 
 }  // namespace furrow::scenarios

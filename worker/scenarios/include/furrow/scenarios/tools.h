@@ -36,4 +36,18 @@ Placement place_blade(const BladeTool& blade, const OperatingPoint& op, double s
                       double x_furrow, double y_front, double particle_diameter,
                       dem::Vec3& half_extents);
 
+// The sharp flat blade the travelling run uses: a prism whose cross-section is the working
+// face from the tip up (length as place_blade), a parallel back face `thickness_m` behind it
+// and a horizontal bottom from the tip back to the back face (zero clearance). A block's
+// square-cut end would be a blunt face looking forward and down at rakes below 90 deg (at 30
+// deg, 87 % of its normal points forward), pushing soil like a bearing footing; the wedge
+// theory assumes a sharp edge. At 90 deg the two shapes are the same. Body frame = world axes,
+// origin at the tip (placed at depth, x_furrow, y_front).
+struct BladeMesh {
+  std::vector<dem::Triangle> triangles;  // body frame, closed and outward
+  Placement place;
+};
+BladeMesh sharp_blade(const BladeTool& blade, const OperatingPoint& op, double surface_z,
+                      double x_furrow, double y_front, double particle_diameter);
+
 }  // namespace furrow::scenarios
