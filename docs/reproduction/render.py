@@ -2,6 +2,7 @@
 """Renders docs/reproduction.md from stored furrow results and the study's numbers.
 
     docs/reproduction/render.py --db furrow-data/furrow.db > docs/reproduction.md
+    docs/reproduction/render.py --direct-into docs/reproduction.md > new.md  (direct runs only)
 
 Reads the dashboard view `run_results` (docs/dashboards.md) for the latest succeeded study of
 each reproduction name (repro-*), and the study's own numbers from docs/reproduction/study-data/.
@@ -237,16 +238,21 @@ def section_direct(out):
         out.append("*Scenario runner run directly (`docs/reproduction/direct/README.md`); the study has "
                    "no PFC blade numbers, so the reference is the McKyes / Godwin-Spoor wedge "
                    "(PHYSICS.md section 10) at phi = 21 / 28 / 35 deg (delta = 13.3 / 26.6 / 26.6 deg), "
-                   "with gamma from the bed's solid fraction. Relative error against phi = 28 deg.*\n")
-        out.append("| rake (deg) | depth (mm) | width (mm) | speed (m/s) | gravity (g) | soil | draft furrow (N) | wedge phi 21 / 28 / 35 (N) | vs phi 28 | fidelity | seed | particles | wall (s) |")
-        out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+                   "with gamma from the bed's solid fraction. Relative error against phi = 28 deg. Down force = "
+                   "the soil's vertical force on the blade, positive downwards (the wedge's V). Conditions "
+                   "of the quasi-static check (`tests/scenarios/blade_test.cpp`): unbonded sandy loam at "
+                   "10 g and 0.5 m/s; wall times on a machine at load ~12 (1 thread).*\n")
+        out.append("| rake (deg) | blade | depth (mm) | width (mm) | speed (m/s) | gravity (g) | soil | draft furrow (N) | draft wedge phi 21 / 28 / 35 (N) | draft vs phi 28 | down force furrow (N) | down force wedge phi 28 (N) | fidelity | seed | particles | wall (s) |")
+        out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
         for r in blade:
             d = fnum(r, "draft_n")
             w = [fnum(r, k) for k in ("wedge_phi21_n", "wedge_phi28_n", "wedge_phi35_n")]
-            out.append(f"| {float(r['rake_deg']):g} | {1000 * float(r['depth_m']):g} | {1000 * float(r['width_m']):g} | "
+            v = fnum(r, "vertical_n")
+            out.append(f"| {float(r['rake_deg']):g} | {r['blade']} | {1000 * float(r['depth_m']):g} | {1000 * float(r['width_m']):g} | "
                        f"{float(r['speed_m_s']):g} | {float(r['gravity_g']):g} | {r['soil']} | "
                        f"{num(d)} ± {num(fnum(r, 'draft_se_n'))} | {' / '.join(num(x, '{:.1f}') for x in w)} | "
-                       f"{rel(d, w[1])} | `{r['fidelity']}` | {r['seed']} | {r['particles']} | {num(fnum(r, 'run_s'), '{:.0f}')} |")
+                       f"{rel(d, w[1])} | {num(None if v is None else -v)} | {num(fnum(r, 'wedge_phi28_vertical_n'))} | "
+                       f"`{r['fidelity']}` | {r['seed']} | {r['particles']} | {num(fnum(r, 'run_s'), '{:.0f}')} |")
         out.append("")
     hoe = read_direct("hoe.csv")
     out.append("## Hoe openers (scenario runner, direct)\n")
@@ -283,8 +289,21 @@ def section_direct(out):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--db", required=True, help="furrow SQLite store")
+    ap.add_argument("--db", help="furrow SQLite store")
+    ap.add_argument("--direct-into", metavar="MD",
+                    help="without a store: replace the direct-runner sections of an already "
+                         "rendered reproduction.md (from its first direct section on) and print it")
     args = ap.parse_args()
+    if args.direct_into:
+        with open(args.direct_into) as f:
+            text = f.read()
+        cut = text.find("## Blade against the planar wedge (scenario runner, direct)")
+        out = [text[:cut].rstrip("\n") + "\n" if cut >= 0 else text.rstrip("\n") + "\n"]
+        section_direct(out)
+        print("\n".join(out))
+        return 0
+    if not args.db:
+        ap.error("--db is required (or --direct-into)")
     db = sqlite3.connect(f"file:{args.db}?mode=ro", uri=True)
     db.row_factory = sqlite3.Row
     out = ["# The study reproduced\n",
