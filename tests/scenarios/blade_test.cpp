@@ -36,8 +36,9 @@
 // eps in [0, d]) the lowest theoretical ratio is 3.67 (phi 21, eps = d) and the highest 5.94.
 // Measured 2.74 (sharp blade, 10 g, 0.5 m/s); with the block blade 2.49 at 10 g and both 0.5
 // and 1 m/s, 2.49 at 1 g and 0.25 m/s, 2.17 at 1 g and 1 m/s: the DEM is relatively too strong
-// at 25 mm (2.5 grains) and too weak at 50 mm. Not a rate effect (same ratio at two speeds);
-// finer grains are the test that would tell (5 mm: 16 times the cost).
+// at 25 mm (2.5 grains) and too weak at 50 mm. Not a rate effect (same ratio at two speeds), and
+// not the grain size alone (7.5 mm grains: 2.63). Suspects: the bulldozed surcharge, the narrow
+// bin, the crescent model (docs/scenarios.md).
 // Kept asserting the theory, disabled; run with --gtest_also_run_disabled_tests.
 #include <gtest/gtest.h>
 
