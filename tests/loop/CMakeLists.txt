@@ -29,6 +29,8 @@ endforeach()
 set_tests_properties(${LOOP_MINI_TESTS} PROPERTIES FIXTURES_SETUP loop_mini_beds)
 # (RecoversStrengthDepthGradient, on the disc, is disabled: ambiguous with rolling resistance at
 # mini, a finding; see the test.)
+# (RecoversRateDamping, RecoversToolAdhesion, RecoversToolFriction are disabled too: their
+# effects stay within the bed noise at mini even averaged over four passes; see the test.)
 set(LOOP_MINI_CASES RecoversRollingResistance NoiseOnlyAddsNothing DenserParticlesAreNotClaimed)
 foreach(c ${LOOP_MINI_CASES})
   add_test(NAME loop_mini_${c} COMMAND ${LOOP_MINI_EXE} --gtest_filter=LoopMini.${c})

@@ -23,6 +23,9 @@
 // apart from noise here: they are NOT tested at mini (they need the test fidelity or more points).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <initializer_list>
@@ -47,7 +50,9 @@ constexpr int kReplicates = 2;  // seeds 1, 2, 3 for the model
 struct Design {
   std::string tool;
   std::vector<PointSpec> points;
-  double draft_rel = 0, vertical_rel = 0;  // stated relative uncertainty
+  double draft_rel = 0, vertical_rel = 0;  // stated relative uncertainty of ONE run
+  double rake_deg = 90;                    // the blade's rake (the model is told it too)
+  int measured_replicates = 1;             // "measured" value = mean over bed seeds 101 .. 100 + k
 };
 
 Design blade() {
@@ -65,8 +70,12 @@ Design disc() {
   return d;
 }
 
-ScenarioSimulatorOptions sim_options() {
+ScenarioSimulatorOptions sim_options(double rake_deg = 90) {
   ScenarioSimulatorOptions o;
+  if (rake_deg != 90)
+    o.customise = [rake_deg](const SimRequest&, scenarios::ScenarioSpec& s) {
+      s.tool.blade.rake_deg = rake_deg;
+    };
   const char* b = std::getenv("FURROW_BUILD_DIR");
   o.run.bed_cache_dir = std::filesystem::path(b ? b : "/tmp") / "test-beds" / "loop-mini";
   o.run.threads = 1;
@@ -86,40 +95,65 @@ SimRequest request(const PointSpec& point, std::uint64_t seed) {
 // outside the registry).
 Dataset furrow_dataset(const Design& design, const scenarios::Effects& truth,
                        const std::function<void(scenarios::ScenarioSpec&)>& hidden = {}) {
-  ScenarioSimulatorOptions o = sim_options();
+  ScenarioSimulatorOptions o = sim_options(design.rake_deg);
   if (hidden) o.customise = [&](const SimRequest&, scenarios::ScenarioSpec& s) { hidden(s); };
   const Simulator sim = make_scenario_simulator(o);
   Dataset ds;
   ds.name = "furrow_generated_mini";
+  std::array<double, 2> rel_var_sum{0, 0};
   for (const PointSpec& p : design.points) {
     DatasetRow row;
     std::ostringstream id;  // (not string +: GCC 12 warns falsely about it under -O3)
     id << "d" << static_cast<int>(p.depth_m * 1000) << "_v" << static_cast<int>(p.speed_m_s * 100);
     row.id = id.str();
     row.points = {p};
-    SimRequest r = request(p, kMeasuredSeed);
-    r.effects = truth;
-    const Outputs y = sim(r);
-    for (Output out : {Output::kDraft, Output::kVertical}) {
+    // k replicate passes on unseen beds, averaged as a lab averages them (k = 1: one pass).
+    const int k = design.measured_replicates;
+    std::array<std::vector<double>, 2> pass;
+    for (int i = 0; i < k; ++i) {
+      SimRequest r = request(p, kMeasuredSeed + static_cast<std::uint64_t>(i));
+      r.effects = truth;
+      const Outputs y = sim(r);
+      pass[0].push_back(*y[Output::kDraft]);
+      pass[1].push_back(*y[Output::kVertical]);
+    }
+    for (std::size_t o = 0; o < 2; ++o) {
+      double mean = 0;
+      for (double v : pass[o]) mean += v / k;
+      double var = 0;
+      for (double v : pass[o]) var += (v - mean) * (v - mean) / std::max(1, k - 1);
+      rel_var_sum[o] += var / (mean * mean);
       Measurement m;
-      m.value = *y[out];
-      m.standard_error =
-          (out == Output::kDraft ? design.draft_rel : design.vertical_rel) * std::abs(m.value);
-      row.measured[static_cast<std::size_t>(out)] = m;
+      m.value = mean;
+      m.standard_error = (o == 0 ? design.draft_rel : design.vertical_rel) * std::abs(mean);
+      row.measured[o] = m;
     }
     ds.rows.push_back(row);
   }
+  // k > 1: the standard error of each mean is the OBSERVED one-pass scatter (relative sd pooled
+  // over the rows, rows x (k - 1) dof) / sqrt(k), not the stated one-run value.
+  if (design.measured_replicates > 1)
+    for (DatasetRow& row : ds.rows)
+      for (std::size_t o = 0; o < 2; ++o) {
+        Measurement& m = *row.measured[o];
+        const double rel_sd = std::sqrt(rel_var_sum[o] / static_cast<double>(ds.rows.size()));
+        m.standard_error =
+            rel_sd * std::abs(m.value) / std::sqrt(static_cast<double>(design.measured_replicates));
+        std::cout << "measured " << row.id << " output " << o << " = " << m.value << " +- "
+                  << *m.standard_error << " (pooled one-pass rel sd " << rel_sd << ")\n";
+      }
   return ds;
 }
 
-LoopReport run(const Dataset& ds, const std::vector<std::string>& candidates) {
+LoopReport run(const Dataset& ds, const std::vector<std::string>& candidates,
+               double rake_deg = 90) {
   LoopOptions o;
   o.effects = candidates;
   o.replicates = kReplicates;
   o.max_fit_iterations = 2;
   o.fidelity = "mini";
   LoopPlanner planner(ds, o);
-  const LoopReport r = run_loop(planner, make_scenario_simulator(sim_options()));
+  const LoopReport r = run_loop(planner, make_scenario_simulator(sim_options(rake_deg)));
   std::cout << to_markdown(r) << "\n";
   return r;
 }
@@ -139,9 +173,10 @@ const std::vector<std::string> kCandidates = {"rolling_resistance", "tool_fricti
 // with rolling resistance 0.15 gave rms 1.42 -> 0.53: the effect on the measured bed was
 // smaller than on the probe bed; 0.15 was too weak for this cut, so the truth is now 0.25.)
 constexpr double kCut = 2.0;
-void expect_recovers(const Design& design, const std::string& name, double truth) {
-  const LoopReport r =
-      run(furrow_dataset(design, effects_with(find_effect(name), truth)), kCandidates);
+void expect_recovers(const Design& design, const std::string& name, double truth,
+                     const std::vector<std::string>& candidates = kCandidates) {
+  const LoopReport r = run(furrow_dataset(design, effects_with(find_effect(name), truth)),
+                           candidates, design.rake_deg);
   ASSERT_FALSE(r.ranking.empty());
   EXPECT_EQ(r.ranking.front().name, name) << r.summary;
   ASSERT_TRUE(r.added_effect.has_value()) << r.summary;
@@ -163,6 +198,10 @@ void build_beds(const Design& design, std::initializer_list<std::uint64_t> seeds
 }
 TEST(LoopMiniBeds, Blade1And2) { build_beds(blade(), {1, 2}); }
 TEST(LoopMiniBeds, Blade3And101) { build_beds(blade(), {3, kMeasuredSeed}); }
+// The extra "measured" passes of the averaged cases (seeds 102 .. 104; not in CI: those cases
+// are disabled).
+TEST(LoopMiniBeds, Blade102And103) { build_beds(blade(), {102, 103}); }
+TEST(LoopMiniBeds, Blade104) { build_beds(blade(), {104}); }
 TEST(LoopMiniBeds, Disc1And2) { build_beds(disc(), {1, 2}); }
 TEST(LoopMiniBeds, Disc3And101) { build_beds(disc(), {3, kMeasuredSeed}); }
 
@@ -180,6 +219,57 @@ TEST(LoopMini, RecoversRollingResistance) { expect_recovers(blade(), "rolling_re
 // wider depth range than a five-layer bed allows, or the test fidelity.
 TEST(LoopMini, DISABLED_RecoversStrengthDepthGradient) {
   expect_recovers(disc(), "strength_depth_gradient", 12);
+}
+
+// Three more effects, tried (second round) with every legitimate lever and FAILING at mini, a
+// finding, not a tolerance to loosen. Levers: truths near the top of the registry ranges; rows
+// = the mean of k = 4 passes on unseen beds (seeds 101 .. 104) with the standard error the
+// OBSERVED one-pass scatter (pooled over the rows, 12 dof) / sqrt(4), as a lab averages replicate
+// passes; operating points chosen for the effect's fingerprint. Each run once (~2 - 3.5 min wall
+// at load ~5, two at once). In every case the averaged "measured" data barely differ from the
+// baseline model and the loop's fit lands far below the truth:
+// - rate damping 0.9 s/m, vertical blade, 40 / 60 mm x 1 / 5 m/s: chi2 9.5 on 8 dof (p = 0.30),
+//   no significant residual; measured draft only +3 % over the model at 5 m/s; rate damping
+//   fitted 0.12 +- 0.10 (ranked 4th). At 2.22 / 4.44 m/s: chi2 13.0 on 8 dof (p = 0.11), rate
+//   damping ranked first but fitted 0.49 +- 0.21 (LRT p = 0.017 > 0.01 / 4). The single-bed probe
+//   (+50 % vertical at 4.44 m/s) was bed noise: the effect at mini is ~+3 .. +8 % draft.
+// - tool adhesion 9 kPa, 45 deg raked blade, 40 / 60 mm x 1 / 2.22 m/s (probe on bed 101: draft
+//   +30 %, vertical -30 %): chi2 20.5 on 8 dof (p = 0.009, significant), draft bias +17 N
+//   (12 %), but strength-depth gradient ranked first (LRT p = 0.005 > 0.01 / 5, CV worse than
+//   baseline) and adhesion third, fitted 684 +- 712 Pa: verdict unexplained. The raked blade's
+//   vertical force is small and scatters 55 % from pass to pass (one-pass pooled sd).
+// - tool friction x1.9, same raked design: chi2 12.9 on 8 dof (p = 0.12), friction fitted
+//   1.06 +- 0.15 (ranked 4th). Same-bed probe (60 mm, 2.22 m/s, beds 102 / 103): draft 217 / 208 N
+//   at x1, 256 / 217 at x1.25, 246 / 207 at x1.9: not monotone in the factor: the tool-friction
+//   response at mini is below the run-to-run chaos of one bed (a perturbation decorrelates the
+//   20 mm packing), i.e. it saturates (few particles slide on the tool face).
+// They need the test fidelity (more particles on the tool face) or many more passes.
+TEST(LoopMini, DISABLED_RecoversRateDamping) {
+  Design d{"blade", {}, 0.15, 0.15, 90, 4};
+  for (double depth : {0.04, 0.06})
+    for (double speed : {1.0, 5.0})
+      d.points.push_back(PointSpec{"blade", "sandy_loam", 0, 0, depth, speed});
+  expect_recovers(d, "rate_damping", 0.9);
+}
+
+const std::vector<std::string> kAllBladeCandidates = {"rolling_resistance", "tool_friction",
+                                                      "tool_adhesion", "strength_depth_gradient",
+                                                      "rate_damping"};
+
+Design raked_blade() {
+  Design d{"blade", {}, 0.15, 0.15, 45, 4};
+  for (double depth : {0.04, 0.06})
+    for (double speed : {1.0, 2.22})
+      d.points.push_back(PointSpec{"blade", "sandy_loam", 0, 0, depth, speed});
+  return d;
+}
+
+TEST(LoopMini, DISABLED_RecoversToolAdhesion) {
+  expect_recovers(raked_blade(), "tool_adhesion", 9000, kAllBladeCandidates);
+}
+
+TEST(LoopMini, DISABLED_RecoversToolFriction) {
+  expect_recovers(raked_blade(), "tool_friction", 1.9, kAllBladeCandidates);
 }
 
 // Noise only: the "measured" bed differs from the model's beds, nothing else. With the stated
