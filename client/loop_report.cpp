@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "html_escape.h"
+
 namespace furrow::client {
 
 using nlohmann::json;
@@ -28,21 +30,6 @@ std::string num(const json& v) {
   std::ostringstream s;
   s << std::setprecision(4) << v.get<double>();
   return s.str();
-}
-
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<')
-      o += "&lt;";
-    else if (c == '>')
-      o += "&gt;";
-    else if (c == '&')
-      o += "&amp;";
-    else
-      o += c;
-  }
-  return o;
 }
 
 std::string str(const json& v) { return v.is_string() ? v.get<std::string>() : num(v); }

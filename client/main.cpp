@@ -22,6 +22,7 @@
 #include "furrow/spec/spec_io.h"
 #include "furrow/v1/dataset_service.grpc.pb.h"
 #include "furrow/v1/study_service.grpc.pb.h"
+#include "html_escape.h"
 #include "loop_report.h"
 #include "pictures.h"
 
@@ -240,22 +241,7 @@ struct Series {
   std::vector<double> x, y, err;
 };
 
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<')
-      o += "&lt;";
-    else if (c == '>')
-      o += "&gt;";
-    else if (c == '&')
-      o += "&amp;";
-    else if (c == '"')
-      o += "&quot;";
-    else
-      o += c;
-  }
-  return o;
-}
+using furrow::client::esc;
 
 const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                           "#9467bd", "#8c564b", "#e377c2", "#17becf"};

@@ -8,26 +8,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "html_escape.h"
+
 namespace furrow::client {
 namespace v1 = furrow::v1;
 namespace {
-
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<')
-      o += "&lt;";
-    else if (c == '>')
-      o += "&gt;";
-    else if (c == '&')
-      o += "&amp;";
-    else if (c == '"')
-      o += "&quot;";
-    else
-      o += c;
-  }
-  return o;
-}
 
 std::string num(double v, const char* fmt = "%.4g") {
   char b[32];
