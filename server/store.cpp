@@ -34,6 +34,15 @@ Store::Submitted Store::submit(const furrow::v1::StudySpec& spec,
                                const std::vector<furrow::v1::RunSpec>& runs,
                                const std::string& key) {
   std::lock_guard lock(mu_);
+  return insert_study(spec, runs, nullptr, key, "");
+}
+
+// One transaction: the idempotency lookup, the study row and its runs. `loop` (when given)
+// replaces `runs` and tags every run with its loop request; `stage` is the loop planner's stage.
+Store::Submitted Store::insert_study(const furrow::v1::StudySpec& spec,
+                                     const std::vector<furrow::v1::RunSpec>& runs,
+                                     const std::vector<LoopRun>* loop, const std::string& key,
+                                     const std::string& stage) {
   Transaction tx(db_);
   if (!key.empty()) {
     Stmt s(db_, "SELECT study_id FROM studies WHERE idempotency_key = ?");
@@ -47,10 +56,11 @@ Store::Submitted Store::submit(const furrow::v1::StudySpec& spec,
   }
   const std::string study_id = random_id("st-", 12);
   const std::int64_t now = now_ms();
+  const size_t run_count = loop ? loop->size() : runs.size();
   Stmt ins(db_,
            "INSERT INTO studies (study_id, seq, name, kind, fidelity, seed, priority, state, "
-           "idempotency_key, spec, runs_total, created_unix_ms) "
-           "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+           "idempotency_key, spec, runs_total, created_unix_ms, loop_stage) "
+           "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   ins.bind(1, study_id).bind(2, seq).bind(3, spec.name());
   std::string kind = furrow::v1::StudyKind_Name(spec.kind());
   kind = kind.substr(std::string("STUDY_KIND_").size());
@@ -63,10 +73,11 @@ Store::Submitted Store::submit(const furrow::v1::StudySpec& spec,
   } else {
     ins.bind(9, key);
   }
-  ins.bind_blob(10, spec.SerializeAsString()).bind(11, static_cast<int>(runs.size())).bind(12, now);
+  ins.bind_blob(10, spec.SerializeAsString()).bind(11, static_cast<int>(run_count)).bind(12, now);
+  ins.bind(13, stage);
   ins.run();
-  insert_runs(study_id, seq, spec.priority(), 0, runs, nullptr);
-  if (runs.empty()) finish_study_if_done(study_id);
+  insert_runs(study_id, seq, spec.priority(), 0, runs, loop);
+  if (run_count == 0) finish_study_if_done(study_id);
   tx.commit();
   return {study_id, false};
 }
@@ -109,43 +120,8 @@ void Store::insert_runs(const std::string& study_id, std::int64_t seq, int prior
 Store::Submitted Store::submit_loop(const furrow::v1::StudySpec& spec,
                                     const std::vector<LoopRun>& runs, const std::string& key,
                                     const std::string& stage) {
-  std::vector<furrow::v1::RunSpec> none;
-  Submitted out;
-  {
-    // As submit(), with the loop's tags on every run and the planner's stage on the study.
-    std::lock_guard lock(mu_);
-    Transaction tx(db_);
-    if (!key.empty()) {
-      Stmt s(db_, "SELECT study_id FROM studies WHERE idempotency_key = ?");
-      s.bind(1, key);
-      if (s.step()) return {s.text(0), true};
-    }
-    std::int64_t seq = 1;
-    {
-      Stmt s(db_, "SELECT COALESCE(MAX(seq), 0) + 1 FROM studies");
-      if (s.step()) seq = s.i64(0);
-    }
-    out.study_id = random_id("st-", 12);
-    Stmt ins(db_,
-             "INSERT INTO studies (study_id, seq, name, kind, fidelity, seed, priority, state, "
-             "idempotency_key, spec, runs_total, created_unix_ms, loop_stage) "
-             "VALUES (?, ?, ?, 'loop', ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    ins.bind(1, out.study_id).bind(2, seq).bind(3, spec.name());
-    ins.bind(4, furrow::spec::fidelity_name(spec.fidelity()));
-    ins.bind(5, static_cast<std::int64_t>(spec.seed())).bind(6, spec.priority());
-    ins.bind(7, furrow::v1::STUDY_STATE_QUEUED);
-    if (key.empty()) {
-      ins.bind_null(8);
-    } else {
-      ins.bind(8, key);
-    }
-    ins.bind_blob(9, spec.SerializeAsString()).bind(10, static_cast<int>(runs.size()));
-    ins.bind(11, now_ms()).bind(12, stage);
-    ins.run();
-    insert_runs(out.study_id, seq, spec.priority(), 0, none, &runs);
-    tx.commit();
-  }
-  return out;
+  std::lock_guard lock(mu_);
+  return insert_study(spec, {}, &runs, key, stage);
 }
 
 void Store::set_loop_hook(LoopHook hook) {

@@ -127,6 +127,11 @@ class Store {
   void grace_leases();
 
  private:
+  // With mu_ held; opens its own transaction (submit and submit_loop).
+  Submitted insert_study(const furrow::v1::StudySpec& spec,
+                         const std::vector<furrow::v1::RunSpec>& runs,
+                         const std::vector<LoopRun>* loop, const std::string& key,
+                         const std::string& stage);
   // All with mu_ held and inside a transaction.
   LeaseStatus lookup(const std::string& token);
   // Removes a lease row (the run is finished, failed, handed back or cancelled).
