@@ -21,6 +21,13 @@
 // vertical -38 % / +5 %) and the free-rolling disc (disc lateral -26 % / -43 %, lateral scatter
 // ~30 %) are at or below one bed-to-bed sigma per point, so with 3 - 4 points they cannot be told
 // apart from noise here: they are NOT tested at mini (they need the test fidelity or more points).
+// Third round (2026-12-16, below): the strength-depth gradient on the blade at 30 / 90 mm and
+// tool friction LOWERED to 0.3 do move the averaged data far beyond noise (baseline chi2 154 and
+// 52 on 8 dof), but the loop's linearised screening cannot tell the gradient from rolling
+// resistance (1 - 2 BIC) nor low friction from a negative gradient (1 BIC): both stay DISABLED.
+// (Those probes also show the vertical blade's draft scattering only 2.5 - 6 % from bed to bed
+// at 30 - 90 mm, sandy loam, against the 15 % stated for the enabled blade cases below; the 15 %
+// came from older probes and was not re-derived here.)
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -53,6 +60,7 @@ struct Design {
   double draft_rel = 0, vertical_rel = 0;  // stated relative uncertainty of ONE run
   double rake_deg = 90;                    // the blade's rake (the model is told it too)
   int measured_replicates = 1;             // "measured" value = mean over bed seeds 101 .. 100 + k
+  double min_snr = 3;                      // LoopOptions::min_snr (3: the loop's default)
 };
 
 Design blade() {
@@ -145,9 +153,10 @@ Dataset furrow_dataset(const Design& design, const scenarios::Effects& truth,
   return ds;
 }
 
-LoopReport run(const Dataset& ds, const std::vector<std::string>& candidates,
-               double rake_deg = 90) {
+LoopReport run(const Dataset& ds, const std::vector<std::string>& candidates, double rake_deg = 90,
+               double min_snr = 3) {
   LoopOptions o;
+  o.min_snr = min_snr;
   o.effects = candidates;
   o.replicates = kReplicates;
   o.max_fit_iterations = 2;
@@ -176,7 +185,7 @@ constexpr double kCut = 2.0;
 void expect_recovers(const Design& design, const std::string& name, double truth,
                      const std::vector<std::string>& candidates = kCandidates) {
   const LoopReport r = run(furrow_dataset(design, effects_with(find_effect(name), truth)),
-                           candidates, design.rake_deg);
+                           candidates, design.rake_deg, design.min_snr);
   ASSERT_FALSE(r.ranking.empty());
   EXPECT_EQ(r.ranking.front().name, name) << r.summary;
   ASSERT_TRUE(r.added_effect.has_value()) << r.summary;
@@ -199,11 +208,43 @@ void build_beds(const Design& design, std::initializer_list<std::uint64_t> seeds
 TEST(LoopMiniBeds, Blade1And2) { build_beds(blade(), {1, 2}); }
 TEST(LoopMiniBeds, Blade3And101) { build_beds(blade(), {3, kMeasuredSeed}); }
 // The extra "measured" passes of the averaged cases (seeds 102 .. 104; not in CI: those cases
-// are disabled).
+// are disabled; run these first when running one by hand).
 TEST(LoopMiniBeds, Blade102And103) { build_beds(blade(), {102, 103}); }
 TEST(LoopMiniBeds, Blade104) { build_beds(blade(), {104}); }
 TEST(LoopMiniBeds, Disc1And2) { build_beds(disc(), {1, 2}); }
 TEST(LoopMiniBeds, Disc3And101) { build_beds(disc(), {3, kMeasuredSeed}); }
+
+// Probe (not a test; run by hand, it asserts nothing): prints draft and vertical of one mini
+// run per (depth, seed) for the blade at FURROW_PROBE_SPEED m/s, with FURROW_PROBE_EFFECT at
+// FURROW_PROBE_VALUE (none: the baseline), rake FURROW_PROBE_RAKE deg (default 90). The third
+// round's probe numbers below came from it (one thread, ~1.7 s a run at 2.22 m/s), e.g.
+//   FURROW_PROBE_DEPTHS=0.03,0.09 FURROW_PROBE_SEEDS=1,2 FURROW_PROBE_EFFECT=rolling_resistance
+//   FURROW_PROBE_VALUE=0.25 loop_mini_beds_blade_a --gtest_also_run_disabled_tests
+//   --gtest_filter=LoopMiniProbe.DISABLED_Blade
+std::vector<double> probe_list(const char* name, const char* fallback) {
+  const char* v = std::getenv(name);
+  std::stringstream ss(v ? v : fallback);
+  std::vector<double> out;
+  for (std::string item; std::getline(ss, item, ',');) out.push_back(std::stod(item));
+  return out;
+}
+TEST(LoopMiniProbe, DISABLED_Blade) {
+  const char* effect = std::getenv("FURROW_PROBE_EFFECT");
+  const double value = probe_list("FURROW_PROBE_VALUE", "0").front();
+  const double speed = probe_list("FURROW_PROBE_SPEED", "2.22").front();
+  const double rake = probe_list("FURROW_PROBE_RAKE", "90").front();
+  const Simulator sim = make_scenario_simulator(sim_options(rake));
+  for (double depth : probe_list("FURROW_PROBE_DEPTHS", "0.04,0.06"))
+    for (double seed : probe_list("FURROW_PROBE_SEEDS", "1,2")) {
+      SimRequest r = request(PointSpec{"blade", "sandy_loam", 0, 0, depth, speed},
+                             static_cast<std::uint64_t>(seed));
+      if (effect) r.effects = effects_with(find_effect(effect), value);
+      const Outputs y = sim(r);
+      std::cout << "PROBE effect " << (effect ? effect : "none") << " = " << value << " rake "
+                << rake << " depth " << depth << " speed " << speed << " seed " << seed << " draft "
+                << *y[Output::kDraft] << " vertical " << *y[Output::kVertical] << std::endl;
+    }
+}
 
 // Rolling resistance 0.25 (range 0 .. 0.3): the probes gave +38 % draft and +120 % vertical at
 // 0.2 on the same bed (2 - 7 sigma). Blade.
@@ -219,6 +260,82 @@ TEST(LoopMini, RecoversRollingResistance) { expect_recovers(blade(), "rolling_re
 // wider depth range than a five-layer bed allows, or the test fidelity.
 TEST(LoopMini, DISABLED_RecoversStrengthDepthGradient) {
   expect_recovers(disc(), "strength_depth_gradient", 12);
+}
+
+// Strength rising with depth on the BLADE (third round, 2026-12-16): the depth trend as its
+// fingerprint. Probes (LoopMiniProbe.DISABLED_Blade, gradient 15 /m vs baseline, same beds):
+// at 2.22 m/s the draft rises +15 / +10 / +7.5 / +6 % at depths 30 / 50 / 70 / 90 mm (mean of
+// 6 beds: 1, 2, 3, 101, 102, 103), at 1 m/s +29 % at 30 mm but +11 % at 90 mm (beds 1 - 3):
+// the gradient stiffens the shallow cut most in relative terms. Rolling resistance 0.25 raises
+// the draft alike at every depth (+25 / +30 / +25 / +21 % at 2.22 m/s; +33 / +42 % at 30 / 90 mm,
+// 1 m/s) and the vertical force 2 - 3x more. Draft scatter of one pass over 6 beds: 2.5 - 6 %,
+// vertical 20 - 30 %. So the rows take the widest depths the five-layer bed allows (30 mm =
+// 1.5 d, below the 2 d guideline of docs/scenarios.md, and 90 mm, 10 mm above the floor: model
+// and "measured" share the geometry, so this tests attribution, not physics) at 1 and 2.22 m/s,
+// each "measured" row the mean of four passes (beds 101 .. 104), its standard error the observed
+// one-pass scatter / 2 (seen: draft 3.3 - 5.8 %, vertical 16 - 23 % per pass).
+// DISABLED: it FAILS, a finding, not a tolerance to loosen. Run three times (CPU 154 - 190 s
+// each, one thread; 8 - 21 min wall at load 8 - 9 on the shared machine):
+// - truth 18 /m, the loop's default min_snr 3: baseline chi2 153.9 on 8 dof; but the
+//   gradient's screening step (4 and 8 /m on the common bed) is small against the run-to-run
+//   chaos (common-random-number noise ratio draft 0.29, vertical 0.51; SNR 4.3, nonlinearity
+//   0.59), so its linearised fit (12.7 +- 4.2, delta chi2 87) lost to rolling resistance (delta
+//   chi2 127, 22 BIC ahead of the next); rolling resistance added at 0.116 +- 0.015, verdict
+//   `unexplained` (chi2 after 23.3 on 7 dof, p = 0.0015: the depth pattern is left over,
+//   +2.5 / +3.4 sigma at 30 mm, -1.4 / -1.0 at 90 mm).
+// - truth 18 /m, min_snr 8 (so the 4x retry steps the gradient to 10 and 20 /m): its linearised
+//   fit is then right (18.3 +- 4.6, delta chi2 106.7, CV chi2 67 against rolling resistance's
+//   95) but its retry SNR 7.81 < 8 marks it "insensitive" (cannot win), rolling resistance
+//   (delta chi2 108.0, only 1.3 BIC better) is added: `unexplained` (chi2 27.0 on 7 dof).
+//   Eligible, it would have been `ambiguous` (margin 1.3 < 6).
+// - truth 12 /m, min_snr 8: chi2 52.5 on 8 dof; rolling resistance delta chi2 37.9, gradient
+//   36.7 (fit 11.8 +- 2.9, "insensitive" again at SNR 7.81): rolling resistance added at
+//   0.090 +- 0.018 and the verdict is `explained` (chi2 7.7 on 7 dof, p = 0.36): a
+//   MISATTRIBUTION the ambiguity rule did not catch, because an "insensitive" rival is not
+//   counted in it.
+// So at mini even the blade's widest depth range does not separate the gradient from rolling
+// resistance in the loop's linearised screening (1 - 2 BIC). The real-simulation residual does
+// (rolling resistance leaves chi2 23 - 27 on 7 dof at truth 18), so a loop that refit the top
+// two candidates with real runs before deciding could; that change is not made here.
+Design blade_depth_trend() {
+  Design d{"blade", {}, 0.15, 0.15, 90, 4, 8};
+  for (double depth : {0.03, 0.09})
+    for (double speed : {1.0, 2.22})
+      d.points.push_back(PointSpec{"blade", "sandy_loam", 0, 0, depth, speed});
+  return d;
+}
+TEST(LoopMini, DISABLED_RecoversStrengthDepthGradientOnBlade) {
+  expect_recovers(blade_depth_trend(), "strength_depth_gradient", 18);
+}
+TEST(LoopMini, DISABLED_RecoversStrengthDepthGradientOnBlade12) {
+  expect_recovers(blade_depth_trend(), "strength_depth_gradient", 12);
+}
+// Diagnostic (not the issue's criterion: no rivals): the same data with the gradient the ONLY
+// candidate, the loop's default min_snr 3, so its real-simulation fit and residual can be set
+// against rolling resistance's (chi2 23 - 27 on 7 dof after, above).
+TEST(LoopMini, DISABLED_GradientAloneOnBlade) {
+  Design d = blade_depth_trend();
+  d.min_snr = 3;
+  expect_recovers(d, "strength_depth_gradient", 18, {"strength_depth_gradient"});
+}
+
+// Low soil-tool friction on the same design (third round). Probe (vertical blade, 1 m/s, beds
+// 1 - 3, factor 0.25 vs 1): vertical force -43 % at 30 mm and -60 % at 90 mm, draft -8 / -11 %:
+// lowering the friction acts (the 20 mm particles then slide on the face), raising it saturates
+// (second round). No other candidate lowers the vertical force 4 - 5x more than the draft.
+// DISABLED: it FAILS, a finding about the loop's sensitivity step, not a tolerance to loosen.
+// Run once (truth 0.3, the loop's default min_snr 3; 4.5 min wall, 107 s CPU, load ~8): the
+// "measured" rows clearly differ (chi2 51.7 on 8 dof, vertical bias -3 sigma per point), tool
+// friction ranked FIRST but fitted 0.62 +- 0.29 and a negative strength-depth gradient
+// (-4.0 +- 3.3 /m) came within 1.0 BIC: `ambiguous`, nothing added. The registry steps tool
+// friction UPWARD from 1 (1.25, 1.5: SNR 3.0, nonlinearity 1.6), where its response saturates,
+// so the linearised screening sees the wrong slope; a larger min_snr cannot help (the 4x retry
+// goes up to 1.5 / 2.0, still saturated). Recovering it needs a two-sided (or downward)
+// sensitivity step for tool friction in the loop, a loop change not made here.
+TEST(LoopMini, DISABLED_RecoversLowToolFrictionOnBlade) {
+  Design d = blade_depth_trend();
+  d.min_snr = 3;  // as run
+  expect_recovers(d, "tool_friction", 0.3);
 }
 
 // Three more effects, tried (second round) with every legitimate lever and FAILING at mini, a
