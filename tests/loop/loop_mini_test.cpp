@@ -295,8 +295,9 @@ TEST(LoopMini, DISABLED_RecoversStrengthDepthGradient) {
 //   counted in it.
 // So at mini even the blade's widest depth range does not separate the gradient from rolling
 // resistance in the loop's linearised screening (1 - 2 BIC). The real-simulation residual does
-// (rolling resistance leaves chi2 23 - 27 on 7 dof at truth 18), so a loop that refit the top
-// two candidates with real runs before deciding could; that change is not made here.
+// (rolling resistance leaves chi2 23 - 27 on 7 dof at truth 18, the gradient 13.05: see the
+// diagnostic below), so a loop that refit the top two candidates with real runs before deciding
+// could rank it; its fitted value would still miss the truth (diagnostic). Not changed here.
 Design blade_depth_trend() {
   Design d{"blade", {}, 0.15, 0.15, 90, 4, 8};
   for (double depth : {0.03, 0.09})
@@ -311,8 +312,13 @@ TEST(LoopMini, DISABLED_RecoversStrengthDepthGradientOnBlade12) {
   expect_recovers(blade_depth_trend(), "strength_depth_gradient", 12);
 }
 // Diagnostic (not the criterion: no rivals): the same data with the gradient the ONLY
-// candidate, the loop's default min_snr 3, so its real-simulation fit and residual can be set
-// against rolling resistance's (chi2 23 - 27 on 7 dof after, above).
+// candidate, the loop's default min_snr 3. Run once (90 s CPU, 6.6 min wall at load ~9.6): added,
+// `explained`, chi2 153.9 -> 13.05 on 7 dof (p = 0.071; rolling resistance's real fit left
+// 23.3 - 27.0), RMS normalised residual 4.39 -> 1.28; but fitted 12.7 +- 1.24 /m (95 % interval
+// 10.3 .. 15.1) against the truth 18: FAILS the interval check. The Gauss-Newton steps run on
+// the common bed only (12.7: chi2 48.7 there, 11.8: 55.7) and the reported sigma, from the
+// secant at the fitted value, does not include that bed's own deviation from the mean response,
+// which at mini is large (common-random-number ratio 0.3 - 0.5).
 TEST(LoopMini, DISABLED_GradientAloneOnBlade) {
   Design d = blade_depth_trend();
   d.min_snr = 3;
