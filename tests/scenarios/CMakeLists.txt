@@ -8,3 +8,4 @@ furrow_test(NAME scenarios_bed_test LABEL physics slow SOURCES bed_test.cpp LIBS
 furrow_test(NAME scenarios_disc_test LABEL physics slow SOURCES disc_test.cpp LIBS furrow_scenarios TIMEOUT 1500)
 furrow_test(NAME scenarios_blade_test LABEL physics slow SOURCES blade_test.cpp LIBS furrow_scenarios TIMEOUT 1500)
 furrow_test(NAME scenarios_vane_test LABEL physics slow SOURCES vane_test.cpp LIBS furrow_scenarios TIMEOUT 1500)
+furrow_test(NAME scenarios_vane_clay_test LABEL physics slow SOURCES vane_clay_test.cpp LIBS furrow_scenarios TIMEOUT 900)

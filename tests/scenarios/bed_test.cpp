@@ -67,6 +67,16 @@ TEST(Bed, HashDependsOnInputs) {
   Bed d = b;
   d.soil.model.bond.tensile_strength_pa = 1;  // bonds are installed at load: same packing
   EXPECT_EQ(bed_hash(b), bed_hash(d));
+  // A packing settled at another modulus (the vane calibration's shared bed) is the bed settled
+  // with that modulus, whatever modulus the run then uses.
+  Bed stiff = b;
+  stiff.soil.model.ball_ball.effective_modulus_pa = 1e8;
+  Bed shared = b;
+  shared.settle_modulus_pa = 1e8;
+  EXPECT_NE(bed_hash(b), bed_hash(shared));
+  EXPECT_EQ(bed_hash(stiff), bed_hash(shared));
+  shared.soil.model.ball_ball.effective_modulus_pa = 3e5;
+  EXPECT_EQ(bed_hash(stiff), bed_hash(shared));
 }
 
 TEST(Bed, BadBinNamesTheField) {
@@ -77,6 +87,14 @@ TEST(Bed, BadBinNamesTheField) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("bed_depth_m"), std::string::npos);
+  }
+  b = small_bed(1);
+  b.settle_modulus_pa = -1;
+  try {
+    prepare_bed(b, {});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("settle_modulus_pa"), std::string::npos);
   }
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 // Helpers for the scenario physics tests: a sink that records samples, and test-fidelity specs.
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -47,6 +49,15 @@ inline ScenarioSpec disc_spec(double gang_deg, double depth_m) {
   // (stiffness sums with the dashpot factor): fewer steps for the tests.
   s.timestep_safety = 0.8;
   return s;
+}
+
+// Coulomb limit torque on the cylinder swept by a vane (radius a_s, height h_m, side plus the
+// bottom end; the top flush with the free surface) under the hydrostatic vertical stress
+// gamma z and a lateral stress K gamma z, friction coefficient mu (vane_test.cpp derives it):
+//   T = mu gamma (K pi a_s^2 H^2 + 2 pi a_s^3 H / 3)
+inline double vane_coulomb_torque(double mu, double k, double a_s, double gamma, double h_m = 0.05) {
+  const double pi = std::numbers::pi;
+  return mu * gamma * (k * pi * a_s * a_s * h_m * h_m + 2 * pi * a_s * a_s * a_s * h_m / 3);
 }
 
 }  // namespace furrow::scenarios::testing

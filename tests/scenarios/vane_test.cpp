@@ -67,11 +67,6 @@ ScenarioResult run_vane_bed(double mu, double& solid_fraction) {
   return r;
 }
 
-double coulomb_torque(double mu, double k, double a, double gamma) {
-  const double H = 0.05, pi = std::numbers::pi;
-  return mu * gamma * (k * pi * a * a * H * H + 2 * pi * a * a * a * H / 3);
-}
-
 TEST(Vane, FrictionlessBedTorqueWithinTheCoulombLimitOfFrictionlessSpheres) {
   double phi0 = 0, phi1 = 0;
   const ScenarioResult frictionless = run_vane_bed(0.0, phi0);
@@ -79,8 +74,8 @@ TEST(Vane, FrictionlessBedTorqueWithinTheCoulombLimitOfFrictionlessSpheres) {
   const double gamma = 2650 * phi0 * 9.81, a = 0.0165, d = 0.01;
   const double sin_phi = std::sin(std::atan(0.11));
   const double k_a = (1 - sin_phi) / (1 + sin_phi), k_p = 1 / k_a;
-  const double lo = coulomb_torque(0.09, k_a, a, gamma);
-  const double hi = coulomb_torque(0.11, k_p, a + d, gamma);
+  const double lo = testing::vane_coulomb_torque(0.09, k_a, a, gamma);
+  const double hi = testing::vane_coulomb_torque(0.11, k_p, a + d, gamma);
   ASSERT_TRUE(frictionless.residual_torque_nm.has_value());
   ASSERT_TRUE(frictional.residual_torque_nm.has_value());
   std::printf(

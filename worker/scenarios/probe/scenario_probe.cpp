@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   if (a.count("bedd")) s.bed.bed_depth_m = g("bedd", 0);
   if (a.count("binh")) s.bed.bin_height_m = g("binh", 0);
   s.bed.seed = (std::uint64_t)g("seed", 1);
+  if (a.count("settleE")) s.bed.settle_modulus_pa = g("settleE", 0);
   s.bed.soil.model.gravity.z = -9.81 * g("G", 1.0);
   s.tool.kind = k;
   if (k == ToolKind::kHoe) s.tool.hoe = hoe_preset(gs("preset", "single_shoot_spread"));
@@ -73,6 +74,15 @@ int main(int argc, char** argv) {
   o.bed_cache_dir = gs("cache", "/tmp/sp/beds");
   o.threads = (int)g("threads", 1);
   ScenarioResult r = run(s, sink, o);
+  if (a.count("histfile")) {  // every history sample: step, time, travel (vane: angle, rad)
+    if (std::FILE* f = std::fopen(a["histfile"].c_str(), "w")) {
+      std::fprintf(f, "step,time_s,travel,draft_n,vertical_n,torque_nm\n");
+      for (const auto& x : sink.h)
+        std::fprintf(f, "%lld,%.6g,%.6g,%.6g,%.6g,%.6g\n", (long long)x.step, x.time_s, x.travel_m,
+                     x.draft_n, x.vertical_n, x.torque_nm);
+      std::fclose(f);
+    }
+  }
   if (!sink.h.empty()) {
     int nb = 8;
     double tmax = sink.h.back().travel_m;
@@ -125,10 +135,11 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "RESULT tool=%s dp=%g d=%g v=%g rake=%g mu=%g beta=%g alpha=%g | draft %.3f se %.3f vert "
-      "%.3f | torque %.5f se %.5f peak %.5f | sf %.4f n %lld steps %lld dt %.3g bed %.1fs run "
-      "%.1fs\n",
+      "%.3f | torque %.5f se %.5f peak %.5f residual %.5f | sf %.4f n %lld steps %lld dt %.3g bed "
+      "%.1fs run %.1fs bed_hash %s\n",
       tool.c_str(), dp, s.point.depth_m, s.point.speed_m_s, s.tool.blade.rake_deg, g("mu", 0.5),
       g("beta", 1), g("alpha", 0.5), r.draft_n.mean, r.draft_n.standard_error, r.vertical_n.mean,
-      r.torque_nm.mean, r.torque_nm.standard_error, r.peak_torque_nm.value_or(0), sf,
-      (long long)r.particles, (long long)r.steps, r.timestep_s, r.bed_seconds, r.run_seconds);
+      r.torque_nm.mean, r.torque_nm.standard_error, r.peak_torque_nm.value_or(0),
+      r.residual_torque_nm.value_or(0), sf, (long long)r.particles, (long long)r.steps,
+      r.timestep_s, r.bed_seconds, r.run_seconds, r.bed_hash.c_str());
 }

@@ -33,6 +33,8 @@ constexpr std::int64_t kMaxSettleSteps = 400000;
 // used as it is and flagged (BedState::settled = false, a WARNING in the notes).
 constexpr double kMaxSettleSeconds = 3.0;
 constexpr std::int64_t kCheckEvery = 100;
+// Minimum relaxation of a bed loaded with a modulus other than the one it settled with.
+constexpr double kRelaxSeconds = 0.02;
 
 // Portable uniform [0, 1): std distributions are implementation-defined, mt19937_64 is not.
 double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
@@ -56,6 +58,8 @@ void check_bed(const Bed& b) {
   if (!(b.soil.particle_density_kg_m3 > 0))
     bad("soil.particle_density_kg_m3", b.soil.particle_density_kg_m3, "(0, inf)");
   if (!(b.settle_energy_j > 0)) bad("settle_energy_j", b.settle_energy_j, "(0, inf) J");
+  if (!(b.settle_modulus_pa >= 0 && b.settle_modulus_pa <= 1e10))
+    bad("settle_modulus_pa", b.settle_modulus_pa, "0 (the soil's) or (0, 1e10] Pa");
 }
 
 void put(std::ostringstream& o, const char* k, double v) {
@@ -73,10 +77,12 @@ void put_linear(std::ostringstream& o, const char* k, const dem::LinearContactPa
   o << '}';
 }
 
-// Settling model: the soil's contact model without bonds (beds are poured unbonded).
+// Settling model: the soil's contact model without bonds (beds are poured unbonded), with the
+// ball-ball modulus replaced by Bed::settle_modulus_pa when that is set.
 dem::ModelParams settle_params(const Bed& b) {
   dem::ModelParams p = b.soil.model;
   p.bond = dem::ParallelBondParams{};  // modulus 0: no bonds while settling
+  if (b.settle_modulus_pa > 0) p.ball_ball.effective_modulus_pa = b.settle_modulus_pa;
   return p;
 }
 
@@ -120,7 +126,8 @@ std::string bed_hash(const Bed& b) {
   put(o, "d", b.soil.particle_diameter_m);
   put(o, "rho", b.soil.particle_density_kg_m3);
   put(o, "spread", b.soil.size_spread);
-  put_linear(o, "bb", b.soil.model.ball_ball);
+  // The packing depends on the modulus it was settled with (settle_params), not the run's.
+  put_linear(o, "bb", settle_params(b).ball_ball);
   put_linear(o, "bw", b.soil.model.ball_wall);
   put(o, "roll", b.soil.model.rolling.coefficient);
   put(o, "rolld", b.soil.model.rolling.damping_ratio);
@@ -308,6 +315,19 @@ std::size_t load_bed(dem::Simulation& sim, const Bed& b, const BedState& st,
     } else {
       sim.install_bonds(0.0);
     }
+  }
+  // A packing settled with another modulus (Bed::settle_modulus_pa) is not quite in equilibrium
+  // with the run's contacts: softer contacts let it sag (by ~weight / kn: 3e-5 m per contact at
+  // E* = 2e5 Pa with 10 mm grains, far less once bonded). Relax it, bonded, before the tool
+  // arrives: at least kRelaxSeconds (several elastic periods of a 0.1 m column of soft grains,
+  // ~10 ms), then to the settling criterion (capped at kMaxSettleSeconds).
+  if (b.settle_modulus_pa > 0 &&
+      b.settle_modulus_pa != b.soil.model.ball_ball.effective_modulus_pa) {
+    sim.step(1);
+    const auto min_steps = static_cast<std::int64_t>(kRelaxSeconds / sim.timestep());
+    bool met = false;
+    settle(sim, settle_threshold_per_particle_j(b), min_steps, kMaxSettleSteps, met, {});
+    sim.zero_velocities();
   }
   return bin;
 }

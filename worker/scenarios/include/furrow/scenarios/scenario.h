@@ -32,6 +32,10 @@ struct Bed {
   bool cylinder = false;     // vane can: radius = bin_width/2
   std::uint64_t seed = 1;
   double settle_energy_j = 1e-3;  // stop settling when the mean mechanical energy... see bed.h
+  // > 0: pour and settle with this ball-ball modulus (Pa) instead of the soil's, so that runs
+  // differing only in the particle modulus share one packing (the vane calibration settles once
+  // at its stiffest modulus: docs/scenarios.md, "Vane calibration"). 0: the soil's modulus.
+  double settle_modulus_pa = 0;
 };
 
 struct OperatingPoint {
