@@ -169,12 +169,118 @@ def section_hoe(db, out):
                        f"243.9 mm (+14.8 %).\n")
 
 
+VANE_HEADING = "## Vane shear calibration (clay)"
+
+
+def linear_fit(xs, ys):
+    """Least squares y = slope x + icpt; returns slope, icpt, R^2, the residual SD s, mean x, Sxx."""
+    n = len(xs)
+    mx, my = sum(xs) / n, sum(ys) / n
+    sxx = sum((x - mx) ** 2 for x in xs)
+    sxy = sum((x - mx) * (y - my) for x, y in zip(xs, ys))
+    slope = sxy / sxx if sxx > 0 else float("nan")
+    icpt = my - slope * mx
+    ss_res = sum((y - (slope * x + icpt)) ** 2 for x, y in zip(xs, ys))
+    ss_tot = sum((y - my) ** 2 for y in ys)
+    r2 = 1 - ss_res / ss_tot if ss_tot > 0 else float("nan")
+    s = math.sqrt(ss_res / (n - 2)) if n > 2 else float("nan")
+    return slope, icpt, r2, s, mx, sxx
+
+
+def sci(v):
+    """2e+05 -> 2e5, 2.64e+07 -> 2.64e7."""
+    return f"{v:.3g}".replace("e+0", "e").replace("e+", "e").replace("e-0", "e-")
+
+
+def section_vane_direct(out, cal):
+    """The calibration run with the scenario runner directly (docs/reproduction/direct/vane.csv)."""
+    rows = read_direct("vane.csv")
+    if not rows:
+        out.append("Not run yet (`repro-vane-calibration` through the service, or "
+                   "`docs/reproduction/direct/vane.csv`).\n")
+        return
+    cal_rows = [r for r in rows if r["role"] == "calibration"]
+    checks = [r for r in rows if r["role"] != "calibration"]
+    slope_s, icpt_s = cal["emod_per_torque_slope"], cal["emod_intercept"]
+    target = cal["field_torque_mean"]
+    versions = sorted({r["model_version"] for r in rows})
+    fids = sorted({r["fidelity"] for r in cal_rows})
+    seeds = sorted({r["seed"] for r in cal_rows})
+    wall = sum(float(r["run_s"]) for r in cal_rows)
+    out.append(f"*Scenario runner run directly (`docs/reproduction/direct/README.md`); furrow "
+               f"{', '.join(versions)}; fidelity `{', '.join(fids)}` (10 mm spheres in the study's can, "
+               f"r 75 mm, bed 100 mm), seed {', '.join(seeds)}; {len(cal_rows)} moduli, "
+               f"{wall:.0f} s of tool-run wall time on a shared 2-core machine (load 6-9, 1 thread "
+               f"each). Departures from the study (all in `docs/reproduction/notes.md`): 10 mm instead "
+               f"of 5 mm spheres; rotation at 6 rpm (not 1 rpm) through 30 deg; one packing for every "
+               f"modulus (settled at 1e8 Pa, then each modulus and the bonds assigned and relaxed, as "
+               f"the study assigned its microproperties after settling); torque as the exact sum of "
+               f"r x F about the axis (the study: the total vane force at the vane centre). Peak = "
+               f"maximum over the rotation, residual = mean of its last 20 %, mean = over the whole rotation with its block standard error; the torque rises to a fluctuating plateau, with no yield peak, so the peak is the plateau's highest excursion.*\n")
+    out.append("| particle modulus E* (Pa) | peak torque furrow (N m) | residual furrow (N m) | mean furrow (N m) | torque on the study's line (N m) | peak furrow / study | bonds broken (of installed) | particles | steps | wall (s) |")
+    out.append("|---|---|---|---|---|---|---|---|---|---|")
+    pts = []
+    for r in sorted(cal_rows, key=lambda r: float(r["modulus_pa"])):
+        e, t = float(r["modulus_pa"]), float(r["peak_torque_nm"])
+        line = (e - icpt_s) / slope_s
+        broken = int(r["bonds_broken_tension"]) + int(r["bonds_broken_shear"])
+        out.append(f"| {sci(e)} | {t:.4f} | {num(fnum(r, 'residual_torque_nm'), '{:.4f}')} | "
+                   f"{float(r['mean_torque_nm']):.4f} ± {float(r['mean_torque_se_nm']):.4f} | {line:.3f} | "
+                   f"{t / line:.2f} | {broken} ({100.0 * broken / int(r['bonds']):.0f} %) of {r['bonds']} | "
+                   f"{r['particles']} | {r['steps']} | {float(r['run_s']):.0f} |")
+        pts.append((e, t))
+    out.append("")
+    es, ts = [p[0] for p in pts], [p[1] for p in pts]
+    imax = max(range(len(ts)), key=lambda i: ts[i])
+    rising = all(b >= a for a, b in zip(ts, ts[1:]))
+    out.append(f"Trend (a check, not a target): the study's torque rises linearly with the modulus "
+               f"(R^2 = 1.00); furrow's peak torque {'rises monotonically' if rising else 'does not rise monotonically'} "
+               f"with it: {ts[0]:.3f} N m at {sci(es[0])} Pa, {ts[-1]:.3f} N m at {sci(es[-1])} Pa, largest "
+               f"{ts[imax]:.3f} N m at {sci(es[imax])} Pa.\n")
+    if len(pts) >= 3:
+        # The study's form: E* = slope T + intercept, least squares of the modulus on the torque.
+        b, a, r2, s, mt, stt = linear_fit(ts, es)
+        e_t = b * target + a
+        se = s * math.sqrt(1 / len(ts) + (target - mt) ** 2 / stt) if stt > 0 else float("nan")
+        bt, at, r2t, _, _, _ = linear_fit(es, ts)
+        kp, cp, r2p, _, _, _ = linear_fit([math.log(e) for e in es], [math.log(t) for t in ts])
+        inside = min(ts) <= target <= max(ts)
+        out.append(f"Fit in the study's form (modulus against torque, least squares over the "
+                   f"{len(pts)} moduli): E* = {b:.4g} T {a:+.4g} Pa, R^2 = {r2:.3f}; torque against "
+                   f"modulus: T = {bt:.4g} E* {at:+.4g} N m, R^2 = {r2t:.3f}; as a power law, "
+                   f"T = {math.exp(cp):.3g} (E*/Pa)^{kp:.3f} N m, R^2 = {r2p:.3f} (least squares in logs). ")
+        if inside:
+            out[-1] += (f"At the field torque {target} N m the study's form gives E* = {sci(e_t)} ± "
+                        f"{se:.2g} Pa (1 sigma of the regression's prediction).\n")
+        else:
+            out[-1] += (f"**No modulus in 2e5-1e8 Pa gives the field torque {target} N m in furrow**: its "
+                        f"peak torques span {min(ts):.3f}-{max(ts):.3f} N m, the field torque is "
+                        f"{target / max(ts):.1f} times the largest; the line's value at {target} N m "
+                        f"({sci(e_t)} Pa) is an extrapolation outside the data and only shows that the "
+                        f"study's form does not describe furrow's calibration.\n")
+    out.append(f"The study: E* = {slope_s:,.2f} T {icpt_s:+,.2f} Pa (R^2 = 1.00), which gives "
+               f"{slope_s * target + icpt_s:.4g} Pa at {target} N m, while the study reports "
+               f"{cal['calibrated_emod']:.4g} Pa (5 % apart); furrow's clay preset uses the reported "
+               f"{cal['calibrated_emod']:.4g} Pa.\n")
+    if checks:
+        out.append("Checks of the departures (same bed, seed and fidelity unless stated):\n")
+        out.append("| check | E* (Pa) | insertion (m/s) | rpm | rotation (deg) | bed | peak (N m) | residual (N m) | bonds broken (of installed) | wall (s) |")
+        out.append("|---|---|---|---|---|---|---|---|---|---|")
+        for r in checks:
+            broken = int(r["bonds_broken_tension"]) + int(r["bonds_broken_shear"])
+            out.append(f"| {r['role']} | {sci(float(r['modulus_pa']))} | {float(r['insertion_m_s']):g} | {float(r['rpm']):g} | "
+                       f"{float(r['rotation_deg']):g} | {r['bed']} | {float(r['peak_torque_nm']):.4f} | "
+                       f"{num(fnum(r, 'residual_torque_nm'), '{:.4f}')} | {broken} of {r['bonds']} | "
+                       f"{float(r['run_s']):.0f} |")
+        out.append("")
+
+
 def section_vane(db, out):
-    out.append("## Vane shear calibration (clay)\n")
+    out.append(VANE_HEADING + "\n")
     cal = {r["quantity"]: float(r["value"]) for r in read_csv("vane_calibration.csv")}
-    study, runs = latest_runs(db, "repro-vane-calibration")
+    study, runs = (None, []) if db is None else latest_runs(db, "repro-vane-calibration")
     if not runs:
-        out.append("Not run yet (`repro-vane-calibration`).\n")
+        section_vane_direct(out, cal)
         return
     out.append(provenance(study, runs))
     out.append("| particle modulus E* (Pa) | peak torque furrow (N m) | torque from the study's line (N m) |")
@@ -297,6 +403,14 @@ def main():
     if args.direct_into:
         with open(args.direct_into) as f:
             text = f.read()
+        # The vane section comes from the direct runs when the store has no calibration study.
+        v0 = text.find(VANE_HEADING)
+        v1 = text.find("\n## ", v0 + 1)
+        if v0 >= 0 and v1 >= 0 and ("Not run yet" in text[v0:v1]
+                                    or "Scenario runner run directly" in text[v0:v1]):
+            vane = []
+            section_vane(None, vane)
+            text = text[:v0] + "\n".join(vane) + text[v1:]
         cut = text.find("## Blade against the planar wedge (scenario runner, direct)")
         out = [text[:cut].rstrip("\n") + "\n" if cut >= 0 else text.rstrip("\n") + "\n"]
         section_direct(out)
