@@ -7,6 +7,8 @@
 Reads the dashboard view `run_results` (docs/dashboards.md) for the latest succeeded study of
 each reproduction name (repro-*), and the study's own numbers from docs/reproduction/study-data/.
 Prints nothing it did not read: a missing study is reported as missing, never filled in.
+The vane calibration comes from the store when it holds `repro-vane-calibration`, else from the
+direct runs in docs/reproduction/direct/vane.csv (`--direct-into` then re-renders it too).
 """
 import argparse
 import csv

@@ -34,7 +34,7 @@ struct Bed {
   double settle_energy_j = 1e-3;  // stop settling when the mean mechanical energy... see bed.h
   // > 0: pour and settle with this ball-ball modulus (Pa) instead of the soil's, so that runs
   // differing only in the particle modulus share one packing (the vane calibration settles once
-  // at its stiffest modulus: docs/scenarios.md, "Vane calibration"). 0: the soil's modulus.
+  // at its stiffest modulus: docs/scenarios.md, "Vane"). 0: the soil's modulus.
   double settle_modulus_pa = 0;
 };
 
