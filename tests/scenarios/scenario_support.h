@@ -55,7 +55,8 @@ inline ScenarioSpec disc_spec(double gang_deg, double depth_m) {
 // bottom end; the top flush with the free surface) under the hydrostatic vertical stress
 // gamma z and a lateral stress K gamma z, friction coefficient mu (vane_test.cpp derives it):
 //   T = mu gamma (K pi a_s^2 H^2 + 2 pi a_s^3 H / 3)
-inline double vane_coulomb_torque(double mu, double k, double a_s, double gamma, double h_m = 0.05) {
+inline double vane_coulomb_torque(double mu, double k, double a_s, double gamma,
+                                  double h_m = 0.05) {
   const double pi = std::numbers::pi;
   return mu * gamma * (k * pi * a_s * a_s * h_m * h_m + 2 * pi * a_s * a_s * a_s * h_m / 3);
 }

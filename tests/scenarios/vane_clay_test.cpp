@@ -68,7 +68,8 @@ TEST(Vane, BondedClayTorqueAboveTheCohesionlessLimitAndBelowTheBondLimit) {
   const double t_c = testing::vane_coulomb_torque(std::tan(35 * deg), k_p, a_s, gamma, h);
   const auto& bond = s.bed.soil.model.bond;
   const double z = 2.0 * static_cast<double>(r.bonds_installed) / static_cast<double>(r.particles);
-  const double c_max = 3.0 / 8.0 * phi_s * z * std::hypot(bond.tensile_strength_pa, bond.cohesion_pa);
+  const double c_max =
+      3.0 / 8.0 * phi_s * z * std::hypot(bond.tensile_strength_pa, bond.cohesion_pa);
   const double t_b = 2 * pi * a_s * a_s * c_max * (h + a_s / 3);
   std::printf(
       "clay E* 2e5 Pa: peak %.4f N m (residual %.4f), cohesionless limit %.4f, bond limit %.4f "
