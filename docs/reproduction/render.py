@@ -2,6 +2,8 @@
 """Renders docs/reproduction.md from stored furrow results and the study's numbers.
 
     docs/reproduction/render.py --db furrow-data/furrow.db > docs/reproduction.md
+    docs/reproduction/render.py --db STORE --keep-from docs/reproduction.md > new.md
+        (sections this store has no study for keep their earlier text, marked as carried over)
     docs/reproduction/render.py --direct-into docs/reproduction.md > new.md  (direct runs only)
 
 Reads the dashboard view `run_results` (docs/dashboards.md) for the latest succeeded study of
@@ -12,6 +14,7 @@ import argparse
 import csv
 import math
 import os
+import re
 import sqlite3
 import sys
 
@@ -107,45 +110,179 @@ def section_disc(db, out):
                        f"{mv:.1f} N vs measured {m_vert:.0f} N ({rel(mv, m_vert)}). The study's PFC "
                        f"model gave 17.5 N and 10.4 N (its vertical error was 50.7 %).\n")
 
-    for name, axis, label, unit, scale, key in (
-            ("repro-disc-gang", "gang_angle_deg", "gang angle", "deg", 1.0, "gang_deg"),
-            ("repro-disc-depth", "depth_m", "depth", "mm", 1000.0, "depth_mm")):
-        pfc_study = "gang" if axis == "gang_angle_deg" else "depth"
-        out.append(f"## Disc opener: {label} sweep\n")
-        study, runs = latest_runs(db, name)
-        if not runs:
-            out.append(f"Not run yet (`{name}`).\n")
-            continue
-        out.append(provenance(study, runs))
-        out.append(f"| {label} ({unit}) | draft furrow (N) | draft PFC (N) | vertical furrow (N) | vertical PFC (N) | lateral furrow (N) | lateral PFC (N) |")
-        out.append("|---|---|---|---|---|---|---|")
-        for r in runs:
+    section_disc_sweep(db, out, pfc, measured, "repro-disc-gang", "gang_angle_deg", "gang angle",
+                       "deg", 1.0, "gang_deg", "gang")
+    section_disc_sweep(db, out, pfc, measured, "repro-disc-depth", "depth_m", "depth", "mm", 1000.0,
+                       "depth_mm", "depth", extra=("repro-disc-depth-deep-bed",))
+
+
+# The bed depth each fidelity gives a travelling tool (worker/scenarios/src/fidelity.cpp), for
+# the table's bed column when the study does not set soil.bed_depth_m.
+FIDELITY_BED_MM = {"mini": 100, "test": 70, "coarse": 100, "medium": 100, "paper": 100}
+
+
+def run_seconds(r):
+    return num(r["run_seconds"], "{:.0f}")
+
+
+def study_bed_depth_mm(name):
+    """The bed depth a study's yaml sets (soil.bed_depth_m), or None for the fidelity's own bed."""
+    path = os.path.join(HERE, "studies", name.replace("repro-", "", 1) + ".yaml")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        m = re.search(r"bed_depth_m:\s*([0-9.eE+-]+)", f.read())
+    return None if m is None else 1000 * float(m.group(1))
+
+
+def trend(values, label, what):
+    """How a sequence moves along the sweep: rising, or where it does not."""
+    pairs = [(x, v) for x, v in values if v is not None]
+    drops = [f"{a:g} -> {b:g}" for (a, va), (b, vb) in zip(pairs, pairs[1:]) if vb < va]
+    if not drops:
+        return f"{what} rises monotonically with {label}"
+    return f"{what} does not rise monotonically with {label} (falls at {', '.join(drops)})"
+
+
+def sign_change(values, label, unit):
+    pairs = [(x, v) for x, v in values if v is not None]
+    flips = [f"between {a:g} and {b:g} {unit}" for (a, va), (b, vb) in zip(pairs, pairs[1:])
+             if (va < 0) != (vb < 0)]
+    if not flips:
+        return f"the lateral force does not change sign across the {label} sweep"
+    return f"the lateral force changes sign {', '.join(flips)}"
+
+
+def section_disc_sweep(db, out, pfc, measured, name, axis, label, unit, scale, key, pfc_study,
+                       extra=()):
+    """A one-axis disc sweep: furrow's value, the study's PFC value and the relative error per
+    force, wall time per run; studies named in `extra` (the same sweep on another bed, e.g. a
+    deeper one for points the fidelity's bed cannot reach) are appended as their own rows."""
+    out.append(f"## Disc opener: {label} sweep\n")
+    study, runs = latest_runs(db, name)
+    if not runs:
+        out.append(f"Not run yet (`{name}`).\n")
+        return
+    blocks = [(name, study, runs)]
+    for e in extra:
+        s2, r2 = latest_runs(db, e)
+        if r2:
+            blocks.append((e, s2, r2))
+    for n, s, r in blocks:
+        bed = study_bed_depth_mm(n)
+        prefix = f"`{n}`" + (f" (bed {bed:g} mm deep)" if bed else "") + ": "
+        out.append(prefix + provenance(s, r) if len(blocks) > 1 else provenance(s, r))
+    m_draft = float(measured["draft_force_mean_over_tilts"]["value"])
+    m_vert = float(measured["vertical_force_mean_over_tilts"]["value"])
+    out.append(f"| {label} ({unit}) | bed (mm) | draft furrow (N) | draft PFC (N) | vs PFC | "
+               f"vertical furrow (N) | vertical PFC (N) | vs PFC | lateral furrow (N) | "
+               f"lateral PFC (N) | vs PFC | draft / vertical soil bin (N) | particles | wall (s) |")
+    out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    series = []
+    for n, s, rs in blocks:
+        bed = study_bed_depth_mm(n)
+        for r in rs:
             x = r[axis] * scale
             pt = {key: x}
-            out.append(f"| {x:g} | {num(r['draft_n'])} ± {num(r['draft_n_se'])} | "
-                       f"{num(pfc_value(pfc, pfc_study, 'draft_force', **pt))} | "
-                       f"{num(abs(r['vertical_n']) if r['vertical_n'] is not None else None)} | "
-                       f"{num(pfc_value(pfc, pfc_study, 'vertical_force', **pt))} | "
-                       f"{num(r['lateral_n'])} | {num(pfc_value(pfc, pfc_study, 'lateral_force', **pt))} |")
-        out.extend([""] + failures(db, study))
-        d = [r["draft_n"] for r in runs]
-        rising = all(b >= a for a, b in zip(d, d[1:]))
-        out.append("")
-        out.append(f"Trend check (reported, not tuned): draft {'rises' if rising else 'does not rise monotonically'} "
-                   f"with {label} in furrow; the study reports draft and lateral force rising with {label}.\n")
+            d = r["draft_n"]
+            v = abs(r["vertical_n"]) if r["vertical_n"] is not None else None
+            lat = r["lateral_n"]
+            pd, pv, pl = (pfc_value(pfc, pfc_study, q, **pt)
+                          for q in ("draft_force", "vertical_force", "lateral_force"))
+            # The soil bin measured the disc only at 10 deg gang, 37.5 mm (means over 0/10/20 deg tilt).
+            at_bin = abs(r["gang_angle_deg"] - 10) < 1e-9 and abs(r["depth_m"] - 0.0375) < 1e-9
+            bin_txt = f"{m_draft:.0f} / {m_vert:.0f} (tilt mean)" if at_bin else ""
+            out.append(f"| {x:g} | {f'{bed:g}' if bed else FIDELITY_BED_MM.get(s['fidelity'], '?')} | {num(d)} ± {num(r['draft_n_se'])} | "
+                       f"{num(pd)} | {rel(d, pd)} | {num(v)} | {num(pv)} | {rel(v, pv)} | "
+                       f"{num(lat)} | {num(pl)} | {rel(lat, pl)} | {bin_txt} | {r['particles']} | "
+                       f"{run_seconds(r)} |")
+            if n == name:
+                series.append((x, d, v, lat))
+        out.extend(failures(db, s))
+    out.append("")
+    checks = [trend([(x, d) for x, d, _, _ in series], label, "draft"),
+              trend([(x, v) for x, _, v, _ in series], label, "vertical force"),
+              trend([(x, lat) for x, _, _, lat in series], label, "lateral force")]
+    if axis == "gang_angle_deg":
+        checks.append(sign_change([(x, lat) for x, _, _, lat in series], label, unit))
+        study_says = ("the study reports draft rising (9.38 -> 74.67 N, polynomial) and lateral "
+                      "rising linearly (-6.43 -> 101.64 N) with gang angle, the lateral force "
+                      "changing sign between 0 and 5 deg, and vertical nearly flat (22.38 / 21.25 / "
+                      "28.39 N at 0 / 10 / 30 deg)")
+    else:
+        study_says = ("the study reports all three forces rising with depth (draft 1.75 -> 82.87 N, "
+                      "vertical 3.13 -> 57.40 N, lateral 3.84 -> 116.49 N from 12.5 to 75 mm)")
+    out.append(f"Trend checks (reported, not tuned; over `{name}`): {'; '.join(checks)}. For "
+               f"comparison, {study_says}.\n")
+
+
+# Finest first: the fidelities a study may be run at (docs/scenarios.md, "Fidelities").
+FIDELITY_ORDER = ["paper", "medium", "coarse", "test", "mini"]
+
+
+def latest_runs_per_fidelity(db, study_name):
+    """The latest finished study of that name at each fidelity it was run at, finest first."""
+    found = [r["fidelity"] for r in db.execute(
+        "SELECT DISTINCT fidelity FROM study_overview WHERE name = ? "
+        "AND state IN ('succeeded', 'failed')", (study_name,))]
+    found.sort(key=lambda f: FIDELITY_ORDER.index(f) if f in FIDELITY_ORDER else len(FIDELITY_ORDER))
+    result = []
+    for f in found:
+        row = db.execute(
+            "SELECT study_id, fidelity, seed FROM study_overview WHERE name = ? AND fidelity = ? "
+            "AND state IN ('succeeded', 'failed') ORDER BY created_unix_ms DESC LIMIT 1",
+            (study_name, f)).fetchone()
+        runs = db.execute("SELECT * FROM run_results WHERE study_id = ? AND state = 'succeeded' "
+                          "ORDER BY run_index", (row["study_id"],)).fetchall()
+        result.append((row, runs))
+    return result
+
+
+def cost_line(db, runs):
+    """What the runs cost: the bed preparation (paid by the first run on a bed, then cached) and
+    the tool runs' steps and step, from the stored summaries."""
+    beds = [r[0] for r in db.execute(
+        "SELECT bed_seconds FROM summaries WHERE run_id IN (%s)" % ",".join("?" * len(runs)),
+        [r["run_id"] for r in runs]) if r[0] is not None]
+    steps = [r["steps"] for r in runs if r["steps"]]
+    dts = [r["timestep_s"] for r in runs if r["timestep_s"]]
+    secs = [r["run_seconds"] for r in runs if r["run_seconds"]]
+    if not steps:
+        return ""
+    parts = []
+    if beds:
+        parts.append(f"bed preparation or cache read {min(beds):.0f} .. {max(beds):.0f} s per run")
+    parts.append(f"tool runs {min(steps)} .. {max(steps)} steps")
+    if dts:
+        parts.append(f"a step of {min(dts):.3g} .. {max(dts):.3g} s")
+    if secs:
+        parts.append(f"{min(secs):.0f} .. {max(secs):.0f} s of wall time each")
+    return (f"Cost (wall times as recorded by the workers; the machine's load is in "
+            f"docs/reproduction/notes.md): {'; '.join(parts)}.\n")
 
 
 def section_hoe(db, out):
-    pfc = read_csv("hoe_pfc_model.csv")
-    field = {r["zone"]: r for r in read_csv("hoe_field_measured.csv")}
     out.append("## Hoe openers at 38 mm and 2.22 m/s (clay)\n")
-    study, runs = latest_runs(db, "repro-hoe-openers")
-    if not runs:
+    per_fidelity = latest_runs_per_fidelity(db, "repro-hoe-openers")
+    if not any(runs for _, runs in per_fidelity):
         out.append("Not run yet (`repro-hoe-openers`).\n")
         return
+    for study, runs in per_fidelity:
+        if runs:
+            section_hoe_fidelity(db, out, study, runs)
+
+
+def section_hoe_fidelity(db, out, study, runs):
+    pfc = read_csv("hoe_pfc_model.csv")
+    field = {r["zone"]: r for r in read_csv("hoe_field_measured.csv")}
+    out.append(f"### At the `{study['fidelity']}` fidelity\n")
     out.append(provenance(study, runs))
-    out.append("| opener | draft furrow (N) | draft PFC (N) | vertical furrow (N) | vertical PFC (N) | lateral furrow (N) | lateral PFC (N) | throw furrow (mm) | throw PFC (mm) | throw height furrow (mm) | throw height PFC (mm) |")
-    out.append("|---|---|---|---|---|---|---|---|---|---|---|")
+    out.append(cost_line(db, runs))
+    out.append("Throw per side: left = -x, right = +x (docs/scenarios.md); the side band opener's "
+               "one wing and the triple shoot's larger wing are on +x. The study gives the draft of "
+               "three openers and the lateral force of two only in figures (blank here).\n")
+    out.append("| opener | draft furrow (N) | draft PFC (N) | vs PFC | vertical furrow (N) | vertical PFC (N) | vs PFC | lateral furrow (N) | lateral PFC (N) | vs PFC | throw left / right furrow (mm) | throw furrow (mm) | throw PFC (mm) | vs PFC | throw height furrow (mm) | throw height PFC (mm) | vs PFC | particles | wall (s) |")
+    out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 
     def p(opener, q):
         for r in pfc:
@@ -153,20 +290,43 @@ def section_hoe(db, out):
                 return float(r["value"])
         return None
 
+    def mm(v):
+        return None if v is None else 1000 * v
+
+    spread = None
     for r in runs:
         opener = (r["tool"] or "").replace("hoe:", "")
-        mm = lambda v: None if v is None else 1000 * v
-        out.append(f"| {opener} | {num(r['draft_n'])} | {num(p(opener, 'draft_force'))} | "
-                   f"{num(abs(r['vertical_n']) if r['vertical_n'] is not None else None)} | {num(p(opener, 'vertical_force'))} | "
-                   f"{num(r['lateral_n'])} | {num(p(opener, 'lateral_force'))} | "
-                   f"{num(mm(r['throw_total_m']), '{:.0f}')} | {num(p(opener, 'soil_throw_total'), '{:.0f}')} | "
-                   f"{num(mm(r['throw_height_m']), '{:.0f}')} | {num(p(opener, 'vertical_throw_height'), '{:.0f}')} |")
-        if opener == "single_shoot_spread" and r["throw_total_m"] is not None:
-            f = float(field["average"]["soil_throw_mm"])
-            out.append("")
-            out.append(f"Field validation (single shoot spread): furrow throw {1000 * r['throw_total_m']:.0f} mm "
-                       f"vs field {f:.1f} mm ({rel(1000 * r['throw_total_m'], f)}); the study's PFC model gave "
-                       f"243.9 mm (+14.8 %).\n")
+        v = abs(r["vertical_n"]) if r["vertical_n"] is not None else None
+        t, h = mm(r["throw_total_m"]), mm(r["throw_height_m"])
+        pd, pv, pl = p(opener, "draft_force"), p(opener, "vertical_force"), p(opener, "lateral_force")
+        pt, ph = p(opener, "soil_throw_total"), p(opener, "vertical_throw_height")
+        out.append(f"| {opener} | {num(r['draft_n'])} ± {num(r['draft_n_se'])} | {num(pd)} | {rel(r['draft_n'], pd)} | "
+                   f"{num(v)} | {num(pv)} | {rel(v, pv)} | "
+                   f"{num(r['lateral_n'])} | {num(pl)} | {rel(r['lateral_n'], pl)} | "
+                   f"{num(mm(r['throw_left_m']), '{:.0f}')} / {num(mm(r['throw_right_m']), '{:.0f}')} | "
+                   f"{num(t, '{:.0f}')} | {num(pt, '{:.0f}')} | {rel(t, pt)} | "
+                   f"{num(h, '{:.0f}')} | {num(ph, '{:.0f}')} | {rel(h, ph)} | {r['particles']} | {run_seconds(r)} |")
+        if opener == "single_shoot_spread":
+            spread = r
+    out.extend([""] + failures(db, study))
+    if spread is None or spread["throw_total_m"] is None:
+        out.append("Field validation: no single shoot spread throw stored.\n")
+        return
+    t = 1000 * spread["throw_total_m"]
+    out.append("")
+    out.append(f"Field validation (single shoot spread, the opener of the field test; Table 3, clay, "
+               f"{study['fidelity']} fidelity): furrow throw {t:.0f} mm, against each zone of the field test "
+               f"(the study validated against the average, 212.4 mm; its PFC model gave {p('single_shoot_spread', 'soil_throw_total'):.1f} mm):")
+    out.append("")
+    out.append("| field zone | bulk density (kg/m3) | moisture (% d.b.) | vane torque (N m) | throw field (mm) | furrow vs field | study PFC vs field |")
+    out.append("|---|---|---|---|---|---|---|")
+    pfc_t = p("single_shoot_spread", "soil_throw_total")
+    for zone in ("low", "mid", "high", "average"):
+        z = field[zone]
+        f = float(z["soil_throw_mm"])
+        out.append(f"| {zone} | {z['dry_bulk_density_kg_m3']} | {z['moisture_db_pct']} | {z['vane_torque_Nm']} | "
+                   f"{f:.1f} | {rel(t, f)} | {rel(pfc_t, f)} |")
+    out.append("")
 
 
 def section_vane(db, out):
@@ -293,6 +453,9 @@ def main():
     ap.add_argument("--direct-into", metavar="MD",
                     help="without a store: replace the direct-runner sections of an already "
                          "rendered reproduction.md (from its first direct section on) and print it")
+    ap.add_argument("--keep-from", metavar="MD",
+                    help="with --db: a section this store has no result for keeps its text from "
+                         "this earlier rendering (marked as carried over)")
     args = ap.parse_args()
     if args.direct_into:
         with open(args.direct_into) as f:
@@ -316,7 +479,42 @@ def main():
     section_disc(db, out)
     section_hoe(db, out)
     section_direct(out)
-    print("\n".join(out))
+    text = "\n".join(out)
+    if args.keep_from:
+        with open(args.keep_from) as f:
+            text = keep_sections(text, f.read(), args.keep_from)
+    print(text)
+
+
+def split_sections(text):
+    """(heading, body) pairs at each '## ' heading; the part before the first one has heading ''."""
+    parts, heading, body = [], "", []
+    for line in text.split("\n"):
+        if line.startswith("## "):
+            parts.append((heading, body))
+            heading, body = line, []
+        else:
+            body.append(line)
+    parts.append((heading, body))
+    return parts
+
+
+def keep_sections(new, old, old_name):
+    """Stores are not committed and each session holds part of the results: a section this store
+    has no study for ("Not run yet") keeps an earlier rendering's section when that one had
+    results, marked as carried over. Nothing is changed in the carried text, which names its own
+    study, fidelity, seed and model version."""
+    old_sections = dict(split_sections(old))
+    out = []
+    for heading, body in split_sections(new):
+        prev = old_sections.get(heading)
+        missing = any(l.startswith("Not run yet") for l in body)
+        had = prev is not None and not any(l.startswith("Not run yet") for l in prev)
+        if heading and missing and had:
+            body = ["", f"*Carried over unchanged from an earlier rendering (`{old_name}`): this "
+                        f"store has no result for it; rerun the study to regenerate it.*"] + prev
+        out.append((heading, body))
+    return "\n".join("\n".join(([h] if h else []) + b) for h, b in out)
 
 
 if __name__ == "__main__":
