@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "furrow/dem/version.h"
+#include "furrow/scenarios/hoe.h"
 #include "furrow/scenarios/presets.h"
 #include "furrow/spec/expand.h"
 #include "summary_pictures.h"
@@ -79,7 +80,14 @@ void convert_tool(const v1::Tool& in, scenarios::Tool& out) {
     }
     case scenarios::ToolKind::kHoe: {
       const v1::Hoe& h = in.hoe();
-      out.hoe.preset = h.preset().empty() ? "custom" : h.preset();
+      // A named preset brings every dimension of that opener (hoe.cpp, from geometry.md); the
+      // fields below then override it. Until 2026-12-16 only the name was copied, so all four
+      // presets ran the HoeTool defaults (a symmetric 25.4 mm point with two 38 mm wings).
+      if (h.preset().empty()) {
+        out.hoe.preset = "custom";
+      } else {
+        out.hoe = scenarios::hoe_preset(h.preset());
+      }
       set_if_positive(h.point_width_m(), out.hoe.point_width_m);
       set_if_positive(h.rake_deg(), out.hoe.rake_deg);
       set_if_positive(h.point_height_m(), out.hoe.point_height_m);

@@ -4,6 +4,11 @@
 furrow_test(NAME spec_test LABEL unit SOURCES spec_test.cpp LIBS furrow_spec)
 furrow_test(NAME hub_test LABEL unit SOURCES hub_test.cpp LIBS furrow_server_core)
 furrow_test(NAME analysis_test LABEL unit SOURCES analysis_test.cpp LIBS furrow_server_core)
+# The worker's spec conversion, compiled in (the worker has no library of its own).
+furrow_test(NAME run_spec_convert_test LABEL unit SOURCES run_spec_convert_test.cpp
+  ${PROJECT_SOURCE_DIR}/worker/run_spec_convert.cpp ${PROJECT_SOURCE_DIR}/worker/summary_pictures.cpp
+  LIBS furrow_spec furrow_scenarios)
+target_include_directories(run_spec_convert_test PRIVATE ${PROJECT_SOURCE_DIR}/worker)
 
 set(FURROW_SERVICE_BINARIES furrow-server furrow-worker furrow)
 foreach(t sweep_test crash_test protocol_test)

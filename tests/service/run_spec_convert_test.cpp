@@ -1,0 +1,67 @@
+// The worker's RunSpec -> ScenarioSpec conversion for hoe openers: a named preset must bring
+// that opener's geometry (hoe.cpp hoe_preset, from the study's geometry.md), not only its name.
+// Until 2026-12-16 only the name was copied, and the service ran all four presets as the same
+// default opener (docs/reproduction/notes.md). Exact comparisons: the conversion copies numbers.
+#include <gtest/gtest.h>
+
+#include "furrow/scenarios/hoe.h"
+#include "furrow/v1/spec.pb.h"
+#include "run_spec_convert.h"
+
+namespace {
+
+furrow::v1::RunSpec hoe_run(const std::string& preset) {
+  furrow::v1::RunSpec run;
+  run.mutable_tool()->mutable_hoe()->set_preset(preset);
+  run.mutable_soil()->set_preset("clay");
+  run.mutable_point()->set_depth_m(0.038);
+  run.mutable_point()->set_speed_m_s(2.22);
+  run.set_fidelity(furrow::v1::FIDELITY_MINI);
+  run.set_seed(1);
+  return run;
+}
+
+TEST(RunSpecConvert, HoePresetBringsItsGeometry) {
+  for (const std::string& name : furrow::scenarios::hoe_preset_names()) {
+    SCOPED_TRACE(name);
+    const furrow::scenarios::HoeTool want = furrow::scenarios::hoe_preset(name);
+    const furrow::scenarios::HoeTool got = furrow::worker::to_scenario(hoe_run(name)).tool.hoe;
+    EXPECT_EQ(got.preset, name);
+    EXPECT_EQ(got.point_width_m, want.point_width_m);
+    EXPECT_EQ(got.rake_deg, want.rake_deg);
+    EXPECT_EQ(got.point_height_m, want.point_height_m);
+    EXPECT_EQ(got.wing_left_m, want.wing_left_m);
+    EXPECT_EQ(got.wing_right_m, want.wing_right_m);
+    EXPECT_EQ(got.wing_tilt_deg, want.wing_tilt_deg);
+    EXPECT_EQ(got.chute_right, want.chute_right);
+    EXPECT_EQ(got.cups, want.cups);
+  }
+}
+
+TEST(RunSpecConvert, HoePresetsDiffer) {
+  // The side band opener has one wing (on +x), the spread opener two.
+  const auto side = furrow::worker::to_scenario(hoe_run("double_shoot_side_band")).tool.hoe;
+  const auto spread = furrow::worker::to_scenario(hoe_run("single_shoot_spread")).tool.hoe;
+  EXPECT_EQ(side.wing_left_m, 0.0);
+  EXPECT_GT(side.wing_right_m, 0.0);
+  EXPECT_GT(spread.wing_left_m, 0.0);
+}
+
+TEST(RunSpecConvert, FieldsOverrideAPreset) {
+  furrow::v1::RunSpec run = hoe_run("double_shoot_side_band");
+  run.mutable_tool()->mutable_hoe()->set_point_width_m(0.03);
+  const auto h = furrow::worker::to_scenario(run).tool.hoe;
+  EXPECT_EQ(h.point_width_m, 0.03);
+  EXPECT_EQ(h.wing_left_m, 0.0);  // the preset's other dimensions stay
+}
+
+TEST(RunSpecConvert, UnknownHoePresetIsRefusedByName) {
+  try {
+    furrow::worker::to_scenario(hoe_run("no_such_opener"));
+    FAIL() << "an unknown preset was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_opener"), std::string::npos);
+  }
+}
+
+}  // namespace
