@@ -50,7 +50,9 @@ def failures(db, study):
 def rel(a, b):
     if a is None or b in (None, 0):
         return ""
-    return f"{100.0 * (a - b) / abs(b):+.1f} %"
+    # (a - b) / b: for two negative values (the disc's lateral force at 0 deg gang) a larger
+    # magnitude in the same direction reads as positive.
+    return f"{100.0 * (a - b) / b:+.1f} %"
 
 
 def num(v, fmt="{:.2f}"):
@@ -90,15 +92,17 @@ def section_disc(db, out):
         out.append("Not run yet (`repro-disc-tilt`).\n")
     else:
         out.append(provenance(study, runs))
-        out.append("| tilt (deg) | draft furrow (N) | draft PFC (N) | vertical furrow (N) | vertical PFC (N) | lateral furrow (N) | throw furrow (mm) |")
-        out.append("|---|---|---|---|---|---|---|")
+        out.append("| tilt (deg) | draft furrow (N) | draft PFC (N) | vs PFC | vertical furrow (N) | vertical PFC (N) | vs PFC | lateral furrow (N) | throw furrow (mm) | wall (s) |")
+        out.append("|---|---|---|---|---|---|---|---|---|---|")
         for r in runs:
             t = r["tilt_angle_deg"]
+            v = abs(r["vertical_n"]) if r["vertical_n"] is not None else None
+            pd = pfc_value(pfc, 'tilt', 'draft_force', tilt_deg=t)
+            pv = pfc_value(pfc, 'tilt', 'vertical_force', tilt_deg=t)
             out.append(f"| {t:.0f} | {num(r['draft_n'])} ± {num(r['draft_n_se'])} | "
-                       f"{num(pfc_value(pfc, 'tilt', 'draft_force', tilt_deg=t))} | "
-                       f"{num(abs(r['vertical_n']) if r['vertical_n'] is not None else None)} | "
-                       f"{num(pfc_value(pfc, 'tilt', 'vertical_force', tilt_deg=t))} | "
-                       f"{num(r['lateral_n'])} | {num(r['throw_total_m'] and 1000 * r['throw_total_m'], '{:.0f}')} |")
+                       f"{num(pd)} | {rel(r['draft_n'], pd)} | {num(v)} | {num(pv)} | {rel(v, pv)} | "
+                       f"{num(r['lateral_n'])} | {num(r['throw_total_m'] and 1000 * r['throw_total_m'], '{:.0f}')} | "
+                       f"{run_seconds(r)} |")
         out.extend([""] + failures(db, study))
         d = [r["draft_n"] for r in runs if r["draft_n"] is not None]
         v = [abs(r["vertical_n"]) for r in runs if r["vertical_n"] is not None]
@@ -109,6 +113,10 @@ def section_disc(db, out):
                        f"{md:.1f} N vs measured {m_draft:.0f} N ({rel(md, m_draft)}); vertical furrow "
                        f"{mv:.1f} N vs measured {m_vert:.0f} N ({rel(mv, m_vert)}). The study's PFC "
                        f"model gave 17.5 N and 10.4 N (its vertical error was 50.7 %).\n")
+        throws = [(r["tilt_angle_deg"], r["throw_total_m"]) for r in runs]
+        out.append(f"Trend check (reported, not tuned): {trend(throws, 'tilt', 'the total throw')}; "
+                   f"the study reports the throw rising linearly with tilt (its throw distances are "
+                   f"only in a figure).\n")
 
     section_disc_sweep(db, out, pfc, measured, "repro-disc-gang", "gang_angle_deg", "gang angle",
                        "deg", 1.0, "gang_deg", "gang")
@@ -166,12 +174,14 @@ def section_disc_sweep(db, out, pfc, measured, name, axis, label, unit, scale, k
     blocks = [(name, study, runs)]
     for e in extra:
         s2, r2 = latest_runs(db, e)
-        if r2:
+        if s2 is not None:  # shown even when every run failed: its errors say why
             blocks.append((e, s2, r2))
     for n, s, r in blocks:
         bed = study_bed_depth_mm(n)
         prefix = f"`{n}`" + (f" (bed {bed:g} mm deep)" if bed else "") + ": "
-        out.append(prefix + provenance(s, r) if len(blocks) > 1 else provenance(s, r))
+        prov = provenance(s, r) or (f"*fidelity `{s['fidelity']}`, seed {s['seed']}, study "
+                                    f"`{s['study_id']}`; no run succeeded.*\n")
+        out.append(prefix + prov if len(blocks) > 1 else prov)
     m_draft = float(measured["draft_force_mean_over_tilts"]["value"])
     m_vert = float(measured["vertical_force_mean_over_tilts"]["value"])
     out.append(f"| {label} ({unit}) | bed (mm) | draft furrow (N) | draft PFC (N) | vs PFC | "
@@ -250,7 +260,9 @@ def cost_line(db, runs):
     if not steps:
         return ""
     parts = []
-    if beds:
+    if beds and max(beds) < 1:
+        parts.append("the bed read from the cache by every run (prepared earlier)")
+    elif beds:
         parts.append(f"bed preparation or cache read {min(beds):.0f} .. {max(beds):.0f} s per run")
     parts.append(f"tool runs {min(steps)} .. {max(steps)} steps")
     if dts:
@@ -301,8 +313,8 @@ def section_hoe_fidelity(db, out, study, runs):
         pd, pv, pl = p(opener, "draft_force"), p(opener, "vertical_force"), p(opener, "lateral_force")
         pt, ph = p(opener, "soil_throw_total"), p(opener, "vertical_throw_height")
         out.append(f"| {opener} | {num(r['draft_n'])} ± {num(r['draft_n_se'])} | {num(pd)} | {rel(r['draft_n'], pd)} | "
-                   f"{num(v)} | {num(pv)} | {rel(v, pv)} | "
-                   f"{num(r['lateral_n'])} | {num(pl)} | {rel(r['lateral_n'], pl)} | "
+                   f"{num(v)} ± {num(r['vertical_n_se'])} | {num(pv)} | {rel(v, pv)} | "
+                   f"{num(r['lateral_n'])} ± {num(r['lateral_n_se'])} | {num(pl)} | {rel(r['lateral_n'], pl)} | "
                    f"{num(mm(r['throw_left_m']), '{:.0f}')} / {num(mm(r['throw_right_m']), '{:.0f}')} | "
                    f"{num(t, '{:.0f}')} | {num(pt, '{:.0f}')} | {rel(t, pt)} | "
                    f"{num(h, '{:.0f}')} | {num(ph, '{:.0f}')} | {rel(h, ph)} | {r['particles']} | {run_seconds(r)} |")
