@@ -208,7 +208,10 @@ def section_disc_sweep(db, out, pfc, measured, name, axis, label, unit, scale, k
                        f"{run_seconds(r)} |")
             if n == name:
                 series.append((x, d, v, lat))
-        out.extend(failures(db, s))
+    out.append("")
+    for n, s, _ in blocks:
+        out.extend(f if n == name else f.replace("- not computed:", f"- not computed (`{n}`):", 1)
+                   for f in failures(db, s))
     out.append("")
     checks = [trend([(x, d) for x, d, _, _ in series], label, "draft"),
               trend([(x, v) for x, _, v, _ in series], label, "vertical force"),
