@@ -2,11 +2,12 @@
 // that opener's geometry (hoe.cpp hoe_preset, from the study's geometry.md), not only its name.
 // Until 2026-12-16 only the name was copied, and the service ran all four presets as the same
 // default opener (docs/reproduction/notes.md). Exact comparisons: the conversion copies numbers.
+#include "run_spec_convert.h"
+
 #include <gtest/gtest.h>
 
 #include "furrow/scenarios/hoe.h"
 #include "furrow/v1/spec.pb.h"
-#include "run_spec_convert.h"
 
 namespace {
 
