@@ -72,7 +72,8 @@ double norm_over(const Vec& v, const Vec& sigma) {
 // One effect's sensitivity runs (all at the common seed) and its screening.
 struct Candidate {
   const EffectInfo* info = nullptr;
-  double step = 0;
+  double step = 0;    // nominal step (signed for a one-sided probe; see set_probes)
+  double p1 = 0, p2 = 0;  // parameters of the two probe runs (step1, step2)
   Vec y_ref, y1, y2;  // y_ref = common-seed baseline for continuous effects
   bool retried = false;
   EffectScore score;
@@ -198,22 +199,63 @@ struct LoopPlanner::State {
     report.before = detail::assess(obs, base_noise.mean, sigma_model, base_noise.mean, 0,
                                    options.alpha_residual);
     chi2_base = report.before.test.chi2;
-    for (auto& c : candidates) {
-      c.step = c.info->fd_step;
-      orient_step(c);
-    }
+    for (auto& c : candidates) set_probes(c, c.info->fd_step);
   }
 
-  // Keep reference + 2 step inside the plausible range (flip or shrink the step).
-  static void orient_step(Candidate& c) {
+  static double reference_of(const EffectInfo& e) { return e.is_switch ? e.reference : e.neutral; }
+  // Neutral strictly inside the plausible range (tool friction, the strength-depth gradient):
+  // the response may differ on the two sides (it saturates on one), so the sensitivity is a
+  // chord ACROSS the reference.
+  static bool two_sided(const EffectInfo& e) {
+    const double ref = reference_of(e);
+    return !e.is_switch && e.min < ref && ref < e.max;
+  }
+
+  // The two probe parameters for a nominal step. Two-sided: max(min, ref - step) and
+  // min(max, ref + step) (each side as far as the range allows, so the span stays as wide
+  // as one-sided probing would give). One-sided (reference at a bound): ref + step and
+  // ref + 2 step, with the step flipped or shrunk to keep ref + 2 step inside the range.
+  static void set_probes(Candidate& c, double step) {
     const auto& e = *c.info;
-    const double ref = e.is_switch ? e.reference : e.neutral;
+    const double ref = reference_of(e);
+    if (two_sided(e)) {
+      c.step = std::abs(step);
+      c.p1 = std::max(e.min, ref - c.step);
+      c.p2 = std::min(e.max, ref + c.step);
+      return;
+    }
+    c.step = step;
     if (ref + 2 * c.step > e.max) {
       if (ref - 2 * c.step >= e.min)
         c.step = -c.step;
       else
         c.step = (e.max - ref) / 2;
     }
+    c.p1 = ref + c.step;
+    c.p2 = ref + 2 * c.step;
+  }
+
+  // The three sensitivity points (reference and both probes) in parameter order.
+  struct Probes {
+    double pa, pb, pc;
+    const Vec *ya, *yb, *yc;
+  };
+  static Probes ordered(const Candidate& c) {
+    std::array<std::pair<double, const Vec*>, 3> pts{
+        {{reference_of(*c.info), &c.y_ref}, {c.p1, &c.y1}, {c.p2, &c.y2}}};
+    std::sort(pts.begin(), pts.end(),
+              [](const auto& x, const auto& y) { return x.first < y.first; });
+    return {pts[0].first, pts[1].first, pts[2].first, pts[0].second, pts[1].second,
+            pts[2].second};
+  }
+  static double span(const Candidate& c) {
+    const Probes p = ordered(c);
+    return p.pc - p.pa;
+  }
+  // The smallest distance between the reference and a probe (the secant's minimum gap is half).
+  static double probe_gap(const Candidate& c) {
+    const double ref = reference_of(*c.info);
+    return std::min(std::abs(c.p1 - ref), std::abs(c.p2 - ref));
   }
 
   // ---- stage: sensitivity ----------------------------------------------------------------
@@ -221,11 +263,10 @@ struct LoopPlanner::State {
     for (auto& c : candidates) {
       if (retry && !c.retried) continue;
       const auto& e = *c.info;
-      const double ref = e.is_switch ? e.reference : e.neutral;
       if (e.is_switch && !retry)
-        add_requests(Purpose::kSensitivityRef, &e, ref, options.base_seed, 0);
-      add_requests(Purpose::kSensitivityStep1, &e, ref + c.step, options.base_seed, retry);
-      add_requests(Purpose::kSensitivityStep2, &e, ref + 2 * c.step, options.base_seed, retry);
+        add_requests(Purpose::kSensitivityRef, &e, reference_of(e), options.base_seed, 0);
+      add_requests(Purpose::kSensitivityStep1, &e, c.p1, options.base_seed, retry);
+      add_requests(Purpose::kSensitivityStep2, &e, c.p2, options.base_seed, retry);
     }
   }
 
@@ -247,15 +288,27 @@ struct LoopPlanner::State {
     bool any_retry = false;
     for (auto& c : candidates) {
       if (retry && !c.retried) continue;
-      Vec d2(obs.size());
-      for (std::size_t i = 0; i < obs.size(); ++i) d2[i] = c.y2[i] - c.y_ref[i];
-      const double snr = norm_over(d2, base_noise.sd_single);
+      const Probes pr = ordered(c);
+      Vec d(obs.size());
+      for (std::size_t i = 0; i < obs.size(); ++i) d[i] = (*pr.yc)[i] - (*pr.ya)[i];
+      const double snr = norm_over(d, base_noise.sd_single);
+      if (retry || !(snr < options.min_snr && snr > 0)) continue;
+      // One retry with the step enlarged 4x, as far as the range allows (one-sided: in the same
+      // direction, up to half the room), only if the probes' span actually grows.
       const auto& e = *c.info;
-      const double ref = e.is_switch ? e.reference : e.neutral;
-      const double room = c.step > 0 ? (e.max - ref) / 2 : (ref - e.min) / 2;
-      const double bigger = std::min(4 * std::abs(c.step), room);
-      if (!retry && snr < options.min_snr && snr > 0 && bigger > 1.01 * std::abs(c.step)) {
-        c.step = c.step > 0 ? bigger : -bigger;
+      Candidate bigger = c;
+      if (two_sided(e)) {
+        set_probes(bigger, 4 * c.step);
+      } else {
+        const double ref = reference_of(e);
+        const double room = c.step > 0 ? (e.max - ref) / 2 : (ref - e.min) / 2;
+        const double size = std::min(4 * std::abs(c.step), room);
+        set_probes(bigger, c.step > 0 ? size : -size);
+      }
+      if (span(bigger) > 1.01 * span(c)) {
+        c.step = bigger.step;
+        c.p1 = bigger.p1;
+        c.p2 = bigger.p2;
         c.retried = true;
         any_retry = true;
       }
@@ -276,14 +329,20 @@ struct LoopPlanner::State {
     s.name = std::string(e.name);
     s.step = c.step;
     s.parameters_charged = e.is_switch ? 2 : 1;
+    // Chord over the outer two of the three sensitivity points (reference and probes), and the
+    // middle point's deviation from it: for one-sided probes (ref, ref + step, ref + 2 step)
+    // J = (y2 - y_ref) / (2 step) and 2 dev = -(y2 - 2 y1 + y_ref), the second difference.
+    const Probes pr = ordered(c);
+    const double t = (pr.pb - pr.pa) / (pr.pc - pr.pa);
     Vec d2(n), curv(n);
     bool moves = false;
     c.jacobian.assign(n, 0);
     for (std::size_t i = 0; i < n; ++i) {
-      d2[i] = c.y2[i] - c.y_ref[i];
-      curv[i] = c.y2[i] - 2 * c.y1[i] + c.y_ref[i];
-      c.jacobian[i] = d2[i] / (2 * c.step);
-      moves = moves || c.y2[i] != c.y_ref[i] || c.y_ref[i] != base_per_seed[0][i];
+      d2[i] = (*pr.yc)[i] - (*pr.ya)[i];
+      curv[i] = 2 * ((*pr.yb)[i] - (*pr.ya)[i] - t * d2[i]);
+      c.jacobian[i] = d2[i] / (pr.pc - pr.pa);
+      moves = moves || c.y2[i] != c.y_ref[i] || c.y1[i] != c.y_ref[i] ||
+              c.y_ref[i] != base_per_seed[0][i];
     }
     s.snr = norm_over(d2, base_noise.sd_single);
     const double d2n = norm_over(d2, sigma);
@@ -340,14 +399,8 @@ struct LoopPlanner::State {
 
   void decide() {
     const EffectScore* best = nullptr;
-    const EffectScore* second = nullptr;
-    for (const auto& s : report.ranking) {
-      if (!eligible(s)) continue;
-      if (!best)
-        best = &s;
-      else if (!second)
-        second = &s;
-    }
+    for (const auto& s : report.ranking)
+      if (eligible(s) && !best) best = &s;
     std::ostringstream why;
     if (static_cast<int>(obs.row_count) < options.min_rows_to_add) {
       why << "the dataset has " << obs.row_count << " measured row(s), fewer than "
@@ -377,11 +430,24 @@ struct LoopPlanner::State {
       finish();
       return;
     }
-    if (second && second->bic - best->bic < options.ambiguity_bic_margin) {
-      why << best->name << " and " << second->name << " explain the residual about equally "
-          << "(BIC " << num(best->bic) << " vs " << num(second->bic) << ", margin "
-          << num(second->bic - best->bic) << " < " << num(options.ambiguity_bic_margin)
-          << "); the data cannot tell them apart, so nothing is added.";
+    // The ambiguity rule counts every rival that responds at all, eligible or not: an
+    // "insensitive" effect (response below min_snr x the model noise even after its retry) cannot
+    // win, because its fingerprint is too noisy to fit with confidence, but if its linearised fit
+    // explains the residual within the margin of the best, the data cannot exclude it either, and
+    // naming the best would be a confident claim the evidence does not support.
+    const EffectScore* rival = nullptr;
+    for (const auto& s : report.ranking)
+      if (&s != best && s.status != "not applicable" && (!rival || s.bic < rival->bic)) rival = &s;
+    if (rival && rival->bic - best->bic < options.ambiguity_bic_margin) {
+      why << best->name << " and " << rival->name << " explain the residual about equally "
+          << "(BIC " << num(best->bic) << " vs " << num(rival->bic) << ", difference "
+          << num(rival->bic - best->bic) << " < margin " << num(options.ambiguity_bic_margin)
+          << ")";
+      if (!eligible(*rival))
+        why << "; " << rival->name << " was screened as " << rival->status << " (SNR "
+            << num(rival->snr) << " < " << num(options.min_snr)
+            << "), so it cannot be fitted with confidence, but it cannot be excluded either";
+      why << "; the data cannot tell them apart, so nothing is added.";
       report.decision = why.str();
       report.verdict = Verdict::kAmbiguous;
       finish();
@@ -390,19 +456,18 @@ struct LoopPlanner::State {
     why << best->name << " explains the residual best: delta chi2 = " << num(best->delta_chi2)
         << " (LRT p = " << num(best->lrt_p_value) << "), delta BIC = " << num(best->delta_bic)
         << ", CV chi2 " << num(best->cv_chi2) << " vs baseline " << num(report.before.cv_chi2);
-    if (second)
-      why << "; next best " << second->name << " is " << num(second->bic - best->bic)
-          << " BIC behind";
+    if (rival)
+      why << "; next best " << rival->name << (eligible(*rival) ? "" : " (" + rival->status + ")")
+          << " is " << num(rival->bic - best->bic) << " BIC behind";
     why << ".";
     report.decision = why.str();
     for (auto& c : candidates)
       if (c.score.name == best->name) chosen = &c;
     report.added_effect = best->name;
     const auto& e = *chosen->info;
-    const double ref = e.is_switch ? e.reference : e.neutral;
-    evaluations.push_back({ref, chosen->y_ref});
-    evaluations.push_back({ref + chosen->step, chosen->y1});
-    evaluations.push_back({ref + 2 * chosen->step, chosen->y2});
+    evaluations.push_back({reference_of(e), chosen->y_ref});
+    evaluations.push_back({chosen->p1, chosen->y1});
+    evaluations.push_back({chosen->p2, chosen->y2});
     current = best->parameter;
     fit_sigma = best->parameter_sigma;
     stage = Stage::kFit;
@@ -420,7 +485,7 @@ struct LoopPlanner::State {
 
   // Secant Jacobian at `p` from the evaluated point nearest to it but at least half a step away.
   Vec secant_at(double p, const Vec& y_p) const {
-    const double min_gap = std::abs(chosen->step) / 2;
+    const double min_gap = probe_gap(*chosen) / 2;
     const Evaluation* other = nullptr;
     for (const auto& ev : evaluations) {
       const double gap = std::abs(ev.parameter - p);
@@ -685,12 +750,16 @@ LoopPlanner::LoopPlanner(Dataset dataset, LoopOptions options) : state_(std::mak
         << " (Bonferroni over the candidates), its BIC = chi2 + k ln N is below the baseline's "
            "(k = 1, 2 for a switch effect) and its leave-one-row-out chi2 is below the "
            "baseline's, and the dataset has at least "
-        << o.min_rows_to_add << " rows. If the second eligible candidate is within "
+        << o.min_rows_to_add << " rows. If another candidate (eligible or insensitive) is within "
         << num(o.ambiguity_bic_margin)
         << " BIC of the best, the result is ambiguous and nothing is added. Candidates whose "
            "2-step response is below "
         << num(o.min_snr)
-        << " x the model noise (after one 4x step enlargement) are insensitive and cannot win. "
+        << " x the model noise (after one 4x step enlargement) are insensitive and cannot win, "
+           "but one whose fit comes within the margin of the best still makes the result "
+           "ambiguous. An effect whose neutral value lies inside its range is probed on both "
+           "sides of it (a chord across the neutral value); one whose neutral value is a bound "
+           "at 1 and 2 steps. "
            "After the fit, a residual still significant at the same alpha (dof N - k) is "
            "unexplained.";
   rep.rules = rules.str();

@@ -92,11 +92,14 @@ TEST(LoopPlanner, SensitivityUsesTheCommonSeedAndTwoSteps) {
     params[r.effect].insert(r.parameter);
     const auto& e = find_effect(r.effect);
     const double ref = e.is_switch ? e.reference : e.neutral;
+    // Neutral strictly inside the range (tool friction 1 in 0.2..2, the gradient 0 in -5..20):
+    // one probe each side, a chord across the neutral value; neutral at a bound: 1 and 2 steps.
+    const bool inside = !e.is_switch && e.min < ref && ref < e.max;
     if (r.purpose == Purpose::kSensitivityStep1) {
-      EXPECT_DOUBLE_EQ(r.parameter, ref + e.fd_step);
+      EXPECT_DOUBLE_EQ(r.parameter, inside ? ref - e.fd_step : ref + e.fd_step) << r.effect;
     }
     if (r.purpose == Purpose::kSensitivityStep2) {
-      EXPECT_DOUBLE_EQ(r.parameter, ref + 2 * e.fd_step);
+      EXPECT_DOUBLE_EQ(r.parameter, inside ? ref + e.fd_step : ref + 2 * e.fd_step) << r.effect;
     }
     if (r.purpose == Purpose::kSensitivityRef) {
       EXPECT_TRUE(e.is_switch);
@@ -105,6 +108,8 @@ TEST(LoopPlanner, SensitivityUsesTheCommonSeedAndTwoSteps) {
   EXPECT_EQ(params.size(), effect_registry().size());
   EXPECT_EQ(params["free_rolling_disc"].size(), 3u);   // reference (on) + two steps
   EXPECT_EQ(params["rolling_resistance"].size(), 2u);  // neutral is the baseline run itself
+  EXPECT_EQ(params["tool_friction"], (std::set<double>{0.75, 1.25}));
+  EXPECT_EQ(params["strength_depth_gradient"], (std::set<double>{-4, 4}));
 }
 
 TEST(LoopPlanner, StepBelowNoiseIsEnlargedOnceThenInsensitive) {
@@ -133,6 +138,11 @@ TEST(LoopPlanner, StepBelowNoiseIsEnlargedOnceThenInsensitive) {
   EXPECT_EQ(retry_params["rolling_resistance"], (std::set<double>{0.15, 0.3}));
   // tool_adhesion: step 1500 Pa, 4x = 6000 > room 5000.
   EXPECT_EQ(retry_params["tool_adhesion"], (std::set<double>{5000, 10000}));
+  // Two-sided: each side 4x its step, as far as the range allows on that side. Tool friction
+  // (step 0.25, range 0.2..2 around 1): 1 - 0.8 and 1 + 1.0; the gradient (step 4 /m, range
+  // -5..20 around 0): -5 and +16.
+  EXPECT_EQ(retry_params["tool_friction"], (std::set<double>{0.2, 2.0}));
+  EXPECT_EQ(retry_params["strength_depth_gradient"], (std::set<double>{-5, 16}));
   const auto& r = p.report();
   for (const auto& s : r.ranking) EXPECT_EQ(s.status, "insensitive") << s.name;
   EXPECT_FALSE(r.added_effect.has_value());

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <map>
 
 #include "furrow/loop/driver.h"
 #include "furrow/loop/effects.h"
@@ -132,13 +133,12 @@ TEST(LoopSynthetic, EffectOutsideRegistryIsUnexplained) {
   }
 }
 
-TEST(LoopSynthetic, IndistinguishableEffectsAreAmbiguous) {
-  // Draft only, disc at one depth and speed, gang angle swept: rolling resistance, tool friction
-  // and rate damping all scale the draft by a constant factor here (synthetic_model.h), so the
-  // data cannot tell them apart and the loop must say so instead of naming a winner.
+// Draft-only rows of the disc at one depth, speed and tilt, gang angle swept (4 rows): here
+// rolling resistance, tool friction and rate damping all scale the draft by a constant factor
+// (synthetic_model.h), so any one of them fits the others' data exactly.
+Dataset gang_only_draft(const scenarios::Effects& truth, std::uint64_t noise_seed) {
   const SyntheticModel model;
-  const auto truth = effects_with(find_effect("rolling_resistance"), 0.12);
-  Dataset ds = testing::synthetic_dataset(model, truth, 6000, "gang_only");
+  Dataset ds = testing::synthetic_dataset(model, truth, noise_seed, "gang_only");
   std::vector<DatasetRow> rows;
   for (auto& row : ds.rows) {
     const auto& p = row.points[0];
@@ -148,11 +148,56 @@ TEST(LoopSynthetic, IndistinguishableEffectsAreAmbiguous) {
     rows.push_back(row);
   }
   ds.rows = rows;
+  return ds;
+}
+
+TEST(LoopSynthetic, IndistinguishableEffectsAreAmbiguous) {
+  // The data cannot tell the three draft-scaling effects apart: the loop must say so instead of
+  // naming a winner.
+  const SyntheticModel model;
+  const Dataset ds = gang_only_draft(effects_with(find_effect("rolling_resistance"), 0.12), 6000);
   ASSERT_EQ(ds.rows.size(), 4u);
   const LoopReport r = run_synthetic(ds, model);
   std::cout << r.summary << "\n";
   EXPECT_EQ(r.verdict, Verdict::kAmbiguous) << r.summary;
   EXPECT_FALSE(r.added_effect.has_value());
+}
+
+TEST(LoopSynthetic, InsensitiveRivalThatFitsAsWellMakesItAmbiguous) {
+  // The misattribution found on the DEM at mini (docs/loop.md, third round): the true effect is
+  // screened "insensitive" (its response stays below min_snr x the model noise after its retry),
+  // a rival that fits the data equally well is eligible, and the loop used to add the rival with
+  // the verdict "explained", a confident false claim. Here: truth tool friction x2 on the
+  // gang-only draft rows, where it is a draft factor 1.15 that rate damping (draft factor
+  // 1 + 0.4 k v) reproduces exactly at k = 0.169 s/m. Sizes (3 % model noise of one run, 4
+  // points): tool friction's retry probes (one-sided 1.5 / 2.0, or two-sided 0.2 / 2.0) move the
+  // draft 15 - 27 %, SNR ~10 - 18; rate damping's first probes (0.2 / 0.4 s/m) move it 36 %,
+  // SNR ~24, its retry (0.5 / 1.0) 89 %, SNR ~59. min_snr = 30 (a user's demand for a clean
+  // fingerprint, as min_snr 8 was on the DEM) puts tool friction below it after its retry and
+  // rate damping above it; both preconditions are asserted from the report. The two effects'
+  // linearised fits explain the same residual (the data are exactly degenerate), so their BICs
+  // are within the 6-BIC margin and the only honest verdict is "ambiguous".
+  LoopOptions o;
+  o.effects = {"rate_damping", "tool_friction"};
+  o.min_snr = 30;
+  const SyntheticModel model;
+  for (int k = 0; k < 5; ++k) {
+    const Dataset ds = gang_only_draft(effects_with(find_effect("tool_friction"), 2.0), 6100 + k);
+    LoopPlanner planner(ds, o);
+    const LoopReport r = run_loop(planner, model);
+    if (k == 0) std::cout << to_markdown(r) << "\n";
+    ASSERT_TRUE(r.before.test.significant) << k;  // draft +15 % against 4.3 % sigma, 4 points
+    std::map<std::string, const EffectScore*> by_name;
+    for (const auto& s : r.ranking) by_name[s.name] = &s;
+    ASSERT_EQ(by_name.at("tool_friction")->status, "insensitive") << k;
+    ASSERT_NE(by_name.at("rate_damping")->status, "insensitive") << k;
+    EXPECT_LT(std::abs(by_name.at("tool_friction")->bic - by_name.at("rate_damping")->bic),
+              o.ambiguity_bic_margin)
+        << k;
+    EXPECT_EQ(r.verdict, Verdict::kAmbiguous) << k << ": " << r.summary;
+    EXPECT_FALSE(r.added_effect.has_value()) << k << ": " << r.summary;
+    EXPECT_NE(r.decision.find("insensitive"), std::string::npos) << r.decision;
+  }
 }
 
 }  // namespace
