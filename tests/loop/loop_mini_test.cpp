@@ -298,6 +298,13 @@ TEST(LoopMini, DISABLED_RecoversStrengthDepthGradient) {
 // (rolling resistance leaves chi2 23 - 27 on 7 dof at truth 18, the gradient 13.05: see the
 // diagnostic below), so a loop that refit the top two candidates with real runs before deciding
 // could rank it; its fitted value would still miss the truth (diagnostic). Not changed here.
+// Re-run of the 12 /m case (min_snr 8) on branch loopfix (two-sided probes; insensitive rivals
+// count in the ambiguity rule; 8.5 min wall, 159 s CPU, nice 19 at load ~5): the gradient is now
+// probed at -4 / +4, retried at -5 / +16 /m (SNR 11.5 > 8, nonlinearity 0.31: eligible) and
+// ranked FIRST (fit 9.2 +- 1.7 /m, delta chi2 42.8, CV chi2 12.6, the best), tool friction
+// (retried at 0.2 / 2.0, fitted at its bound 2) 2.8 BIC behind, rolling resistance third
+// (delta chi2 37.9, CV chi2 30.5): verdict `ambiguous`, nothing added. No misattribution any
+// more, but no recovery either (the test still fails: nothing is added).
 Design blade_depth_trend() {
   Design d{"blade", {}, 0.15, 0.15, 90, 4, 8};
   for (double depth : {0.03, 0.09})
@@ -338,6 +345,14 @@ TEST(LoopMini, DISABLED_GradientAloneOnBlade) {
 // so the linearised screening sees the wrong slope; a larger min_snr cannot help (the 4x retry
 // goes up to 1.5 / 2.0, still saturated). Recovering it needs a two-sided (or downward)
 // sensitivity step for tool friction in the loop, a loop change not made here.
+// Re-run with the two-sided probes (branch loopfix, 2026-12-16; 3.2 min wall, 120 s CPU, nice 19
+// at load ~5): still FAILS, differently: friction is now probed at 0.75 / 1.25 (SNR 3.105, just
+// above min_snr 3, so no retry to 0.2 / 2.0; nonlinearity 0.68) and its chord is nearly flat
+// there: fitted 0.966 +- 0.29, delta chi2 0.10, ranked 3rd. The strength-depth gradient is added
+// at its lower bound -5 +- 6.2 /m (delta chi2 17.8 of 51.7) and the verdict is `unexplained`
+// (chi2 27.0 on 7 dof after; the vertical bias -2.3 sigma per point is left over): no false
+// claim, but no recovery. At mini the friction response sits below ~0.5 (x0.25: vertical
+// -43 / -60 %), outside a +-0.25 chord around 1.
 TEST(LoopMini, DISABLED_RecoversLowToolFrictionOnBlade) {
   Design d = blade_depth_trend();
   d.min_snr = 3;  // as run
