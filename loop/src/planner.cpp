@@ -72,9 +72,9 @@ double norm_over(const Vec& v, const Vec& sigma) {
 // One effect's sensitivity runs (all at the common seed) and its screening.
 struct Candidate {
   const EffectInfo* info = nullptr;
-  double step = 0;    // nominal step (signed for a one-sided probe; see set_probes)
+  double step = 0;        // nominal step (signed for a one-sided probe; see set_probes)
   double p1 = 0, p2 = 0;  // parameters of the two probe runs (step1, step2)
-  Vec y_ref, y1, y2;  // y_ref = common-seed baseline for continuous effects
+  Vec y_ref, y1, y2;      // y_ref = common-seed baseline for continuous effects
   bool retried = false;
   EffectScore score;
   Vec jacobian;  // per observation, d(model)/d(parameter)
@@ -245,8 +245,7 @@ struct LoopPlanner::State {
         {{reference_of(*c.info), &c.y_ref}, {c.p1, &c.y1}, {c.p2, &c.y2}}};
     std::sort(pts.begin(), pts.end(),
               [](const auto& x, const auto& y) { return x.first < y.first; });
-    return {pts[0].first, pts[1].first, pts[2].first, pts[0].second, pts[1].second,
-            pts[2].second};
+    return {pts[0].first, pts[1].first, pts[2].first, pts[0].second, pts[1].second, pts[2].second};
   }
   static double span(const Candidate& c) {
     const Probes p = ordered(c);

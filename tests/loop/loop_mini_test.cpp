@@ -305,6 +305,14 @@ TEST(LoopMini, DISABLED_RecoversStrengthDepthGradient) {
 // (retried at 0.2 / 2.0, fitted at its bound 2) 2.8 BIC behind, rolling resistance third
 // (delta chi2 37.9, CV chi2 30.5): verdict `ambiguous`, nothing added. No misattribution any
 // more, but no recovery either (the test still fails: nothing is added).
+// Re-run of the 18 /m case (RecoversStrengthDepthGradientOnBlade, min_snr 8) on loopfix: PASSES,
+// once (4.7 min wall, 174 s CPU, nice 19 at load ~5): the gradient (probes -5 / +16 after the
+// retry, SNR 11.5) ranks first (linearised 15.5 +- 2.2, delta chi2 134.3, CV chi2 25.0),
+// rolling resistance 26.3 BIC behind (delta chi2 108.0, CV chi2 95.1); added, fitted
+// 15.46 +- 1.83 /m (95 % 11.9 .. 19.0, truth 18 inside), chi2 153.9 -> 8.3 on 7 dof
+// (p = 0.30), RMS normalised residual 4.39 -> 1.02, `explained`. Still DISABLED here: one pass
+// is one draw of the interval check, and enabling it needs beds 102 - 104 in the CI fixture
+// (~5 min more of CI); the lead decides.
 Design blade_depth_trend() {
   Design d{"blade", {}, 0.15, 0.15, 90, 4, 8};
   for (double depth : {0.03, 0.09})
