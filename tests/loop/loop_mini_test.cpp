@@ -366,6 +366,19 @@ TEST(LoopMini, DISABLED_RecoversLowToolFrictionOnBlade) {
   d.min_snr = 3;  // as run
   expect_recovers(d, "tool_friction", 0.3);
 }
+// Diagnostic (not a test of the loop's defaults): the same with min_snr 4, chosen AFTER seeing
+// friction's first-probe SNR 3.105, only to force its retry to the wide two-sided chord 0.2 / 2.0
+// and see whether that chord carries the low-friction fingerprint at mini. Run once on loopfix
+// (2.3 min wall, 132 s CPU): it does: friction (SNR 8.1, nonlinearity 0.96) ranks FIRST, delta
+// chi2 36.1 of 51.7, CV chi2 15.6, the gradient 18.3 BIC behind; added at its bound 0.2 +- 0.079
+// (95 % 0.2 .. 0.355, truth 0.3 inside), chi2 13.3 on 7 dof (p = 0.064), `explained`; RMS
+// 2.54 -> 1.29, a cut of 1.97 against the a-priori 2: FAILS that one check, narrowly (the
+// effect here is ~2.5 sigma per observation, the floor the cut was derived for). Not loosened.
+TEST(LoopMini, DISABLED_LowToolFrictionWideChordDiagnostic) {
+  Design d = blade_depth_trend();
+  d.min_snr = 4;
+  expect_recovers(d, "tool_friction", 0.3);
+}
 
 // Three more effects, tried (second round) with every legitimate lever and FAILING at mini, a
 // finding, not a tolerance to loosen. Levers: truths near the top of the registry ranges; rows
