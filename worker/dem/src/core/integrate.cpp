@@ -30,7 +30,6 @@ void Impl::integrate() {
   if (energy_on) damp_work.resize(n);
   const double* acc = C.acc.data();
   const double* slot = C.slot.data();
-  const std::uint8_t* on = C.slot_on.data();
   const std::uint32_t* sstart = C.second_start.data();
   const std::uint32_t* wfirst = wc.first.data();
   const double* wf = wc.f.data();
@@ -45,8 +44,7 @@ void Impl::integrate() {
     const double* a = &acc[6 * i];
     double f0 = a[0], f1 = a[1], f2 = a[2], t0 = a[3], t1 = a[4], t2 = a[5];
     for (std::uint32_t k = sstart[i]; k < sstart[i + 1]; ++k) {
-      if (!on[k]) continue;
-      const double* o = &slot[6 * std::size_t{k}];
+      const double* o = &slot[6 * std::size_t{k}];  // zero for inactive pairs
       f0 += o[0];
       f1 += o[1];
       f2 += o[2];

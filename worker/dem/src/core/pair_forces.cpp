@@ -32,7 +32,6 @@ void pair_kernel(Impl& s) {
   double* slot = C.slot.data();
   const std::uint32_t* sec_pos = C.second_pos.data();
   std::uint8_t* active = C.active.data();
-  std::uint8_t* slot_on = C.slot_on.data();
   const std::int32_t* bond_of = C.bond.data();
   Bond* bonds = s.bonds.data();
   const ModelParams& mp = s.params;
@@ -90,8 +89,7 @@ void pair_kernel(Impl& s) {
         m += keep ? 1u : 0u;
         if (!keep && active[p]) {
           active[p] = 0;
-          slot_on[sec_pos[p]] = 0;
-          for (int k = 0; k < 6; ++k) hist[6 * p + k] = 0;
+          for (int k = 0; k < 6; ++k) hist[6 * p + k] = slot[6 * sec_pos[p] + k] = 0;
           if constexpr (kRoll)
             for (int k = 0; k < 3; ++k) roll[3 * p + k] = 0;
           if constexpr (kEnergy) C.e_fric[p] = C.e_dash[p] = 0;
@@ -110,10 +108,7 @@ void pair_kernel(Impl& s) {
           b = bond_of[p];
           bonded = b >= 0 && bonds[b].state == 3;
         }
-        if (!active[p]) {
-          active[p] = 1;
-          slot_on[sec_pos[p]] = 1;
-        }
+        if (!active[p]) active[p] = 1;
         const double dist = std::sqrt(d2);
         const Vec3 n = d * (1.0 / dist);  // one division, not three
         const double g = dist - rs;

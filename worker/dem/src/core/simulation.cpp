@@ -275,7 +275,6 @@ std::size_t Simulation::install_bonds(double max_gap,
     b.mcf = bp.moment_factor;
     s.pairs.bond[q] = static_cast<std::int32_t>(s.bonds.size());
     s.pairs.active[q] = 1;
-    s.pairs.slot_on[s.pairs.second_pos[q]] = 1;  // the gather reads this pair's slot from now on
     s.bonds.push_back(b);
     ++added;
   }

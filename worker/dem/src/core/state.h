@@ -60,12 +60,8 @@ struct Pairs {
   std::vector<std::uint8_t> active;  // 1 while touching or bonded: slots below are valid
   // force slots written by the contact pass
   // force on j and torque on j (6 per pair), stored in j's gather order (second_pos[pair]) so
-  // that the gather reads them contiguously; meaningful only where slot_on is set
+  // that the gather reads them contiguously; zero while the pair is inactive
   std::vector<double> slot;
-  // by gather position: 1 while the pair is active (the slot holds this step's reaction). The
-  // gather skips the others, so the ~60 % of Verlet slots that do not touch are neither zeroed
-  // at a rebuild nor read every step.
-  std::vector<std::uint8_t> slot_on;
   std::vector<std::uint32_t> second_pos;
   std::vector<double> acc;  // per particle: sum over its own pairs (i, j > i) of force, torque
   std::vector<double> e_fric, e_dash;  // dissipated this step (J), only when tracking energy

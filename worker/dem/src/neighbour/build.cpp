@@ -191,7 +191,6 @@ void Impl::rebuild(double extra_cutoff) {
       pairs.bond.resize(np);
       pairs.active.resize(np);
       pairs.slot.resize(6 * np);
-      pairs.slot_on.resize(np);
       pairs.second_pos.resize(np);
       pairs.second_pair.resize(np);
       pairs.acc.resize(6 * n);
@@ -252,10 +251,15 @@ void Impl::rebuild(double extra_cutoff) {
 #pragma omp parallel for schedule(static)
   for (std::int64_t q = 0; q < snp; ++q)
     pairs.second_pair[pairs.second_pos[q]] = static_cast<std::uint32_t>(q);
-  // which slots the gather reads: those of the pairs active with their carried history (the
-  // contact pass keeps this up to date as pairs touch and part)
+  // force slots zero until the contact pass writes them (inactive pairs stay zero); zeroed by
+  // particle in the gather's order, by the thread that gathers them
+  {
+    double* slot = pairs.slot.data();
+    const std::uint32_t* ss = pairs.second_start.data();
 #pragma omp parallel for schedule(static)
-  for (std::int64_t k = 0; k < snp; ++k) pairs.slot_on[k] = pairs.active[pairs.second_pair[k]];
+    for (std::int64_t i = 0; i < sn; ++i)
+      std::fill(slot + 6 * std::size_t{ss[i]}, slot + 6 * std::size_t{ss[i + 1]}, 0.0);
+  }
 
   p.ref_pos = p.pos;
   build_wall_candidates(order);
