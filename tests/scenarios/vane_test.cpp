@@ -33,14 +33,14 @@
 // residual is a time average of a fluctuating torque, so it is compared with the theory within
 // its measurement error); the same bed with mu = 0.5 (macroscopic friction about 0.4, four times
 // mu*) must exceed the widened upper bound, so the check can fail.
-// Measured (2026-12-16): residuals of 0.0104 (engine 0.1.0, its bed), 0.0116 (engine 0.2.0 on
-// that bed) and 0.0157 +- 0.0004 N m (engine 0.2.0, its own bed; band with 2 SE [0.0023,
-// 0.0164]); the mu = 0.5 bed 0.044 / 0.075 / 0.077 N m. The two engines differ only in
-// round-off (bench plate forces identical after 70 steps), so the spread, ~1/3 of the value, is
-// the realisation scatter of a torque carried by a few 10 mm grains on 16.5 mm vanes: it is
-// larger than the within-run SE, and a bed near the band's top can fall just outside it. The
-// band is kept as the theory gives it (no allowance fitted to these numbers); a test on several
-// beds would measure that scatter (not done: ~45 s per bed).
+// Measured (2026-12-16): residuals of 0.0104 (this engine, its bed), 0.0116 and 0.0157 +- 0.0004
+// N m (a reordered engine tried that day and reverted, which differs from this one only in
+// round-off: on this engine's bed and on its own; band with 2 SE [0.0023, 0.0164]); the mu = 0.5
+// bed 0.044 / 0.075 / 0.077 N m. So the spread, ~1/3 of the value, is the realisation scatter of
+// a torque carried by a few 10 mm grains on 16.5 mm vanes: it is larger than the within-run
+// SE, and a bed near the band's top can fall just outside it. The band is kept as the theory
+// gives it (no allowance fitted to these numbers); a test on several beds would measure that
+// scatter (not done: ~45 s per bed).
 #include <gtest/gtest.h>
 
 #include <cmath>
