@@ -475,15 +475,7 @@ def section_vane(db, out):
             xs.append(t)
             ys.append(e)
     if len(xs) >= 2:
-        n = len(xs)
-        mx, my = sum(xs) / n, sum(ys) / n
-        sxx = sum((x - mx) ** 2 for x in xs)
-        sxy = sum((x - mx) * (y - my) for x, y in zip(xs, ys))
-        slope = sxy / sxx if sxx > 0 else float("nan")
-        icpt = my - slope * mx
-        ss_res = sum((y - (slope * x + icpt)) ** 2 for x, y in zip(xs, ys))
-        ss_tot = sum((y - my) ** 2 for y in ys)
-        r2 = 1 - ss_res / ss_tot if ss_tot > 0 else float("nan")
+        slope, icpt, r2 = linear_fit(xs, ys)[:3]
         target = cal["field_torque_mean"]
         out.append("")
         out.append(f"Fit (as the study fitted it, modulus against torque): E* = {slope:.4g} T {icpt:+.4g} Pa, "
