@@ -158,6 +158,14 @@ loop::LoopOptions loop_options(const v1::StudySpec& spec) {
                           "two more for the model-noise estimate), 0 for the default 4");
   }
   o.replicates = beds - 1;
+  const int sensitivity_beds = l.sensitivity_beds() == 0 ? 1 : l.sensitivity_beds();
+  if (sensitivity_beds < 1 || sensitivity_beds > beds) {
+    throw InvalidSpec("loop.sensitivity_beds",
+                      "loop.sensitivity_beds: " + std::to_string(l.sensitivity_beds()) +
+                          "; allowed 1 .. loop.replicate_seeds (" + std::to_string(beds) +
+                          " here), 0 for the default 1");
+  }
+  o.sensitivity_seeds = sensitivity_beds;
   if (l.default_relative_uncertainty() != 0) {
     o.default_relative_uncertainty = l.default_relative_uncertainty();
   }

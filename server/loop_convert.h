@@ -28,10 +28,12 @@ scenarios::Effects effects_from_proto(const furrow::v1::ModelOptions& model);
 void effects_to_proto(const scenarios::Effects& effects, furrow::v1::ModelOptions* model);
 
 // Options of a loop study: candidates (empty = the registry), beds per point
-// (loop.replicate_seeds, 0 = 4: LoopOptions.replicates = beds - 1), default relative
+// (loop.replicate_seeds, 0 = 4: LoopOptions.replicates = beds - 1), beds of the sensitivity
+// probes and fit iterations (loop.sensitivity_beds, 0 = 1, at most the beds), default relative
 // uncertainty (0 = 0.1), fidelity and base seed from the StudySpec, base effects from its
 // ModelOptions. Throws furrow::spec::InvalidSpec naming the field and its allowed range for a
-// value this server cannot run (replicate_seeds 1 or 2; max_effects > 1).
+// value this server cannot run (replicate_seeds 1 or 2; sensitivity_beds above the beds;
+// max_effects > 1).
 loop::LoopOptions loop_options(const furrow::v1::StudySpec& spec);
 
 // The queue's RunSpec for one loop request: the study's soil, model, measure and fidelity, the

@@ -69,18 +69,20 @@ double norm_over(const Vec& v, const Vec& sigma) {
   return std::sqrt(s);
 }
 
-// One effect's sensitivity runs (all at the common seed) and its screening.
+// One effect's sensitivity runs (on the sensitivity beds) and its screening.
 struct Candidate {
   const EffectInfo* info = nullptr;
   double step = 0;        // nominal step (signed for a one-sided probe; see set_probes)
   double p1 = 0, p2 = 0;  // parameters of the two probe runs (step1, step2)
-  Vec y_ref, y1, y2;      // y_ref = common-seed baseline for continuous effects
+  // Means over the sensitivity beds; y_ref = their baseline mean for continuous effects.
+  Vec y_ref, y1, y2;
   bool retried = false;
   EffectScore score;
   Vec jacobian;  // per observation, d(model)/d(parameter)
 };
 
-// A simulated configuration: one (effect setting, seed), values per observation.
+// A simulated configuration: one effect setting, values per observation (mean over the
+// sensitivity beds).
 struct Evaluation {
   double parameter = 0;
   Vec y;
@@ -109,13 +111,14 @@ struct LoopPlanner::State {
 
   // Baseline
   std::vector<Vec> base_per_seed;  // [0] = common seed
+  Vec base_sensitivity_mean;       // baseline mean over the sensitivity beds (the first S seeds)
   detail::NoiseEstimate base_noise;
   Vec sigma;  // combined sigma of the baseline judgement (measurement + model noise of the mean)
   double chi2_base = 0;
 
   // Fit
   Candidate* chosen = nullptr;
-  std::vector<Evaluation> evaluations;  // common seed, effect on (for switch effects: all on)
+  std::vector<Evaluation> evaluations;  // sensitivity beds, effect on (switch effects: all on)
   std::vector<FitIteration> fit;
   double current = 0;  // parameter of the pending fit iteration / final
   double fit_sigma = 0;
@@ -126,6 +129,17 @@ struct LoopPlanner::State {
     std::vector<std::uint64_t> s;
     for (int i = 0; i <= options.replicates; ++i) s.push_back(options.base_seed + i);
     return s;
+  }
+  std::size_t sensitivity_seed_count() const {
+    return static_cast<std::size_t>(options.sensitivity_seeds);
+  }
+
+  // One configuration on every sensitivity bed (blocks of points.size() requests, bed by bed).
+  void add_sensitivity_requests(Purpose purpose, const EffectInfo* effect, double parameter,
+                                int iteration) {
+    const auto s = seeds();
+    for (std::size_t k = 0; k < sensitivity_seed_count(); ++k)
+      add_requests(purpose, effect, parameter, s[k], iteration);
   }
 
   void add_requests(Purpose purpose, const EffectInfo* effect, double parameter, std::uint64_t seed,
@@ -176,6 +190,29 @@ struct LoopPlanner::State {
     return y;
   }
 
+  // Mean over the sensitivity beds of the configuration whose requests start at batch[first]
+  // (laid out by add_sensitivity_requests).
+  Vec sensitivity_values_from(std::size_t first) const {
+    const std::size_t m = points.size(), beds = sensitivity_seed_count();
+    Vec y(obs.size(), 0);
+    for (std::size_t k = 0; k < beds; ++k) {
+      const Vec yk = values_from(first + k * m);
+      for (std::size_t i = 0; i < y.size(); ++i) y[i] += yk[i] / static_cast<double>(beds);
+    }
+    return y;
+  }
+  Vec mean_of_first_beds(const std::vector<Vec>& per_seed) const {
+    const std::size_t beds = sensitivity_seed_count();
+    Vec y(obs.size(), 0);
+    for (std::size_t k = 0; k < beds; ++k)
+      for (std::size_t i = 0; i < y.size(); ++i) y[i] += per_seed[k][i] / static_cast<double>(beds);
+    return y;
+  }
+  // Noise of a sensitivity response: the sd of one run over sqrt(S), the beds averaged.
+  double sensitivity_snr(const Vec& d) const {
+    return norm_over(d, base_noise.sd_single) * std::sqrt(static_cast<double>(sensitivity_seed_count()));
+  }
+
   // ---- stage: baseline -------------------------------------------------------------------
   void plan_baseline() {
     const auto s = seeds();
@@ -188,6 +225,7 @@ struct LoopPlanner::State {
     for (std::size_t k = 0; k <= static_cast<std::size_t>(options.replicates); ++k)
       base_per_seed.push_back(values_from(k * m));
     base_noise = detail::estimate_noise(obs, base_per_seed);
+    base_sensitivity_mean = mean_of_first_beds(base_per_seed);
     const double n_seeds = static_cast<double>(base_per_seed.size());
     Vec sigma_model(obs.size());
     sigma.assign(obs.size(), 0);
@@ -263,37 +301,40 @@ struct LoopPlanner::State {
       if (retry && !c.retried) continue;
       const auto& e = *c.info;
       if (e.is_switch && !retry)
-        add_requests(Purpose::kSensitivityRef, &e, reference_of(e), options.base_seed, 0);
-      add_requests(Purpose::kSensitivityStep1, &e, c.p1, options.base_seed, retry);
-      add_requests(Purpose::kSensitivityStep2, &e, c.p2, options.base_seed, retry);
+        add_sensitivity_requests(Purpose::kSensitivityRef, &e, reference_of(e), 0);
+      add_sensitivity_requests(Purpose::kSensitivityStep1, &e, c.p1, retry);
+      add_sensitivity_requests(Purpose::kSensitivityStep2, &e, c.p2, retry);
     }
   }
 
   void finish_sensitivity(bool retry) {
-    const std::size_t m = points.size();
+    const std::size_t block = points.size() * sensitivity_seed_count();
     std::size_t at = 0;
     for (auto& c : candidates) {
       if (retry && !c.retried) continue;
       if (c.info->is_switch && !retry) {
-        c.y_ref = values_from(at);
-        at += m;
+        c.y_ref = sensitivity_values_from(at);
+        at += block;
       } else if (!c.info->is_switch) {
-        c.y_ref = base_per_seed[0];
+        c.y_ref = base_sensitivity_mean;
       }
-      c.y1 = values_from(at);
-      c.y2 = values_from(at + m);
-      at += 2 * m;
+      c.y1 = sensitivity_values_from(at);
+      c.y2 = sensitivity_values_from(at + block);
+      at += 2 * block;
     }
     bool any_retry = false;
     for (auto& c : candidates) {
       if (retry && !c.retried) continue;
-      const Probes pr = ordered(c);
-      Vec d(obs.size());
-      for (std::size_t i = 0; i < obs.size(); ++i) d[i] = (*pr.yc)[i] - (*pr.ya)[i];
-      const double snr = norm_over(d, base_noise.sd_single);
-      if (retry || !(snr < options.min_snr && snr > 0)) continue;
+      const ChordStats st = chord_stats(c);
+      const bool weak = st.snr < options.min_snr && st.snr > 0;
+      const bool bent = st.snr > 0 && st.nonlinearity > options.max_nonlinearity;
+      if (retry || !(weak || bent)) continue;
       // One retry with the step enlarged 4x, as far as the range allows (one-sided: in the same
-      // direction, up to half the room), only if the probes' span actually grows.
+      // direction, up to half the room), only if the probes' span actually grows. Weak: a
+      // response below the noise. Bent: the response curves within the probes' span (it
+      // saturates, or turns on, near the reference), so a chord that short says little about
+      // the response over the range the screening fit searches; the 4x chord is the secant over
+      // more of that range (the mini DEM's tool friction: flat at 0.75 .. 1.25, steep below 0.5).
       const auto& e = *c.info;
       Candidate bigger = c;
       if (two_sided(e)) {
@@ -320,6 +361,34 @@ struct LoopPlanner::State {
     decide();
   }
 
+  // Chord over the outer two of the three sensitivity points (reference and probes), and the
+  // middle point's deviation from it: for one-sided probes (ref, ref + step, ref + 2 step)
+  // J = (y2 - y_ref) / (2 step) and 2 dev = -(y2 - 2 y1 + y_ref), the second difference.
+  struct ChordStats {
+    Vec jacobian;
+    double snr = 0, nonlinearity = 0;
+    bool moves = false;
+  };
+  ChordStats chord_stats(const Candidate& c) const {
+    const std::size_t n = obs.size();
+    const Probes pr = ordered(c);
+    const double t = (pr.pb - pr.pa) / (pr.pc - pr.pa);
+    ChordStats st;
+    Vec d2(n), curv(n);
+    st.jacobian.assign(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      d2[i] = (*pr.yc)[i] - (*pr.ya)[i];
+      curv[i] = 2 * ((*pr.yb)[i] - (*pr.ya)[i] - t * d2[i]);
+      st.jacobian[i] = d2[i] / (pr.pc - pr.pa);
+      st.moves = st.moves || c.y2[i] != c.y_ref[i] || c.y1[i] != c.y_ref[i] ||
+                 c.y_ref[i] != base_sensitivity_mean[i];
+    }
+    st.snr = sensitivity_snr(d2);
+    const double d2n = norm_over(d2, sigma);
+    st.nonlinearity = d2n > 0 ? norm_over(curv, sigma) / d2n : 0;
+    return st;
+  }
+
   void score(Candidate& c) {
     const auto& e = *c.info;
     const std::size_t n = obs.size();
@@ -328,24 +397,11 @@ struct LoopPlanner::State {
     s.name = std::string(e.name);
     s.step = c.step;
     s.parameters_charged = e.is_switch ? 2 : 1;
-    // Chord over the outer two of the three sensitivity points (reference and probes), and the
-    // middle point's deviation from it: for one-sided probes (ref, ref + step, ref + 2 step)
-    // J = (y2 - y_ref) / (2 step) and 2 dev = -(y2 - 2 y1 + y_ref), the second difference.
-    const Probes pr = ordered(c);
-    const double t = (pr.pb - pr.pa) / (pr.pc - pr.pa);
-    Vec d2(n), curv(n);
-    bool moves = false;
-    c.jacobian.assign(n, 0);
-    for (std::size_t i = 0; i < n; ++i) {
-      d2[i] = (*pr.yc)[i] - (*pr.ya)[i];
-      curv[i] = 2 * ((*pr.yb)[i] - (*pr.ya)[i] - t * d2[i]);
-      c.jacobian[i] = d2[i] / (pr.pc - pr.pa);
-      moves = moves || c.y2[i] != c.y_ref[i] || c.y1[i] != c.y_ref[i] ||
-              c.y_ref[i] != base_per_seed[0][i];
-    }
-    s.snr = norm_over(d2, base_noise.sd_single);
-    const double d2n = norm_over(d2, sigma);
-    s.nonlinearity = d2n > 0 ? norm_over(curv, sigma) / d2n : 0;
+    ChordStats st = chord_stats(c);
+    c.jacobian = std::move(st.jacobian);
+    const bool moves = st.moves;
+    s.snr = st.snr;
+    s.nonlinearity = st.nonlinearity;
     if (!moves)
       s.status = "not applicable";
     else if (s.snr < options.min_snr)
@@ -354,10 +410,11 @@ struct LoopPlanner::State {
       s.status = "nonlinear";
     else
       s.status = "ok";
-    // Linearised model around the reference: y(p) = ybar + (y_ref - y_base,common) + J (p - ref).
+    // Linearised model around the reference:
+    // y(p) = ybar + (y_ref - y_base,sensitivity beds) + J (p - ref).
     Vec a(n), b(n), y0(n);
     for (std::size_t i = 0; i < n; ++i) {
-      y0[i] = base_noise.mean[i] + (c.y_ref[i] - base_per_seed[0][i]);
+      y0[i] = base_noise.mean[i] + (c.y_ref[i] - base_sensitivity_mean[i]);
       a[i] = c.jacobian[i] / sigma[i];
       b[i] = (obs.measured[i] - y0[i]) / sigma[i];
     }
@@ -473,12 +530,12 @@ struct LoopPlanner::State {
   }
 
   // ---- stage: fit (Gauss-Newton with real simulations) -----------------------------------
-  // Model value at an evaluated parameter: baseline mean + common-seed difference, so the noise
-  // of the bed mostly cancels (common random numbers).
-  Vec corrected(const Vec& y_common) const {
+  // Model value at an evaluated parameter: baseline mean + the paired difference on the
+  // sensitivity beds, so the noise of the beds mostly cancels (common random numbers).
+  Vec corrected(const Vec& y_beds) const {
     Vec y(obs.size());
     for (std::size_t i = 0; i < obs.size(); ++i)
-      y[i] = base_noise.mean[i] + (y_common[i] - base_per_seed[0][i]);
+      y[i] = base_noise.mean[i] + (y_beds[i] - base_sensitivity_mean[i]);
     return y;
   }
 
@@ -499,16 +556,16 @@ struct LoopPlanner::State {
   }
 
   void plan_fit() {
-    add_requests(Purpose::kFitIteration, chosen->info, current, options.base_seed,
-                 static_cast<int>(fit.size()) + 1);
+    add_sensitivity_requests(Purpose::kFitIteration, chosen->info, current,
+                             static_cast<int>(fit.size()) + 1);
   }
 
   void finish_fit() {
     const auto& e = *chosen->info;
-    const Vec y_common = values_from(0);
-    const Vec y = corrected(y_common);
-    const Vec j = secant_at(current, y_common);
-    evaluations.push_back({current, y_common});
+    const Vec y_beds = sensitivity_values_from(0);
+    const Vec y = corrected(y_beds);
+    const Vec j = secant_at(current, y_beds);
+    evaluations.push_back({current, y_beds});
     const std::size_t n = obs.size();
     Vec a(n), b(n);
     double chi2 = 0;
@@ -570,7 +627,7 @@ struct LoopPlanner::State {
     for (const auto& [output, nd] : crn)
       if (nd.second > 0)
         report.crn_noise_ratio[std::string(output_name(output))] = std::sqrt(nd.first / nd.second);
-    const Vec j = secant_at(current, per_seed[0]);
+    const Vec j = secant_at(current, mean_of_first_beds(per_seed));
     double cv_chi2 = 0;
     const Vec cv =
         detail::loo_predictions(obs, noise.mean, j, sig, e.min - current, e.max - current, cv_chi2);
@@ -670,6 +727,10 @@ LoopPlanner::LoopPlanner(Dataset dataset, LoopOptions options) : state_(std::mak
   auto bad = [](const std::string& what) { throw std::invalid_argument("loop options: " + what); };
   if (options.replicates < 2 || options.replicates > 100)
     bad("replicates must be in [2, 100] (model noise needs several seeds)");
+  if (options.sensitivity_seeds < 1 || options.sensitivity_seeds > options.replicates + 1)
+    bad("sensitivity_seeds must be in [1, replicates + 1 = " +
+        std::to_string(options.replicates + 1) + "] (beds the sensitivities run on), got " +
+        std::to_string(options.sensitivity_seeds));
   if (!(options.default_relative_uncertainty > 0 && options.default_relative_uncertainty <= 1))
     bad("default_relative_uncertainty must be in (0, 1]");
   for (auto [name, v] : {std::pair{"alpha_residual", options.alpha_residual},
@@ -723,6 +784,7 @@ LoopPlanner::LoopPlanner(Dataset dataset, LoopOptions options) : state_(std::mak
   rep.options = {{"effects", names},
                  {"base_seed", std::to_string(o.base_seed)},
                  {"replicates", std::to_string(o.replicates)},
+                 {"sensitivity_seeds", std::to_string(o.sensitivity_seeds)},
                  {"default_relative_uncertainty", num(o.default_relative_uncertainty)},
                  {"alpha_residual", num(o.alpha_residual)},
                  {"alpha_add", num(o.alpha_add)},
@@ -743,7 +805,10 @@ LoopPlanner::LoopPlanner(Dataset dataset, LoopOptions options) : state_(std::mak
            "< "
         << num(o.alpha_residual)
         << ". Each candidate is fitted (one parameter, clamped to its range) on its "
-           "common-seed finite-difference fingerprint; an effect is added only if its "
+           "finite-difference fingerprint, the mean paired difference over the first "
+        << o.sensitivity_seeds
+        << " bed(s) (common random numbers); the Gauss-Newton fit with real simulations runs on "
+           "the same beds. An effect is added only if its "
            "likelihood-ratio test P(chi2_k >= delta chi2) < "
         << num(o.alpha_add) << " / " << s.candidates.size()
         << " (Bonferroni over the candidates), its BIC = chi2 + k ln N is below the baseline's "
@@ -754,8 +819,11 @@ LoopPlanner::LoopPlanner(Dataset dataset, LoopOptions options) : state_(std::mak
         << " BIC of the best, the result is ambiguous and nothing is added. Candidates whose "
            "2-step response is below "
         << num(o.min_snr)
-        << " x the model noise (after one 4x step enlargement) are insensitive and cannot win, "
-           "but one whose fit comes within the margin of the best still makes the result "
+        << " x the model noise of that mean (one run's sd over sqrt(beds)) after one 4x step "
+           "enlargement are insensitive and cannot win (the enlargement is also made when the "
+           "response bends within the probes' span, nonlinearity above "
+        << num(o.max_nonlinearity)
+        << "), but one whose fit comes within the margin of the best still makes the result "
            "ambiguous. An effect whose neutral value lies inside its range is probed on both "
            "sides of it (a chord across the neutral value); one whose neutral value is a bound "
            "at 1 and 2 steps. "

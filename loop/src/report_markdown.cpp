@@ -90,7 +90,10 @@ std::string to_markdown(const LoopReport& r) {
        << g(s.cv_chi2) << " |\n";
   md << "\nBaseline CV chi2 " << g(r.before.cv_chi2) << ".\n\n";
   if (!r.fit.empty()) {
-    md << "Fit iterations (real simulations, common seed):\n\n| iteration | parameter | chi2 "
+    const auto beds_option = r.options.find("sensitivity_seeds");
+    const std::string beds = beds_option == r.options.end() ? "1" : beds_option->second;
+    md << "Fit iterations (real simulations, mean over the first " << beds
+       << " bed(s); chi2 with the baseline's sigmas):\n\n| iteration | parameter | chi2 "
           "|\n|---|---|---|\n";
     for (const auto& f : r.fit)
       md << "| " << f.iteration << " | " << g(f.parameter) << " | " << g(f.chi2) << " |\n";

@@ -454,6 +454,7 @@ void validate_study(const furrow::v1::StudySpec& s) {
       range("loop.default_relative_uncertainty", l.default_relative_uncertainty(), 0.01, 1, "",
             true);
       range("loop.max_effects", l.max_effects(), 0, 3, "");
+      range("loop.sensitivity_beds", l.sensitivity_beds(), 0, 8, "", true);
       for (int i = 0; i < l.candidates_size(); ++i) {
         if (l.candidates(i) == furrow::v1::EFFECT_UNSPECIFIED ||
             !furrow::v1::Effect_IsValid(l.candidates(i))) {

@@ -15,13 +15,14 @@ if(FURROW_LOOP_SIM_TESTS)
 endif()
 
 # The loop on real DEM runs at the mini fidelity (loop_mini_test.cpp), in CI: one executable,
-# one ctest entry per case (so ctest -j2 runs two at once, one thread each). The two bed entries
-# are a fixture: they build the blade beds (seeds 1, 2, 3, 101) once; the cases read the cache.
+# one ctest entry per case (so ctest -j2 runs two at once, one thread each). The bed entries are
+# a fixture: they build the blade beds (seeds 1, 2, 3 for the model, 101 .. 104 for the
+# "measured" passes) once; the cases read the cache.
 furrow_test(NAME loop_mini_beds_blade_a LABEL loop slow SOURCES loop_mini_test.cpp
   LIBS furrow_loop_scenarios ARGS --gtest_filter=LoopMiniBeds.Blade1And2 TIMEOUT 600)
 set(LOOP_MINI_EXE loop_mini_beds_blade_a)
 set(LOOP_MINI_TESTS loop_mini_beds_blade_a)
-foreach(b Blade3And101)
+foreach(b Blade3And101 Blade102And103 Blade104)
   string(TOLOWER ${b} lb)
   add_test(NAME loop_mini_beds_${lb} COMMAND ${LOOP_MINI_EXE} --gtest_filter=LoopMiniBeds.${b})
   list(APPEND LOOP_MINI_TESTS loop_mini_beds_${lb})
@@ -31,15 +32,19 @@ set_tests_properties(${LOOP_MINI_TESTS} PROPERTIES FIXTURES_SETUP loop_mini_beds
 # mini, a finding; see the test.)
 # (RecoversRateDamping, RecoversToolAdhesion, RecoversToolFriction are disabled too: their
 # effects stay within the bed noise at mini even averaged over four passes; see the test.)
-set(LOOP_MINI_CASES RecoversRollingResistance NoiseOnlyAddsNothing DenserParticlesAreNotClaimed)
+set(LOOP_MINI_CASES RecoversRollingResistance RecoversStrengthDepthGradientOnBlade
+  RecoversLowToolFrictionOnBlade NoiseOnlyAddsNothing DenserParticlesAreNotClaimed)
 foreach(c ${LOOP_MINI_CASES})
   add_test(NAME loop_mini_${c} COMMAND ${LOOP_MINI_EXE} --gtest_filter=LoopMini.${c})
   set_tests_properties(loop_mini_${c} PROPERTIES FIXTURES_REQUIRED loop_mini_beds)
   list(APPEND LOOP_MINI_TESTS loop_mini_${c})
 endforeach()
-# Wall time measured at load ~11 on the shared 2-core machine (ctest -j2): the blade cases
-# 220 - 370 s each, the bed entries 8 - 31 s; unloaded they take about half. The timeouts leave
-# room for a loaded machine.
-set_tests_properties(${LOOP_MINI_TESTS} PROPERTIES LABELS "loop;slow" TIMEOUT 900
+# CPU time with the sensitivities on all three model beds (2026-12-16, one thread): rolling
+# resistance 183 s, the gradient and low friction ~390 s each (the 1 m/s rows run twice as long
+# as 2.22 m/s ones; 240 scenario runs a case); wall at load ~4: 6, 10 and 12 min. The bed entries
+# 8 - 31 s each. The timeouts leave room for a loaded machine; the costly cases start first.
+set_tests_properties(${LOOP_MINI_TESTS} PROPERTIES LABELS "loop;slow" TIMEOUT 1500
   ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive;FURROW_BUILD_DIR=${CMAKE_BINARY_DIR}")
+set_tests_properties(loop_mini_RecoversStrengthDepthGradientOnBlade
+  loop_mini_RecoversLowToolFrictionOnBlade PROPERTIES COST 2000)
 set_tests_properties(loop_mini_RecoversRollingResistance PROPERTIES COST 1000)

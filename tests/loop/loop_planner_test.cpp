@@ -112,6 +112,36 @@ TEST(LoopPlanner, SensitivityUsesTheCommonSeedAndTwoSteps) {
   EXPECT_EQ(params["strength_depth_gradient"], (std::set<double>{-4, 4}));
 }
 
+// sensitivity_seeds = S: every probe (and every fit iteration) runs on the first S beds, the
+// same configuration bed by bed, and nothing else changes.
+TEST(LoopPlanner, SensitivityOnSeveralBedsRunsEachProbeOnEachBed) {
+  const testing::SyntheticModel model;
+  LoopOptions o;
+  o.sensitivity_seeds = 3;
+  LoopPlanner p(small_dataset(), o);
+  auto batch = p.next_batch();
+  std::vector<SimResult> results;
+  for (const auto& r : batch) results.push_back({r.id, model(r)});
+  p.submit_results(results);
+  batch = p.next_batch();
+  std::map<std::pair<std::string, double>, std::multiset<std::uint64_t>> seeds;
+  for (const auto& r : batch) seeds[{r.effect, r.parameter}].insert(r.seed);
+  const std::size_t points = small_dataset().rows.size();
+  for (const auto& [config, s] : seeds) {
+    EXPECT_EQ(s.size(), 3 * points) << config.first << " " << config.second;
+    for (std::uint64_t seed : {1, 2, 3}) EXPECT_EQ(s.count(seed), points) << config.first;
+  }
+  o.sensitivity_seeds = o.replicates + 2;
+  try {
+    LoopPlanner bad(small_dataset(), o);
+    FAIL() << "sensitivity_seeds above replicates + 1 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sensitivity_seeds must be in [1, replicates + 1 = 4]"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(LoopPlanner, StepBelowNoiseIsEnlargedOnceThenInsensitive) {
   // An impossible signal-to-noise demand: every candidate gets one retry with a 4x step (as far
   // as its range allows), then is "insensitive" and cannot be added.

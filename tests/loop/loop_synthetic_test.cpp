@@ -200,5 +200,44 @@ TEST(LoopSynthetic, InsensitiveRivalThatFitsAsWellMakesItAmbiguous) {
   }
 }
 
+// Beds that respond unequally (bed_response_sd 0.3: each bed's whole response to the effects
+// scaled by its own gain g_k, as a chaotic packing responds). The data are made with the mean
+// response (gain 1). Rolling resistance is linear in its parameter for every output of the model,
+// so a fit on the first S beds, whose paired differences respond with the mean gain
+// gbar_S = (g_1 + .. + g_S) / S, lands at p with gbar_S p = truth, up to the fit's own
+// uncertainty (4 % measurement noise on 68 observations and the small parameter noise): the loop's
+// parameter follows the beds it was fitted on. With S = 1 it is biased by the common bed's
+// deviation, which no uncertainty of the fit contains; with S = all four beds by their mean's.
+// Tolerance: 3 reported sigmas (the reported sigma is the fit's, inflated by sqrt(chi2/dof)).
+TEST(LoopSynthetic, FitFollowsTheMeanResponseOfTheSensitivityBeds) {
+  SyntheticModel model;
+  model.bed_response_sd = 0.3;
+  const double truth = 0.12;
+  const Dataset ds = testing::synthetic_dataset(
+      model, effects_with(find_effect("rolling_resistance"), truth), 7100, "bed_gain");
+  std::map<int, double> fitted;
+  for (int beds : {1, 4}) {
+    LoopOptions o;
+    o.sensitivity_seeds = beds;
+    LoopPlanner planner(ds, o);
+    const LoopReport r = run_loop(planner, model);
+    ASSERT_TRUE(r.added_effect.has_value()) << beds << ": " << r.summary;
+    ASSERT_EQ(*r.added_effect, "rolling_resistance") << r.summary;
+    double gbar = 0;
+    for (int k = 0; k < beds; ++k) gbar += model.bed_gain(o.base_seed + k) / beds;
+    std::cout << beds << " bed(s): mean gain " << gbar << ", fitted " << *r.fitted_parameter
+              << " +- " << *r.fitted_sigma << " (truth / gain " << truth / gbar << ")\n";
+    EXPECT_NEAR(*r.fitted_parameter * gbar, truth, 3 * *r.fitted_sigma * gbar) << beds;
+    fitted[beds] = *r.fitted_parameter;
+  }
+  // The two gains differ by far more than the fit's precision for this seed pair (asserted, so
+  // the check above tells the two apart rather than passing twice on the same number).
+  const double g1 = model.bed_gain(1);
+  double g4 = 0;
+  for (int k = 0; k < 4; ++k) g4 += model.bed_gain(1 + k) / 4;
+  ASSERT_GT(std::abs(g1 - g4) / g4, 0.1);
+  EXPECT_GT(std::abs(fitted[1] - fitted[4]) / fitted[4], 0.05);
+}
+
 }  // namespace
 }  // namespace furrow::loop

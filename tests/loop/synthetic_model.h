@@ -15,7 +15,10 @@
 // every output gets a relative Gaussian error of `noise_rel` drawn from (seed, operating point,
 // output) only (so common random numbers cancel it exactly in a finite difference) plus
 // `noise_rel_param` drawn also from the effect settings (so they do not cancel perfectly, as in a
-// DEM where a parameter change moves particles differently).
+// DEM where a parameter change moves particles differently). `bed_response_sd` scales each bed's
+// whole response to the effects by its own gain 1 + bed_response_sd x N(0,1) drawn from the seed
+// (bed_gain(seed)): a bed whose packing responds more or less strongly than the mean bed, the
+// chaotic mini DEM's behaviour (its common-random-number noise ratio 0.3 - 0.5).
 // An optional "hidden" effect outside the registry (coarser particles): throw x 1.35, throw height
 // x 1.3, draft x (1 + 0.25 x 0.0375 m / depth).
 #include <cmath>
@@ -32,7 +35,12 @@ namespace furrow::loop::testing {
 struct SyntheticModel {
   double noise_rel = 0.03;
   double noise_rel_param = 0.005;
+  double bed_response_sd = 0;
   bool hidden_coarse_particles = false;
+
+  double bed_gain(std::uint64_t seed) const {
+    return 1 + bed_response_sd * gaussian(mix(seed ^ 0x62656467ULL));
+  }
 
   static std::uint64_t mix(std::uint64_t x) {  // splitmix64 finaliser
     x += 0x9e3779b97f4a7c15ULL;
@@ -132,6 +140,12 @@ struct SyntheticModel {
   // One "run": the expected response with bed-seed noise.
   Outputs simulate(const PointSpec& p, const scenarios::Effects& e, std::uint64_t seed) const {
     Outputs out = expected(p, e);
+    if (bed_response_sd != 0) {
+      const Outputs neutral = expected(p, {});
+      const double g = bed_gain(seed);
+      for (std::size_t i = 0; i < kOutputCount; ++i)
+        if (out.values[i]) *out.values[i] = *neutral.values[i] + g * (*out.values[i] - *neutral.values[i]);
+    }
     const std::uint64_t pk = point_key(p, seed), ek = effects_key(e);
     for (std::size_t i = 0; i < kOutputCount; ++i) {
       auto& v = out.values[i];

@@ -467,6 +467,10 @@ TEST(ServiceLoop, BadLoopSpecsAreInvalidArgumentNamingTheFieldAndStoreNothing) {
       {"loop.replicate_seeds", [](v1::StudySpec& s) { s.mutable_loop()->set_replicate_seeds(9); }},
       {"loop.replicate_seeds", [](v1::StudySpec& s) { s.mutable_loop()->set_replicate_seeds(2); }},
       {"loop.max_effects", [](v1::StudySpec& s) { s.mutable_loop()->set_max_effects(2); }},
+      {"loop.sensitivity_beds",
+       [](v1::StudySpec& s) { s.mutable_loop()->set_sensitivity_beds(-1); }},
+      {"loop.sensitivity_beds",  // more beds than the study has (loop_spec: 3)
+       [](v1::StudySpec& s) { s.mutable_loop()->set_sensitivity_beds(5); }},
       {"loop.candidates[0]",
        [](v1::StudySpec& s) { s.mutable_loop()->set_candidates(0, static_cast<v1::Effect>(42)); }},
   };

@@ -1,6 +1,7 @@
 // furrow_loop_run: a loop study run locally through furrow's scenarios (no server), for the
 // study's datasets and for checking the loop on real simulations.
-//   furrow_loop_run DATASET.csv [--effects a,b,..] [--replicates N] [--seed S] [--fidelity F]
+//   furrow_loop_run DATASET.csv [--effects a,b,..] [--replicates N] [--sensitivity-beds S]
+//                   [--seed S] [--fidelity F]
 //                   [--default-uncertainty X] [--fit-iterations N] [--bed-cache DIR]
 //                   [--threads N] [--json FILE] [--markdown FILE]
 #include <chrono>
@@ -16,7 +17,7 @@ namespace {
 int usage(const std::string& why) {
   std::cerr << "furrow_loop_run: " << why
             << "\nusage: furrow_loop_run DATASET.csv [--effects a,b,..] [--replicates N] "
-               "[--seed S] [--fidelity F] [--default-uncertainty X] [--fit-iterations N] "
+               "[--sensitivity-beds S] [--seed S] [--fidelity F] [--default-uncertainty X] [--fit-iterations N] "
                "[--bed-cache DIR] [--threads N] [--json FILE] [--markdown FILE]\n";
   return 2;
 }
@@ -42,6 +43,8 @@ int main(int argc, char** argv) {
         while (std::getline(ss, name, ',')) options.effects.push_back(name);
       } else if (a == "--replicates") {
         options.replicates = std::stoi(value());
+      } else if (a == "--sensitivity-beds") {
+        options.sensitivity_seeds = std::stoi(value());
       } else if (a == "--seed") {
         options.base_seed = std::stoull(value());
       } else if (a == "--fidelity") {

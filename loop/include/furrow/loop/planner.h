@@ -3,8 +3,9 @@
 // simulations it needs, submit_results() takes their outputs, and report() gives the findings.
 // The server runs each batch as ordinary runs through its queue; run_loop() (driver.h) runs them
 // through a function. Stages: baseline + replicate seeds -> sensitivities of every candidate
-// (common random numbers; a step that stays below the noise is enlarged once) -> ranking and
-// decision -> Gauss-Newton iterations of the chosen effect -> final re-simulation on every seed.
+// (common random numbers on one or more beds; a step that stays below the noise or bends is
+// enlarged once) -> ranking and decision -> Gauss-Newton iterations of the chosen effect (on the
+// same beds) -> final re-simulation on every seed.
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -21,6 +22,14 @@ struct LoopOptions {
   std::vector<std::string> effects;            // candidate names; empty = the whole registry
   std::uint64_t base_seed = 1;                 // the common bed seed
   int replicates = 3;                          // extra seeds base_seed+1 .. for model noise (>= 2)
+  // Beds the sensitivity probes and the fit iterations run on (1 .. replicates + 1; the first
+  // ones of base_seed ..): every response is the MEAN over these beds of the paired difference
+  // (same bed, effect on minus off). 1 = the common bed only (cheapest). Where one bed's response
+  // deviates much from the mean response (a chaotic packing: the report's crn_noise_ratio well
+  // above ~0.2, as at the mini fidelity), a single bed biases the fitted parameter by that bed's
+  // deviation, which no uncertainty of the fit includes; averaging over S beds cuts that bias by
+  // sqrt(S) and puts the fit on the same beds as the final judgement (S = replicates + 1).
+  int sensitivity_seeds = 1;
   double default_relative_uncertainty = 0.10;  // where a row gives no uncertainty
   double alpha_residual = 0.01;                // chi-square test "residual is more than noise"
   double alpha_add = 0.01;            // family level of the likelihood-ratio test to add an effect
