@@ -377,7 +377,8 @@ def section_vane_direct(out, cal):
                    "`docs/reproduction/direct/vane.csv`).\n")
         return
     cal_rows = [r for r in rows if r["role"] == "calibration"]
-    checks = [r for r in rows if r["role"] != "calibration"]
+    bond_rows = [r for r in rows if r["role"] == "bond strength"]
+    checks = [r for r in rows if r["role"] not in ("calibration", "bond strength")]
     slope_s, icpt_s = cal["emod_per_torque_slope"], cal["emod_intercept"]
     target = cal["field_torque_mean"]
     versions = sorted({r["model_version"] for r in rows})
@@ -450,6 +451,48 @@ def section_vane_direct(out, cal):
                        f"{num(fnum(r, 'residual_torque_nm'), '{:.4f}')} | {broken} of {r['bonds']} | "
                        f"{float(r['run_s']):.0f} |")
         out.append("")
+    if bond_rows:
+        section_vane_bond_strength(out, bond_rows, target)
+
+
+def section_vane_bond_strength(out, rows, target):
+    """The bond-strength sweep at the preset's modulus: what does calibrate furrow's vane torque."""
+    rows = sorted(rows, key=lambda r: float(r["bond_strength_factor"]))
+    e = sci(float(rows[0]["modulus_pa"]))
+    out.append(f"Bond strength instead of modulus (furrow's own calibration lever, not the study's): "
+               f"the clay preset (E* = {e} Pa) with the bonds' tensile strength and cohesion "
+               f"(2e4 Pa each in Table 2) times a factor; same bed, fidelity, seed, rate and insertion as "
+               f"the calibration rows.\n")
+    out.append("| strength factor | pb_ten = pb_coh (Pa) | peak (N m) | residual (N m) | mean (N m) | bonds broken (of installed) | wall (s) |")
+    out.append("|---|---|---|---|---|---|---|")
+    pts = []
+    for r in rows:
+        x = float(r["bond_strength_factor"])
+        broken = int(r["bonds_broken_tension"]) + int(r["bonds_broken_shear"])
+        t = float(r["peak_torque_nm"])
+        out.append(f"| {x:g} | {sci(2e4 * x)} | {t:.4f} | {num(fnum(r, 'residual_torque_nm'), '{:.4f}')} | "
+                   f"{float(r['mean_torque_nm']):.4f} ± {float(r['mean_torque_se_nm']):.4f} | "
+                   f"{broken} ({100.0 * broken / int(r['bonds']):.0f} %) of {r['bonds']} | {float(r['run_s']):.0f} |")
+        pts.append((x, t))
+    out.append("")
+    xs, ts = [p[0] for p in pts], [p[1] for p in pts]
+    if len(pts) >= 2 and all(t > 0 for t in ts):
+        k, c, r2, _, _, _ = linear_fit([math.log(x) for x in xs], [math.log(t) for t in ts])
+        line = (f"Power law over the {len(pts)} factors: peak T = {math.exp(c):.3g} x^{k:.3f} N m "
+                f"(R^2 = {r2:.3f}, least squares in logs). ")
+        above = [i for i in range(1, len(pts)) if (ts[i - 1] - target) * (ts[i] - target) <= 0]
+        if above:
+            i = above[0]
+            # Log-log interpolation between the two factors that bracket the field torque.
+            f = (math.log(target) - math.log(ts[i - 1])) / (math.log(ts[i]) - math.log(ts[i - 1]))
+            xf = math.exp(math.log(xs[i - 1]) + f * (math.log(xs[i]) - math.log(xs[i - 1])))
+            line += (f"The field torque {target} N m lies between factors {xs[i - 1]:g} and {xs[i]:g}: "
+                     f"interpolated (log-log) x = {xf:.3g}, i.e. pb_ten = pb_coh = {sci(2e4 * xf)} Pa at this "
+                     f"fidelity (one seed; its scatter is about a third, see the vane test).\n")
+        else:
+            line += (f"No factor in {xs[0]:g}-{xs[-1]:g} reaches the field torque {target} N m "
+                     f"(peaks {min(ts):.3f}-{max(ts):.3f} N m).\n")
+        out.append(line)
 
 
 def section_vane(db, out):

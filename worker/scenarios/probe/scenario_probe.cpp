@@ -50,6 +50,10 @@ int main(int argc, char** argv) {
     s.bed.soil.model.ball_wall.normal_damping_ratio = g("betaw", g("beta", 1.0));
   }
   if (a.count("alpha")) s.bed.soil.model.local_damping = g("alpha", 0.5);
+  if (a.count("bondx")) {  // the bonds' strength (tensile and cohesion) times bondx
+    s.bed.soil.model.bond.tensile_strength_pa *= g("bondx", 1);
+    s.bed.soil.model.bond.cohesion_pa *= g("bondx", 1);
+  }
   if (a.count("binw")) s.bed.bin_width_m = g("binw", 0);
   if (a.count("binl")) s.bed.bin_length_m = g("binl", 0);
   if (a.count("bedd")) s.bed.bed_depth_m = g("bedd", 0);
