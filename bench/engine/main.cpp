@@ -1,6 +1,7 @@
 // furrow_bench_engine: particle-steps per second on the BENCH.md problem (unbonded linear
 // spring-dashpot bed with friction, static and with a moving vertical plate), 1 and 2 threads.
 //   furrow_bench_engine [small|big] [static|plate] [timed_steps] [settle_steps] [threads: 1|2|12]
+//                       [warmup_steps, default 200]
 // The bed is a jittered simple-cubic lattice (pitch 5.5 mm) settled under gravity with the bench
 // contact model until the mean kinetic energy per particle < 1e-4 m g d or settle_steps,
 // whichever comes first. The settled bed is cached in furrow_bench_bed_<size>.txt (working
@@ -134,6 +135,7 @@ int main(int argc, char** argv) {
               "N", "steps", "dt", "cont/p", "rebuilds", "seconds", "Mpart-st/s", "cpu-s",
               "Mpart-st/cpu-s", "peakMB");
   const std::string tl = argc > 5 ? argv[5] : "12";
+  const std::size_t warmup = argc > 6 ? std::strtoul(argv[6], nullptr, 10) : 200;
   for (char tc : tl) {
     const int threads = tc - '0';
     omp_set_num_threads(threads);
@@ -153,7 +155,7 @@ int main(int argc, char** argv) {
       mo.velocity = {2.22, 0, 0};
       s.add_wall(make_block(half), pose, mo, p.ball_wall);
     }
-    s.step(200);  // warm-up
+    s.step(warmup);
     const std::size_t r0 = s.stats().neighbour_rebuilds;
     const double c0 = cpu_seconds();
     const auto t0 = std::chrono::steady_clock::now();

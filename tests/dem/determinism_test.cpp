@@ -1,5 +1,5 @@
 // Determinism (PHYSICS.md section 7; STYLE.md 7): a bonded bed of 10,000 particles with a
-// moving plate and a spinning disc, run with 1 and with 2 OpenMP threads, must give bit-identical
+// moving plate and a spinning disc, run with 1, 2 and 3 OpenMP threads, must give bit-identical
 // wall load histories, bond counts and final positions (per-contact force slots and a
 // fixed-order gather: no result may depend on the thread count).
 #include <gtest/gtest.h>
@@ -76,10 +76,7 @@ Result run(int threads) {
   return r;
 }
 
-}  // namespace
-
-TEST(Determinism, BondedBedOneVsTwoThreadsBitIdentical) {
-  const Result a = run(1), b = run(2);
+void expect_identical(const Result& a, const Result& b) {
   ASSERT_EQ(a.history.size(), b.history.size());
   EXPECT_EQ(std::memcmp(a.history.data(), b.history.data(), a.history.size() * sizeof(double)), 0);
   ASSERT_EQ(a.positions.size(), b.positions.size());
@@ -88,6 +85,16 @@ TEST(Determinism, BondedBedOneVsTwoThreadsBitIdentical) {
   EXPECT_EQ(a.bonds.broken_tension, b.bonds.broken_tension);
   EXPECT_EQ(a.bonds.broken_shear, b.bonds.broken_shear);
   EXPECT_EQ(a.rebuilds, b.rebuilds);
+}
+
+}  // namespace
+
+// Three threads split the particles and pairs unevenly (the rebuild's parallel bucket sorts and
+// the contact pass see ranges of different lengths than with two).
+TEST(Determinism, BondedBedOneTwoAndThreeThreadsBitIdentical) {
+  const Result a = run(1), b = run(2), c = run(3);
+  expect_identical(a, b);
+  expect_identical(a, c);
   // the run did exercise contacts, bonds, breakage and rebuilds
   EXPECT_GT(a.bonds.installed, 20000u);
   EXPECT_GT(a.bonds.broken_tension + a.bonds.broken_shear, 0u);

@@ -18,8 +18,15 @@ class FrameRotation {
     } else {
       k_ = cross(n_old, n_new);
       c_ = dot(n_old, n_new);
-      // Antiparallel normals cannot arise within one step of a resolved contact; guard anyway.
-      inv_1pc_ = c_ > -1 + 1e-12 ? 1.0 / (1.0 + c_) : 0.0;
+      // 1 / (1 + c) = 0.5 / (1 - u), u = (1 - c) / 2: the normal turns by ~1e-4 rad a step, so
+      // u ~ 1e-9 and the series to u^4 is exact to < 1e-16 while u < 2.5e-4 (a division saved on
+      // the contact pass's hot path). Antiparallel normals cannot arise within one step of a
+      // resolved contact; guard anyway.
+      const double u = 0.5 * (1.0 - c_);
+      if (u < 2.5e-4)
+        inv_1pc_ = 0.5 * (1 + u * (1 + u * (1 + u * (1 + u))));
+      else
+        inv_1pc_ = c_ > -1 + 1e-12 ? 1.0 / (1.0 + c_) : 0.0;
     }
     // Series for cos and sin: |phi| is ~ w dt << 1e-2, where the truncation error is below
     // 1e-15; the exact functions are used otherwise.

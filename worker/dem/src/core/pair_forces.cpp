@@ -110,7 +110,7 @@ void pair_kernel(Impl& s) {
         }
         if (!active[p]) active[p] = 1;
         const double dist = std::sqrt(d2);
-        const Vec3 n = d / dist;
+        const Vec3 n = d * (1.0 / dist);  // one division, not three
         const double g = dist - rs;
         const double li = ri + 0.5 * g, lj = rj + 0.5 * g;
         const Vec3 wj{w[3 * j], w[3 * j + 1], w[3 * j + 2]};

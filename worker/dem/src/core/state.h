@@ -120,6 +120,7 @@ struct RebuildScratch {
   std::vector<std::uint32_t> perm_u;
   std::vector<std::vector<std::uint32_t>> local_j;  // per thread
   std::vector<std::uint32_t> xstart, xj;            // intact bonds by smaller index
+  std::vector<std::uint32_t> entry_of, bucket_counts;  // stable_bucket's place and scratch
 };
 
 struct Impl {

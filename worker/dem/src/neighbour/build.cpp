@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "core/state.h"
+#include "neighbour/bucket.h"
 #include "neighbour/cell_grid.h"
 
 namespace furrow::dem::detail {
@@ -41,25 +42,24 @@ void Impl::rebuild(double extra_cutoff) {
   // smaller stable id; the pair arrays are then free to be overwritten in place.
   {
     const std::size_t np_old = pairs.size();
-    auto live = [&](std::size_t q) {
-      return pairs.active[q] || (pairs.bond[q] >= 0 && bonds[pairs.bond[q]].state == 3);
+    auto key = [&](std::size_t q) {
+      const bool live =
+          pairs.active[q] || (pairs.bond[q] >= 0 && bonds[pairs.bond[q]].state == 3);
+      return live ? std::min(p.id[pairs.i[q]], p.id[pairs.j[q]]) : kNoBucket;
     };
-    S.head.assign(n + 1, 0);
-    for (std::size_t q = 0; q < np_old; ++q)
-      if (live(q)) ++S.head[std::min(p.id[pairs.i[q]], p.id[pairs.j[q]]) + 1];
-    for (std::size_t k = 0; k < n; ++k) S.head[k + 1] += S.head[k];
+    stable_bucket(np_old, n, key, S.head, S.entry_of, S.bucket_counts);
     const std::size_t ne = S.head[n];
     S.entry_other.resize(ne);
     S.entry_bond.resize(ne);
     S.entry_active.resize(ne);
     S.entry_hist.resize(6 * ne);
     S.entry_roll.resize(old_roll ? 3 * ne : 0);
-    S.fill.assign(S.head.begin(), S.head.end() - 1);
-    for (std::size_t q = 0; q < np_old; ++q) {
-      if (!live(q)) continue;
-      const std::uint32_t a = p.id[pairs.i[q]], b = p.id[pairs.j[q]];
-      const std::uint32_t e = S.fill[std::min(a, b)]++;
-      S.entry_other[e] = std::max(a, b);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t sq = 0; sq < static_cast<std::int64_t>(np_old); ++sq) {
+      const std::size_t q = static_cast<std::size_t>(sq);
+      const std::uint32_t e = S.entry_of[q];
+      if (e == kNoBucket) continue;
+      S.entry_other[e] = std::max(p.id[pairs.i[q]], p.id[pairs.j[q]]);
       S.entry_bond[e] = pairs.bond[q];
       S.entry_active[e] = pairs.active[q];
       std::copy_n(&pairs.hist[6 * q], 6, &S.entry_hist[6 * e]);
@@ -75,17 +75,19 @@ void Impl::rebuild(double extra_cutoff) {
   const std::int64_t ncell = grid.cells();
   std::vector<std::uint32_t>& cell = S.cell;
   cell.resize(n);
-  grid.start.assign(ncell + 1, 0);
-  for (std::size_t k = 0; k < n; ++k) {
+  const std::int64_t sn = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < sn; ++k)
     cell[k] = static_cast<std::uint32_t>(grid.cell_of(&p.pos[3 * k]));
-    ++grid.start[cell[k] + 1];
-  }
-  for (std::int64_t c = 0; c < ncell; ++c) grid.start[c + 1] += grid.start[c];
   std::vector<std::uint32_t>& order = S.order;
   order.resize(n);
   {
-    S.fill.assign(grid.start.begin(), grid.start.end() - 1);
-    for (std::size_t k = 0; k < n; ++k) order[S.fill[cell[k]]++] = static_cast<std::uint32_t>(k);
+    std::vector<std::uint32_t>& place = S.entry_of;  // free again after step 1
+    stable_bucket(
+        n, static_cast<std::size_t>(ncell), [&](std::size_t k) { return cell[k]; }, grid.start,
+        place, S.bucket_counts);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < sn; ++k) order[place[k]] = static_cast<std::uint32_t>(k);
   }
   permute(p.pos, order, 3, S.perm_d3);
   permute(p.vel, order, 3, S.perm_d3);
@@ -98,7 +100,8 @@ void Impl::rebuild(double extra_cutoff) {
   permute(p.id, order, 1, S.perm_u);
   permute(cell, order, 1, S.perm_u);
   p.index.resize(n);
-  for (std::size_t k = 0; k < n; ++k) p.index[p.id[k]] = static_cast<std::uint32_t>(k);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < sn; ++k) p.index[p.id[k]] = static_cast<std::uint32_t>(k);
   uniform_ = n > 0;
   for (std::size_t k = 1; k < n && uniform_; ++k)
     uniform_ = p.radius[k] == p.radius[0] && p.mass[k] == p.mass[0];
@@ -124,7 +127,7 @@ void Impl::rebuild(double extra_cutoff) {
   // does not depend on the thread count.
   static const int kFwd[13][3] = {{0, 0, 1},  {0, 1, -1}, {0, 1, 0},  {0, 1, 1}, {1, -1, -1},
                                   {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0}, {1, 0, 1},
-                                  {1, 1, -1}, {1, 1, 0},  {1, 1, 1}};  // (dz, dy, dx) > 0
+                                  {1, 1, -1}, {1, 1, 0},  {1, 1, 1}};  // (d2, d1, d0) > 0
   std::vector<std::uint32_t>& count = S.count;
   count.resize(n);
   std::vector<std::vector<std::uint32_t>>& local_j = S.local_j;
@@ -153,15 +156,16 @@ void Impl::rebuild(double extra_cutoff) {
         if (dx * dx + dy * dy + dz * dz < cut * cut) out.push_back(j);
       };
       const std::int64_t c = cell[i];
-      const std::int64_t cx = c % grid.n[0], cy = (c / grid.n[0]) % grid.n[1],
-                         cz = c / (grid.n[0] * grid.n[1]);
+      // grid axes (CellGrid::axis maps them to physical ones), axis 0 fastest
+      const std::int64_t c0 = c % grid.n[0], c1 = (c / grid.n[0]) % grid.n[1],
+                         c2 = c / (grid.n[0] * grid.n[1]);
       for (std::uint32_t j = static_cast<std::uint32_t>(i) + 1; j < grid.start[c + 1]; ++j)
         consider(j);
       for (const auto& o : kFwd) {
-        const std::int64_t zz = cz + o[0], yy = cy + o[1], xx = cx + o[2];
-        if (zz < 0 || zz >= grid.n[2] || yy < 0 || yy >= grid.n[1] || xx < 0 || xx >= grid.n[0])
+        const std::int64_t k2 = c2 + o[0], k1 = c1 + o[1], k0 = c0 + o[2];
+        if (k2 < 0 || k2 >= grid.n[2] || k1 < 0 || k1 >= grid.n[1] || k0 < 0 || k0 >= grid.n[0])
           continue;
-        const std::int64_t cc = (zz * grid.n[1] + yy) * grid.n[0] + xx;
+        const std::int64_t cc = (k2 * grid.n[1] + k1) * grid.n[0] + k0;
         for (std::uint32_t j = grid.start[cc]; j < grid.start[cc + 1]; ++j) consider(j);
       }
       if (xstart[i + 1] > xstart[i]) {  // bonded partners beyond the cutoff
@@ -241,21 +245,15 @@ void Impl::rebuild(double extra_cutoff) {
   }
 
   // 6. CSR of the pairs in which a particle is the second piece (fixed order for the gather)
-  pairs.second_start.assign(n + 1, 0);
-  for (std::size_t q = 0; q < np; ++q) ++pairs.second_start[pairs.j[q] + 1];
-  for (std::size_t k = 0; k < n; ++k) pairs.second_start[k + 1] += pairs.second_start[k];
-  {
-    S.fill.assign(pairs.second_start.begin(), pairs.second_start.end() - 1);
-    for (std::size_t q = 0; q < np; ++q) {
-      const std::uint32_t k = S.fill[pairs.j[q]]++;
-      pairs.second_pos[q] = k;
-      pairs.second_pair[k] = static_cast<std::uint32_t>(q);
-    }
-  }
+  stable_bucket(
+      np, n, [&](std::size_t q) { return pairs.j[q]; }, pairs.second_start, pairs.second_pos,
+      S.bucket_counts);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t q = 0; q < snp; ++q)
+    pairs.second_pair[pairs.second_pos[q]] = static_cast<std::uint32_t>(q);
   // force slots zero until the contact pass writes them (inactive pairs stay zero); zeroed by
   // particle in the gather's order, by the thread that gathers them
   {
-    const std::int64_t sn = static_cast<std::int64_t>(n);
     double* slot = pairs.slot.data();
     const std::uint32_t* ss = pairs.second_start.data();
 #pragma omp parallel for schedule(static)
@@ -265,7 +263,9 @@ void Impl::rebuild(double extra_cutoff) {
 
   p.ref_pos = p.pos;
   build_wall_candidates(order);
-  estimate_timestep();
+  // A fixed step needs no estimate at every rebuild (the plate bench rebuilds every ~30 steps);
+  // the first build still reports the critical step it is checked against.
+  if (params.fixed_timestep_s <= 0 || !built_once) estimate_timestep();
   need_rebuild = false;
   built_once = true;
   ++stats.neighbour_rebuilds;

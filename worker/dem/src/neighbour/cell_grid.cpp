@@ -25,14 +25,20 @@ void CellGrid::fit(const std::vector<double>& pos, std::size_t count, double cel
     h *= 1.25;
   }
   inv_h = 1.0 / h;
+  std::int64_t along[3];
   for (int k = 0; k < 3; ++k)
-    n[k] = static_cast<std::int64_t>(std::floor((hi[k] - lo[k]) * inv_h)) + 1;
+    along[k] = static_cast<std::int64_t>(std::floor((hi[k] - lo[k]) * inv_h)) + 1;
+  // fewest cells fastest; ties keep x, y, z order (stable), so the order is a function of the
+  // positions only
+  std::stable_sort(axis, axis + 3, [&](int a, int b) { return along[a] < along[b]; });
+  for (int k = 0; k < 3; ++k) n[k] = along[axis[k]];
 }
 
 std::int64_t CellGrid::cell_of(const double* x) const {
   std::int64_t c[3];
   for (int k = 0; k < 3; ++k) {
-    c[k] = static_cast<std::int64_t>((x[k] - lo[k]) * inv_h);
+    const int a = axis[k];
+    c[k] = static_cast<std::int64_t>((x[a] - lo[a]) * inv_h);
     c[k] = std::clamp<std::int64_t>(c[k], 0, n[k] - 1);
   }
   return (c[2] * n[1] + c[1]) * n[0] + c[0];

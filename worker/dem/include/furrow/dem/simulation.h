@@ -33,7 +33,8 @@ struct BondCounts {
 
 struct StepStats {
   double timestep = 0;           // s, as used
-  double critical_timestep = 0;  // s, before the safety factor
+  double critical_timestep = 0;  // s, before the safety factor (with a fixed step: at the first
+                                 // neighbour build and at bond installation)
   std::size_t contacts = 0;      // active ball-ball contacts (overlapping or bonded)
   std::size_t wall_contacts = 0;
   std::size_t neighbour_rebuilds = 0;
