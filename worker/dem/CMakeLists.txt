@@ -8,6 +8,7 @@ target_include_directories(furrow_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_compile_definitions(furrow_dem PRIVATE FURROW_MODEL_VERSION="${FURROW_MODEL_VERSION}")
 target_link_libraries(furrow_dem PUBLIC OpenMP::OpenMP_CXX)
 furrow_warnings(furrow_dem)
-# sqrt without the errno branch (results unchanged; no -ffast-math: it would reorder sums).
-target_compile_options(furrow_dem PRIVATE -fno-math-errno)
+# sqrt without the errno branch; no trapping FP (lets the contact pass if-convert and vectorise:
+# values unchanged, FP exceptions are not trapped anyway); no -ffast-math: it would reorder sums.
+target_compile_options(furrow_dem PRIVATE -fno-math-errno -fno-trapping-math)
 add_subdirectory(tools)

@@ -21,7 +21,7 @@ struct LinearLaw {
 };
 
 // kn from the deformability method; m_c the contact mass.
-inline LinearLaw make_linear_law(double pi_emod, double r_area, double length, double inv_kratio,
+[[gnu::always_inline]] inline LinearLaw make_linear_law(double pi_emod, double r_area, double length, double inv_kratio,
                                  double sqrt_inv_kratio, double mc, double friction, double beta_n,
                                  double beta_s, double rate_per_m_s, int dp_mode) {
   LinearLaw l;
@@ -44,28 +44,33 @@ struct LinearOut {
 };
 
 // gap < 0 required. `shear` holds the carried (rotated) shear force on entry, the new one on exit.
+// Branch-free (selects only, a square root and a division whether or not the contact slips), so
+// that the ball-ball pass can evaluate it in SIMD lanes over a batch of contacts; the results are
+// those of the branching form bit for bit.
 template <bool kEnergy>
-inline LinearOut linear_contact(const LinearLaw& law, double gap, const Vec3& n, double vn,
+[[gnu::always_inline]] inline LinearOut linear_contact(const LinearLaw& law, double gap, const Vec3& n, double vn,
                                 const Vec3& vs, Vec3& shear, double dt) {
   LinearOut o;
   o.fn_linear = -law.kn * gap;
   const double approach = vn < 0 ? -vn : 0.0;
   double fnd = -(law.cn + law.cn_per_speed * approach) * vn;
-  if ((law.dp_mode & 1) && o.fn_linear + fnd < 0) fnd = -o.fn_linear;
+  fnd = ((law.dp_mode & 1) != 0) & (o.fn_linear + fnd < 0) ? -o.fn_linear : fnd;
   const Vec3 trial = shear - vs * (law.ks * dt);
   const double fmax = law.mu * o.fn_linear;
   const double t2 = dot(trial, trial);
-  Vec3 fs = trial;
-  if (t2 > fmax * fmax) {
-    o.slip = true;
-    fs = t2 > 0 ? trial * (fmax / std::sqrt(t2)) : Vec3{};
-    if constexpr (kEnergy) {
-      // slip work: (F_old + F_new)/2 . (F_trial - F_new)/ks (PFC's slip-energy increment)
-      if (law.ks > 0) o.e_fric = 0.5 * dot(shear + fs, trial - fs) / law.ks;
-    }
+  o.slip = t2 > fmax * fmax;
+  // on slip t2 > fmax^2 >= 0, so the scale is finite where it is used
+  const double scale = fmax / std::sqrt(t2);
+  const Vec3 fs{o.slip ? trial.x * scale : trial.x, o.slip ? trial.y * scale : trial.y,
+                o.slip ? trial.z * scale : trial.z};
+  if constexpr (kEnergy) {
+    // slip work: (F_old + F_new)/2 . (F_trial - F_new)/ks (PFC's slip-energy increment)
+    const double w = 0.5 * dot(shear + fs, trial - fs) / law.ks;
+    o.e_fric = o.slip & (law.ks > 0) ? w : 0.0;
   }
-  Vec3 fsd{};
-  if (!((law.dp_mode & 2) && o.slip)) fsd = vs * (-law.cs);
+  const bool sd = !(((law.dp_mode & 2) != 0) & o.slip);
+  const Vec3 fsd{sd ? vs.x * (-law.cs) : 0.0, sd ? vs.y * (-law.cs) : 0.0,
+                 sd ? vs.z * (-law.cs) : 0.0};
   shear = fs;
   const double fn_total = o.fn_linear + fnd - law.adhesion_n;
   o.force = n * fn_total + fs + fsd;

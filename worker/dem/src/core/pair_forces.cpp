@@ -14,10 +14,132 @@
 namespace furrow::dem::detail {
 namespace {
 
+// The touching (or bonded) contacts of a stretch of particles, gathered into per-lane arrays
+// (structure of arrays) so that the contact law runs over them in SIMD lanes. 32 lanes: the
+// block (~15 KB) stays in L1 beside the particle data.
+constexpr std::uint32_t kBlock = 32;
+
+struct alignas(64) Block {
+  // inputs, gathered
+  std::uint32_t pair[kBlock], i[kBlock];
+  double dx[kBlock], dy[kBlock], dz[kBlock];     // x_j - x_i
+  double dvx[kBlock], dvy[kBlock], dvz[kBlock];  // v_j - v_i
+  double wix[kBlock], wiy[kBlock], wiz[kBlock], wjx[kBlock], wjy[kBlock], wjz[kBlock];
+  double h[6][kBlock];                     // carried shear force, normal at the last step
+  double ri[kBlock], rj[kBlock], mi[kBlock], mj[kBlock];  // only with mixed sizes or rolling
+  // outputs
+  double nx[kBlock], ny[kBlock], nz[kBlock], li[kBlock], lj[kBlock], g[kBlock];
+  double vn[kBlock], vsx[kBlock], vsy[kBlock], vsz[kBlock];
+  double kx[kBlock], ky[kBlock], kz[kBlock], c[kBlock], inv_1pc[kBlock], tc[kBlock], ts[kBlock];
+  double kn[kBlock], fn_linear[kBlock];  // for rolling
+  double fx[kBlock], fy[kBlock], fz[kBlock], sx[kBlock], sy[kBlock], sz[kBlock];
+  double mx[kBlock], my[kBlock], mz[kBlock];  // contact moment (rolling, bond), on j
+  double tix[kBlock], tiy[kBlock], tiz[kBlock], tjx[kBlock], tjy[kBlock], tjz[kBlock];
+  double e_fric[kBlock], e_dash[kBlock];
+  double exact[kBlock];  // 1: the frame rotation's series were out of range: lane redone exactly
+};
+
+// Constants of the ball-ball law for one pass.
+struct LawConsts {
+  LinearLaw law0;  // the uniform case's law (every contact the same)
+  double r0 = 0, rs0 = 0;
+  double pi_e = 0, inv_kr = 0, sqrt_inv_kr = 0;
+  double friction = 0, beta_n = 0, beta_s = 0, rate = 0;
+  int dp_mode = 0;
+  double dt = 0;
+};
+
+// One contact: geometry, frame rotation, linear law, torques (the moment-free part when
+// kMoment is false). The same expressions in the same order for every lane, so that a lane
+// gives the same bits whether it runs in a SIMD loop or alone.
+template <bool kExact, bool kMoment, bool kEnergy, bool kUniform>
+[[gnu::always_inline]] inline void contact_lane(Block& B, std::uint32_t e, const LawConsts& K) {
+  const Vec3 d{B.dx[e], B.dy[e], B.dz[e]};
+  const double d2 = dot(d, d);
+  const double ri = kUniform ? K.r0 : B.ri[e];
+  const double rj = kUniform ? K.r0 : B.rj[e];
+  const double rs = kUniform ? K.rs0 : ri + rj;
+  const double dist = std::sqrt(d2);
+  const Vec3 n = d * (1.0 / dist);  // one division, not three
+  const double g = dist - rs;
+  const double li = ri + 0.5 * g, lj = rj + 0.5 * g;
+  const Vec3 wi{B.wix[e], B.wiy[e], B.wiz[e]}, wj{B.wjx[e], B.wjy[e], B.wjz[e]};
+  const Vec3 dv{B.dvx[e], B.dvy[e], B.dvz[e]};
+  // V = v2 + w2 x (xc - x2) - v1 - w1 x (xc - x1), xc - x1 = li n, xc - x2 = -lj n
+  const Vec3 vrel = dv - cross(wi * li + wj * lj, n);
+  const double vn = dot(vrel, n);
+  const Vec3 vs = vrel - n * vn;
+  const Vec3 n_old{B.h[3][e], B.h[4][e], B.h[5][e]};
+  const double twist = 0.5 * dot(wi + wj, n) * K.dt;
+  FrameRotation rot = FrameRotation::series(n_old, n, twist);
+  if constexpr (kExact) {
+    rot.refine(twist);
+  } else {
+    B.exact[e] = rot.in_series_range(twist) ? 0.0 : 1.0;
+  }
+  LinearLaw law = K.law0;
+  if constexpr (!kUniform) {
+    const double mi = B.mi[e], mj = B.mj[e];
+    const double rmin = ri < rj ? ri : rj;
+    law = make_linear_law(K.pi_e, rmin, rs, K.inv_kr, K.sqrt_inv_kr, mi * mj / (mi + mj),
+                          K.friction, K.beta_n, K.beta_s, K.rate, K.dp_mode);
+  }
+  Vec3 fs = rot.apply_in_plane({B.h[0][e], B.h[1][e], B.h[2][e]});
+  const LinearOut lo = linear_contact<kEnergy>(law, g, n, vn, vs, fs, K.dt);
+  // g >= 0 only for a bonded pair apart (or a pair at exactly the touching distance): no
+  // contact force, no shear history
+  const bool touch = g < 0;
+  const Vec3 force{touch ? lo.force.x : 0.0, touch ? lo.force.y : 0.0, touch ? lo.force.z : 0.0};
+  B.sx[e] = touch ? fs.x : 0.0;
+  B.sy[e] = touch ? fs.y : 0.0;
+  B.sz[e] = touch ? fs.z : 0.0;
+  B.nx[e] = n.x;
+  B.ny[e] = n.y;
+  B.nz[e] = n.z;
+  B.g[e] = g;
+  B.fx[e] = force.x;
+  B.fy[e] = force.y;
+  B.fz[e] = force.z;
+  if constexpr (kEnergy) {
+    B.e_fric[e] = touch ? lo.e_fric : 0.0;
+    B.e_dash[e] = touch ? lo.e_dash : 0.0;
+  }
+  if constexpr (kMoment) {
+    // rolling and bonds run after this loop, per lane, with these
+    B.li[e] = li;
+    B.lj[e] = lj;
+    B.vn[e] = vn;
+    B.vsx[e] = vs.x;
+    B.vsy[e] = vs.y;
+    B.vsz[e] = vs.z;
+    B.kx[e] = rot.k.x;
+    B.ky[e] = rot.k.y;
+    B.kz[e] = rot.k.z;
+    B.c[e] = rot.c;
+    B.inv_1pc[e] = rot.inv_1pc;
+    B.tc[e] = rot.tc;
+    B.ts[e] = rot.ts;
+    B.kn[e] = law.kn;
+    B.fn_linear[e] = lo.fn_linear;
+  } else {
+    const Vec3 nf = cross(n, force);
+    // mc = 0: -(nf li) - 0 is -(nf li) bit for bit, 0 - nf lj is not -(nf lj) (signed zeros)
+    const Vec3 ti = -(nf * li);
+    const Vec3 tj = Vec3{} - nf * lj;
+    B.tix[e] = ti.x;
+    B.tiy[e] = ti.y;
+    B.tiz[e] = ti.z;
+    B.tjx[e] = tj.x;
+    B.tjy[e] = tj.y;
+    B.tjz[e] = tj.z;
+  }
+}
+
 // kUniform: every particle has the same radius and mass (Impl::uniform_), so the ball-ball law is
 // one set of constants, computed once here with the same expressions (the same bits) as per pair.
 template <bool kBonds, bool kRoll, bool kEnergy, bool kUniform>
 void pair_kernel(Impl& s) {
+  constexpr bool kMoment = kBonds || kRoll;
   const Particles& P = s.p;
   Pairs& C = s.pairs;
   const double* x = P.pos.data();
@@ -25,7 +147,6 @@ void pair_kernel(Impl& s) {
   const double* w = P.spin.data();
   const double* rad = P.radius.data();
   const double* mass = P.mass.data();
-  const std::uint32_t* pi = C.i.data();
   const std::uint32_t* pj = C.j.data();
   double* hist = C.hist.data();
   double* roll = C.roll.data();
@@ -34,164 +155,191 @@ void pair_kernel(Impl& s) {
   std::uint8_t* active = C.active.data();
   const std::int32_t* bond_of = C.bond.data();
   Bond* bonds = s.bonds.data();
+  double* e_fric_p = C.e_fric.data();
+  double* e_dash_p = C.e_dash.data();
   const ModelParams& mp = s.params;
   const LinearContactParams& bb = mp.ball_ball;
-  const double pi_e = std::numbers::pi * bb.effective_modulus_pa;
-  const double inv_kr = 1.0 / bb.stiffness_ratio;
-  const double sqrt_inv_kr = std::sqrt(inv_kr);
+  LawConsts K;
+  K.pi_e = std::numbers::pi * bb.effective_modulus_pa;
+  K.inv_kr = 1.0 / bb.stiffness_ratio;
+  K.sqrt_inv_kr = std::sqrt(K.inv_kr);
+  K.friction = bb.friction;
+  K.beta_n = bb.normal_damping_ratio;
+  K.beta_s = bb.shear_damping_ratio;
+  K.rate = mp.rate_damping_per_m_s;
+  K.dp_mode = bb.dashpot_mode;
+  K.dt = s.dt;
   const double dt = s.dt;
   const double mu_r = mp.rolling.coefficient, eta_r = mp.rolling.damping_ratio;
   const std::int64_t n = static_cast<std::int64_t>(P.size());
   const std::uint32_t* first = C.first.data();
   double* acc = C.acc.data();
-  (void)pi;
-  LinearLaw law0{};
-  double r0 = 0, rs0 = 0;
   if constexpr (kUniform) {
-    r0 = rad[0];
-    rs0 = r0 + r0;
+    K.r0 = rad[0];
+    K.rs0 = K.r0 + K.r0;
     const double m0 = mass[0];
-    law0 = make_linear_law(pi_e, r0, rs0, inv_kr, sqrt_inv_kr, m0 * m0 / (m0 + m0), bb.friction,
-                           bb.normal_damping_ratio, bb.shear_damping_ratio, mp.rate_damping_per_m_s,
-                           bb.dashpot_mode);
+    K.law0 = make_linear_law(K.pi_e, K.r0, K.rs0, K.inv_kr, K.sqrt_inv_kr, m0 * m0 / (m0 + m0),
+                             K.friction, K.beta_n, K.beta_s, K.rate, K.dp_mode);
+  } else {
+    K.law0.mu = bb.friction;
+    K.law0.dp_mode = bb.dashpot_mode;
   }
 
-  // Over particles: particle i owns the pairs (i, j > i); their reaction on i is summed here in
-  // pair order (fixed), the action on j goes to the pair's slot for the gather. Most Verlet pairs
-  // do not touch: a cheap first pass over a chunk of i's pairs keeps the touching (or bonded)
-  // ones in a short list, then the force pass runs over that list only, in the same pair order.
-  constexpr std::uint32_t kChunk = 64;
-#pragma omp parallel for schedule(static)
-  for (std::int64_t ii = 0; ii < n; ++ii) {
-    const std::uint32_t i = static_cast<std::uint32_t>(ii);
-    // i's own values, loaded once (the stores below could alias them for the compiler)
-    const double xi0 = x[3 * i], xi1 = x[3 * i + 1], xi2 = x[3 * i + 2];
-    const Vec3 wi{w[3 * i], w[3 * i + 1], w[3 * i + 2]};
-    const Vec3 vi{v[3 * i], v[3 * i + 1], v[3 * i + 2]};
-    const double ri = kUniform ? r0 : rad[i];
-    const double mi = mass[i];
-    Vec3 f_i{}, t_i{};
-    std::uint32_t list[kChunk];
-    for (std::uint32_t p0 = first[i]; p0 < first[i + 1]; p0 += kChunk) {
-      const std::uint32_t p1 = std::min(first[i + 1], p0 + kChunk);
-      std::uint32_t m = 0;
-      for (std::uint32_t p = p0; p < p1; ++p) {
+  // The force pass over one block: gather, the law in SIMD lanes, the rare lanes whose frame
+  // rotation needs the exact functions, rolling and bonds per lane, then the stores in pair
+  // order (the reaction on i summed into acc[i] in pair order, as a running sum would).
+  auto run_block = [&](Block& B, std::uint32_t m) {
+    for (std::uint32_t e = 0; e < m; ++e) {
+      const std::uint32_t p = B.pair[e], i = B.i[e], j = pj[p];
+      B.dvx[e] = v[3 * j] - v[3 * i];
+      B.dvy[e] = v[3 * j + 1] - v[3 * i + 1];
+      B.dvz[e] = v[3 * j + 2] - v[3 * i + 2];
+      B.wix[e] = w[3 * i];
+      B.wiy[e] = w[3 * i + 1];
+      B.wiz[e] = w[3 * i + 2];
+      B.wjx[e] = w[3 * j];
+      B.wjy[e] = w[3 * j + 1];
+      B.wjz[e] = w[3 * j + 2];
+      const double* hp = hist + 6 * std::size_t{p};
+      for (int k = 0; k < 6; ++k) B.h[k][e] = hp[k];
+      if constexpr (!kUniform || kRoll) {
+        B.ri[e] = rad[i];
+        B.rj[e] = rad[j];
+        B.mi[e] = mass[i];
+        B.mj[e] = mass[j];
+      }
+    }
+#pragma omp simd
+    for (std::uint32_t e = 0; e < m; ++e)
+      contact_lane<false, kMoment, kEnergy, kUniform>(B, e, K);
+    for (std::uint32_t e = 0; e < m; ++e)
+      if (B.exact[e] != 0) contact_lane<true, kMoment, kEnergy, kUniform>(B, e, K);
+    if constexpr (kMoment) {
+      for (std::uint32_t e = 0; e < m; ++e) {
+        const std::uint32_t p = B.pair[e];
+        const Vec3 nn{B.nx[e], B.ny[e], B.nz[e]};
+        const FrameRotation rot(nn, {B.kx[e], B.ky[e], B.kz[e]}, B.c[e], B.inv_1pc[e], B.tc[e],
+                                B.ts[e]);
+        const Vec3 dth{(B.wjx[e] - B.wix[e]) * dt, (B.wjy[e] - B.wiy[e]) * dt,
+                       (B.wjz[e] - B.wiz[e]) * dt};
+        const Vec3 vs{B.vsx[e], B.vsy[e], B.vsz[e]};
+        Vec3 force{B.fx[e], B.fy[e], B.fz[e]}, mc{};
+        if constexpr (kRoll) {
+          double* rp = roll + 3 * std::size_t{p};
+          if (B.g[e] < 0) {
+            const double ri = B.ri[e], rj = B.rj[e], mi = B.mi[e], mj = B.mj[e];
+            const double rs = kUniform ? K.rs0 : ri + rj;
+            const double r_r = ri * rj / rs;
+            const double i_r = 1.0 / (1.0 / (1.4 * mi * ri * ri) + 1.0 / (1.4 * mj * rj * rj));
+            const RollingLaw rl = make_rolling_law(mu_r, eta_r, B.kn[e], r_r, i_r);
+            Vec3 mk = rot.apply({rp[0], rp[1], rp[2]});
+            mc += rolling_moment(rl, B.fn_linear[e], nn, dth, mk, dt);
+            rp[0] = mk.x;
+            rp[1] = mk.y;
+            rp[2] = mk.z;
+          } else {
+            for (int k = 0; k < 3; ++k) rp[k] = 0;
+          }
+        }
+        if constexpr (kBonds) {
+          const std::int32_t b = bond_of[p];
+          if (b >= 0 && bonds[b].state == 3) {
+            const BondOut bo = bond_update(bonds[b], rot, nn, B.vn[e], vs, dth, dt);
+            force += bo.force;
+            mc += bo.moment;
+          }
+        }
+        const Vec3 nf = cross(nn, force);
+        const Vec3 ti = -(nf * B.li[e]) - mc;
+        const Vec3 tj = mc - nf * B.lj[e];
+        B.fx[e] = force.x;
+        B.fy[e] = force.y;
+        B.fz[e] = force.z;
+        B.tix[e] = ti.x;
+        B.tiy[e] = ti.y;
+        B.tiz[e] = ti.z;
+        B.tjx[e] = tj.x;
+        B.tjy[e] = tj.y;
+        B.tjz[e] = tj.z;
+      }
+    }
+    for (std::uint32_t e = 0; e < m; ++e) {
+      const std::uint32_t p = B.pair[e];
+      active[p] = 1;
+      double* hp = hist + 6 * std::size_t{p};
+      hp[0] = B.sx[e];
+      hp[1] = B.sy[e];
+      hp[2] = B.sz[e];
+      hp[3] = B.nx[e];
+      hp[4] = B.ny[e];
+      hp[5] = B.nz[e];
+      double* a = acc + 6 * std::size_t{B.i[e]};
+      a[0] -= B.fx[e];
+      a[1] -= B.fy[e];
+      a[2] -= B.fz[e];
+      a[3] += B.tix[e];
+      a[4] += B.tiy[e];
+      a[5] += B.tiz[e];
+      double* o = slot + 6 * std::size_t{sec_pos[p]};
+      o[0] = B.fx[e];
+      o[1] = B.fy[e];
+      o[2] = B.fz[e];
+      o[3] = B.tjx[e];
+      o[4] = B.tjy[e];
+      o[5] = B.tjz[e];
+      if constexpr (kEnergy) {
+        e_fric_p[p] = B.e_fric[e];
+        e_dash_p[p] = B.e_dash[e];
+      }
+    }
+  };
+
+  // Over particles: particle i owns the pairs (i, j > i); their reaction on i is summed into
+  // acc[i] in pair order (fixed), the action on j goes to the pair's slot for the gather. Most
+  // Verlet pairs do not touch: a cheap first pass keeps the touching (or bonded) ones, with
+  // their separation, in the block; the force pass runs over a full block (which may span
+  // several particles, or part of one), in the same pair order.
+#pragma omp parallel
+  {
+    Block B;
+    std::uint32_t m = 0;
+#pragma omp for schedule(static)
+    for (std::int64_t ii = 0; ii < n; ++ii) {
+      const std::uint32_t i = static_cast<std::uint32_t>(ii);
+      const double xi0 = x[3 * i], xi1 = x[3 * i + 1], xi2 = x[3 * i + 2];
+      const double ri = kUniform ? K.r0 : rad[i];
+      double* a = acc + 6 * std::size_t{i};
+      for (int k = 0; k < 6; ++k) a[k] = 0;
+      for (std::uint32_t p = first[i]; p < first[i + 1]; ++p) {
         const std::uint32_t j = pj[p];
         const double dx = x[3 * j] - xi0, dy = x[3 * j + 1] - xi1, dz = x[3 * j + 2] - xi2;
         const double d2 = dx * dx + dy * dy + dz * dz;
-        const double rs = kUniform ? rs0 : ri + rad[j];
+        const double rs = kUniform ? K.rs0 : ri + rad[j];
         bool keep = d2 < rs * rs;
         if constexpr (kBonds) {
           const std::int32_t b = bond_of[p];
           keep = keep || (b >= 0 && bonds[b].state == 3);
         }
-        list[m] = p;
+        B.pair[m] = p;
+        B.i[m] = i;
+        B.dx[m] = dx;
+        B.dy[m] = dy;
+        B.dz[m] = dz;
         m += keep ? 1u : 0u;
         if (!keep && active[p]) {
           active[p] = 0;
           for (int k = 0; k < 6; ++k) hist[6 * p + k] = slot[6 * sec_pos[p] + k] = 0;
           if constexpr (kRoll)
             for (int k = 0; k < 3; ++k) roll[3 * p + k] = 0;
-          if constexpr (kEnergy) C.e_fric[p] = C.e_dash[p] = 0;
+          if constexpr (kEnergy) e_fric_p[p] = e_dash_p[p] = 0;
         }
-      }
-      for (std::uint32_t e = 0; e < m; ++e) {
-        const std::uint32_t p = list[e];
-        const std::uint32_t j = pj[p];
-        const Vec3 d{x[3 * j] - xi0, x[3 * j + 1] - xi1, x[3 * j + 2] - xi2};
-        const double d2 = dot(d, d);
-        const double rj = kUniform ? r0 : rad[j];
-        const double rs = kUniform ? rs0 : ri + rj;
-        bool bonded = false;
-        std::int32_t b = -1;
-        if constexpr (kBonds) {
-          b = bond_of[p];
-          bonded = b >= 0 && bonds[b].state == 3;
-        }
-        if (!active[p]) active[p] = 1;
-        const double dist = std::sqrt(d2);
-        const Vec3 n = d * (1.0 / dist);  // one division, not three
-        const double g = dist - rs;
-        const double li = ri + 0.5 * g, lj = rj + 0.5 * g;
-        const Vec3 wj{w[3 * j], w[3 * j + 1], w[3 * j + 2]};
-        const Vec3 dv{v[3 * j] - vi.x, v[3 * j + 1] - vi.y, v[3 * j + 2] - vi.z};
-        // V = v2 + w2 x (xc - x2) - v1 - w1 x (xc - x1), xc - x1 = li n, xc - x2 = -lj n
-        const Vec3 vrel = dv - cross(wi * li + wj * lj, n);
-        const double vn = dot(vrel, n);
-        const Vec3 vs = vrel - n * vn;
-        double* h = hist + 6 * p;
-        const Vec3 n_old{h[3], h[4], h[5]};
-        const FrameRotation rot(n_old, n, 0.5 * dot(wi + wj, n) * dt);
-        h[3] = n.x;
-        h[4] = n.y;
-        h[5] = n.z;
-
-        Vec3 force{}, mc{};
-        double e_fric = 0, e_dash = 0;
-        if (g < 0) {
-          const double mj = mass[j];
-          LinearLaw law = law0;
-          if constexpr (!kUniform) {
-            const double rmin = ri < rj ? ri : rj;
-            law = make_linear_law(pi_e, rmin, rs, inv_kr, sqrt_inv_kr, mi * mj / (mi + mj),
-                                  bb.friction, bb.normal_damping_ratio, bb.shear_damping_ratio,
-                                  mp.rate_damping_per_m_s, bb.dashpot_mode);
-          }
-          Vec3 fs = rot.apply_in_plane({h[0], h[1], h[2]});
-          const LinearOut lo = linear_contact<kEnergy>(law, g, n, vn, vs, fs, dt);
-          h[0] = fs.x;
-          h[1] = fs.y;
-          h[2] = fs.z;
-          force = lo.force;
-          e_fric = lo.e_fric;
-          e_dash = lo.e_dash;
-          if constexpr (kRoll) {
-            const double r_r = ri * rj / rs;
-            const double i_r = 1.0 / (1.0 / (1.4 * mi * ri * ri) + 1.0 / (1.4 * mj * rj * rj));
-            const RollingLaw rl = make_rolling_law(mu_r, eta_r, law.kn, r_r, i_r);
-            Vec3 mk = rot.apply({roll[3 * p], roll[3 * p + 1], roll[3 * p + 2]});
-            mc += rolling_moment(rl, lo.fn_linear, n, (wj - wi) * dt, mk, dt);
-            roll[3 * p] = mk.x;
-            roll[3 * p + 1] = mk.y;
-            roll[3 * p + 2] = mk.z;
-          }
-        } else {
-          for (int k = 0; k < 3; ++k) h[k] = 0;
-          if constexpr (kRoll)
-            for (int k = 0; k < 3; ++k) roll[3 * p + k] = 0;
-        }
-        if constexpr (kBonds) {
-          if (bonded) {
-            const BondOut bo = bond_update(bonds[b], rot, n, vn, vs, (wj - wi) * dt, dt);
-            force += bo.force;
-            mc += bo.moment;
-          }
-        }
-        const Vec3 nf = cross(n, force);
-        const Vec3 ti = -(nf * li) - mc;
-        const Vec3 tj = mc - nf * lj;
-        f_i -= force;
-        t_i += ti;
-        double* o = slot + 6 * sec_pos[p];
-        o[0] = force.x;
-        o[1] = force.y;
-        o[2] = force.z;
-        o[3] = tj.x;
-        o[4] = tj.y;
-        o[5] = tj.z;
-        if constexpr (kEnergy) {
-          C.e_fric[p] = e_fric;
-          C.e_dash[p] = e_dash;
+        if (m == kBlock) {
+          run_block(B, m);
+          m = 0;
         }
       }
     }
-    double* a = acc + 6 * i;
-    a[0] = f_i.x;
-    a[1] = f_i.y;
-    a[2] = f_i.z;
-    a[3] = t_i.x;
-    a[4] = t_i.y;
-    a[5] = t_i.z;
+    run_block(B, m);
   }
 }
 
