@@ -30,7 +30,8 @@ struct FrameRotation {
   // 1 / (1 + c) = 0.5 / (1 - u), u = (1 - c) / 2: the normal turns by ~1e-4 rad a step, so
   // u ~ 1e-9 and the series to u^4 is exact to < 1e-16 while u < 2.5e-4.
   // cos and sin of the twist: |phi| is ~ w dt << 1e-2, where the truncation error of the series
-  // below is under 1e-15.
+  // below is under 1e-15 (its coefficients as products with rounded reciprocals, not divisions:
+  // three divisions a contact saved; the terms they round are < 1e-8 of the sums they enter).
   [[gnu::always_inline]] static FrameRotation series(const Vec3& n_old, const Vec3& n_new, double twist_angle) {
     const bool fresh = (n_old.x == 0) & (n_old.y == 0) & (n_old.z == 0);
     const Vec3 kk = cross(n_old, n_new);
@@ -41,7 +42,8 @@ struct FrameRotation {
     const double p = twist_angle, p2 = p * p;
     return FrameRotation(n_new, Vec3{fresh ? 0.0 : kk.x, fresh ? 0.0 : kk.y, fresh ? 0.0 : kk.z},
                          cc, 0.5 * (1 + u * (1 + u * (1 + u * (1 + u)))),
-                         1 - p2 / 2 + p2 * p2 / 24, p * (1 - p2 / 6 + p2 * p2 / 120));
+                         1 - p2 * 0.5 + p2 * p2 * (1.0 / 24),
+                         p * (1 - p2 * (1.0 / 6) + p2 * p2 * (1.0 / 120)));
   }
   [[gnu::always_inline]] bool in_series_range(double twist_angle) const {
     return (0.5 * (1.0 - c) < 2.5e-4) & (twist_angle * twist_angle < 1e-4);
