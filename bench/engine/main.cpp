@@ -13,7 +13,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <numbers>
 #include <random>
@@ -174,6 +176,18 @@ int main(int argc, char** argv) {
       std::printf("       plate force on wall (N): %.3f %.3f %.3f, contacts %d\n", l.force.x,
                   l.force.y, l.force.z, l.contacts);
     }
+    // FNV-1a over the bits of every position: equal hashes = bit-identical runs (compare builds,
+    // thread counts and instruction sets with it)
+    std::uint64_t hash = 14695981039346656037ull;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const Vec3 x = s.position(i);
+      for (double c : {x.x, x.y, x.z}) {
+        std::uint64_t b;
+        std::memcpy(&b, &c, sizeof b);
+        for (int k = 0; k < 8; ++k) hash = (hash ^ ((b >> (8 * k)) & 0xff)) * 1099511628211ull;
+      }
+    }
+    std::printf("       state hash (positions): %016llx\n", static_cast<unsigned long long>(hash));
   }
   return 0;
 }

@@ -10,5 +10,7 @@ target_link_libraries(furrow_dem PUBLIC OpenMP::OpenMP_CXX)
 furrow_warnings(furrow_dem)
 # sqrt without the errno branch; no trapping FP (lets the contact pass if-convert and vectorise:
 # values unchanged, FP exceptions are not trapped anyway); no -ffast-math: it would reorder sums.
-target_compile_options(furrow_dem PRIVATE -fno-math-errno -fno-trapping-math)
+# -ffp-contract=off: never fuse a*b+c (an FMA rounds once, so a build for a CPU with FMA would give
+# other bits than one without; the contact pass's AVX2 clone must match the SSE2 one).
+target_compile_options(furrow_dem PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)
 add_subdirectory(tools)

@@ -135,10 +135,22 @@ template <bool kExact, bool kMoment, bool kEnergy, bool kUniform>
   }
 }
 
+// The pass is compiled twice on x86-64, for the baseline (SSE2: 2 lanes) and for AVX2 (4 lanes),
+// and the loader picks the one the CPU runs (GCC function multiversioning). Neither has FMA
+// (target "avx2" does not enable it, and the engine builds with -ffp-contract=off), so the lanes
+// do the same IEEE operations in the same order and both give the same bits. Off under the
+// sanitizers (ifunc resolvers run before their runtime is up).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(__SANITIZE_ADDRESS__) && !defined(FURROW_NO_SIMD_CLONES)
+#define FURROW_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define FURROW_SIMD_CLONES
+#endif
+
 // kUniform: every particle has the same radius and mass (Impl::uniform_), so the ball-ball law is
 // one set of constants, computed once here with the same expressions (the same bits) as per pair.
 template <bool kBonds, bool kRoll, bool kEnergy, bool kUniform>
-void pair_kernel(Impl& s) {
+FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
   constexpr bool kMoment = kBonds || kRoll;
   const Particles& P = s.p;
   Pairs& C = s.pairs;
@@ -188,7 +200,8 @@ void pair_kernel(Impl& s) {
   // The force pass over one block: gather, the law in SIMD lanes, the rare lanes whose frame
   // rotation needs the exact functions, rolling and bonds per lane, then the stores in pair
   // order (the reaction on i summed into acc[i] in pair order, as a running sum would).
-  auto run_block = [&](Block& B, std::uint32_t m) {
+  // captures by value: the pointers and constants stay in registers, not behind the closure
+  auto run_block = [=](Block& B, std::uint32_t m) __attribute__((always_inline)) {
     for (std::uint32_t e = 0; e < m; ++e) {
       const std::uint32_t p = B.pair[e], i = B.i[e], j = pj[p];
       B.dvx[e] = v[3 * j] - v[3 * i];
@@ -299,6 +312,7 @@ void pair_kernel(Impl& s) {
   // Verlet pairs do not touch: a cheap first pass keeps the touching (or bonded) ones, with
   // their separation, in the block; the force pass runs over a full block (which may span
   // several particles, or part of one), in the same pair order.
+  const double rs0 = K.rs0, rs0_sq = K.rs0 * K.rs0;
 #pragma omp parallel
   {
     Block B;
@@ -310,12 +324,13 @@ void pair_kernel(Impl& s) {
       const double ri = kUniform ? K.r0 : rad[i];
       double* a = acc + 6 * std::size_t{i};
       for (int k = 0; k < 6; ++k) a[k] = 0;
-      for (std::uint32_t p = first[i]; p < first[i + 1]; ++p) {
+      const std::uint32_t p_end = first[i + 1];
+      for (std::uint32_t p = first[i]; p < p_end; ++p) {
         const std::uint32_t j = pj[p];
         const double dx = x[3 * j] - xi0, dy = x[3 * j + 1] - xi1, dz = x[3 * j + 2] - xi2;
         const double d2 = dx * dx + dy * dy + dz * dz;
-        const double rs = kUniform ? K.rs0 : ri + rad[j];
-        bool keep = d2 < rs * rs;
+        const double rs = kUniform ? rs0 : ri + rad[j];
+        bool keep = d2 < (kUniform ? rs0_sq : rs * rs);
         if constexpr (kBonds) {
           const std::int32_t b = bond_of[p];
           keep = keep || (b >= 0 && bonds[b].state == 3);
