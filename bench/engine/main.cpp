@@ -1,6 +1,7 @@
 // furrow_bench_engine: particle-steps per second on the BENCH.md problem (unbonded linear
 // spring-dashpot bed with friction, static and with a moving vertical plate), 1 and 2 threads.
 //   furrow_bench_engine [small|big] [static|plate] [timed_steps] [settle_steps] [threads: 1|2|12]
+//                       [warmup_steps, default 200]
 // The bed is a jittered simple-cubic lattice (pitch 5.5 mm) settled under gravity with the bench
 // contact model until the mean kinetic energy per particle < 1e-4 m g d or settle_steps,
 // whichever comes first. The settled bed is cached in furrow_bench_bed_<size>.txt (working
@@ -12,7 +13,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <numbers>
 #include <random>
@@ -134,6 +137,7 @@ int main(int argc, char** argv) {
               "N", "steps", "dt", "cont/p", "rebuilds", "seconds", "Mpart-st/s", "cpu-s",
               "Mpart-st/cpu-s", "peakMB");
   const std::string tl = argc > 5 ? argv[5] : "12";
+  const std::size_t warmup = argc > 6 ? std::strtoul(argv[6], nullptr, 10) : 200;
   for (char tc : tl) {
     const int threads = tc - '0';
     omp_set_num_threads(threads);
@@ -153,7 +157,7 @@ int main(int argc, char** argv) {
       mo.velocity = {2.22, 0, 0};
       s.add_wall(make_block(half), pose, mo, p.ball_wall);
     }
-    s.step(200);  // warm-up
+    s.step(warmup);
     const std::size_t r0 = s.stats().neighbour_rebuilds;
     const double c0 = cpu_seconds();
     const auto t0 = std::chrono::steady_clock::now();
@@ -172,6 +176,18 @@ int main(int argc, char** argv) {
       std::printf("       plate force on wall (N): %.3f %.3f %.3f, contacts %d\n", l.force.x,
                   l.force.y, l.force.z, l.contacts);
     }
+    // FNV-1a over the bits of every position: equal hashes = bit-identical runs (compare builds,
+    // thread counts and instruction sets with it)
+    std::uint64_t hash = 14695981039346656037ull;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const Vec3 x = s.position(i);
+      for (double c : {x.x, x.y, x.z}) {
+        std::uint64_t b;
+        std::memcpy(&b, &c, sizeof b);
+        for (int k = 0; k < 8; ++k) hash = (hash ^ ((b >> (8 * k)) & 0xff)) * 1099511628211ull;
+      }
+    }
+    std::printf("       state hash (positions): %016llx\n", static_cast<unsigned long long>(hash));
   }
   return 0;
 }
