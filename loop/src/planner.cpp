@@ -210,7 +210,8 @@ struct LoopPlanner::State {
   }
   // Noise of a sensitivity response: the sd of one run over sqrt(S), the beds averaged.
   double sensitivity_snr(const Vec& d) const {
-    return norm_over(d, base_noise.sd_single) * std::sqrt(static_cast<double>(sensitivity_seed_count()));
+    return norm_over(d, base_noise.sd_single) *
+           std::sqrt(static_cast<double>(sensitivity_seed_count()));
   }
 
   // ---- stage: baseline -------------------------------------------------------------------

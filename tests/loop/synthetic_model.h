@@ -144,7 +144,8 @@ struct SyntheticModel {
       const Outputs neutral = expected(p, {});
       const double g = bed_gain(seed);
       for (std::size_t i = 0; i < kOutputCount; ++i)
-        if (out.values[i]) *out.values[i] = *neutral.values[i] + g * (*out.values[i] - *neutral.values[i]);
+        if (out.values[i])
+          *out.values[i] = *neutral.values[i] + g * (*out.values[i] - *neutral.values[i]);
     }
     const std::uint64_t pk = point_key(p, seed), ek = effects_key(e);
     for (std::size_t i = 0; i < kOutputCount; ++i) {

@@ -17,8 +17,9 @@ namespace {
 int usage(const std::string& why) {
   std::cerr << "furrow_loop_run: " << why
             << "\nusage: furrow_loop_run DATASET.csv [--effects a,b,..] [--replicates N] "
-               "[--sensitivity-beds S] [--seed S] [--fidelity F] [--default-uncertainty X] [--fit-iterations N] "
-               "[--bed-cache DIR] [--threads N] [--json FILE] [--markdown FILE]\n";
+               "[--sensitivity-beds S] [--seed S] [--fidelity F] [--default-uncertainty X] "
+               "[--fit-iterations N] [--bed-cache DIR] [--threads N] [--json FILE] "
+               "[--markdown FILE]\n";
   return 2;
 }
 
