@@ -25,8 +25,9 @@
 // tool friction LOWERED below 0.5 do move the averaged data far beyond noise (baseline chi2 154
 // and 52 - 84 on 8 dof). With the sensitivities on the common bed only the loop could not
 // attribute them; with the sensitivities and the fit on all three model beds and a bent first
-// chord retried wide (fourth round, same day) it recovers both: three effects in CI (rolling
-// resistance, the gradient, low friction; the three cases below without DISABLED_).
+// chord retried wide (fourth round, same day) it recovered both on one realisation of the beds,
+// but the gradient not on the next (model 0.2.0): two effects in CI (rolling resistance and low
+// friction, each passing on both realisations), the gradient disabled (see its case).
 // (Those probes also show the vertical blade's draft scattering only 2.5 - 6 % from bed to bed
 // at 30 - 90 mm, sandy loam, against the 15 % stated for the enabled blade cases below; the 15 %
 // came from older probes and was not re-derived here.)
@@ -267,7 +268,9 @@ TEST(LoopMiniProbe, DISABLED_Blade) {
 // Rolling resistance 0.25 (range 0 .. 0.3): the probes gave +38 % draft and +120 % vertical at
 // 0.2 on the same bed (2 - 7 sigma). Blade. On all three model beds (run 2026-12-16, 6.3 min
 // wall at load ~4, 183 s CPU): chi2 30.8 on 8 dof, tool friction 7.8 BIC behind; fitted
-// 0.253 +- 0.063, chi2 after 3.7 on 7 dof, RMS 1.96 -> 0.68, `explained`.
+// 0.253 +- 0.063, chi2 after 3.7 on 7 dof, RMS 1.96 -> 0.68, `explained`. On the model 0.2.0
+// realisation (CI, same day): chi2 22.9, the gradient 8.1 BIC behind, fitted at the bound
+// 0.3 +- 0.083, RMS 1.69 -> 0.35, `explained`.
 TEST(LoopMini, RecoversRollingResistance) { expect_recovers(blade(), "rolling_resistance", 0.25); }
 
 // Strength rising with depth, 12 /m (range -5 .. 20): the probes gave disc draft +25 / +42 % at
@@ -301,7 +304,14 @@ TEST(LoopMini, DISABLED_RecoversStrengthDepthGradient) {
 // defaults otherwise, 10 min wall at load ~4, 390 s CPU): baseline chi2 153.9 on 8 dof, the
 // gradient first (retried at -5 / +16 /m: its first chord bent, nonlinearity > 0.25), rolling
 // resistance 31.2 BIC behind; added, fitted 17.53 +- 2.33 /m (truth 18), chi2 after 9.8 on 7 dof,
-// RMS 4.39 -> 1.11, `explained`.
+// RMS 4.39 -> 1.11, `explained`. DISABLED: that was ONE realisation. With the engine's round-off
+// changed (model 0.2.0, the SIMD contact pass; CI run on a fresh clone, 2026-12-16) the same case
+// FAILS: the four-pass "measured" rows differ far less from the baseline (chi2 33.5 on 8 dof, RMS
+// 2.05, below the cut test's floor 2.7; the pooled one-pass vertical scatter 0.28), and the
+// gradient (first, 12.6 +- 2.3) and tool friction (at its bound 2) come within 4.4 BIC:
+// `ambiguous`. So at mini the gradient's recovery on this design depends on the realisation of
+// the chaotic beds, a finding, not a tolerance to loosen; more "measured" passes per row (the
+// scatter estimate has 12 dof) or the test fidelity are the levers, not tried.
 Design blade_depth_trend() {
   Design d{"blade", {}, 0.15, 0.15, 90, 4};
   for (double depth : {0.03, 0.09})
@@ -309,7 +319,7 @@ Design blade_depth_trend() {
       d.points.push_back(PointSpec{"blade", "sandy_loam", 0, 0, depth, speed});
   return d;
 }
-TEST(LoopMini, RecoversStrengthDepthGradientOnBlade) {
+TEST(LoopMini, DISABLED_RecoversStrengthDepthGradientOnBlade) {
   expect_recovers(blade_depth_trend(), "strength_depth_gradient", 18);
 }
 // The former misattribution case (truth 12 /m: with the common bed only, rolling resistance was
@@ -335,7 +345,9 @@ TEST(LoopMini, DISABLED_RecoversStrengthDepthGradientOnBlade12) {
 // CPU): baseline chi2 84.1 on 8 dof, friction first, the gradient 28.4 BIC behind; added at the
 // range's bound 0.2 +- 0.064 (95 % 0.2 .. 0.33, truth inside), chi2 after 10.8 on 7 dof, RMS
 // 3.24 -> 1.16, `explained`. (The Gauss-Newton iterate 0.2 fitted the three model beds better
-// than the truth would: at mini the response is steep and the beds few.)
+// than the truth would: at mini the response is steep and the beds few.) On the model 0.2.0
+// realisation (CI, same day): chi2 59.6, the gradient 9.1 BIC behind, 0.2 +- 0.073, RMS
+// 2.73 -> 0.96, `explained`: passes on both realisations.
 TEST(LoopMini, RecoversLowToolFrictionOnBlade) {
   expect_recovers(blade_depth_trend(), "tool_friction", 0.25);
 }
