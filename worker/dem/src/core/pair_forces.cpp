@@ -135,14 +135,15 @@ template <bool kExact, bool kMoment, bool kEnergy, bool kUniform>
   }
 }
 
-// The pass is compiled twice on x86-64, for the baseline (SSE2: 2 lanes) and for AVX2 (4 lanes),
-// and the loader picks the one the CPU runs (GCC function multiversioning). Neither has FMA
-// (target "avx2" does not enable it, and the engine builds with -ffp-contract=off), so the lanes
-// do the same IEEE operations in the same order and both give the same bits. Off under the
+// The pass is compiled three times on x86-64, for the baseline (SSE2: 2 lanes), AVX2 (4 lanes) and
+// AVX-512F (8 lanes), and the loader picks the best one the CPU runs (GCC function
+// multiversioning). None has FMA (the engine builds with -ffp-contract=off, so no a*b+c is fused),
+// so the lanes do the same IEEE operations in the same order and all give the same bits
+// (bench/engine/experiments/README.md: the same state hash from each). Off under the
 // sanitizers (ifunc resolvers run before their runtime is up).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
     !defined(__SANITIZE_ADDRESS__) && !defined(FURROW_NO_SIMD_CLONES)
-#define FURROW_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#define FURROW_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define FURROW_SIMD_CLONES
 #endif
@@ -331,6 +332,10 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
         const double d2 = dx * dx + dy * dy + dz * dz;
         const double rs = kUniform ? rs0 : ri + rad[j];
         bool keep = d2 < (kUniform ? rs0_sq : rs * rs);
+        // the block reads this pair's history and writes its slot ~32 contacts later: start
+        // both memory transfers now (a prefetch changes no result)
+        __builtin_prefetch(hist + 6 * std::size_t{p});
+        __builtin_prefetch(slot + 6 * std::size_t{sec_pos[p]}, 1);
         if constexpr (kBonds) {
           const std::int32_t b = bond_of[p];
           keep = keep || (b >= 0 && bonds[b].state == 3);
