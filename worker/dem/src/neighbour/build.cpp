@@ -28,6 +28,17 @@ void permute(std::vector<T>& a, const std::vector<std::uint32_t>& order, int str
   a.swap(tmp);
 }
 
+// One pair's history (6 values), copied element by element: std::copy_n of 48 bytes became a
+// call to memmove per pair here, ~3.5 % of the plate bench's run time (perf, 16 December).
+inline void copy6(const double* from, double* to) {
+  to[0] = from[0];
+  to[1] = from[1];
+  to[2] = from[2];
+  to[3] = from[3];
+  to[4] = from[4];
+  to[5] = from[5];
+}
+
 }  // namespace
 
 void Impl::rebuild(double extra_cutoff) {
@@ -62,7 +73,7 @@ void Impl::rebuild(double extra_cutoff) {
       S.entry_other[e] = std::max(p.id[pairs.i[q]], p.id[pairs.j[q]]);
       S.entry_bond[e] = pairs.bond[q];
       S.entry_active[e] = pairs.active[q];
-      std::copy_n(&pairs.hist[6 * q], 6, &S.entry_hist[6 * e]);
+      copy6(&pairs.hist[6 * q], &S.entry_hist[6 * e]);
       if (old_roll) std::copy_n(&pairs.roll[3 * q], 3, &S.entry_roll[3 * e]);
     }
   }
@@ -224,7 +235,7 @@ void Impl::rebuild(double extra_cutoff) {
     bool found = false;
     for (std::uint32_t e = S.head[lo]; e < S.head[lo + 1]; ++e) {
       if (S.entry_other[e] != hi) continue;
-      std::copy_n(&S.entry_hist[6 * e], 6, h);
+      copy6(&S.entry_hist[6 * e], h);
       if (r) {
         if (old_roll)
           std::copy_n(&S.entry_roll[3 * e], 3, r);
@@ -237,7 +248,7 @@ void Impl::rebuild(double extra_cutoff) {
       break;
     }
     if (!found) {
-      std::fill_n(h, 6, 0.0);
+      for (int k = 0; k < 6; ++k) h[k] = 0.0;
       if (r) std::fill_n(r, 3, 0.0);
     }
     pairs.bond[q] = bond;
