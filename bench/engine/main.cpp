@@ -1,7 +1,12 @@
 // furrow_bench_engine: particle-steps per second on the BENCH.md problem (unbonded linear
-// spring-dashpot bed with friction, static and with a moving vertical plate), 1 and 2 threads.
+// spring-dashpot bed with friction, static and with a moving vertical plate), 1 and 2 threads,
+// and on the same packing as the study's bonded sandy loam (soil `sandy_loam`).
 //   furrow_bench_engine [small|big] [static|plate] [timed_steps] [settle_steps] [threads: 1|2|12]
-//                       [warmup_steps, default 200]
+//                       [warmup_steps, default 200] [soil: bench|sandy_loam, default bench]
+// sandy_loam: Table 1 of the study with the choices of worker/scenarios/src/presets.cpp (the bench
+// links the engine only, so they are restated in sandy_loam_params below): the settled bench
+// packing, parallel bonds installed at every touching pair, the timestep from the engine's
+// estimate (the bonds are the stiffest springs), the same skin.
 // The bed is a jittered simple-cubic lattice (pitch 5.5 mm) settled under gravity with the bench
 // contact model until the mean kinetic energy per particle < 1e-4 m g d or settle_steps,
 // whichever comes first. The settled bed is cached in furrow_bench_bed_<size>.txt (working
@@ -48,6 +53,31 @@ ModelParams bench_params() {
   return p;
 }
 
+// Table 1 (sandy loam): E* = 2.5e5 Pa, mu = 0.5, bond E-bar* = 2.5e7 Pa, bond strength 2e4 Pa
+// (tensile and cohesion), local damping 0.5, dp_nratio 1.0; kratio 1, pb_rmul 1, pb_mcf 1,
+// pb_fa 0, dp_sratio 0, dp_mode 0 and walls with the particle E* and mu are presets.cpp's choices.
+ModelParams sandy_loam_params() {
+  ModelParams p;
+  p.ball_ball.effective_modulus_pa = 2.5e5;
+  p.ball_ball.stiffness_ratio = 1;
+  p.ball_ball.friction = 0.5;
+  p.ball_ball.normal_damping_ratio = 1.0;
+  p.ball_ball.shear_damping_ratio = 0;
+  p.ball_ball.dashpot_mode = 0;
+  p.ball_wall = p.ball_ball;
+  p.bond.effective_modulus_pa = 2.5e7;
+  p.bond.stiffness_ratio = 1;
+  p.bond.radius_multiplier = 1;
+  p.bond.tensile_strength_pa = 2e4;
+  p.bond.cohesion_pa = 2e4;
+  p.bond.friction_angle_deg = 0;
+  p.bond.moment_factor = 1;
+  p.local_damping = 0.5;
+  p.skin_fraction = 0.5;  // as the bench soil's
+  p.track_energy = false;
+  return p;
+}
+
 void add_bin(Simulation& s, double lx, double ly, const ModelParams& p) {
   s.add_wall(make_box_interior({0, 0, 0}, {lx, ly, 0.3}, true), {}, {}, p.ball_wall);
 }
@@ -80,7 +110,13 @@ int main(int argc, char** argv) {
   // 29 lattice layers in both bins (BENCH.md): the study's bed, about 0.11 m deep once settled;
   // N = 109 x 72 x 29 = 227,592 in the big bin (0.6 x 0.4 m), as the peers' decks build it.
   const int nz = 29;
-  const ModelParams p = bench_params();
+  const std::string soil = argc > 7 ? argv[7] : "bench";
+  if (soil != "bench" && soil != "sandy_loam") {
+    std::fprintf(stderr, "soil (argument 7) must be bench or sandy_loam, got '%s'\n", soil.c_str());
+    return 2;
+  }
+  const bool bonded = soil == "sandy_loam";
+  const ModelParams p = bonded ? sandy_loam_params() : bench_params();
 
   // --- settle once ---
   std::vector<Vec3> bed;
@@ -91,7 +127,7 @@ int main(int argc, char** argv) {
     std::printf("bed read from %s: N=%zu\n", cache.c_str(), bed.size());
   }
   if (bed.empty()) {
-    ModelParams ps = p;
+    ModelParams ps = bench_params();  // the packing is always settled with the bench soil
     Simulation s(ps);
     std::mt19937 gen(1);
     std::uniform_real_distribution<double> j(-0.0002, 0.0002);
@@ -133,6 +169,8 @@ int main(int argc, char** argv) {
     surface = z[static_cast<std::size_t>(0.99 * z.size())] + kR;
   }
 
+  std::printf("soil: %s\n", bonded ? "sandy_loam (study Table 1, bonded at every touching pair)"
+                                    : "bench (BENCH.md, unbonded)");
   std::printf("%-6s %-6s %7s %6s %8s %8s %8s %8s %9s %10s %9s %12s %8s\n", "bed", "case", "threads",
               "N", "steps", "dt", "cont/p", "rebuilds", "seconds", "Mpart-st/s", "cpu-s",
               "Mpart-st/cpu-s", "peakMB");
@@ -157,6 +195,7 @@ int main(int argc, char** argv) {
       mo.velocity = {2.22, 0, 0};
       s.add_wall(make_block(half), pose, mo, p.ball_wall);
     }
+    const std::size_t bonds_installed = bonded ? s.install_bonds(0.0) : 0;
     s.step(warmup);
     const std::size_t r0 = s.stats().neighbour_rebuilds;
     const double c0 = cpu_seconds();
@@ -171,6 +210,11 @@ int main(int argc, char** argv) {
                 static_cast<double>(st.contacts) / static_cast<double>(s.size()),
                 st.neighbour_rebuilds - r0, sec, ps / sec / 1e6, cpu, ps / cpu / 1e6, peak_mb());
     std::fflush(stdout);
+    if (bonded) {
+      const BondCounts b = s.bonds();
+      std::printf("       bonds installed %zu, intact %zu, broken in tension %zu, in shear %zu\n",
+                  bonds_installed, b.intact, b.broken_tension, b.broken_shear);
+    }
     if (kase == "plate") {
       const WallLoad l = s.wall_load(1, s.wall_origin(1));
       std::printf("       plate force on wall (N): %.3f %.3f %.3f, contacts %d\n", l.force.x,
