@@ -62,8 +62,10 @@ struct Design {
   std::vector<PointSpec> points;
   double draft_rel = 0, vertical_rel = 0;  // stated relative uncertainty of ONE run
   double rake_deg = 90;                    // the blade's rake (the model is told it too)
-  int measured_replicates = 1;             // "measured" value = mean over bed seeds 101 .. 100 + k
+  int measured_replicates = 1;             // "measured" value = mean over bed seeds s0 .. s0 + k - 1
+  std::uint64_t measured_seed0 = kMeasuredSeed;  // s0: the first "measured" bed
   double min_snr = 3;                      // LoopOptions::min_snr (3: the loop's default)
+  int model_replicates = kReplicates;      // the model's beds: seeds 1 .. 1 + this
 };
 
 Design blade() {
@@ -122,7 +124,7 @@ Dataset furrow_dataset(const Design& design, const scenarios::Effects& truth,
     const int k = design.measured_replicates;
     std::array<std::vector<double>, 2> pass;
     for (int i = 0; i < k; ++i) {
-      SimRequest r = request(p, kMeasuredSeed + static_cast<std::uint64_t>(i));
+      SimRequest r = request(p, design.measured_seed0 + static_cast<std::uint64_t>(i));
       r.effects = truth;
       const Outputs y = sim(r);
       pass[0].push_back(*y[Output::kDraft]);
@@ -161,12 +163,12 @@ Dataset furrow_dataset(const Design& design, const scenarios::Effects& truth,
 // 30 - 50 % (the common-random-number noise ratio), and a fit on the common bed alone carried that
 // deviation into the parameter unseen (docs/loop.md, "Sensitivities on several beds").
 LoopReport run(const Dataset& ds, const std::vector<std::string>& candidates, double rake_deg = 90,
-               double min_snr = 3) {
+               double min_snr = 3, int replicates = kReplicates) {
   LoopOptions o;
   o.min_snr = min_snr;
   o.effects = candidates;
-  o.replicates = kReplicates;
-  o.sensitivity_seeds = kReplicates + 1;
+  o.replicates = replicates;
+  o.sensitivity_seeds = replicates + 1;
   o.max_fit_iterations = 2;
   o.fidelity = "mini";
   LoopPlanner planner(ds, o);
@@ -194,7 +196,7 @@ constexpr double kMinRmsBefore = 2.7;
 void expect_recovers(const Design& design, const std::string& name, double truth,
                      const std::vector<std::string>& candidates = kCandidates) {
   const LoopReport r = run(furrow_dataset(design, effects_with(find_effect(name), truth)),
-                           candidates, design.rake_deg, design.min_snr);
+                           candidates, design.rake_deg, design.min_snr, design.model_replicates);
   // The cut below assumes an effect of at least ~2.5 sigma per observation (rms before >= 2.7
   // on the scale where noise alone gives ~1): a weaker truth is a badly designed case, not a
   // loop failure, so it fails here, by name. Only where the rows' sigma IS the observed scatter
@@ -227,9 +229,13 @@ void build_beds(const Design& design, std::initializer_list<std::uint64_t> seeds
 }
 TEST(LoopMiniBeds, Blade1And2) { build_beds(blade(), {1, 2}); }
 TEST(LoopMiniBeds, Blade3And101) { build_beds(blade(), {3, kMeasuredSeed}); }
-// The extra "measured" passes of the averaged cases (seeds 102 .. 104).
+// The extra "measured" passes of the averaged cases (seeds 102 .. 104; 105 .. 108 for the
+// eight-pass gradient case).
 TEST(LoopMiniBeds, Blade102And103) { build_beds(blade(), {102, 103}); }
 TEST(LoopMiniBeds, Blade104) { build_beds(blade(), {104}); }
+TEST(LoopMiniBeds, Blade105And106) { build_beds(blade(), {105, 106}); }
+TEST(LoopMiniBeds, Blade107And108) { build_beds(blade(), {107, 108}); }
+TEST(LoopMiniBeds, Blade4) { build_beds(blade(), {4}); }  // the four-bed model of the gradient
 TEST(LoopMiniBeds, Disc1And2) { build_beds(disc(), {1, 2}); }
 TEST(LoopMiniBeds, Disc3And101) { build_beds(disc(), {3, kMeasuredSeed}); }
 
@@ -329,6 +335,48 @@ TEST(LoopMini, DISABLED_RecoversStrengthDepthGradientOnBlade) {
 // 12.97 +- 0.98 /m, chi2 52.5 -> 2.1 on 7 dof, RMS 2.56 -> 0.52, `explained`.
 TEST(LoopMini, DISABLED_RecoversStrengthDepthGradientOnBlade12) {
   expect_recovers(blade_depth_trend(), "strength_depth_gradient", 12);
+}
+
+// The same gradient case with EIGHT "measured" passes per row (beds 101 .. 108): the lever the
+// four-pass case's failure on the model 0.2.0 realisation pointed to. Eight passes halve the
+// variance of each row's mean and give the pooled scatter 28 dof instead of 12. Its robustness
+// to the realisation is checked on a second, disjoint set of eight beds (201 .. 208; the beds
+// are built on first use, ~15 s each). FINDING (runs 2026-12-16, model 0.2.0, two at once, 9 -
+// 10 min wall, ~430 s CPU each): on beds 101 .. 108 `explained`: baseline chi2 66.1 on 8 dof,
+// the gradient first, tool friction 9.1 BIC behind, fitted 16.79 +- 1.26 /m (truth 18), chi2
+// after 4.0 on 7 dof, RMS 2.87 -> 0.71; on beds 201 .. 208 `ambiguous`: chi2 74.8, the gradient
+// and rolling resistance 4.3 BIC apart (margin 6). Then with FOUR model beds (below): ambiguous
+// on both sets (0.8 and 0.1 BIC apart, fitted gradient 11.8 +- 1.6 and 12.4 +- 2.1): the fourth
+// bed moved the mean response and rolling resistance (0.10 - 0.11) fits the same data as well.
+// At the mini fidelity on this design (30 / 90 mm, 1 / 2.22 m/s) the two effects' fingerprints
+// (both raise the draft and the shallow vertical force; the measured shallow vertical rose 24 -
+// 52 % with the gradient) are not far enough apart for the loop to tell them apart on every
+// realisation: so none of these is in CI. Levers not tried: rows that separate them (a third
+// depth, or the vertical force at a raked blade), the test fidelity.
+Design blade_depth_trend_eight_passes(std::uint64_t first_seed) {
+  Design d = blade_depth_trend();
+  d.measured_replicates = 8;
+  d.measured_seed0 = first_seed;
+  return d;
+}
+TEST(LoopMini, DISABLED_RecoversStrengthDepthGradientOnBladeEightPasses) {
+  expect_recovers(blade_depth_trend_eight_passes(kMeasuredSeed), "strength_depth_gradient", 18);
+}
+TEST(LoopMini, DISABLED_RecoversStrengthDepthGradientOnBladeOtherEightPasses) {
+  expect_recovers(blade_depth_trend_eight_passes(201), "strength_depth_gradient", 18);
+}
+// ... and with FOUR model beds (seeds 1 .. 4; sensitivities and fit on all four): the model's
+// own noise, one run's sd / sqrt(beds), is then the smaller part of each row's sigma.
+Design blade_depth_trend_four_beds(std::uint64_t first_seed) {
+  Design d = blade_depth_trend_eight_passes(first_seed);
+  d.model_replicates = 3;
+  return d;
+}
+TEST(LoopMini, DISABLED_RecoversStrengthDepthGradientOnBladeFourBeds) {
+  expect_recovers(blade_depth_trend_four_beds(kMeasuredSeed), "strength_depth_gradient", 18);
+}
+TEST(LoopMini, DISABLED_RecoversStrengthDepthGradientOnBladeFourBedsOtherPasses) {
+  expect_recovers(blade_depth_trend_four_beds(201), "strength_depth_gradient", 18);
 }
 
 // LOW soil-tool friction on the same design. Probe (vertical blade, 1 m/s, beds 1 - 3, factor
