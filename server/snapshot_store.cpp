@@ -1,4 +1,4 @@
-// Store: VTK snapshots of run attempts (schema migration kV2Artefacts).
+// Store: VTK snapshots of run attempts (schema migration kV3Artefacts).
 #include "store.h"
 
 namespace furrow::server {
