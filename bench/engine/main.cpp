@@ -17,8 +17,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -170,7 +170,7 @@ int main(int argc, char** argv) {
   }
 
   std::printf("soil: %s\n", bonded ? "sandy_loam (study Table 1, bonded at every touching pair)"
-                                    : "bench (BENCH.md, unbonded)");
+                                   : "bench (BENCH.md, unbonded)");
   std::printf("%-6s %-6s %7s %6s %8s %8s %8s %8s %9s %10s %9s %12s %8s\n", "bed", "case", "threads",
               "N", "steps", "dt", "cont/p", "rebuilds", "seconds", "Mpart-st/s", "cpu-s",
               "Mpart-st/cpu-s", "peakMB");

@@ -62,10 +62,10 @@ struct Design {
   std::vector<PointSpec> points;
   double draft_rel = 0, vertical_rel = 0;  // stated relative uncertainty of ONE run
   double rake_deg = 90;                    // the blade's rake (the model is told it too)
-  int measured_replicates = 1;             // "measured" value = mean over bed seeds s0 .. s0 + k - 1
+  int measured_replicates = 1;  // "measured" value = mean over bed seeds s0 .. s0 + k - 1
   std::uint64_t measured_seed0 = kMeasuredSeed;  // s0: the first "measured" bed
-  double min_snr = 3;                      // LoopOptions::min_snr (3: the loop's default)
-  int model_replicates = kReplicates;      // the model's beds: seeds 1 .. 1 + this
+  double min_snr = 3;                            // LoopOptions::min_snr (3: the loop's default)
+  int model_replicates = kReplicates;            // the model's beds: seeds 1 .. 1 + this
 };
 
 Design blade() {
