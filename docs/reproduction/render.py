@@ -560,8 +560,8 @@ def section_direct(out):
                    "the soil's vertical force on the blade, positive downwards (the wedge's V). Conditions "
                    "of the quasi-static check (`tests/scenarios/blade_test.cpp`): unbonded sandy loam at "
                    "10 g and 0.5 m/s; wall times on a machine at load ~12 (1 thread).*\n")
-        out.append("| rake (deg) | blade | depth (mm) | width (mm) | speed (m/s) | gravity (g) | soil | draft furrow (N) | draft wedge phi 21 / 28 / 35 (N) | draft vs phi 28 | down force furrow (N) | down force wedge phi 28 (N) | fidelity | seed | particles | wall (s) |")
-        out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+        out.append("| rake (deg) | blade | depth (mm) | width (mm) | speed (m/s) | gravity (g) | soil | draft furrow (N) | draft wedge phi 21 / 28 / 35 (N) | draft vs phi 28 | down force furrow (N) | down force wedge phi 28 (N) | fidelity | seed | particles | wall (s) | model |")
+        out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
         for r in blade:
             d = fnum(r, "draft_n")
             w = [fnum(r, k) for k in ("wedge_phi21_n", "wedge_phi28_n", "wedge_phi35_n")]
@@ -570,13 +570,20 @@ def section_direct(out):
                        f"{float(r['speed_m_s']):g} | {float(r['gravity_g']):g} | {r['soil']} | "
                        f"{num(d)} ± {num(fnum(r, 'draft_se_n'))} | {' / '.join(num(x, '{:.1f}') for x in w)} | "
                        f"{rel(d, w[1])} | {num(None if v is None else -v)} | {num(fnum(r, 'wedge_phi28_vertical_n'))} | "
-                       f"`{r['fidelity']}` | {r['seed']} | {r['particles']} | {num(fnum(r, 'run_s'), '{:.0f}')} |")
+                       f"`{r['fidelity']}` | {r['seed']} | {r['particles']} | {num(fnum(r, 'run_s'), '{:.0f}')} | "
+                       f"{r.get('model_version') or 'not recorded'} |")
         out.append("")
     hoe = read_direct("hoe.csv")
     out.append("## Hoe openers (scenario runner, direct)\n")
     if not hoe:
         out.append("Not run yet (`docs/reproduction/direct/hoe.csv`).\n")
         return
+    out.append("*Scenario runner run directly (`docs/reproduction/direct/README.md`, rows transcribed by "
+               "`hoe_collect.py`), one seed each on one shared bed. Soil: the clay preset with its bonds' "
+               "tensile strength and cohesion times the factor the vane calibration found "
+               "(docs/reproduction/notes.md). Vertical = the size of the vertical force; throw by the rule "
+               "of docs/measurements.md. The study gives the draft only in figures (not compared). Wall "
+               "times of the tool runs alone (the bed was prepared once).*\n")
     pfc = read_csv("hoe_pfc_model.csv")
 
     def p(opener, q):
@@ -585,8 +592,8 @@ def section_direct(out):
                 return float(r["value"])
         return None
 
-    out.append("| opener | depth (mm) | speed (m/s) | draft furrow (N) | vertical furrow (N) | vertical PFC (N) | vs PFC | lateral furrow (N) | throw furrow (mm) | throw PFC (mm) | throw field (mm) | vs field | throw height furrow (mm) | fidelity | seed | wall (s) |")
-    out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    out.append("| opener | soil | depth (mm) | speed (m/s) | draft furrow (N) | vertical furrow (N) | vertical PFC (N) | vs PFC | lateral furrow (N) | throw furrow (mm) | throw PFC (mm) | throw field (mm) | vs field | throw height furrow (mm) | fidelity | seed | wall (s) | model |")
+    out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     field = {r["zone"]: r for r in read_csv("hoe_field_measured.csv")}
     for r in hoe:
         o = r["opener"]
@@ -596,12 +603,12 @@ def section_direct(out):
         t = None if t is None else 1000 * t
         h = fnum(r, "throw_height_m")
         f = float(field["average"]["soil_throw_mm"]) if o == "single_shoot_spread" else None
-        out.append(f"| {o} | {1000 * float(r['depth_m']):g} | {float(r['speed_m_s']):g} | "
+        out.append(f"| {o} | {r.get('soil', 'clay')} | {1000 * float(r['depth_m']):g} | {float(r['speed_m_s']):g} | "
                    f"{num(fnum(r, 'draft_n'))} ± {num(fnum(r, 'draft_se_n'))} | {num(v)} | "
                    f"{num(p(o, 'vertical_force'))} | {rel(v, p(o, 'vertical_force'))} | {num(fnum(r, 'lateral_n'))} | "
                    f"{num(t, '{:.0f}')} | {num(p(o, 'soil_throw_total'), '{:.0f}')} | {num(f, '{:.1f}')} | {rel(t, f)} | "
                    f"{num(None if h is None else 1000 * h, '{:.0f}')} | `{r['fidelity']}` | {r['seed']} | "
-                   f"{num(fnum(r, 'run_s'), '{:.0f}')} |")
+                   f"{num(fnum(r, 'run_s'), '{:.0f}')} | {r.get('model_version') or 'not recorded'} |")
     out.append("")
 
 
