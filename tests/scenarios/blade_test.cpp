@@ -38,8 +38,10 @@
 // and 1 m/s, 2.49 at 1 g and 0.25 m/s, 2.17 at 1 g and 1 m/s: the DEM is relatively too strong
 // at 25 mm (2.5 grains) and too weak at 50 mm. Not a rate effect (same ratio at two speeds), and
 // not the grain size alone (7.5 mm grains: 2.63), nor the test bin (0.4 x 0.45 m, 0.1 m bed:
-// 2.53), nor local damping (alpha = 0 in the tool run: 2.72). Suspects left: the bulldozed
-// surcharge, the crescent model (docs/scenarios.md).
+// 2.53), nor local damping (alpha = 0 in the tool run: 2.72). Deeper (2026-12-16, 10 mm grains,
+// 0.15 m bed, docs/reproduction/notes.md): H(100)/H(50) = 2.73 / 2.79 / 2.96 at rake 30 / 60 /
+// 90 deg against the wedge's 5.9 - 6.5, so not the shallow grain layers either. Suspects left:
+// the bulldozed surcharge, the crescent model (docs/scenarios.md).
 // Kept asserting the theory, disabled; run with --gtest_also_run_disabled_tests.
 #include <gtest/gtest.h>
 
