@@ -106,6 +106,11 @@ std::vector<std::filesystem::path> export_run(const std::shared_ptr<grpc::Channe
     if (has_top_view(*run)) write_file(dir / "top_view.svg", top_view_svg(*run), written);
     if (has_cross_section(*run))
       write_file(dir / "cross_section.svg", cross_section_svg(*run), written);
+    if (has_section(*run, Section::kRunning))
+      write_file(dir / "running_section.svg", particle_section_svg(*run, Section::kRunning),
+                 written);
+    if (has_section(*run, Section::kAfter))
+      write_file(dir / "after_section.svg", particle_section_svg(*run, Section::kAfter), written);
     if (run->summary().has_snapshot()) {
       write_file(dir / "snapshot.vtp", fetch_snapshot(channel, setup, run_id), written);
     } else if (run->spec().measure().snapshots()) {

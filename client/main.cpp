@@ -380,7 +380,8 @@ v1::GetResultsResponse fetch_results(const Conn& c, const std::string& study_id)
   return resp;
 }
 
-// Per run: the top view of disturbed soil and the furrow cross-section (client/pictures.cpp).
+// Per run: the top view of disturbed soil, the furrow cross-section and the particle sections
+// (client/pictures.cpp).
 std::string run_pictures_html(const v1::GetResultsResponse& res) {
   std::ostringstream h;
   bool any = false;
@@ -393,6 +394,9 @@ std::string run_pictures_html(const v1::GetResultsResponse& res) {
       << "</p>";
     if (furrow::client::has_top_view(r)) h << furrow::client::top_view_svg(r);
     if (furrow::client::has_cross_section(r)) h << furrow::client::cross_section_svg(r);
+    for (auto which : {furrow::client::Section::kAfter, furrow::client::Section::kRunning})
+      if (furrow::client::has_section(r, which))
+        h << furrow::client::particle_section_svg(r, which);
   }
   return h.str();
 }

@@ -206,4 +206,90 @@ std::string cross_section_svg(const v1::Run& run) {
   return s.str();
 }
 
+namespace {
+
+const v1::ParticleSection& section_of(const v1::Run& run, Section which) {
+  return which == Section::kRunning ? run.summary().running_section()
+                                    : run.summary().after_section();
+}
+
+}  // namespace
+
+bool has_section(const v1::Run& run, Section which) {
+  const v1::RunSummary& m = run.summary();
+  return which == Section::kRunning ? m.has_running_section() && m.running_section().u_m_size() > 0
+                                    : m.has_after_section() && m.after_section().u_m_size() > 0;
+}
+
+std::string particle_section_svg(const v1::Run& run, Section which) {
+  const v1::RunSummary& m = run.summary();
+  const v1::ParticleSection& c = section_of(run, which);
+  const int n = c.u_m_size();
+  if (n == 0 || c.z_m_size() != n || c.r_m_size() != n ||
+      static_cast<int>(c.disturbed().size()) != n || c.tool_segments_m_size() % 4 != 0)
+    throw std::invalid_argument("particle_section: section of run " + run.run_id() +
+                                " is empty or inconsistent");
+  double u0 = INFINITY, u1 = -INFINITY, z1 = -INFINITY;
+  for (int i = 0; i < n; ++i) {
+    u0 = std::min(u0, static_cast<double>(c.u_m(i) - c.r_m(i)));
+    u1 = std::max(u1, static_cast<double>(c.u_m(i) + c.r_m(i)));
+    z1 = std::max(z1, static_cast<double>(c.z_m(i) + c.r_m(i)));
+  }
+  for (int k = 0; k + 1 < c.tool_segments_m_size(); k += 2) z1 = std::max(z1, double{c.tool_segments_m(k + 1)});
+  z1 = std::max(z1, m.surface_z_m());
+  // Equal scales on both axes, so particles are circles and the tool is true to shape; the
+  // bin floor (z = 0) at the bottom.
+  Frame f{u0, u1, 0.0, z1 * 1.05};
+  const double scale = std::min(720 / (f.x1 - f.x0), 420 / (f.y1 - f.y0));
+  f.width = scale * (f.x1 - f.x0);
+  f.height = scale * (f.y1 - f.y0);
+  const bool running = which == Section::kRunning;
+  const char* u_name = c.plane_axis() == 0 ? "y, along travel (mm)" : "x, lateral (mm)";
+  std::ostringstream s;
+  s << open_svg(f.left + f.width + 30, f.top + f.height + 90,
+                std::string(running ? "Running section along the tool path, "
+                                    : "Section across the furrow after the pass, ") +
+                    provenance(run));
+  s << "<rect x='" << f.left << "' y='" << f.top << "' width='" << f.width << "' height='"
+    << f.height << "' fill='#ffffff'/>\n";
+  int moved = 0;
+  for (int i = 0; i < n; ++i) {
+    const bool d = c.disturbed()[static_cast<std::size_t>(i)] == 1;
+    moved += d ? 1 : 0;
+    s << "<circle class='" << (d ? "disturbed" : "undisturbed") << "' cx='"
+      << num(f.px(c.u_m(i)), "%.2f") << "' cy='" << num(f.py(c.z_m(i)), "%.2f") << "' r='"
+      << num(std::max(0.5, c.r_m(i) * scale), "%.2f") << "' fill='"
+      << (d ? "#e8772e" : "#f4f1ea") << "' stroke='#9a8f80' stroke-width='0.4'/>\n";
+  }
+  // The trimmed surface before the pass, and the tool's outline in the slab's mid-plane.
+  if (m.surface_z_m() > 0)
+    s << "<line class='surface' x1='" << f.left << "' y1='" << f.py(m.surface_z_m()) << "' x2='"
+      << f.left + f.width << "' y2='" << f.py(m.surface_z_m())
+      << "' stroke='#555' stroke-dasharray='5 3'/>\n";
+  if (c.tool_segments_m_size() > 0) {
+    s << "<path class='tool' fill='none' stroke='#1f4e9c' stroke-width='2' d='";
+    for (int k = 0; k + 3 < c.tool_segments_m_size(); k += 4)
+      s << "M" << num(f.px(c.tool_segments_m(k)), "%.2f") << ","
+        << num(f.py(c.tool_segments_m(k + 1)), "%.2f") << " L"
+        << num(f.px(c.tool_segments_m(k + 2)), "%.2f") << ","
+        << num(f.py(c.tool_segments_m(k + 3)), "%.2f") << " ";
+    s << "'/>\n";
+  }
+  if (running && c.plane_axis() == 0)
+    s << "<circle class='tool-tip' cx='" << f.px(c.tool_y_m()) << "' cy='" << f.py(c.tool_tip_z_m())
+      << "' r='3' fill='#1f4e9c'/>\n";
+  axes(s, f, u_name, "z, height (mm)", 1000, 1000);
+  s << "<text x='" << f.left << "' y='16' font-size='13'>"
+    << (running ? "Running section along the tool path" : "Section across the furrow after the pass")
+    << ": slab " << (c.plane_axis() == 0 ? "x = " : "y = ") << num(c.plane_m() * 1000) << " +- "
+    << num(c.half_thickness_m() * 1000) << " mm, t = " << num(c.time_s(), "%.3f") << " s"
+    << (running ? ", tool tip at y = " + num(c.tool_y_m() * 1000) + " mm (blue)" : "") << "</text>\n";
+  s << "<text x='" << f.left << "' y='32' font-size='12'>" << moved << " of " << n
+    << " particles displaced more than " << num(m.disturbed_threshold_m() * 1000)
+    << " mm (orange); dashed: surface before the pass</text>\n";
+  s << "<text x='" << f.left << "' y='" << f.top + f.height + 56 << "' font-size='11'>"
+    << esc(provenance(run)) << "</text>\n</svg>\n";
+  return s.str();
+}
+
 }  // namespace furrow::client

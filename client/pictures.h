@@ -20,6 +20,15 @@ std::string top_view_svg(const furrow::v1::Run& run);
 // Cross-section: the surface before and after across the furrow (absolute heights, mm).
 std::string cross_section_svg(const furrow::v1::Run& run);
 
+// Particle sections (docs/measurements.md, "Pictures"): the slab along the tool path with the
+// tool mid-way through the bin (the study's figure 34) and the slab across the furrow after the
+// pass (its figure 32). One <circle class="disturbed"> or <circle class="undisturbed"> per
+// particle in the slab, the tool's outline as <path class="tool">. Throws std::invalid_argument
+// when the section's arrays differ in length.
+enum class Section { kRunning, kAfter };
+bool has_section(const furrow::v1::Run& run, Section which);
+std::string particle_section_svg(const furrow::v1::Run& run, Section which);
+
 // "run R (label): fidelity F, seed S, model M" for captions.
 std::string provenance(const furrow::v1::Run& run);
 

@@ -1,5 +1,6 @@
 #pragma once
-// The disturbance pictures' data (top-view raster, before/after profiles, tool path) from a
+// The disturbance pictures' data (top-view raster, before/after profiles, tool path, particle
+// sections) from a
 // ScenarioResult into the RunSummary (proto fields 200+, docs/measurements.md "Pictures").
 #include "furrow/scenarios/scenario.h"
 #include "furrow/v1/results.pb.h"

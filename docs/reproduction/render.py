@@ -278,21 +278,55 @@ def cost_line(db, runs):
             f"docs/reproduction/notes.md): {'; '.join(parts)}.\n")
 
 
+# The hoe studies and their soils: the clay preset (Table 2, bond strength borrowed from Table 1)
+# and the clay with furrow's vane-calibrated bonds (docs/scenarios.md, "Soils").
+HOE_STUDIES = [("repro-hoe-openers", "`clay` (Table 2; bonds 2e4 Pa, borrowed from Table 1)"),
+               ("repro-hoe-openers-vane-calibrated",
+                "`clay_vane_calibrated` (bonds 1.84e5 Pa, furrow's vane calibration)")]
+
+
 def section_hoe(db, out):
     out.append("## Hoe openers at 38 mm and 2.22 m/s (clay)\n")
-    per_fidelity = latest_runs_per_fidelity(db, "repro-hoe-openers")
-    if not any(runs for _, runs in per_fidelity):
+    any_run = False
+    for name, soil in HOE_STUDIES:
+        for study, runs in latest_runs_per_fidelity(db, name):
+            if runs:
+                any_run = True
+                section_hoe_fidelity(db, out, study, runs, soil)
+                figure_links(out, f"{name}-{study['fidelity']}", runs)
+    if not any_run:
         out.append("Not run yet (`repro-hoe-openers`).\n")
+
+
+FIGURES = [("top_view.svg", "top view of disturbed soil (fig. 31)"),
+           ("after_section.svg", "furrow section after the pass (fig. 32)"),
+           ("running_section.svg", "running section along the tool path (fig. 34)"),
+           ("cross_section.svg", "surface profile before / after")]
+
+
+def figure_links(out, folder, runs):
+    """Links to the runs' pictures that docs/reproduction/run exported beside this file
+    (figures/FOLDER/LABEL/*.svg), when they are there."""
+    base = os.path.join(HERE, "figures", folder)
+    if not os.path.isdir(base):
         return
-    for study, runs in per_fidelity:
-        if runs:
-            section_hoe_fidelity(db, out, study, runs)
+    lines = []
+    for r in runs:
+        label = (r["label"] or "").replace("/", "_").replace(" ", "_")
+        have = [(f, what) for f, what in FIGURES if os.path.exists(os.path.join(base, label, f))]
+        if have:
+            links = ", ".join(f"[{what}](reproduction/figures/{folder}/{label}/{f})" for f, what in have)
+            lines.append(f"- {r['label']} (run `{r['run_id']}`): {links}")
+    if lines:
+        out.append(f"Pictures of these runs (`furrow export`, drawn from the stored summaries; the "
+                   f"caption of each names its run, fidelity, seed and model version):\n")
+        out.extend(lines + [""])
 
 
-def section_hoe_fidelity(db, out, study, runs):
+def section_hoe_fidelity(db, out, study, runs, soil):
     pfc = read_csv("hoe_pfc_model.csv")
     field = {r["zone"]: r for r in read_csv("hoe_field_measured.csv")}
-    out.append(f"### At the `{study['fidelity']}` fidelity\n")
+    out.append(f"### At the `{study['fidelity']}` fidelity, soil {soil}\n")
     out.append(provenance(study, runs))
     out.append(cost_line(db, runs))
     out.append("Throw per side: left = -x, right = +x (docs/scenarios.md); the side band opener's "
@@ -686,8 +720,33 @@ def keep_sections(new, old, old_name):
         if heading and missing and had:
             body = ["", f"*Carried over unchanged from an earlier rendering (`{old_name}`): this "
                         f"store has no result for it; rerun the study to regenerate it.*"] + prev
+        elif heading and had and not missing:
+            body = body + carried_subsections(body, prev, old_name)
         out.append((heading, body))
     return "\n".join("\n".join(([h] if h else []) + b) for h, b in out)
+
+
+def carried_subsections(new_body, old_body, old_name):
+    """The '### ' subsections of an earlier rendering of a section (one per fidelity and soil)
+    that the new rendering lacks: a store that ran one of a section's studies keeps the others'
+    earlier results, each marked as carried over."""
+    def subsections(body):
+        subs, cur = [], None
+        for line in body:
+            if line.startswith("### "):
+                cur = [line]
+                subs.append(cur)
+            elif cur is not None:
+                cur.append(line)
+        return subs
+    have = {sub[0] for sub in subsections(new_body)}
+    kept = []
+    for sub in subsections(old_body):
+        if sub[0] in have:
+            continue
+        marker = f"*Carried over unchanged from an earlier rendering (`{old_name}`).*"
+        kept += [sub[0], ""] + ([marker, ""] if marker not in sub else []) + sub[1:]
+    return kept
 
 
 if __name__ == "__main__":

@@ -43,8 +43,10 @@ void range(const std::string& field, double v, double lo, double hi, const char*
 // Soil parameters are `optional`: absent keeps the preset's value, present is range-checked
 // as given (an explicit 0 is a real value, e.g. frictionless).
 void check_soil(const furrow::v1::Soil& s, const std::string& p) {
-  if (!s.preset().empty() && s.preset() != "sandy_loam" && s.preset() != "clay") {
-    fail(p + ".preset", "unknown preset '" + s.preset() + "'; allowed: sandy_loam, clay");
+  if (!s.preset().empty() && s.preset() != "sandy_loam" && s.preset() != "clay" &&
+      s.preset() != "clay_vane_calibrated") {
+    fail(p + ".preset", "unknown preset '" + s.preset() +
+                            "'; allowed: sandy_loam, clay, clay_vane_calibrated");
   }
 #define FURROW_SOIL(name, lo, hi, unit) \
   if (s.has_##name()) range(p + "." #name, s.name(), lo, hi, unit)

@@ -1,13 +1,15 @@
 // Disturbance pictures from a synthetic displaced-particle set whose disturbed cells are known by
-// construction: the raster (scenarios/pictures.h), its conversion into the RunSummary
+// construction: the raster (scenarios/pictures.h), the particle sections (scenarios/sections.h), its conversion into the RunSummary
 // (worker/summary_pictures.cpp) and the SVG the CLI draws (client/pictures.cpp). Exact counts:
 // every particle sits at a cell centre, so no particle is near a cell edge and nothing depends on
 // rounding.
 #include "furrow/scenarios/pictures.h"
+#include "furrow/scenarios/sections.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include "pictures.h"
@@ -104,6 +106,74 @@ TEST(TopViewRaster, RejectsBadCellSize) {
                std::invalid_argument);  // 6e3 x 1e5 cells: a unit mistake, not a picture
 }
 
+// Column ix = 4's and row iy = 15's centre lines: neighbouring centres lie a whole cell away, so
+// a slab of half a cell either side holds exactly that column's (row's) particles.
+constexpr double kColumn4X = -0.03 + 4.5 * kCell, kRow15Y = 15.5 * kCell;
+
+TEST(ParticleSection, HoldsExactlyTheSlabsParticlesWithTheirFlags) {
+  const Bed b = disturbed_bed();
+  const auto moved = sc::disturbed(b.before, b.after, kThreshold);
+  // Along travel through column 4: its 20 rows x 2 layers; lifted top particles at iy 2..9.
+  const sc::ParticleSection along = sc::particle_section(b.after, moved, 0, kColumn4X, kCell / 2);
+  ASSERT_EQ(along.u_m.size(), 2u * kNy);
+  int flagged = 0;
+  for (std::size_t k = 0; k < along.u_m.size(); ++k) {
+    flagged += along.disturbed[k];
+    EXPECT_NEAR(along.r_m[k], kR, 1e-9);
+    const int iy = static_cast<int>(std::floor(along.u_m[k] / kCell));  // u is y here
+    const bool top = along.z_m[k] > 2 * kR;
+    EXPECT_EQ(along.disturbed[k], top && iy >= 2 && iy <= 9 ? 1 : 0) << iy;
+  }
+  EXPECT_EQ(flagged, 8);
+  // Across the furrow through row 15: its 12 columns x 2 layers; only the covered bottom
+  // particle at (8, 15) is disturbed, and u is x.
+  const sc::ParticleSection across = sc::particle_section(b.after, moved, 1, kRow15Y, kCell / 2);
+  ASSERT_EQ(across.u_m.size(), 2u * kNx);
+  for (std::size_t k = 0; k < across.u_m.size(); ++k) {
+    const bool covered = std::abs(across.u_m[k] - (-0.03 + 8.5 * kCell)) < 1e-6 &&
+                         across.z_m[k] < 2 * kR;
+    EXPECT_EQ(across.disturbed[k], covered ? 1 : 0) << across.u_m[k];
+  }
+  EXPECT_THROW(sc::particle_section(b.after, moved, 2, 0, kCell), std::invalid_argument);
+  EXPECT_THROW(sc::particle_section(b.after, moved, 0, 0, 0), std::invalid_argument);
+  EXPECT_THROW(sc::particle_section(b.after, {}, 0, 0, kCell), std::invalid_argument);
+}
+
+// A triangle the plane x = 0 cuts: edge a-b at (0, 0, 0), edge c-a at (0, 0.5, 0.5) (half-way).
+const furrow::dem::Triangle kCrossingTriangle{{-1, 0, 0}, {1, 0, 0}, {1, 1, 1}};
+
+TEST(ParticleSection, ToolOutlineIsWhereThePlaneCutsTheTriangles) {
+  sc::ParticleSection s;
+  s.plane_axis = 0;
+  s.plane_m = 0;
+  sc::add_tool_outline(s, {kCrossingTriangle, {{0.5, 0, 0}, {1, 0, 0}, {1, 1, 0}}});
+  ASSERT_EQ(s.tool_segments_m.size(), 4u);  // the second triangle lies beside the plane
+  // (u, z) pairs, in either order.
+  const double a = s.tool_segments_m[0] + s.tool_segments_m[1];
+  const double c = s.tool_segments_m[2] + s.tool_segments_m[3];
+  EXPECT_NEAR(std::min(a, c), 0.0, 1e-7);
+  EXPECT_NEAR(std::max(a, c), 1.0, 1e-7);
+  // A closed disc (radius 0.15, thickness 5 mm) cut through its axis: the outline spans the
+  // diameter, within the 72-gon's chord error R (1 - cos(pi / 72)), and the thickness.
+  sc::ParticleSection d;
+  d.plane_axis = 0;
+  d.plane_m = 0;
+  sc::add_tool_outline(d, sc::disc_outline_triangles(0.15, 0.1475, 0.005));
+  ASSERT_FALSE(d.tool_segments_m.empty());
+  double u_lo = 1, u_hi = -1, z_lo = 1, z_hi = -1;
+  for (std::size_t k = 0; k < d.tool_segments_m.size(); k += 2) {
+    u_lo = std::min(u_lo, double{d.tool_segments_m[k]});
+    u_hi = std::max(u_hi, double{d.tool_segments_m[k]});
+    z_lo = std::min(z_lo, double{d.tool_segments_m[k + 1]});
+    z_hi = std::max(z_hi, double{d.tool_segments_m[k + 1]});
+  }
+  const double chord_error = 0.15 * (1 - std::cos(std::numbers::pi / 72));
+  EXPECT_NEAR(u_hi, 0.15, chord_error + 1e-7);
+  EXPECT_NEAR(u_lo, -0.15, chord_error + 1e-7);
+  EXPECT_NEAR(z_lo, 0.0, 1e-7);
+  EXPECT_NEAR(z_hi, 0.005, 1e-7);
+}
+
 v1::Run run_with_pictures() {
   const Bed b = disturbed_bed();
   sc::ScenarioResult r;
@@ -118,6 +188,12 @@ v1::Run run_with_pictures() {
   r.travel_start_y_m = -0.01;
   r.travel_end_y_m = 0.09;
   r.disturbed_threshold_m = kThreshold;
+  const auto moved = sc::disturbed(b.before, b.after, kThreshold);
+  r.running_section = sc::particle_section(b.after, moved, 0, kColumn4X, kCell / 2);
+  r.running_section.tool_y_m = 0.05;
+  r.running_section.tool_tip_z_m = 0.001;
+  sc::add_tool_outline(r.running_section, {kCrossingTriangle});
+  r.after_section = sc::particle_section(b.after, moved, 1, kRow15Y, kCell / 2);
   v1::Run run;
   run.set_run_id("st-test-r0");
   run.set_state(v1::RUN_STATE_SUCCEEDED);
@@ -186,6 +262,37 @@ TEST(PictureSvg, CrossSectionIsWellFormedWithBeforeAndAfterSurfaces) {
     const double expect = (i >= 3 && i <= 5) ? 0.0132 : (i == 10 ? 0.010 + 0.004 / 20 : 0.010);
     EXPECT_NEAR(s.furrow_profile_after_z_m(i), expect, 1e-12) << i;
   }
+}
+
+TEST(PictureSvg, SectionsDrawEveryParticleOfTheSlabAndTheTool) {
+  const v1::Run run = run_with_pictures();
+  using furrow::client::Section;
+  ASSERT_TRUE(furrow::client::has_section(run, Section::kRunning));
+  ASSERT_TRUE(furrow::client::has_section(run, Section::kAfter));
+  for (Section which : {Section::kRunning, Section::kAfter}) {
+    const std::string svg = furrow::client::particle_section_svg(run, which);
+    const auto doc = furrow::test::parse_xml(svg);
+    ASSERT_TRUE(doc.ok) << doc.error;
+    int disturbed = 0, undisturbed = 0;
+    for (const auto* e : doc.named("circle")) {
+      const auto c = e->attributes.find("class");
+      if (c == e->attributes.end()) continue;
+      disturbed += c->second == "disturbed" ? 1 : 0;
+      undisturbed += c->second == "undisturbed" ? 1 : 0;
+    }
+    const bool running = which == Section::kRunning;
+    EXPECT_EQ(disturbed, running ? 8 : 1);
+    EXPECT_EQ(disturbed + undisturbed, running ? 2 * kNy : 2 * kNx);
+    EXPECT_EQ(svg.find("class='tool'") != std::string::npos, running);
+    EXPECT_NE(svg.find("fidelity test, seed 7, model furrow-dem 9.9"), std::string::npos);
+    EXPECT_NE(svg.find("z, height (mm)"), std::string::npos);
+    EXPECT_NE(svg.find(running ? "y, along travel (mm)" : "x, lateral (mm)"), std::string::npos);
+  }
+  // Inconsistent arrays are refused, naming the run.
+  v1::Run bad = run;
+  bad.mutable_summary()->mutable_running_section()->add_u_m(0.1f);
+  EXPECT_THROW(furrow::client::particle_section_svg(bad, Section::kRunning),
+               std::invalid_argument);
 }
 
 TEST(SnapshotVtp, WellFormedWithOnePointPerParticleAndTheDisturbedFlag) {

@@ -19,6 +19,18 @@ ScenarioResult run_disc(double gang, double depth, RecordingSink& sink) {
   return run(s, sink, o);
 }
 
+// Whether (u, z) lies inside the closed outline given as unordered segments u0, z0, u1, z1, ...
+// (crossings of a ray towards +u: odd means inside).
+bool inside_outline(const std::vector<float>& seg, double u, double z) {
+  int crossings = 0;
+  for (std::size_t k = 0; k + 3 < seg.size(); k += 4) {
+    const double u0 = seg[k], z0 = seg[k + 1], u1 = seg[k + 2], z1 = seg[k + 3];
+    if ((z0 > z) == (z1 > z)) continue;
+    if (u0 + (z - z0) / (z1 - z0) * (u1 - u0) > u) ++crossings;
+  }
+  return crossings % 2 == 1;
+}
+
 double combined_se(const Stat& a, const Stat& b) {
   return std::sqrt(a.standard_error * a.standard_error + b.standard_error * b.standard_error);
 }
@@ -53,6 +65,32 @@ TEST(Disc, GangAngleTurnsTheLateralForce) {
   EXPECT_DOUBLE_EQ(s30.last_progress, 1.0);
   // Imposed spin v / R.
   EXPECT_NEAR(s30.history.back().spin_rad_s, 2.22 / 0.1525, 1e-9);
+  // The running section (the study's figure 34): the slab along the furrow line holds the
+  // disc's outline, whose lowest point is the tool's reference point at working depth (to the
+  // 72-gon's chord error, 0.15 mm, and the float storage), and no particle centre lies inside
+  // the disc: a centre inside would mean an overlap deeper than a radius (the disc is 7.5 mm
+  // thick, under one 10 mm grain).
+  const ParticleSection& run = r30.running_section;
+  ASSERT_FALSE(run.u_m.empty());
+  ASSERT_FALSE(run.tool_segments_m.empty());
+  double lowest_z = INFINITY, lowest_u = 0;
+  for (std::size_t k = 0; k + 1 < run.tool_segments_m.size(); k += 2)
+    if (run.tool_segments_m[k + 1] < lowest_z) {
+      lowest_z = run.tool_segments_m[k + 1];
+      lowest_u = run.tool_segments_m[k];
+    }
+  EXPECT_NEAR(lowest_z, run.tool_tip_z_m, 3e-4);
+  EXPECT_NEAR(lowest_u, run.tool_y_m, 0.01);  // the lowest point moves with the tool
+  EXPECT_NEAR(run.tool_tip_z_m, r30.surface_z_m - 0.0375, 1e-12);
+  int inside = 0;
+  for (std::size_t i = 0; i < run.u_m.size(); ++i)
+    inside += inside_outline(run.tool_segments_m, run.u_m[i], run.z_m[i]) ? 1 : 0;
+  EXPECT_EQ(inside, 0) << "of " << run.u_m.size() << " particles in the slab";
+  // The after section (figure 32) lies across the furrow, mid-way along the throw stations.
+  const ParticleSection& after = r30.after_section;
+  ASSERT_FALSE(after.u_m.empty());
+  EXPECT_EQ(after.plane_axis, 1);
+  EXPECT_NEAR(after.plane_m, (r30.profile_y_lo_m + r30.profile_y_hi_m) / 2, 0.01);
 }
 
 TEST(Disc, AllForcesRiseWithDepth) {

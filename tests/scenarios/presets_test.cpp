@@ -31,6 +31,19 @@ TEST(Presets, ClayIsTable2WithCalibratedModulus) {
   EXPECT_EQ(clay(0.005, 3e6).model.ball_ball.effective_modulus_pa, 3e6);
 }
 
+TEST(Presets, VaneCalibratedClayIsTheClayWithStrongerBonds) {
+  const Soil c = clay(), v = soil_preset("clay_vane_calibrated");
+  EXPECT_EQ(v.name, "clay_vane_calibrated");
+  EXPECT_DOUBLE_EQ(v.model.bond.tensile_strength_pa, 9.2 * c.model.bond.tensile_strength_pa);
+  EXPECT_DOUBLE_EQ(v.model.bond.cohesion_pa, 9.2 * c.model.bond.cohesion_pa);
+  EXPECT_DOUBLE_EQ(v.model.bond.tensile_strength_pa, 1.84e5);
+  // Everything else is the clay's.
+  EXPECT_EQ(v.model.ball_ball.effective_modulus_pa, c.model.ball_ball.effective_modulus_pa);
+  EXPECT_EQ(v.model.bond.effective_modulus_pa, c.model.bond.effective_modulus_pa);
+  EXPECT_EQ(v.model.ball_wall.effective_modulus_pa, c.model.ball_wall.effective_modulus_pa);
+  EXPECT_NE(soil_notes(v).find("x 9.2"), std::string::npos);
+}
+
 TEST(Presets, ByNameAndErrors) {
   EXPECT_EQ(soil_preset("clay").name, "clay");
   EXPECT_EQ(soil_preset("sandy_loam", 0.01).particle_diameter_m, 0.01);
@@ -38,7 +51,8 @@ TEST(Presets, ByNameAndErrors) {
     soil_preset("loam");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("sandy_loam, clay"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("sandy_loam, clay, clay_vane_calibrated"),
+              std::string::npos);
   }
   EXPECT_THROW(sandy_loam(0.5), std::invalid_argument);
   EXPECT_NE(soil_notes(clay()).find("kn = 1e4"), std::string::npos);

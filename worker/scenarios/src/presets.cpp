@@ -20,6 +20,10 @@ constexpr double kBondRadiusMultiplier = 1.0;  // lambda-bar: PFC default
 constexpr double kMomentFactor = 1.0;          // beta-bar (pb_mcf): PFC default
 constexpr double kBondFrictionAngle = 0.0;     // phi-bar: the study gives one "strength"
 constexpr double kLocalDamping = 0.5;          // Tables 1 and 2
+// furrow's own calibration of the clay's bond strength (Table 2 gives none): the vane at the
+// preset's modulus reaches the field torque 2.14 N m with the bonds 9.2 times Table 1's 2e4 Pa
+// (log-log interpolation between the sweep's factors 5 and 10; docs/reproduction/notes.md).
+constexpr double kClayVaneBondFactor = 9.2;
 constexpr double kViscousDamping = 1.0;        // Tables 1 and 2: dp_nratio
 constexpr int kDashpotMode = 0;                // PFC default (study silent)
 
@@ -92,12 +96,24 @@ Soil clay(double particle_diameter_m, double effective_modulus_pa) {
   return s;
 }
 
-std::vector<std::string> soil_preset_names() { return {"sandy_loam", "clay"}; }
+Soil clay_vane_calibrated(double particle_diameter_m) {
+  Soil s = clay(particle_diameter_m);
+  s.name = "clay_vane_calibrated";
+  s.model.bond.tensile_strength_pa *= kClayVaneBondFactor;
+  s.model.bond.cohesion_pa *= kClayVaneBondFactor;
+  return s;
+}
+
+std::vector<std::string> soil_preset_names() {
+  return {"sandy_loam", "clay", "clay_vane_calibrated"};
+}
 
 Soil soil_preset(const std::string& name, double particle_diameter_m) {
   if (name == "sandy_loam") return sandy_loam(particle_diameter_m);
   if (name == "clay") return clay(particle_diameter_m);
-  throw std::invalid_argument("soil preset '" + name + "' unknown; valid names: sandy_loam, clay");
+  if (name == "clay_vane_calibrated") return clay_vane_calibrated(particle_diameter_m);
+  throw std::invalid_argument("soil preset '" + name +
+                              "' unknown; valid names: sandy_loam, clay, clay_vane_calibrated");
 }
 
 std::string soil_notes(const Soil& s) {
@@ -123,10 +139,15 @@ std::string soil_notes(const Soil& s) {
     << " deg (rmul, mcf, fa: PFC defaults, study silent)\n";
   o << "ball-wall E*: " << m.ball_wall.effective_modulus_pa << " Pa, mu " << m.ball_wall.friction
     << " (choice, study silent)\n";
-  if (s.name == "clay") {
+  if (s.name == "clay" || s.name == "clay_vane_calibrated") {
     o << "clay: Table 2 kn = 1e4 read as the linear ball-wall stiffness at 5 mm (E*_wall = "
          "1.27e6 Pa); bond stiffness 2.5e9 read as Pa/m (E-bar* = 1.25e7 Pa); bond strength "
          "2e4 Pa borrowed from Table 1 (Table 2 gives none)\n";
+  }
+  if (s.name == "clay_vane_calibrated") {
+    o << "clay_vane_calibrated: the clay with pb_ten and pb_coh x " << kClayVaneBondFactor
+      << ", the factor at which furrow's vane gives the field torque 2.14 N m (test fidelity, "
+         "seed 1, +-15 %; docs/reproduction/notes.md, bond-strength sweep)\n";
   }
   if (s.name == "sandy_loam") {
     o << "sandy_loam: Table 1 'bond normal and shear strength 2e4 Pa' read as pb_ten = pb_coh, "

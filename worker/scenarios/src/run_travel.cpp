@@ -14,6 +14,7 @@
 #include "furrow/scenarios/measure.h"
 #include "furrow/scenarios/pictures.h"
 #include "furrow/scenarios/run_common.h"
+#include "furrow/scenarios/sections.h"
 #include "furrow/scenarios/stats.h"
 #include "furrow/scenarios/tools.h"
 
@@ -29,6 +30,7 @@ constexpr int kStatBlocks = 10;
 struct ToolSetup {
   Placement place;
   std::unique_ptr<dem::Wall> wall;
+  std::vector<dem::Triangle> outline;  // body frame, for the running section's picture only
   double station_spacing_m = 0.05;
   std::string name;
 };
@@ -41,6 +43,8 @@ ToolSetup setup_tool(const ScenarioSpec& spec, double zs, double dp, std::ostrin
       t.place = place_disc(tool.disc, spec.point, zs, -tool.disc.lateral_offset_m, 0.0, dp);
       t.wall =
           dem::make_disc(tool.disc.face_radius_m, tool.disc.back_radius_m, tool.disc.thickness_m);
+      t.outline = disc_outline_triangles(tool.disc.face_radius_m, tool.disc.back_radius_m,
+                                         tool.disc.thickness_m);
       t.station_spacing_m = 0.05;  // the study: sections every 50 mm
       t.name = "disc";
       notes << "disc: flat cutting face normal n = (cos g cos t, sin g cos t, -sin t), throw side "
@@ -51,6 +55,7 @@ ToolSetup setup_tool(const ScenarioSpec& spec, double zs, double dp, std::ostrin
     case ToolKind::kBlade: {
       BladeMesh b = sharp_blade(tool.blade, spec.point, zs, 0.0, 0.0, dp);
       t.place = b.place;
+      t.outline = b.triangles;
       t.wall = dem::make_mesh(std::move(b.triangles));
       t.station_spacing_m = 0.025;
       t.name = "blade";
@@ -63,6 +68,7 @@ ToolSetup setup_tool(const ScenarioSpec& spec, double zs, double dp, std::ostrin
       OpenerGeometry g = build_opener(tool.hoe);
       for (const auto& a : g.assumptions) notes << "hoe: " << a << "\n";
       t.wall = dem::make_mesh(g.triangles);
+      t.outline = g.triangles;
       t.station_spacing_m = 0.025;  // the study: slices every 25 mm
       t.name = "hoe";
       // Body origin at the tip: place the tip at depth on the centre line.
@@ -88,6 +94,7 @@ ToolSetup setup_tool(const ScenarioSpec& spec, double zs, double dp, std::ostrin
       std::vector<dem::Triangle> tris =
           dem::parse_stl(tool.mesh.stl, tool.mesh.unit_m, tool.mesh.name);
       t.wall = dem::make_mesh(tris);
+      t.outline = tris;
       t.station_spacing_m = 0.025;
       t.name = "mesh";
       // The lowest vertex is the tip; it goes to depth on the centre line.
@@ -203,6 +210,11 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
   const auto t0 = std::chrono::steady_clock::now();
   const double travel_total = y_end - y_start;
   int sample_count = 0;
+  // The running section (the study's figure 34): the slab along the tool path, taken once when
+  // the reference point first passes the steady window's middle.
+  const double section_half = std::max(0.01, dp) / 2;
+  const double y_section = (w0 + w1) / 2;
+  bool section_taken = false;
   while (true) {
     const double y_ref = y_start + (sim.wall_origin(wall).y - origin0.y);
     if (y_ref >= y_end) break;
@@ -229,6 +241,21 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
         height.update(sim, y_now - dp, y_now + pl.ahead_m + kHeightWindowM, pl.x_lo_m - 2 * dp,
                       pl.x_hi_m + 2 * dp);
       }
+    }
+    if (!section_taken && y_now >= y_section) {
+      section_taken = true;
+      const Snapshot now = snapshot(sim);
+      res.running_section = particle_section(now, disturbed(before, now, spec.disturbed_threshold_m),
+                                             0, pl.furrow_point.x, section_half);
+      res.running_section.time_s = sim.time();
+      res.running_section.tool_y_m = y_now;
+      res.running_section.tool_tip_z_m = zs - spec.point.depth_m;
+      std::vector<dem::Triangle> world;
+      world.reserve(tool.outline.size());
+      for (const dem::Triangle& t : tool.outline)
+        world.push_back({sim.wall_point_to_world(wall, t.a), sim.wall_point_to_world(wall, t.b),
+                         sim.wall_point_to_world(wall, t.c)});
+      add_tool_outline(res.running_section, world);
     }
     ++sample_count;
     if (static_cast<int>(pending.size()) >= kFlushEvery) {
@@ -290,6 +317,11 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
     res.profile_after_z_m = abs_prof.after_z_m;
     res.profile_y_lo_m = ylo;
     res.profile_y_hi_m = std::max(yhi, ylo + dp);
+    // The study's figure 32: the slab across the furrow, mid-way along the throw stations.
+    res.after_section = particle_section(after, moved, 1, (ylo + yhi) / 2, section_half);
+    res.after_section.time_s = sim.time();
+    res.after_section.tool_y_m = y_end;
+    res.after_section.tool_tip_z_m = zs - spec.point.depth_m;
   }
   add_pictures(spec, before, after, moved, sim.time(), res);
   res.tool_path_x_m = pl.furrow_point.x;

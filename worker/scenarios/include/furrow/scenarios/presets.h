@@ -14,7 +14,12 @@ Soil sandy_loam(double particle_diameter_m = 0.005);
 // Table 2 (hoe soil, clay) with the calibrated particle effective modulus (default: the
 // study's reported 5.692e7 Pa; vane calibration sweeps pass their own value).
 Soil clay(double particle_diameter_m = 0.005, double effective_modulus_pa = 5.692e7);
-// By name: "sandy_loam", "clay". Throws std::invalid_argument listing the valid names.
+// The clay with its bonds' tensile strength and cohesion 9.2 times stronger (1.84e5 Pa): furrow's
+// vane calibration of the strength Table 2 does not give (docs/reproduction/notes.md). The
+// study calibrated the modulus with its bond strength fixed; in furrow the vane torque is set by
+// the bonds, so furrow calibrates them at the study's modulus.
+Soil clay_vane_calibrated(double particle_diameter_m = 0.005);
+// By name: "sandy_loam", "clay", "clay_vane_calibrated". Throws std::invalid_argument listing the valid names.
 Soil soil_preset(const std::string& name, double particle_diameter_m = 0.005);
 std::vector<std::string> soil_preset_names();
 

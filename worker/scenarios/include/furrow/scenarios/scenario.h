@@ -137,6 +137,22 @@ struct TopView {
   int disturbed_cells() const;              // cells with top_disturbed == 1
 };
 
+// Particles in a thin slab of the bin, seen face on (sections.h says how it is made): the data
+// behind the study's furrow profiles with disturbed particles (its figure 32: a slab across the
+// furrow after the pass) and its running cross-sections (figure 34: a slab along the tool path
+// while the tool is in the soil). The slab is |x - plane_m| <= half_thickness_m (plane_axis 0,
+// drawn in (y, z)) or |y - plane_m| <= half_thickness_m (plane_axis 1, drawn in (x, z)).
+struct ParticleSection {
+  int plane_axis = 0;  // 0: plane x = plane_m (along travel); 1: plane y = plane_m (across)
+  double plane_m = 0, half_thickness_m = 0;
+  double time_s = 0;                       // simulated time of the particle state
+  double tool_y_m = 0, tool_tip_z_m = 0;   // tool reference point (lowest point) at that time
+  std::vector<float> u_m, z_m, r_m;        // in-plane coordinate (y or x), height, radius
+  std::vector<std::uint8_t> disturbed;     // 1: displaced more than the threshold so far
+  std::vector<float> tool_segments_m;      // tool outline in the plane: u0, z0, u1, z1, ...
+  bool empty() const { return u_m.empty() && tool_segments_m.empty(); }
+};
+
 struct HistorySample {
   std::int64_t step = 0;
   double time_s = 0, travel_m = 0;
@@ -185,6 +201,9 @@ struct ScenarioResult {
   double travel_start_y_m = 0, travel_end_y_m = 0;            // tool reference point, along +y
   double disturbed_threshold_m = 0;
   std::string snapshot_vtp;  // final state (VTK XML PolyData) when spec.snapshot
+  // Added with the particle sections (sections.h; empty for the vane):
+  ParticleSection running_section;  // along the tool path, tool at the steady window's middle
+  ParticleSection after_section;    // across the furrow mid-way along the throw stations, after
 };
 
 // Callbacks from a running scenario (called on the scenario's thread).
