@@ -246,7 +246,8 @@ std::string particle_section_svg(const v1::Run& run, Section which) {
   const bool running = which == Section::kRunning;
   const char* u_name = c.plane_axis() == 0 ? "y, along travel (mm)" : "x, lateral (mm)";
   std::ostringstream s;
-  s << open_svg(f.left + f.width + 30, f.top + f.height + 90,
+  // At least 900 px wide: the two caption lines need it even when the slab is drawn narrow.
+  s << open_svg(std::max(f.left + f.width + 30, 900.0), f.top + f.height + 90,
                 std::string(running ? "Running section along the tool path, "
                                     : "Section across the furrow after the pass, ") +
                     provenance(run));

@@ -312,7 +312,7 @@ def figure_links(out, folder, runs):
         return
     lines = []
     for r in runs:
-        label = (r["label"] or "").replace("/", "_").replace(" ", "_")
+        label = re.sub(r"[^A-Za-z0-9_.-]+", "_", r["label"] or "")
         have = [(f, what) for f, what in FIGURES if os.path.exists(os.path.join(base, label, f))]
         if have:
             links = ", ".join(f"[{what}](reproduction/figures/{folder}/{label}/{f})" for f, what in have)
@@ -718,8 +718,10 @@ def keep_sections(new, old, old_name):
         missing = any(l.startswith("Not run yet") for l in body)
         had = prev is not None and not any(l.startswith("Not run yet") for l in prev)
         if heading and missing and had:
-            body = ["", f"*Carried over unchanged from an earlier rendering (`{old_name}`): this "
-                        f"store has no result for it; rerun the study to regenerate it.*"] + prev
+            already = any(l.startswith("*Carried over unchanged") for l in prev)
+            body = prev if already else (
+                ["", f"*Carried over unchanged from an earlier rendering (`{old_name}`): this "
+                     f"store has no result for it; rerun the study to regenerate it.*"] + prev)
         elif heading and had and not missing:
             body = body + carried_subsections(body, prev, old_name)
         out.append((heading, body))
@@ -745,7 +747,11 @@ def carried_subsections(new_body, old_body, old_name):
         if sub[0] in have:
             continue
         marker = f"*Carried over unchanged from an earlier rendering (`{old_name}`).*"
-        kept += [sub[0], ""] + ([marker, ""] if marker not in sub else []) + sub[1:]
+        already = any(l.startswith("*Carried over unchanged") for l in sub)
+        body = sub[1:]
+        while body and not body[0].strip():
+            body = body[1:]
+        kept += [sub[0], ""] + ([] if already else [marker, ""]) + body
     return kept
 
 
