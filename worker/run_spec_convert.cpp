@@ -167,6 +167,9 @@ scenarios::ScenarioSpec to_scenario(const v1::RunSpec& run) {
   spec.bed.soil = scenarios::soil_preset(preset, diameter);
   apply_soil_overrides(soil, spec.bed.soil);
   if (soil.has_bed_depth_m()) spec.bed.bed_depth_m = soil.bed_depth_m();
+  if (soil.has_bin_length_m()) spec.bed.bin_length_m = soil.bin_length_m();
+  if (soil.has_bin_width_m()) spec.bed.bin_width_m = soil.bin_width_m();
+  if (soil.has_bin_height_m()) spec.bed.bin_height_m = soil.bin_height_m();
   spec.bed.seed = run.seed();
 
   spec.point.gang_angle_deg = run.point().gang_angle_deg();

@@ -68,6 +68,9 @@ void check_soil(const furrow::v1::Soil& s, const std::string& p) {
   FURROW_SOIL(wall_effective_modulus_pa, 1e3, 1e10, "Pa");
   FURROW_SOIL(wall_friction, 0, 2, "");
   FURROW_SOIL(bed_depth_m, 0.01, 1, "m");
+  FURROW_SOIL(bin_length_m, 0.1, 10, "m");
+  FURROW_SOIL(bin_width_m, 0.05, 5, "m");
+  FURROW_SOIL(bin_height_m, 0.05, 2, "m");
 #undef FURROW_SOIL
 }
 
@@ -247,6 +250,8 @@ std::int64_t estimated_particles(const furrow::v1::Soil& soil, Fidelity fidelity
       break;
   }
   if (soil.has_particle_diameter_m()) d = soil.particle_diameter_m();
+  if (soil.has_bin_width_m()) width = soil.bin_width_m();
+  if (soil.has_bin_length_m()) length = soil.bin_length_m();
   const double depth = soil.has_bed_depth_m() ? soil.bed_depth_m() : 0.1;
   double volume = width * length * depth;
   if (vane) volume = M_PI * 0.075 * 0.075 * depth;
@@ -375,6 +380,12 @@ void validate_run(const furrow::v1::RunSpec& run, const std::string& p) {
   check_model(run.model(), p + ".model");
   check_measure(run.measure(), p + ".measure");
   check_particles(run.soil(), run.fidelity(), vane, p + ".soil");
+  if (vane && (run.soil().has_bin_length_m() || run.soil().has_bin_width_m() ||
+               run.soil().has_bin_height_m())) {
+    fail(p + ".soil.bin_length_m",
+         "bin_length_m, bin_width_m and bin_height_m set the bin of a travelling tool; the vane "
+         "runs in the study's fixed can (150 mm across)");
+  }
   const double bed = run.soil().has_bed_depth_m() ? run.soil().bed_depth_m() : 0.1;
   if (!vane && run.point().depth_m() >= bed) {
     fail(p + ".point.depth_m", "= " + num(run.point().depth_m()) +

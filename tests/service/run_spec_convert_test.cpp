@@ -56,6 +56,18 @@ TEST(RunSpecConvert, FieldsOverrideAPreset) {
   EXPECT_EQ(h.wing_left_m, 0.0);  // the preset's other dimensions stay
 }
 
+TEST(RunSpecConvert, BinSizeOverridesTheFidelitysBin) {
+  furrow::v1::RunSpec run = hoe_run("single_shoot_spread");
+  const auto before = furrow::worker::to_scenario(run).bed;
+  run.mutable_soil()->set_bin_length_m(0.45);
+  run.mutable_soil()->set_bin_height_m(0.25);
+  const auto after = furrow::worker::to_scenario(run).bed;
+  EXPECT_EQ(after.bin_length_m, 0.45);
+  EXPECT_EQ(after.bin_height_m, 0.25);
+  EXPECT_EQ(after.bin_width_m, before.bin_width_m);  // not given: the fidelity's
+  EXPECT_EQ(after.bed_depth_m, before.bed_depth_m);
+}
+
 TEST(RunSpecConvert, UnknownHoePresetIsRefusedByName) {
   try {
     furrow::worker::to_scenario(hoe_run("no_such_opener"));

@@ -110,6 +110,19 @@ TEST(Spec, BadValuesNameTheFieldAndRange) {
   bad = s;
   bad.add_tools()->mutable_blade()->set_width_m(0.1);
   EXPECT_EQ(field_of(bad), "tools");
+  // The bin's size: ranged, and counted in the particle estimate (a 10 m long, 5 m wide paper
+  // bin is about 7e7 particles at 5 mm).
+  bad = s;
+  bad.mutable_soil()->set_bin_height_m(0.01);
+  EXPECT_EQ(field_of(bad), "soil.bin_height_m");
+  bad = s;
+  bad.mutable_soil()->set_bin_length_m(0.45);
+  bad.mutable_soil()->set_bin_height_m(0.2);
+  EXPECT_EQ(field_of(bad), "");
+  bad.set_fidelity(furrow::v1::FIDELITY_PAPER);
+  bad.mutable_soil()->set_bin_length_m(10);
+  bad.mutable_soil()->set_bin_width_m(5);
+  EXPECT_EQ(field_of(bad), "soil.particle_diameter_m");
 }
 
 TEST(Spec, MalformedStlIsRefused) {
