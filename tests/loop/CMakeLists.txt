@@ -34,8 +34,10 @@ set_tests_properties(${LOOP_MINI_TESTS} PROPERTIES FIXTURES_SETUP loop_mini_beds
 # effects stay within the bed noise at mini even averaged over four passes; see the test.)
 # (RecoversStrengthDepthGradientOnBlade is disabled: recovered on the model 0.1.0 realisation of
 # the beds, ambiguous on 0.2.0's; see the test.)
-set(LOOP_MINI_CASES RecoversRollingResistance RecoversLowToolFrictionOnBlade NoiseOnlyAddsNothing
-  DenserParticlesAreNotClaimed)
+# RecoversStrengthDepthGradientSlowAndFast (2026-12-18) recovers it on rows that separate it
+# from rolling resistance (0.4 and 2.22 m/s), on both realisations tried.
+set(LOOP_MINI_CASES RecoversRollingResistance RecoversLowToolFrictionOnBlade
+  RecoversStrengthDepthGradientSlowAndFast NoiseOnlyAddsNothing DenserParticlesAreNotClaimed)
 foreach(c ${LOOP_MINI_CASES})
   add_test(NAME loop_mini_${c} COMMAND ${LOOP_MINI_EXE} --gtest_filter=LoopMini.${c})
   set_tests_properties(loop_mini_${c} PROPERTIES FIXTURES_REQUIRED loop_mini_beds)
@@ -47,5 +49,8 @@ endforeach()
 # 8 - 31 s each. The timeouts leave room for a loaded machine; the costly cases start first.
 set_tests_properties(${LOOP_MINI_TESTS} PROPERTIES LABELS "loop;slow" TIMEOUT 1500
   ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive;FURROW_BUILD_DIR=${CMAKE_BINARY_DIR}")
+# The gradient case: ~750 s CPU (its 0.4 m/s rows run 5.5x as long as the 2.22 m/s ones).
+set_tests_properties(loop_mini_RecoversStrengthDepthGradientSlowAndFast PROPERTIES COST 3000
+  TIMEOUT 2400)
 set_tests_properties(loop_mini_RecoversLowToolFrictionOnBlade PROPERTIES COST 2000)
 set_tests_properties(loop_mini_RecoversRollingResistance PROPERTIES COST 1000)

@@ -27,7 +27,11 @@
 // attribute them; with the sensitivities and the fit on all three model beds and a bent first
 // chord retried wide (fourth round, same day) it recovered both on one realisation of the beds,
 // but the gradient not on the next (model 0.2.0): two effects in CI (rolling resistance and low
-// friction, each passing on both realisations), the gradient disabled (see its case).
+// friction, each passing on both realisations), the gradient disabled (see its case). Sixth round
+// (2026-12-18): rows that separate the gradient from rolling resistance (the blade at 0.4 m/s as
+// well as 2.22 m/s: slow, only the gradient raises the deep vertical force far more than the
+// draft) recover the gradient on both realisations of the "measured" beds tried, so THREE
+// effects are recovered in CI (RecoversStrengthDepthGradientSlowAndFast).
 // (Those probes also show the vertical blade's draft scattering only 2.5 - 6 % from bed to bed
 // at 30 - 90 mm, sandy loam, against the 15 % stated for the enabled blade cases below; the 15 %
 // came from older probes and was not re-derived here.)
@@ -377,6 +381,39 @@ TEST(LoopMini, DISABLED_RecoversStrengthDepthGradientOnBladeFourBeds) {
 }
 TEST(LoopMini, DISABLED_RecoversStrengthDepthGradientOnBladeFourBedsOtherPasses) {
   expect_recovers(blade_depth_trend_four_beds(201), "strength_depth_gradient", 18);
+}
+
+// The gradient on rows chosen to SEPARATE it from rolling resistance: the lever the eight-pass
+// and four-bed cases pointed to. Probe (2026-12-18, beds 1 - 3, means; 0.4 m/s, vertical blade):
+// baseline draft 60.2 / 252 N, vertical 24.1 / 55.4 N at 30 / 90 mm; the gradient 18 /m raises
+// them +41 / +28 % and +47 / +76 %; rolling resistance 0.11 (about what the loop fitted in its
+// place before) +20 / +25 % and +28 / +19 %. Slow, the bonds carry more of the load (the
+// dashpots less), so the gradient's deep bonds show in the deep vertical force; at 2.22 m/s the
+// gradient raises the draft only +6 - 15 % while rolling resistance raises every force at every
+// speed. Rows: 30 / 90 mm at 0.4 and 2.22 m/s, four "measured" passes each.
+// Run 2026-12-18 (model 0.2.0, one thread, two cases at once beside a third job; 741 / 798 s CPU,
+// 15 min wall), loop defaults, on BOTH sets of "measured" beds:
+// - beds 101 .. 104 (in CI): baseline chi2 111 on 8 dof; the gradient first, rolling resistance
+//   15.1 BIC behind; added at 19.28 +- 1.04 /m (95 % 17.2 .. 21.3, truth 18), chi2 after 5.7 on
+//   7 dof, RMS 3.72 -> 0.85, `explained`;
+// - beds 201 .. 204 (the second realisation; by hand): chi2 129.3; rolling resistance 12.8 BIC
+//   behind; 19.07 +- 0.83 /m (95 % 17.4 .. 20.7), chi2 after 7.5, RMS 4.02 -> 0.97, `explained`.
+// So the gradient is recovered on both realisations once the rows hold a fingerprint that only
+// it leaves (the slow deep vertical force), where the eight-pass and four-bed cases above, on
+// rows where both effects act alike, were ambiguous on three of four.
+Design blade_depth_speed_contrast(std::uint64_t first_seed) {
+  Design d{"blade", {}, 0.15, 0.15, 90, 4};
+  for (double depth : {0.03, 0.09})
+    for (double speed : {0.4, 2.22})
+      d.points.push_back(PointSpec{"blade", "sandy_loam", 0, 0, depth, speed});
+  d.measured_seed0 = first_seed;
+  return d;
+}
+TEST(LoopMini, RecoversStrengthDepthGradientSlowAndFast) {
+  expect_recovers(blade_depth_speed_contrast(kMeasuredSeed), "strength_depth_gradient", 18);
+}
+TEST(LoopMini, DISABLED_RecoversStrengthDepthGradientSlowAndFastOtherPasses) {
+  expect_recovers(blade_depth_speed_contrast(201), "strength_depth_gradient", 18);
 }
 
 // LOW soil-tool friction on the same design. Probe (vertical blade, 1 m/s, beds 1 - 3, factor
