@@ -1,4 +1,5 @@
 // LoopReport -> Markdown, for `furrow loop report` and the HTML report.
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -6,6 +7,10 @@
 
 namespace furrow::loop {
 namespace {
+
+// Above this common-random-number noise ratio a single sensitivity bed misleads (docs/loop.md:
+// the synthetic tests' 0.16 is harmless; the mini beds' 0.6 moved a fit from 18 to 12.7).
+constexpr double kCrnWarnRatio = 0.3;
 
 std::string g(double v) {
   char buf[32];
@@ -119,6 +124,19 @@ std::string to_markdown(const LoopReport& r) {
       first_crn = false;
     }
     md << ".\n";
+    // One sensitivity bed with a large ratio: the fingerprints and the fit carry that bed's own
+    // deviation from the mean response (docs/loop.md, fourth round: 12.7 fitted for 18 at mini).
+    const auto beds_option = r.options.find("sensitivity_seeds");
+    const bool one_bed = beds_option == r.options.end() || beds_option->second == "1";
+    double worst = 0;
+    for (const auto& [o, v] : r.crn_noise_ratio) worst = std::max(worst, v);
+    if (one_bed && worst > kCrnWarnRatio)
+      md << "\n**Warning:** the sensitivities and the fit ran on ONE bed, and its response to "
+            "the effects deviates from the mean bed's (noise ratio up to "
+         << g(worst) << ", above " << g(kCrnWarnRatio)
+         << "): the ranking and the fitted parameter carry that bed's deviation, which no "
+            "reported sigma includes. Rerun with more sensitivity beds (the service's "
+            "`loop.sensitivity_beds`, up to replicates + 1; docs/loop.md).\n";
   }
   md << "\n## Simulations\n\n";
   for (const auto& [purpose, n] : r.simulations) md << "- " << purpose << ": " << n << "\n";

@@ -232,6 +232,15 @@ TEST(LoopPlanner, ReportSerialisesToJsonAndMarkdown) {
     EXPECT_GT(r.crn_noise_ratio.at(o), crn / 1.5) << o;
     EXPECT_LT(r.crn_noise_ratio.at(o), crn * 1.5) << o;
   }
+  // A ratio that small needs no warning; a large one on a single sensitivity bed does, and more
+  // sensitivity beds silence it.
+  EXPECT_EQ(md.find("**Warning:**"), std::string::npos);
+  LoopReport chaotic = r;
+  chaotic.crn_noise_ratio["draft_n"] = 0.6;
+  EXPECT_NE(to_markdown(chaotic).find("**Warning:** the sensitivities and the fit ran on ONE bed"),
+            std::string::npos);
+  chaotic.options["sensitivity_seeds"] = "3";
+  EXPECT_EQ(to_markdown(chaotic).find("**Warning:**"), std::string::npos);
 }
 
 }  // namespace
