@@ -235,7 +235,8 @@ std::string particle_section_svg(const v1::Run& run, Section which) {
     u1 = std::max(u1, static_cast<double>(c.u_m(i) + c.r_m(i)));
     z1 = std::max(z1, static_cast<double>(c.z_m(i) + c.r_m(i)));
   }
-  for (int k = 0; k + 1 < c.tool_segments_m_size(); k += 2) z1 = std::max(z1, double{c.tool_segments_m(k + 1)});
+  for (int k = 0; k + 1 < c.tool_segments_m_size(); k += 2)
+    z1 = std::max(z1, double{c.tool_segments_m(k + 1)});
   z1 = std::max(z1, m.surface_z_m());
   // Equal scales on both axes, so particles are circles and the tool is true to shape; the
   // bin floor (z = 0) at the bottom.
@@ -281,10 +282,12 @@ std::string particle_section_svg(const v1::Run& run, Section which) {
       << "' r='3' fill='#1f4e9c'/>\n";
   axes(s, f, u_name, "z, height (mm)", 1000, 1000);
   s << "<text x='" << f.left << "' y='16' font-size='13'>"
-    << (running ? "Running section along the tool path" : "Section across the furrow after the pass")
+    << (running ? "Running section along the tool path"
+                : "Section across the furrow after the pass")
     << ": slab " << (c.plane_axis() == 0 ? "x = " : "y = ") << num(c.plane_m() * 1000) << " +- "
     << num(c.half_thickness_m() * 1000) << " mm, t = " << num(c.time_s(), "%.3f") << " s"
-    << (running ? ", tool tip at y = " + num(c.tool_y_m() * 1000) + " mm (blue)" : "") << "</text>\n";
+    << (running ? ", tool tip at y = " + num(c.tool_y_m() * 1000) + " mm (blue)" : "")
+    << "</text>\n";
   s << "<text x='" << f.left << "' y='32' font-size='12'>" << moved << " of " << n
     << " particles displaced more than " << num(m.disturbed_threshold_m() * 1000)
     << " mm (orange); dashed: surface before the pass</text>\n";

@@ -1,6 +1,7 @@
 // Disturbance pictures from a synthetic displaced-particle set whose disturbed cells are known by
-// construction: the raster (scenarios/pictures.h), the particle sections (scenarios/sections.h), its conversion into the RunSummary
-// (worker/summary_pictures.cpp) and the SVG the CLI draws (client/pictures.cpp). Exact counts:
+// construction: the raster (scenarios/pictures.h), the particle sections (scenarios/sections.h),
+// their conversion into the RunSummary (worker/summary_pictures.cpp) and the SVG the CLI draws
+// (client/pictures.cpp). Exact counts:
 // every particle sits at a cell centre, so no particle is near a cell edge and nothing depends on
 // rounding.
 #include "furrow/scenarios/pictures.h"

@@ -127,6 +127,24 @@ ToolSetup setup_tool(const ScenarioSpec& spec, double zs, double dp, std::ostrin
   return t;
 }
 
+// The slab |x - x_m| <= half_m as it is now, displacements since `before`, with the tool's
+// outline where its mid-plane cuts the tool's triangles (moved to where the wall is now).
+ParticleSection running_section(const dem::Simulation& sim, std::size_t wall,
+                                const std::vector<dem::Triangle>& outline, const Snapshot& before,
+                                const ScenarioSpec& spec, double x_m, double half_m) {
+  const Snapshot now = snapshot(sim);
+  ParticleSection s =
+      particle_section(now, disturbed(before, now, spec.disturbed_threshold_m), 0, x_m, half_m);
+  s.time_s = sim.time();
+  std::vector<dem::Triangle> world;
+  world.reserve(outline.size());
+  for (const dem::Triangle& t : outline)
+    world.push_back({sim.wall_point_to_world(wall, t.a), sim.wall_point_to_world(wall, t.b),
+                     sim.wall_point_to_world(wall, t.c)});
+  add_tool_outline(s, world);
+  return s;
+}
+
 }  // namespace
 
 ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const RunOptions& options) {
@@ -244,18 +262,10 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
     }
     if (!section_taken && y_now >= y_section) {
       section_taken = true;
-      const Snapshot now = snapshot(sim);
-      res.running_section = particle_section(now, disturbed(before, now, spec.disturbed_threshold_m),
-                                             0, pl.furrow_point.x, section_half);
-      res.running_section.time_s = sim.time();
+      res.running_section = running_section(sim, wall, tool.outline, before, spec,
+                                            pl.furrow_point.x, section_half);
       res.running_section.tool_y_m = y_now;
       res.running_section.tool_tip_z_m = zs - spec.point.depth_m;
-      std::vector<dem::Triangle> world;
-      world.reserve(tool.outline.size());
-      for (const dem::Triangle& t : tool.outline)
-        world.push_back({sim.wall_point_to_world(wall, t.a), sim.wall_point_to_world(wall, t.b),
-                         sim.wall_point_to_world(wall, t.c)});
-      add_tool_outline(res.running_section, world);
     }
     ++sample_count;
     if (static_cast<int>(pending.size()) >= kFlushEvery) {
