@@ -121,7 +121,7 @@ def section_disc(db, out):
                    f"only in a figure).\n")
 
     section_disc_sweep(db, out, pfc, measured, "repro-disc-gang", "gang_angle_deg", "gang angle",
-                       "deg", 1.0, "gang_deg", "gang")
+                       "deg", 1.0, "gang_deg", "gang", extra=("repro-disc-gang-coarse",))
     section_disc_sweep(db, out, pfc, measured, "repro-disc-depth", "depth_m", "depth", "mm", 1000.0,
                        "depth_mm", "depth", extra=("repro-disc-depth-deep-bed",))
 
