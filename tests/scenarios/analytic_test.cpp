@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace furrow::scenarios {
 namespace {
@@ -55,6 +56,34 @@ TEST(Analytic, VerticalBladeEqualsCoulombPassive) {
   // Coulomb: P = gamma H^2 K_p / 2, inclined at delta, i.e. N_gamma = K_p / 2 (the minimum over
   // planar wedges is the same mechanism, so only the beta search resolution is left).
   EXPECT_NEAR(f.factors.n_gamma, kp / 2, 1e-4 * kp);
+}
+
+TEST(Analytic, UniformHeapIsCoulombPassiveUnderSurcharge) {
+  // A heap of uniform height h over the whole wedge is a surcharge q = gamma h; at alpha = 90
+  // N_q = 2 N_gamma, so P = (gamma d^2 / 2 + q d) K_p, Coulomb's passive force under a uniform
+  // surcharge (same failure plane: both terms share the factor).
+  const double phi = 35 * kDeg, d = 20 * kDeg;
+  const double kp =
+      std::pow(std::cos(phi), 2) /
+      (std::cos(d) * std::pow(1 - std::sqrt(std::sin(phi + d) * std::sin(phi) / std::cos(d)), 2));
+  WedgeSoil s;
+  s.unit_weight_n_m3 = 15e3;
+  WedgeTool t;
+  t.depth_m = 0.05;
+  t.width_m = 0.06;
+  const double h = 0.02;
+  const std::vector<double> heap(40, h);  // 40 bins of 5 mm: 0.2 m, past the wedge's 0.17 m
+  const WedgeForces f = wedge_forces_with_heap(s, t, heap, 0.005);
+  EXPECT_NEAR(f.surcharge_pa, s.unit_weight_n_m3 * h, 1e-9);
+  const double p = (s.unit_weight_n_m3 * t.depth_m * t.depth_m / 2 + f.surcharge_pa * t.depth_m) *
+                   kp * t.width_m;
+  EXPECT_NEAR(f.p_n, p, 1e-4 * p);
+  // No heap: the plain wedge; a heap that ends at the tool's front bin only counts its share
+  // of the wedge's surface length d cot beta.
+  EXPECT_NEAR(wedge_forces_with_heap(s, t, {}, 0.005).p_n, wedge_forces(s, t).p_n, 1e-12);
+  const WedgeForces one_bin = wedge_forces_with_heap(s, t, {h}, 0.005);
+  const double length = t.depth_m / std::tan(one_bin.factors.beta_deg * kDeg);
+  EXPECT_NEAR(one_bin.surcharge_pa, s.unit_weight_n_m3 * h * 0.005 / length, 1e-6);
 }
 
 TEST(Analytic, DepthScaling) {

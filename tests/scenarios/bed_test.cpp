@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <optional>
+#include <thread>
 
 #include "scenario_support.h"
 
@@ -56,6 +58,35 @@ TEST(Bed, DeterministicAndCached) {
   // (0.64) packing, less the wall-layer deficit of a bin only 8 particles wide (~10%).
   EXPECT_GT(a1.solid_fraction, 0.45);
   EXPECT_LT(a1.solid_fraction, 0.645);
+}
+
+// Two preparations of one bed at once (a sweep's first runs on two workers) build it once: the
+// second, started while the first is still pouring, waits for the first's lock and then reads
+// its file; a waiter that is cancelled gives up instead of waiting.
+TEST(Bed, ConcurrentPreparationsOfOneBedBuildItOnce) {
+  const Bed b = small_bed(11);
+  const auto dir = testing::cache_dir("bed_lock_test");
+  std::filesystem::remove(dir / ("bed-" + bed_hash(b) + ".bin"));
+  std::optional<std::thread> second;
+  BedState waited_for;
+  bool cancelled_waiter_gave_up = false;
+  auto on_first_progress = [&](double) {
+    if (second) return;
+    // The first holds the lock now and has not written the file yet.
+    try {
+      prepare_bed(b, dir, [] { return true; });
+    } catch (const Cancelled&) {
+      cancelled_waiter_gave_up = true;
+    }
+    second.emplace([&] { waited_for = prepare_bed(b, dir); });
+  };
+  const BedState first = prepare_bed(b, dir, {}, on_first_progress);
+  ASSERT_TRUE(second.has_value());
+  second->join();
+  EXPECT_TRUE(cancelled_waiter_gave_up);
+  EXPECT_FALSE(first.from_cache);
+  EXPECT_TRUE(waited_for.from_cache);  // read the first's file, did not pour its own
+  EXPECT_TRUE(identical(first, waited_for));
 }
 
 TEST(Bed, HashDependsOnInputs) {

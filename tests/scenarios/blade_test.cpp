@@ -29,26 +29,31 @@
 // section 10: "expect ... magnitudes within ~20-40 %"): [0.6 H(21, 13.3), 1.4 H(35, 26.6)].
 // Godwin-Spoor side crescents apply (w/d <= 2.4).
 //
-// The depth scaling (known failing physics finding at 10 mm grains, docs/scenarios.md): at c = 0
-// the wedge grows as d^2 w_eff(d). H(50)/H(25) is 5.2 (phi 21) to 5.9 (phi 35); allowing the
-// grain-scale offset of the effective depth and width (grains up to one radius below the edge
-// and beside the blade are pushed, the surface is rough by one radius: d + eps, w + eps with
-// eps in [0, d]) the lowest theoretical ratio is 3.67 (phi 21, eps = d) and the highest 5.94.
-// Measured 2.74 (sharp blade, 10 g, 0.5 m/s); with the block blade 2.49 at 10 g and both 0.5
-// and 1 m/s, 2.49 at 1 g and 0.25 m/s, 2.17 at 1 g and 1 m/s: the DEM is relatively too strong
-// at 25 mm (2.5 grains) and too weak at 50 mm. Not a rate effect (same ratio at two speeds), and
-// not the grain size alone (7.5 mm grains: 2.63), nor the test bin (0.4 x 0.45 m, 0.1 m bed:
-// 2.53), nor local damping (alpha = 0 in the tool run: 2.72). Deeper (2026-12-16, 10 mm grains,
-// 0.15 m bed, docs/reproduction/notes.md): H(100)/H(50) = 2.73 / 2.79 / 2.96 at rake 30 / 60 /
-// 90 deg against the wedge's 5.9 - 6.5, so not the shallow grain layers either. Suspects left:
-// the bulldozed surcharge, the crescent model (docs/scenarios.md).
-// Kept asserting the theory, disabled; run with --gtest_also_run_disabled_tests.
+// The depth scaling (docs/scenarios.md, "Blade depth scaling"). The flat-surface wedge at c = 0
+// grows as d^2 w_eff(d): H(50)/H(25) = 5.2 - 5.9, and 3.67 at the least with the grain-scale
+// offset of depth and width (grains up to one radius below the edge and beside the blade are
+// pushed, the surface is rough by one radius: d + eps, w + eps, eps in [0, d]). The DEM gives
+// 2.5 - 2.7 (10 and 7.5 mm grains, two bins, 1 and 10 g, two speeds, with and without local
+// damping; to 100 mm on a 0.15 m bed); this test was disabled on that from 2026-12-14 to -18.
+// What the flat-surface wedge leaves out, both measured in the same runs: (1) the heap the
+// blade bulldozes ahead of it, a surcharge q = gamma h on the failure wedge (McKyes' q term):
+// ~30 mm high at the blade's front at BOTH depths, so relatively larger on the 25 mm cut
+// (surface_rise_ahead, measure.h; q = gamma x its mean over the wedge's surface length,
+// wedge_forces_with_heap); (2) the mobilised blade friction, which the wedge takes as an input
+// and which on a vertical blade without adhesion is atan(V / H) exactly: 15.7 deg at 25 mm,
+// 10.6 deg at 50 mm (the full atan 0.5 = 26.6 deg is not reached). With both, the theory's
+// ratio over phi in [21, 35] deg and eps in [0, d] is 2.47 - 3.04 (measured 2.58, 2026-12-18);
+// without the heap 2.97 - 4.38; and the magnitudes at phi = 21 deg (critical state), eps = 0,
+// are 49.0 / 149.0 N against the measured 51.7 / 133.2 N (+5 / -11 %).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "furrow/scenarios/analytic.h"
 #include "scenario_support.h"
@@ -62,7 +67,8 @@ constexpr double kSpeed = 0.5;
 constexpr double kWidth = 0.06;
 
 struct BladeRun {
-  double draft_n = 0, solid_fraction = 0;
+  double draft_n = 0, vertical_n = 0, solid_fraction = 0, particle_diameter_m = 0;
+  std::vector<double> surface_rise_m;  // the heap ahead of the blade (measure.h), bins of d
 };
 
 // Runs are shared by the tests of this binary (each depth once).
@@ -88,12 +94,24 @@ const BladeRun& run_blade(double depth) {
   const ScenarioResult r = run(s, sink, o);
   BladeRun b;
   b.draft_n = r.draft_n.mean;
+  b.vertical_n = r.vertical_n.mean;
+  b.particle_diameter_m = s.bed.soil.particle_diameter_m;
   for (const auto& m : r.metrics)
     if (m.name == "bed_solid_fraction") b.solid_fraction = m.value;
+  for (std::size_t k = 0;; ++k) {
+    const std::string name = "surcharge_rise_m_" + std::to_string(k);
+    const auto it = std::find_if(r.metrics.begin(), r.metrics.end(),
+                                 [&name](const NamedValue& m) { return m.name == name; });
+    if (it == r.metrics.end()) break;
+    b.surface_rise_m.push_back(it->value);
+  }
   return cache[depth] = b;
 }
 
-double wedge(double phi, double delta, double depth, double width, double gamma) {
+// The wedge's draft; with a measured surface-rise profile (bins of bin_m), under that heap as
+// its surcharge.
+double wedge(double phi, double delta, double depth, double width, double gamma,
+             const std::vector<double>& heap_m = {}, double bin_m = 0) {
   WedgeSoil s;
   s.unit_weight_n_m3 = gamma;
   s.gravity_m_s2 = kGravityFactor * kG;
@@ -105,7 +123,8 @@ double wedge(double phi, double delta, double depth, double width, double gamma)
   t.width_m = width;
   t.speed_m_s = kSpeed;
   t.narrow_tine = true;
-  return wedge_forces(s, t).draft_n;
+  return heap_m.empty() ? wedge_forces(s, t).draft_n
+                        : wedge_forces_with_heap(s, t, heap_m, bin_m).draft_n;
 }
 
 double mu_deg() { return std::atan(0.5) * 180 / std::numbers::pi; }
@@ -123,20 +142,36 @@ TEST(Blade, QuasiStaticDraftWithinTheWedgeBand) {
   }
 }
 
-TEST(Blade, DISABLED_QuasiStaticDraftScalesWithDepthAsTheWedge) {
+TEST(Blade, QuasiStaticDraftScalesWithDepthAsTheWedgeUnderItsHeap) {
   const BladeRun& a = run_blade(0.025);
   const BladeRun& b = run_blade(0.05);
+  ASSERT_FALSE(a.surface_rise_m.empty());
+  ASSERT_FALSE(b.surface_rise_m.empty());
   const double gamma = 2650 * a.solid_fraction * kGravityFactor * kG;
-  double r_lo = INFINITY, r_hi = 0;
-  for (double eps : {0.0, 0.01})
-    for (const auto& [phi, delta] : {std::pair{21.0, mu_deg() / 2}, std::pair{35.0, mu_deg()}}) {
-      const double r = wedge(phi, delta, 0.05 + eps, kWidth + eps, gamma) /
-                       wedge(phi, delta, 0.025 + eps, kWidth + eps, gamma);
+  const double deg = 180 / std::numbers::pi;
+  // The mobilised soil-blade friction: on a vertical blade without adhesion the wedge's face
+  // force is inclined at delta, so V / H = tan delta (vertical_n is the soil's force on the
+  // blade, up positive: the rising wedge drags the face up); at most the full wall friction.
+  auto delta = [&](const BladeRun& r) {
+    return std::min(std::atan2(r.vertical_n, r.draft_n) * deg, mu_deg());
+  };
+  double r_lo = INFINITY, r_hi = 0, plain_lo = INFINITY;
+  for (double eps : {0.0, a.particle_diameter_m / 2, a.particle_diameter_m})
+    for (double phi : {21.0, 28.0, 35.0}) {
+      const double dp = a.particle_diameter_m;
+      const double r =
+          wedge(phi, delta(b), 0.05 + eps, kWidth + eps, gamma, b.surface_rise_m, dp) /
+          wedge(phi, delta(a), 0.025 + eps, kWidth + eps, gamma, a.surface_rise_m, dp);
       r_lo = std::min(r_lo, r);
       r_hi = std::max(r_hi, r);
+      plain_lo = std::min(plain_lo, wedge(phi, delta(b), 0.05 + eps, kWidth + eps, gamma) /
+                                        wedge(phi, delta(a), 0.025 + eps, kWidth + eps, gamma));
     }
   const double ratio = b.draft_n / a.draft_n;
-  std::printf("H(50)/H(25) = %.3f, theory [%.3f, %.3f]\n", ratio, r_lo, r_hi);
+  std::printf("H(50)/H(25) = %.3f; wedge under the measured heap [%.3f, %.3f] (without the heap "
+              "from %.3f); delta %.1f / %.1f deg; heap at the front %.1f / %.1f mm\n",
+              ratio, r_lo, r_hi, plain_lo, delta(a), delta(b), 1000 * a.surface_rise_m[0],
+              1000 * b.surface_rise_m[0]);
   EXPECT_GT(ratio, r_lo) << "theory [" << r_lo << ", " << r_hi << "]";
   EXPECT_LT(ratio, r_hi) << "theory [" << r_lo << ", " << r_hi << "]";
 }

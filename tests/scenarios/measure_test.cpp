@@ -61,5 +61,33 @@ TEST(Measure, SurfaceChangeSeesAFurrow) {
   EXPECT_NEAR(p.dz_m[3], 0.0, 1e-12);
 }
 
+// A heap ahead of the tool: one layer of 10 mm grains over x in [-0.03, 0.03] and y in
+// [0, 0.05]; ahead of y_front = 0.01 a second grain rides on the first in the cells of the
+// first two bins, on half of the x cells in the third, none further.
+TEST(Measure, SurfaceRiseAheadOfTheTool) {
+  Snapshot a;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 5; ++j) {
+      a.positions.push_back({-0.025 + 0.01 * i, 0.005 + 0.01 * j, 0.1});
+      a.radii.push_back(0.005);
+    }
+  Snapshot b = a;
+  auto heap = [&b](double x, double y) {
+    b.positions.push_back({x, y, 0.11});
+    b.radii.push_back(0.005);
+  };
+  for (int i = 0; i < 6; ++i) {
+    heap(-0.025 + 0.01 * i, 0.015);  // bin 0: y in [0.01, 0.02]
+    heap(-0.025 + 0.01 * i, 0.025);  // bin 1
+    if (i % 2 == 0) heap(-0.025 + 0.01 * i, 0.035);  // bin 2: half the cells
+  }
+  const std::vector<double> rise = surface_rise_ahead(a, b, -0.03, 0.03, 0.01, 0.01, 4);
+  ASSERT_EQ(rise.size(), 4u);
+  EXPECT_NEAR(rise[0], 0.01, 1e-12);
+  EXPECT_NEAR(rise[1], 0.01, 1e-12);
+  EXPECT_NEAR(rise[2], 0.005, 1e-12);
+  EXPECT_NEAR(rise[3], 0.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace furrow::scenarios

@@ -2,6 +2,7 @@
 // planar wedge at the literature phi range): the direct-runner numbers in
 // docs/reproduction/direct/ were made with it (keys: docs/reproduction/direct/README.md). Not
 // part of the service.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -118,6 +119,18 @@ int main(int argc, char** argv) {
     const double gz = 9.81 * g("G", 1.0);
     const double deg = 180 / 3.141592653589793,
                  mu_w = std::atan(s.bed.soil.model.ball_wall.friction) * deg;
+    std::vector<double> rise;  // the run's surface-rise profile ahead of the blade
+    for (std::size_t k = 0;; ++k) {
+      const std::string name = "surcharge_rise_m_" + std::to_string(k);
+      const auto it = std::find_if(r.metrics.begin(), r.metrics.end(),
+                                   [&name](const auto& m) { return m.name == name; });
+      if (it == r.metrics.end()) break;
+      rise.push_back(it->value);
+    }
+    std::printf("SURFACE_RISE_MM");
+    for (double h : rise) std::printf(" %.1f", 1000 * h);
+    std::printf("\n");
+    std::vector<WedgeForces> heaped;
     std::printf("WEDGE");
     for (const auto& [phi, del] :
          {std::pair{21.0, mu_w / 2}, std::pair{28.0, mu_w}, std::pair{35.0, mu_w}}) {
@@ -134,7 +147,12 @@ int main(int argc, char** argv) {
       wt.narrow_tine = true;
       const WedgeForces wf = wedge_forces(ws, wt);
       std::printf(" phi%g_delta%.1f %.3f %.3f", phi, del, wf.draft_n, wf.vertical_n);
+      heaped.push_back(wedge_forces_with_heap(ws, wt, rise, dp));
     }
+    std::printf("\nWEDGE_WITH_HEAP");  // the same three, under the measured surcharge
+    for (const WedgeForces& wf : heaped)
+      std::printf(" %.3f %.3f (q %.1f Pa, beta %.1f)", wf.draft_n, wf.vertical_n,
+                  wf.surcharge_pa, wf.factors.beta_deg);
     std::printf("\n");
   }
   std::printf(

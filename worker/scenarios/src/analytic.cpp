@@ -1,6 +1,7 @@
 // McKyes / Hettiaratchi-Reece planar wedge, as written in PHYSICS.md section 10.
 #include "furrow/scenarios/analytic.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -89,7 +90,33 @@ WedgeForces wedge_forces(const WedgeSoil& s, const WedgeTool& t) {
   const double ca_term = s.adhesion_pa * t.depth_m * t.width_m;
   out.draft_n = out.p_n * std::sin(a + del) + ca_term * cot(a);
   out.vertical_n = out.p_n * std::cos(a + del) - ca_term;
+  out.surcharge_pa = s.surcharge_pa;
   return out;
+}
+
+WedgeForces wedge_forces_with_heap(WedgeSoil soil, const WedgeTool& tool,
+                                   const std::vector<double>& rise_m, double bin_m) {
+  if (!(bin_m > 0)) throw std::invalid_argument("bin_m must be > 0 m");
+  // Mean of the piecewise-constant profile over [0, length]; zero beyond its last bin.
+  auto mean_over = [&](double length) {
+    double sum = 0;
+    for (std::size_t k = 0; k < rise_m.size(); ++k) {
+      const double lo = static_cast<double>(k) * bin_m, hi = lo + bin_m;
+      sum += rise_m[k] * std::clamp(std::min(hi, length) - lo, 0.0, bin_m);
+    }
+    return sum / length;
+  };
+  WedgeForces f = wedge_forces(soil, tool);
+  // The surcharge shifts the failure plane a little; fixed-point passes settle beta and q.
+  for (int pass = 0; pass < 20; ++pass) {
+    const double length =
+        tool.depth_m * (cot(tool.rake_deg * kDeg) + cot(f.factors.beta_deg * kDeg));
+    soil.surcharge_pa = soil.unit_weight_n_m3 * std::max(0.0, mean_over(length));
+    const double beta_before = f.factors.beta_deg;
+    f = wedge_forces(soil, tool);
+    if (std::abs(f.factors.beta_deg - beta_before) < 1e-7) break;
+  }
+  return f;
 }
 
 }  // namespace furrow::scenarios

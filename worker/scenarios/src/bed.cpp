@@ -15,6 +15,7 @@
 #include <thread>
 #include <unordered_map>
 
+#include "file_lock.h"
 #include "furrow/dem/version.h"
 
 namespace furrow::scenarios {
@@ -161,19 +162,13 @@ std::size_t add_bin(dem::Simulation& sim, const Bed& b) {
       pose, {}, b.soil.model.ball_wall);
 }
 
-BedState prepare_bed(const Bed& b, const std::filesystem::path& cache_dir,
-                     const std::function<bool()>& cancelled,
-                     const std::function<void(double)>& progress) {
-  check_bed(b);
+namespace {
+
+// Pours, settles, trims and relaxes the bed (the expensive part of prepare_bed).
+BedState build_bed(const Bed& b, const std::function<bool()>& cancelled,
+                   const std::function<void(double)>& progress) {
   BedState st;
   st.hash = bed_hash(b);
-  const std::filesystem::path file =
-      cache_dir.empty() ? std::filesystem::path{} : cache_dir / ("bed-" + st.hash + ".bin");
-  if (!file.empty() && read_bed_file(file, st)) {
-    st.from_cache = true;
-    st.prepare_seconds = 0;
-    return st;
-  }
   const auto t0 = std::chrono::steady_clock::now();
   const double r0 = b.soil.particle_diameter_m / 2;
   const double rmax = r0 * (1 + b.soil.size_spread);
@@ -294,10 +289,37 @@ BedState prepare_bed(const Bed& b, const std::filesystem::path& cache_dir,
   }
   st.solid_fraction = vs / (area * h);
   st.prepare_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!file.empty()) {
-    std::filesystem::create_directories(cache_dir);
-    write_bed_file(file, st);
+  return st;
+}
+
+}  // namespace
+
+BedState prepare_bed(const Bed& b, const std::filesystem::path& cache_dir,
+                     const std::function<bool()>& cancelled,
+                     const std::function<void(double)>& progress) {
+  check_bed(b);
+  if (cache_dir.empty()) return build_bed(b, cancelled, progress);
+  BedState st;
+  st.hash = bed_hash(b);
+  const std::filesystem::path file = cache_dir / ("bed-" + st.hash + ".bin");
+  if (read_bed_file(file, st)) {
+    st.from_cache = true;
+    st.prepare_seconds = 0;
+    return st;
   }
+  // One preparer per bed: a sweep's first runs all ask for the same bed at once, and at the
+  // paper fidelity each preparation is minutes of both cores. Whoever waited reads the file the
+  // holder wrote (or, when the holder was cancelled or died before writing, prepares it itself).
+  std::filesystem::create_directories(cache_dir);
+  const FileLock lock(cache_dir / ("bed-" + st.hash + ".lock"), cancelled);
+  if (!lock.held()) throw Cancelled{};
+  if (lock.waited() && read_bed_file(file, st)) {
+    st.from_cache = true;
+    st.prepare_seconds = 0;
+    return st;
+  }
+  st = build_bed(b, cancelled, progress);
+  write_bed_file(file, st);
   return st;
 }
 

@@ -122,6 +122,20 @@ Profile surface_change(const Snapshot& a, const Snapshot& b, double x_lo, double
   return p;
 }
 
+std::vector<double> surface_rise_ahead(const Snapshot& before, const Snapshot& now, double x_lo,
+                                       double x_hi, double y_front, double bin, int bins) {
+  std::vector<double> rise;
+  rise.reserve(static_cast<std::size_t>(std::max(0, bins)));
+  for (int k = 0; k < bins; ++k) {
+    const double y0 = y_front + k * bin;
+    const Profile p = surface_change(before, now, x_lo, x_hi, y0, y0 + bin, bin);
+    double sum = 0;
+    for (double dz : p.dz_m) sum += dz;
+    rise.push_back(p.dz_m.empty() ? 0.0 : sum / static_cast<double>(p.dz_m.size()));
+  }
+  return rise;
+}
+
 double disturbed_area(const Snapshot& a, const std::vector<bool>& moved, double y_lo, double y_hi,
                       double solid_fraction) {
   double v = 0;

@@ -25,6 +25,7 @@ using dem::Vec3;
 constexpr int kFlushEvery = 50;         // history samples per sink call
 constexpr int kHeightEvery = 5;         // history samples between throw-height scans
 constexpr double kHeightWindowM = 0.1;  // throw-height box: this far ahead of the tool front
+constexpr double kSurchargeDepths = 3;  // surface-rise profile: this many tool depths ahead
 constexpr int kStatBlocks = 10;
 
 struct ToolSetup {
@@ -223,6 +224,12 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
 
   const Snapshot before = snapshot(sim);
   ThrowHeightTracker height(before, zs, spec.disturbed_threshold_m);
+  // Bins of one diameter over three tool depths: past the failure wedge's surface length
+  // d (cot alpha + cot beta), 1.2 - 2 d for a vertical blade.
+  const int surcharge_bins =
+      std::max(4, static_cast<int>(std::ceil(kSurchargeDepths * spec.point.depth_m / dp)));
+  std::vector<double> surcharge_sum(static_cast<std::size_t>(surcharge_bins), 0.0);
+  int surcharge_scans = 0;
   std::vector<HistorySample> pending;
   std::vector<double> draft, vert, lat, torque;
   const auto t0 = std::chrono::steady_clock::now();
@@ -258,6 +265,10 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
       if (sample_count % kHeightEvery == 0) {
         height.update(sim, y_now - dp, y_now + pl.ahead_m + kHeightWindowM, pl.x_lo_m - 2 * dp,
                       pl.x_hi_m + 2 * dp);
+        const std::vector<double> rise = surface_rise_ahead(
+            before, snapshot(sim), pl.x_lo_m, pl.x_hi_m, y_now + pl.ahead_m, dp, surcharge_bins);
+        for (std::size_t k = 0; k < rise.size(); ++k) surcharge_sum[k] += rise[k];
+        ++surcharge_scans;
       }
     }
     if (!section_taken && y_now >= y_section) {
@@ -286,6 +297,10 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
   res.bonds_broken_tension = static_cast<std::int64_t>(bc.broken_tension);
   res.bonds_broken_shear = static_cast<std::int64_t>(bc.broken_shear);
   res.throw_height_m = height.max_height();
+  // The surcharge profile: the wedge's q = gamma h (tests/scenarios/blade_test.cpp).
+  for (std::size_t k = 0; k < surcharge_sum.size() && surcharge_scans > 0; ++k)
+    res.metrics.push_back(
+        {"surcharge_rise_m_" + std::to_string(k), surcharge_sum[k] / surcharge_scans});
 
   // Disturbance measurements at stations the whole tool has passed.
   const Snapshot after = snapshot(sim);

@@ -3,6 +3,8 @@
 // planar wedge, with the Godwin-Spoor width correction for narrow tines. SI units, angles in
 // degrees where the name says so. Independent of the DEM: the check on draft vs depth and rake.
 
+#include <vector>
+
 namespace furrow::scenarios {
 
 struct WedgeSoil {
@@ -35,6 +37,7 @@ struct WedgeForces {
   double p_n = 0;         // force on the blade face, N
   double draft_n = 0;     // horizontal H = P sin(alpha + delta) + c_a d w cot(alpha)
   double vertical_n = 0;  // V = P cos(alpha + delta) - c_a d w (positive: soil pushes down)
+  double surcharge_pa = 0;  // the q used (wedge_forces_with_heap sets it from the heap)
 };
 
 // Factors at a given beta.
@@ -42,5 +45,12 @@ WedgeFactors wedge_factors(double rake_deg, double beta_deg, double phi_deg, dou
 // Forces with beta chosen to minimise the full P (search 1..89 deg, 0.01 deg resolution
 // refined by golden section).
 WedgeForces wedge_forces(const WedgeSoil& soil, const WedgeTool& tool);
+
+// The wedge under the soil heaped ahead of the tool: q = gamma x the mean surface rise over the
+// failure wedge's surface length d (cot alpha + cot beta) from the tool's front, read from a
+// measured profile `rise_m` in bins of `bin_m` (surface_rise_ahead, measure.h); soil.surcharge_pa
+// is replaced. beta and q are iterated to a fixed point (beta to 1e-7 deg).
+WedgeForces wedge_forces_with_heap(WedgeSoil soil, const WedgeTool& tool,
+                                   const std::vector<double>& rise_m, double bin_m);
 
 }  // namespace furrow::scenarios

@@ -61,6 +61,13 @@ Profile surface_change(const Snapshot& before, const Snapshot& after, double x_l
 double disturbed_area(const Snapshot& before, const std::vector<bool>& moved, double y_lo,
                       double y_hi, double solid_fraction);
 
+// Soil heaped ahead of a travelling tool (the surcharge on the McKyes wedge's failure wedge,
+// PHYSICS.md section 10): in `bins` bins along travel of `bin` each, starting at y_front, the
+// rise of the surface (top of the highest particle per cell of `bin` x `bin`, as in
+// surface_change) from `before` to `now`, averaged over the cells of x in [x_lo, x_hi].
+std::vector<double> surface_rise_ahead(const Snapshot& before, const Snapshot& now, double x_lo,
+                                       double x_hi, double y_front, double bin, int bins);
+
 // Vertical throw height: max over time of (z_i - z_surface) for disturbed particles inside a
 // box that moves with the tool (call update() every few history samples).
 class ThrowHeightTracker {
