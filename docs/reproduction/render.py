@@ -82,6 +82,11 @@ def pfc_value(rows, study, quantity, **point):
     return None
 
 
+# The disc's shared point (10 deg gang, 0 deg tilt, 37.5 mm, 2.22 m/s) at finer grains in the
+# study's own bin (studies/disc-medium.yaml, disc-paper.yaml): extra rows of the three studies.
+GRAIN_SIZE_STUDIES = ("repro-disc-medium", "repro-disc-paper")
+
+
 def section_disc(db, out):
     pfc = read_csv("disc_pfc_model.csv")
     measured = {r["quantity"]: r for r in read_csv("disc_soilbin_measured.csv")}
@@ -94,17 +99,25 @@ def section_disc(db, out):
         out.append("Not run yet (`repro-disc-tilt`).\n")
     else:
         out.append(provenance(study, runs))
-        out.append("| tilt (deg) | draft furrow (N) | draft PFC (N) | vs PFC | vertical furrow (N) | vertical PFC (N) | vs PFC | lateral furrow (N) | throw furrow (mm) | wall (s) |")
-        out.append("|---|---|---|---|---|---|---|---|---|---|")
-        for r in runs:
+        # The grain-size series' runs (tilt 0 at this study's gang, depth and speed, in the
+        # study's own bin) as extra rows.
+        rows = [(study, r) for r in runs]
+        for name in GRAIN_SIZE_STUDIES:
+            s2, r2 = latest_runs(db, name)
+            if r2:
+                out.append(f"`{name}`: " + provenance(s2, r2))
+                rows += [(s2, r) for r in r2]
+        out.append("| tilt (deg) | fidelity | draft furrow (N) | draft PFC (N) | vs PFC | vertical furrow (N) | vertical PFC (N) | vs PFC | lateral furrow (N) | throw furrow (mm) | particles | wall (s) |")
+        out.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
+        for s, r in rows:
             t = r["tilt_angle_deg"]
             v = abs(r["vertical_n"]) if r["vertical_n"] is not None else None
             pd = pfc_value(pfc, 'tilt', 'draft_force', tilt_deg=t)
             pv = pfc_value(pfc, 'tilt', 'vertical_force', tilt_deg=t)
-            out.append(f"| {t:.0f} | {num(r['draft_n'])} ± {num(r['draft_n_se'])} | "
+            out.append(f"| {t:.0f} | {s['fidelity']} | {num(r['draft_n'])} ± {num(r['draft_n_se'])} | "
                        f"{num(pd)} | {rel(r['draft_n'], pd)} | {num(v)} | {num(pv)} | {rel(v, pv)} | "
                        f"{num(r['lateral_n'])} | {num(r['throw_total_m'] and 1000 * r['throw_total_m'], '{:.0f}')} | "
-                       f"{run_seconds(r)} |")
+                       f"{r['particles']} | {run_seconds(r)} |")
         out.extend([""] + failures(db, study))
         d = [r["draft_n"] for r in runs if r["draft_n"] is not None]
         v = [abs(r["vertical_n"]) for r in runs if r["vertical_n"] is not None]
@@ -121,9 +134,60 @@ def section_disc(db, out):
                    f"only in a figure).\n")
 
     section_disc_sweep(db, out, pfc, measured, "repro-disc-gang", "gang_angle_deg", "gang angle",
-                       "deg", 1.0, "gang_deg", "gang", extra=("repro-disc-gang-coarse",))
+                       "deg", 1.0, "gang_deg", "gang",
+                       extra=("repro-disc-gang-coarse",) + GRAIN_SIZE_STUDIES)
     section_disc_sweep(db, out, pfc, measured, "repro-disc-depth", "depth_m", "depth", "mm", 1000.0,
-                       "depth_mm", "depth", extra=("repro-disc-depth-deep-bed",))
+                       "depth_mm", "depth",
+                       extra=("repro-disc-depth-deep-bed",) + GRAIN_SIZE_STUDIES)
+    section_disc_grain_size(db, out, pfc, m_draft, m_vert)
+
+
+# Particle diameter per fidelity (worker/scenarios/src/fidelity.cpp).
+FIDELITY_DIAMETER_MM = {"mini": 20, "test": 10, "coarse": 10, "medium": 7.5, "paper": 5}
+
+
+def section_disc_grain_size(db, out, pfc, m_draft, m_vert):
+    """The shared point (10 deg gang, 0 deg tilt, 37.5 mm, 2.22 m/s) from every study that ran
+    it: the narrow test bin, then the study's own bin at 10, 7.5 and 5 mm grains."""
+    out.append("## Disc opener: grain size at the shared point (10 deg gang, 0 deg tilt, 37.5 mm, "
+               "2.22 m/s)\n")
+    rows = []
+    for name in ("repro-disc-gang", "repro-disc-gang-coarse") + GRAIN_SIZE_STUDIES:
+        s, runs = latest_runs(db, name)
+        for r in runs:
+            if (abs(r["gang_angle_deg"] - 10) < 1e-9 and abs(r["tilt_angle_deg"]) < 1e-9
+                    and abs(r["depth_m"] - 0.0375) < 1e-9):
+                rows.append((name, s, r))
+    if not rows:
+        out.append("Not run yet.\n")
+        return
+    pd = pfc_value(pfc, 'tilt', 'draft_force', tilt_deg=0)
+    pv_tilt = pfc_value(pfc, 'tilt', 'vertical_force', tilt_deg=0)
+    pv_gang = pfc_value(pfc, 'gang', 'vertical_force', gang_deg=10)
+    out.append(f"One run per row (seed 1). The study's PFC model (5 mm, its own bin) at this point: "
+               f"draft {num(pd)} N and vertical {num(pv_tilt)} N (tilt study) or {num(pv_gang)} N "
+               f"(gang sweep; the study's own inconsistency); the soil bin measured {m_draft:.0f} N "
+               f"and {m_vert:.0f} N as means over the three tilts.\n")
+    out.append("| grains (mm) | fidelity | bin (m) | study | particles | draft furrow (N) | vs PFC | "
+               "vertical furrow (N) | vs PFC (tilt / gang) | lateral furrow (N) | throw (mm) | "
+               "steps | bed (s) | run (s) | model |")
+    out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for name, s, r in rows:
+        fid = s["fidelity"]
+        v = abs(r["vertical_n"]) if r["vertical_n"] is not None else None
+        bin_txt = "0.24 x 0.30" if fid == "test" else "0.4 x 0.6"
+        bed_s = db.execute("SELECT bed_seconds FROM summaries WHERE run_id = ?",
+                           (r["run_id"],)).fetchone()
+        out.append(f"| {FIDELITY_DIAMETER_MM.get(fid, '?')} | {fid} | {bin_txt} | `{name}` | "
+                   f"{r['particles']} | {num(r['draft_n'])} ± {num(r['draft_n_se'])} | "
+                   f"{rel(r['draft_n'], pd)} | {num(v)} | {rel(v, pv_tilt)} / {rel(v, pv_gang)} | "
+                   f"{num(r['lateral_n'])} | "
+                   f"{num(r['throw_total_m'] and 1000 * r['throw_total_m'], '{:.0f}')} | "
+                   f"{r['steps']} | {num(bed_s and bed_s[0], '{:.0f}')} | {run_seconds(r)} | "
+                   f"{r['model_version']} |")
+    out.append("\nThe bed's cost (bed s) is paid once per bed and cached; 0 means the run found it "
+               "cached. Wall times are on a shared 2-core machine (the paper and medium runs on two "
+               "threads, the others on one).\n")
 
 
 # The bed depth each fidelity gives a travelling tool (worker/scenarios/src/fidelity.cpp), for
@@ -186,10 +250,10 @@ def section_disc_sweep(db, out, pfc, measured, name, axis, label, unit, scale, k
         out.append(prefix + prov if len(blocks) > 1 else prov)
     m_draft = float(measured["draft_force_mean_over_tilts"]["value"])
     m_vert = float(measured["vertical_force_mean_over_tilts"]["value"])
-    out.append(f"| {label} ({unit}) | bed (mm) | draft furrow (N) | draft PFC (N) | vs PFC | "
+    out.append(f"| {label} ({unit}) | fidelity | bed (mm) | draft furrow (N) | draft PFC (N) | vs PFC | "
                f"vertical furrow (N) | vertical PFC (N) | vs PFC | lateral furrow (N) | "
                f"lateral PFC (N) | vs PFC | draft / vertical soil bin (N) | particles | wall (s) |")
-    out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     series = []
     for n, s, rs in blocks:
         bed = study_bed_depth_mm(n)
@@ -204,7 +268,7 @@ def section_disc_sweep(db, out, pfc, measured, name, axis, label, unit, scale, k
             # The soil bin measured the disc only at 10 deg gang, 37.5 mm (means over 0/10/20 deg tilt).
             at_bin = abs(r["gang_angle_deg"] - 10) < 1e-9 and abs(r["depth_m"] - 0.0375) < 1e-9
             bin_txt = f"{m_draft:.0f} / {m_vert:.0f} (tilt mean)" if at_bin else ""
-            out.append(f"| {x:g} | {f'{bed:g}' if bed else FIDELITY_BED_MM.get(s['fidelity'], '?')} | {num(d)} ± {num(r['draft_n_se'])} | "
+            out.append(f"| {x:g} | {s['fidelity']} | {f'{bed:g}' if bed else FIDELITY_BED_MM.get(s['fidelity'], '?')} | {num(d)} ± {num(r['draft_n_se'])} | "
                        f"{num(pd)} | {rel(d, pd)} | {num(v)} | {num(pv)} | {rel(v, pv)} | "
                        f"{num(lat)} | {num(pl)} | {rel(lat, pl)} | {bin_txt} | {r['particles']} | "
                        f"{run_seconds(r)} |")
