@@ -40,13 +40,16 @@ TEST(Analytic, SanityValuesPhi35Delta20) {
   }
 }
 
+// Coulomb's passive coefficient for a vertical wall with wall friction d and horizontal
+// backfill: K_p = cos^2 phi / (cos d [1 - sqrt(sin(phi+d) sin phi / cos d)]^2).
+double coulomb_kp(double phi, double d) {
+  const double root = std::sqrt(std::sin(phi + d) * std::sin(phi) / std::cos(d));
+  return std::pow(std::cos(phi), 2) / (std::cos(d) * std::pow(1 - root, 2));
+}
+
 TEST(Analytic, VerticalBladeEqualsCoulombPassive) {
-  // alpha = 90: N_gamma = K_p/2 with Coulomb's K_p (wall friction delta, vertical wall,
-  // horizontal backfill): K_p = cos^2 phi / (cos d [1 - sqrt(sin(phi+d) sin phi / cos d)]^2).
-  const double phi = 35 * kDeg, d = 20 * kDeg;
-  const double kp =
-      std::pow(std::cos(phi), 2) /
-      (std::cos(d) * std::pow(1 - std::sqrt(std::sin(phi + d) * std::sin(phi) / std::cos(d)), 2));
+  // alpha = 90: N_gamma = K_p/2 with Coulomb's K_p.
+  const double kp = coulomb_kp(35 * kDeg, 20 * kDeg);
   WedgeSoil s;
   s.unit_weight_n_m3 = 1;
   WedgeTool t;
@@ -62,10 +65,7 @@ TEST(Analytic, UniformHeapIsCoulombPassiveUnderSurcharge) {
   // A heap of uniform height h over the whole wedge is a surcharge q = gamma h; at alpha = 90
   // N_q = 2 N_gamma, so P = (gamma d^2 / 2 + q d) K_p, Coulomb's passive force under a uniform
   // surcharge (same failure plane: both terms share the factor).
-  const double phi = 35 * kDeg, d = 20 * kDeg;
-  const double kp =
-      std::pow(std::cos(phi), 2) /
-      (std::cos(d) * std::pow(1 - std::sqrt(std::sin(phi + d) * std::sin(phi) / std::cos(d)), 2));
+  const double kp = coulomb_kp(35 * kDeg, 20 * kDeg);
   WedgeSoil s;
   s.unit_weight_n_m3 = 15e3;
   WedgeTool t;
