@@ -70,7 +70,11 @@ with tempfile.TemporaryDirectory() as tmp:
                          capture_output=True, text=True)
     check(out.returncode == 0, f"render exited {out.returncode}: {out.stderr}")
     md = out.stdout
-    check("| 0 | 70 | 14.07 ± 0.50 | 9.38 | +50.0 % |" in md, "gang 0 deg row with +50.0 %")
+    check("| 0 | test | 70 | 14.07 ± 0.50 | 9.38 | +50.0 % |" in md, "gang 0 deg row with +50.0 %")
+    # The shared point (10 deg gang, 0 tilt, 37.5 mm) in the grain-size table: draft 30 against
+    # the tilt study's PFC 19.10 N: (30 - 19.10) / 19.10 = +57.1 %.
+    check("| 10 | test | 0.24 x 0.30 | `repro-disc-gang` | 5184 | 30.00 ± 0.50 | +57.1 % |" in md,
+          "grain-size row of the shared point")
     check("the lateral force changes sign between 0 and 5 deg" in md, "lateral sign change")
     check("draft does not rise monotonically with gang angle (falls at 25 -> 30)" in md, "draft trend")
     check("Not run yet (`repro-disc-tilt`)." in md, "missing tilt study reported as missing")
