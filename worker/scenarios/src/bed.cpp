@@ -308,12 +308,13 @@ BedState prepare_bed(const Bed& b, const std::filesystem::path& cache_dir,
     return st;
   }
   // One preparer per bed: a sweep's first runs all ask for the same bed at once, and at the
-  // paper fidelity each preparation is minutes of both cores. Whoever waited reads the file the
-  // holder wrote (or, when the holder was cancelled or died before writing, prepares it itself).
+  // paper fidelity each preparation is minutes of both cores. With the lock held, look again:
+  // a preparer that held it before has written the file (unless it was cancelled or died, and
+  // then this one prepares the bed).
   std::filesystem::create_directories(cache_dir);
   const FileLock lock(cache_dir / ("bed-" + st.hash + ".lock"), cancelled);
   if (!lock.held()) throw Cancelled{};
-  if (lock.waited() && read_bed_file(file, st)) {
+  if (read_bed_file(file, st)) {
     st.from_cache = true;
     st.prepare_seconds = 0;
     return st;

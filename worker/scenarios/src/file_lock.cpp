@@ -25,7 +25,6 @@ FileLock::FileLock(const std::filesystem::path& path, const std::function<bool()
     if (errno != EWOULDBLOCK && errno != EINTR) {
       throw std::runtime_error("cannot lock " + path.string() + ": " + std::strerror(errno));
     }
-    waited_ = true;
     if (cancelled && cancelled()) return;
     std::this_thread::sleep_for(std::chrono::duration<double>(poll_s));
   }

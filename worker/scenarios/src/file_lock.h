@@ -20,13 +20,10 @@ class FileLock {
   FileLock& operator=(const FileLock&) = delete;
 
   bool held() const { return held_; }
-  // Whether the first try found the lock taken (someone else was preparing).
-  bool waited() const { return waited_; }
 
  private:
   int fd_ = -1;
   bool held_ = false;
-  bool waited_ = false;
 };
 
 }  // namespace furrow::scenarios
