@@ -227,6 +227,11 @@ v1::RunSummary to_summary(const scenarios::ScenarioResult& r, const scenarios::S
   s.set_seed(seed);
   s.set_bed_hash(r.bed_hash);
   s.set_notes(r.notes);
+  for (const scenarios::NamedValue& m : r.metrics) {
+    v1::Metric* out = s.add_metrics();
+    out->set_name(m.name);
+    out->set_value(m.value);
+  }
   add_pictures(r, s);
   return s;
 }

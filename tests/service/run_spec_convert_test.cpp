@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "furrow/scenarios/hoe.h"
+#include "furrow/v1/results.pb.h"
 #include "furrow/v1/spec.pb.h"
 
 namespace {
@@ -75,6 +76,20 @@ TEST(RunSpecConvert, UnknownHoePresetIsRefusedByName) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("no_such_opener"), std::string::npos);
   }
+}
+
+// The scenario's named metrics reach the stored summary (the throw rule's sensitivity and the
+// heap ahead of the tool were dropped by the service until 2026-12-18), in order and exactly.
+TEST(RunSpecConvert, SummaryCarriesTheScenariosMetrics) {
+  furrow::scenarios::ScenarioResult r;
+  r.metrics = {{"throw_total_m_k2_r2.5d", 0.125}, {"surcharge_rise_m_0", 0.0295}};
+  const furrow::v1::RunSpec run = hoe_run("single_shoot_spread");
+  const auto s = furrow::worker::to_summary(r, furrow::worker::to_scenario(run), 1);
+  ASSERT_EQ(s.metrics_size(), 2);
+  EXPECT_EQ(s.metrics(0).name(), "throw_total_m_k2_r2.5d");
+  EXPECT_EQ(s.metrics(0).value(), 0.125);
+  EXPECT_EQ(s.metrics(1).name(), "surcharge_rise_m_0");
+  EXPECT_EQ(s.metrics(1).value(), 0.0295);
 }
 
 }  // namespace
