@@ -642,6 +642,112 @@ def fnum(r, k):
     v = r.get(k, "")
     return None if v in ("", None) else float(v)
 
+# Screen rows that keep the baseline's packing (the probe pours with the preset's model and relaxes
+# under the changed one, Bed::pour_model) are compared with `base_relaxed`, which went through the
+# same relaxation unchanged; the others (a new bed, another step, the run undamped) with `base`.
+SCREEN_SAME_PACKING_KEYS = {"dpmode", "betabb", "betaw_only", "sratio", "kratio", "bkratio",
+                            "muw_only", "mubb", "Ew", "alpharun", "relax"}
+SCREEN_QUANTITIES = (("draft_n", "draft_se_n", "draft (N)", 1.0),
+                     ("vertical_n", "vertical_se_n", "vertical (N)", 1.0),
+                     ("lateral_n", "lateral_se_n", "lateral (N)", 1.0),
+                     ("throw_total_m", None, "throw (mm)", 1000.0))
+
+
+def screen_reference(row):
+    keys = row["keys"].split()[::2]
+    if any(k in ("pourmu", "rho") for k in keys):
+        return "base"
+    return "base_relaxed" if set(keys) & SCREEN_SAME_PACKING_KEYS else "base"
+
+
+def section_screen(out):
+    """The study's unstated inputs, one at a time, at the disc's shared point (direct/screen.csv)."""
+    rows = read_direct("screen.csv")
+    out.append("## The study's unstated inputs, screened (scenario runner, direct)\n")
+    if not rows:
+        out.append("Not run yet (`docs/reproduction/direct/screen.csv`).\n")
+        return
+    by = {}
+    for r in rows:
+        by.setdefault(r["input"], {})[r["seed"]] = r
+    seeds = sorted({r["seed"] for r in rows}, key=int)
+    fid = sorted({r["fidelity"] for r in rows})
+    ver = sorted({r["model_version"] for r in rows})
+    pfc = read_csv("disc_pfc_model.csv")
+    p_draft = pfc_value(pfc, "tilt", "draft_force", tilt_deg=0, gang_deg=10, depth_mm=37.5)
+    p_vert = pfc_value(pfc, "tilt", "vertical_force", tilt_deg=0, gang_deg=10, depth_mm=37.5)
+    p_vert_gang = pfc_value(pfc, "gang", "vertical_force", gang_deg=10, depth_mm=37.5)
+    # Run-to-run chaos: `base` and `base_relaxed` are the same physics from a bed that differs by a
+    # relaxation, so their difference on one bed estimates sqrt(2) sd of one run.
+    chaos = {}
+    for q, _, _, scale in SCREEN_QUANTITIES:
+        d2 = [(scale * (fnum(by["base"][s], q) - fnum(by["base_relaxed"][s], q))) ** 2 / 2
+              for s in seeds if s in by.get("base", {}) and s in by.get("base_relaxed", {})]
+        chaos[q] = math.sqrt(sum(d2) / len(d2)) if d2 else 0.0
+    out.append(f"*Scenario runner run directly (`docs/reproduction/direct/screen_run`, rows transcribed by "
+               f"`screen_collect.py`; probe keys in `docs/reproduction/direct/README.md`). The disc at the "
+               f"shared point (gang 10 deg, tilt 0, 37.5 mm, 2.22 m/s), fidelity `{', '.join(fid)}`, bed "
+               f"seeds {' and '.join(seeds)}, {', '.join(ver)}; one input changed per row from the "
+               f"`sandy_loam` preset. The study's PFC model at this point: draft {num(p_draft)} N, "
+               f"vertical {num(p_vert)} N (tilt study) or {num(p_vert_gang)} N (gang study). Delta = the "
+               f"mean over the seeds of the row minus its reference on the same bed: `base_relaxed` (the "
+               f"baseline poured and relaxed the same way) for a change of the contact model, `base` for "
+               f"a new bed (density, pour), another step or an undamped run. Sigma combines the runs' "
+               f"block-averaged standard errors with the run-to-run chaos, which is far larger: its sd "
+               f"for one run is estimated from the two baselines, the same physics on beds that differ "
+               f"by one relaxation (draft {chaos['draft_n']:.1f} N, vertical {chaos['vertical_n']:.1f} N, "
+               f"lateral {chaos['lateral_n']:.1f} N, throw {chaos['throw_total_m']:.0f} mm). A change "
+               f"within about 2 sigma is not resolved at this fidelity.*\n")
+    hdr = "| input | probe keys |"
+    sep = "|---|---|"
+    for _, _, label, _ in SCREEN_QUANTITIES:
+        hdr += f" {label}, seeds {' / '.join(seeds)} | delta | delta / sigma |"
+        sep += "---|---|---|"
+    out.append(hdr)
+    out.append(sep)
+    for name, per in by.items():
+        if name.startswith(("tilt_", "wall_friction_0,tilt")):
+            continue
+        ref = by.get(screen_reference(next(iter(per.values()))), {})
+        cells = [name, f"`{next(iter(per.values()))['keys']}`" if next(iter(per.values()))["keys"] else ""]
+        for q, qse, _, scale in SCREEN_QUANTITIES:
+            vals = [fnum(per[s], q) if s in per else None for s in seeds]
+            cells.append(" / ".join(num(None if v is None else v * scale, "{:.1f}") for v in vals))
+            deltas, var = [], 0.0
+            for s in seeds:
+                if s in per and s in ref and per[s] is not ref[s]:
+                    deltas.append(scale * (fnum(per[s], q) - fnum(ref[s], q)))
+                    var += 2 * chaos[q] ** 2
+                    if qse:
+                        var += fnum(per[s], qse) ** 2 + fnum(ref[s], qse) ** 2
+            if not deltas or name in ("base", "base_relaxed"):
+                cells += ["", ""]
+                continue
+            d = sum(deltas) / len(deltas)
+            sigma = math.sqrt(var) / len(deltas)
+            cells.append(f"{d:+.1f}")
+            cells.append(f"{d / sigma:+.1f}" if sigma > 0 else "")
+        out.append("| " + " | ".join(cells) + " |")
+    out.append("")
+    tilt_rows = [(label, by.get(name, {})) for label, name in (
+        ("preset", "tilt_-20"), ("preset", "base"), ("preset", "tilt_+20"),
+        ("wall friction 0", "wall_friction_0,tilt_-20"), ("wall friction 0", "wall_friction_0"),
+        ("wall friction 0", "wall_friction_0,tilt_+10"), ("wall friction 0", "wall_friction_0,tilt_+20"))
+        if by.get(name)]
+    if tilt_rows:
+        out.append("Tilt, both signs (the study's PFC model: draft 19.1 / 17.3 / 16.2 N and vertical "
+                   "13.71 / 8.93 / 8.42 N at 0 / 10 / 20 deg, throw rising; docs/scenarios.md for the "
+                   "sign convention). Means over the seeds run:\n")
+        out.append("| soil | tilt (deg) | draft (N) | vertical (N) | lateral (N) | throw (mm) | seeds |")
+        out.append("|---|---|---|---|---|---|---|")
+        for label, per in tilt_rows:
+            rs = list(per.values())
+            mean = lambda q: sum(fnum(r, q) for r in rs) / len(rs)
+            out.append(f"| {label} | {float(rs[0]['tilt_deg']):+g} | {mean('draft_n'):.1f} | "
+                       f"{mean('vertical_n'):.1f} | {mean('lateral_n'):.1f} | "
+                       f"{1000 * mean('throw_total_m'):.0f} | {', '.join(sorted(per, key=int))} |")
+        out.append("")
+
 
 def section_direct(out):
     """Runs made with the scenario runner directly (docs/reproduction/direct/README.md), not
@@ -671,6 +777,7 @@ def section_direct(out):
                        f"`{r['fidelity']}` | {r['seed']} | {r['particles']} | {num(fnum(r, 'run_s'), '{:.0f}')} | "
                        f"{r.get('model_version') or 'not recorded'} |")
         out.append("")
+    section_screen(out)
     hoe = read_direct("hoe.csv")
     out.append("## Hoe openers (scenario runner, direct)\n")
     if not hoe:

@@ -108,6 +108,20 @@ TEST(Bed, HashDependsOnInputs) {
   EXPECT_EQ(bed_hash(stiff), bed_hash(shared));
   shared.soil.model.ball_ball.effective_modulus_pa = 3e5;
   EXPECT_EQ(bed_hash(stiff), bed_hash(shared));
+  // A bed poured with its own model (Bed::pour_model) is that model's bed: the run's contact
+  // model, walls included, no longer enters the hash, and an unchanged pour model is the
+  // soil's own bed.
+  Bed poured = b;
+  poured.pour_model = b.soil.model;
+  EXPECT_EQ(bed_hash(b), bed_hash(poured));
+  poured.soil.model.ball_wall.friction = 0;
+  poured.soil.model.ball_ball.shear_damping_ratio = 1;
+  EXPECT_EQ(bed_hash(b), bed_hash(poured));
+  poured.pour_model->ball_ball.friction = 0;
+  EXPECT_NE(bed_hash(b), bed_hash(poured));
+  Bed frictionless = b;
+  frictionless.soil.model.ball_ball.friction = 0;
+  EXPECT_EQ(bed_hash(frictionless), bed_hash(poured));
 }
 
 TEST(Bed, BadBinNamesTheField) {

@@ -31,7 +31,10 @@ int main(int argc, char** argv) {
   ScenarioSpec s;
   s.fidelity = gs("fid", "test");
   std::string tool = gs("tool", "blade");
-  ToolKind k = tool == "vane" ? ToolKind::kVane : tool == "hoe" ? ToolKind::kHoe : ToolKind::kBlade;
+  ToolKind k = tool == "vane"   ? ToolKind::kVane
+               : tool == "hoe"  ? ToolKind::kHoe
+               : tool == "disc" ? ToolKind::kDisc
+                                : ToolKind::kBlade;
   apply_fidelity(s.fidelity, k, s.bed);
   double dp = g("dp", s.bed.soil.particle_diameter_m);
   std::string soil = gs("soil", "sandy_loam");
@@ -40,7 +43,8 @@ int main(int argc, char** argv) {
     s.bed.soil.model.ball_ball.effective_modulus_pa = g("E", 0);
     s.bed.soil.model.ball_wall.effective_modulus_pa = g("E", 0);
   }
-  if (!g("bond", 0) && soil != "clay" && !g("keepbond", 0))
+  // the disc runs in the study's bonded sandy loam; the blade's checks are unbonded
+  if (!g("bond", 0) && soil != "clay" && !g("keepbond", k == ToolKind::kDisc))
     s.bed.soil.model.bond = furrow::dem::ParallelBondParams{};
   if (a.count("mu")) {
     s.bed.soil.model.ball_ball.friction = g("mu", 0.5);
@@ -51,6 +55,37 @@ int main(int argc, char** argv) {
     s.bed.soil.model.ball_wall.normal_damping_ratio = g("betaw", g("beta", 1.0));
   }
   if (a.count("alpha")) s.bed.soil.model.local_damping = g("alpha", 0.5);
+  // The study's unstated inputs, one key each (the screen of docs/reproduction/direct/README.md).
+  // A key that changes the contact model keeps the packing: the bed is poured with the model
+  // before these keys (Bed::pour_model) and relaxed under the changed one.
+  furrow::dem::ModelParams& m = s.bed.soil.model;
+  const furrow::dem::ModelParams poured = m;
+  bool screened = false;
+  auto set = [&](const char* key, auto apply) {
+    if (!a.count(key)) return;
+    apply(g(key, 0));
+    screened = true;
+  };
+  set("dpmode", [&](double v) { m.ball_ball.dashpot_mode = m.ball_wall.dashpot_mode = (int)v; });
+  set("betabb", [&](double v) { m.ball_ball.normal_damping_ratio = v; });
+  set("betaw_only", [&](double v) { m.ball_wall.normal_damping_ratio = v; });
+  set("sratio", [&](double v) {
+    m.ball_ball.shear_damping_ratio = m.ball_wall.shear_damping_ratio = v;
+  });
+  set("kratio", [&](double v) { m.ball_ball.stiffness_ratio = m.ball_wall.stiffness_ratio = v; });
+  set("bkratio", [&](double v) { m.bond.stiffness_ratio = v; });
+  set("muw_only", [&](double v) { m.ball_wall.friction = v; });
+  set("mubb", [&](double v) { m.ball_ball.friction = v; });
+  set("Ew", [&](double v) { m.ball_wall.effective_modulus_pa = v; });
+  set("alpharun", [&](double v) { m.local_damping = v; });
+  set("relax", [](double) {});  // the baseline through the same pour-and-relax path
+  if (screened) s.bed.pour_model = poured;
+  if (a.count("pourmu")) {  // pour and settle with this friction (ball-ball and ball-wall)
+    furrow::dem::ModelParams p = poured;
+    p.ball_ball.friction = p.ball_wall.friction = g("pourmu", 0.5);
+    s.bed.pour_model = p;
+  }
+  if (a.count("rho")) s.bed.soil.particle_density_kg_m3 = g("rho", 2650);
   if (a.count("bondx")) {  // the bonds' strength (tensile and cohesion) times bondx
     s.bed.soil.model.bond.tensile_strength_pa *= g("bondx", 1);
     s.bed.soil.model.bond.cohesion_pa *= g("bondx", 1);
@@ -64,6 +99,9 @@ int main(int argc, char** argv) {
   s.bed.soil.model.gravity.z = -9.81 * g("G", 1.0);
   s.tool.kind = k;
   if (k == ToolKind::kHoe) s.tool.hoe = hoe_preset(gs("preset", "single_shoot_spread"));
+  s.point.gang_angle_deg = g("gang", 10);
+  s.point.tilt_angle_deg = g("tilt", 0);
+  s.tool.disc.imposed_spin_rad_s = g("spin", 0);
   s.tool.blade.width_m = g("w", 0.06);
   s.tool.blade.rake_deg = g("rake", 90);
   s.point.depth_m = g("d", 0.025);
@@ -115,6 +153,9 @@ int main(int argc, char** argv) {
       r.throw_total_m.value_or(-1), r.throw_height_m.value_or(-1), r.throw_left_m.value_or(-1),
       r.throw_right_m.value_or(-1), r.lateral_n.mean, (long long)r.bonds_installed,
       (long long)r.bonds_broken_tension, (long long)r.bonds_broken_shear);
+  std::printf("STATS gang %g tilt %g vert_se %.3f lat_se %.3f spin %.3f\n", s.point.gang_angle_deg,
+              s.point.tilt_angle_deg, r.vertical_n.standard_error, r.lateral_n.standard_error,
+              sink.h.empty() ? 0.0 : sink.h.back().spin_rad_s);
   if (k == ToolKind::kBlade) {
     const double gz = 9.81 * g("G", 1.0);
     const double deg = 180 / 3.141592653589793,

@@ -78,10 +78,10 @@ void put_linear(std::ostringstream& o, const char* k, const dem::LinearContactPa
   o << '}';
 }
 
-// Settling model: the soil's contact model without bonds (beds are poured unbonded), with the
-// ball-ball modulus replaced by Bed::settle_modulus_pa when that is set.
+// Settling model: the soil's contact model (or Bed::pour_model) without bonds (beds are poured
+// unbonded), with the ball-ball modulus replaced by Bed::settle_modulus_pa when that is set.
 dem::ModelParams settle_params(const Bed& b) {
-  dem::ModelParams p = b.soil.model;
+  dem::ModelParams p = b.pour_model.value_or(b.soil.model);
   p.bond = dem::ParallelBondParams{};  // modulus 0: no bonds while settling
   if (b.settle_modulus_pa > 0) p.ball_ball.effective_modulus_pa = b.settle_modulus_pa;
   return p;
@@ -127,17 +127,18 @@ std::string bed_hash(const Bed& b) {
   put(o, "d", b.soil.particle_diameter_m);
   put(o, "rho", b.soil.particle_density_kg_m3);
   put(o, "spread", b.soil.size_spread);
-  // The packing depends on the modulus it was settled with (settle_params), not the run's.
-  put_linear(o, "bb", settle_params(b).ball_ball);
-  put_linear(o, "bw", b.soil.model.ball_wall);
-  put(o, "roll", b.soil.model.rolling.coefficient);
-  put(o, "rolld", b.soil.model.rolling.damping_ratio);
-  put(o, "alpha", b.soil.model.local_damping);
-  put(o, "gx", b.soil.model.gravity.x);
-  put(o, "gy", b.soil.model.gravity.y);
-  put(o, "gz", b.soil.model.gravity.z);
-  put(o, "dts", b.soil.model.timestep_safety);
-  put(o, "skin", b.soil.model.skin_fraction);
+  // The packing depends on the model it was settled with (settle_params), not the run's.
+  const dem::ModelParams sp = settle_params(b);
+  put_linear(o, "bb", sp.ball_ball);
+  put_linear(o, "bw", sp.ball_wall);
+  put(o, "roll", sp.rolling.coefficient);
+  put(o, "rolld", sp.rolling.damping_ratio);
+  put(o, "alpha", sp.local_damping);
+  put(o, "gx", sp.gravity.x);
+  put(o, "gy", sp.gravity.y);
+  put(o, "gz", sp.gravity.z);
+  put(o, "dts", sp.timestep_safety);
+  put(o, "skin", sp.skin_fraction);
   put(o, "W", b.bin_width_m);
   put(o, "L", b.bin_length_m);
   put(o, "H", b.bin_height_m);
@@ -150,16 +151,16 @@ std::string bed_hash(const Bed& b) {
   return buf;
 }
 
-std::size_t add_bin(dem::Simulation& sim, const Bed& b) {
+std::size_t add_bin(dem::Simulation& sim, const Bed& b, const dem::LinearContactParams& wall) {
   dem::WallPose pose;
   if (b.cylinder) {
     return sim.add_wall(dem::make_cylinder_interior(b.bin_width_m / 2, b.bin_height_m), pose, {},
-                        b.soil.model.ball_wall);
+                        wall);
   }
   return sim.add_wall(
       dem::make_box_interior({-b.bin_width_m / 2, 0, 0},
                              {b.bin_width_m / 2, b.bin_length_m, b.bin_height_m}, true),
-      pose, {}, b.soil.model.ball_wall);
+      pose, {}, wall);
 }
 
 namespace {
@@ -186,8 +187,9 @@ BedState build_bed(const Bed& b, const std::function<bool()>& cancelled,
   const double gap = 0.02 * rmax;  // clearance from the walls and between particles
 
   std::mt19937_64 rng(b.seed);
-  dem::Simulation sim(settle_params(b));
-  add_bin(sim, b);
+  const dem::ModelParams pour = settle_params(b);
+  dem::Simulation sim(pour);
+  add_bin(sim, b, pour.ball_wall);
   const double threshold = settle_threshold_per_particle_j(b);
   double top = 0;  // highest particle top so far
   for (int batch = 0; batch < kBatches; ++batch) {
@@ -326,7 +328,7 @@ BedState prepare_bed(const Bed& b, const std::filesystem::path& cache_dir,
 
 std::size_t load_bed(dem::Simulation& sim, const Bed& b, const BedState& st,
                      double strength_depth_gradient_per_m) {
-  const std::size_t bin = add_bin(sim, b);
+  const std::size_t bin = add_bin(sim, b, b.soil.model.ball_wall);
   for (std::size_t i = 0; i < st.positions.size(); ++i) {
     sim.add_particle(st.positions[i], st.radii[i], b.soil.particle_density_kg_m3);
   }
@@ -339,13 +341,15 @@ std::size_t load_bed(dem::Simulation& sim, const Bed& b, const BedState& st,
       sim.install_bonds(0.0);
     }
   }
-  // A packing settled with another modulus (Bed::settle_modulus_pa) is not quite in equilibrium
-  // with the run's contacts: softer contacts let it sag (by ~weight / kn: 3e-5 m per contact at
-  // E* = 2e5 Pa with 10 mm grains, far less once bonded). Relax it, bonded, before the tool
-  // arrives: at least kRelaxSeconds (several elastic periods of a 0.1 m column of soft grains,
-  // ~10 ms), then to the settling criterion (capped at kMaxSettleSeconds).
-  if (b.settle_modulus_pa > 0 &&
-      b.settle_modulus_pa != b.soil.model.ball_ball.effective_modulus_pa) {
+  // A packing settled with another modulus (Bed::settle_modulus_pa) or model (Bed::pour_model)
+  // is not quite in equilibrium with the run's contacts: softer contacts let it sag (by
+  // ~weight / kn: 3e-5 m per contact at E* = 2e5 Pa with 10 mm grains, far less once bonded).
+  // Relax it, bonded, before the tool arrives: at least kRelaxSeconds (several elastic periods
+  // of a 0.1 m column of soft grains, ~10 ms), then to the settling criterion (capped at
+  // kMaxSettleSeconds).
+  if (b.pour_model.has_value() ||
+      (b.settle_modulus_pa > 0 &&
+       b.settle_modulus_pa != b.soil.model.ball_ball.effective_modulus_pa)) {
     sim.step(1);
     const auto min_steps = static_cast<std::int64_t>(kRelaxSeconds / sim.timestep());
     bool met = false;

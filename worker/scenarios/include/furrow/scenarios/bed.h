@@ -51,8 +51,8 @@ BedState prepare_bed(const Bed& bed, const std::filesystem::path& cache_dir,
 std::size_t load_bed(dem::Simulation& sim, const Bed& bed, const BedState& state,
                      double strength_depth_gradient_per_m = 0);
 
-// Bin walls only (used by load_bed and by preparation).
-std::size_t add_bin(dem::Simulation& sim, const Bed& bed);
+// Bin walls only, with the given contact model (load_bed: the soil's; preparation: the pour's).
+std::size_t add_bin(dem::Simulation& sim, const Bed& bed, const dem::LinearContactParams& wall);
 
 // Cache file I/O (binary, little-endian doubles; see docs/scenarios.md).
 void write_bed_file(const std::filesystem::path& file, const BedState& state);

@@ -36,6 +36,12 @@ struct Bed {
   // differing only in the particle modulus share one packing (the vane calibration settles once
   // at its stiffest modulus: docs/scenarios.md, "Vane"). 0: the soil's modulus.
   double settle_modulus_pa = 0;
+  // Set: pour and settle with this contact model (bonds are never installed while settling)
+  // instead of the soil's, then load the packing under the soil's model and relax it there.
+  // The study "settled" its bed and "then assigned microproperties"; a screen of the run's
+  // inputs keeps one packing this way (docs/scenarios.md, "Soil beds"). Unset: the soil's
+  // model (with settle_modulus_pa applied either way).
+  std::optional<dem::ModelParams> pour_model;
 };
 
 struct OperatingPoint {
