@@ -195,6 +195,25 @@ PfcLinear reference_linear(const LinearContactParams& c, double r_area, double l
 
 double ball_mass() { return kRho * 4.0 / 3 * kPi * kR * kR * kR; }
 
+// PFC's bond geometry and stiffnesses for two balls of radius kR (deformability method).
+PfcBond reference_bond(const ParallelBondParams& b) {
+  PfcBond r;
+  const double rb = b.radius_multiplier * kR, knb = b.effective_modulus_pa / (2 * kR);
+  const double ksb = knb / b.stiffness_ratio;
+  r.area = kPi * rb * rb;
+  r.inertia = kPi * rb * rb * rb * rb / 4;
+  r.polar = 2 * r.inertia;
+  r.radius = rb;
+  r.kn_a = knb * r.area;
+  r.ks_a = ksb * r.area;
+  r.kn_i = knb * r.inertia;
+  r.ks_j = ksb * r.polar;
+  r.sigma_c = b.tensile_strength_pa;
+  r.coh = b.cohesion_pa;
+  r.mcf = b.moment_factor;
+  return r;
+}
+
 // Approach at 5 mm/s into an overlap of 0.3 R, hold, shear by equal spins into slip, reverse the
 // shear, then separate at 5 mm/s until the balls part: every part of the linear law, for one
 // dashpot mode.
@@ -283,19 +302,7 @@ TEST(PfcConformance, ParallelBondTensionGapBendTwistShear) {
   p.bond.moment_factor = 1.0;
   const double m = ball_mass();
   PfcLinear lin = reference_linear(p.ball_ball, kR, 2 * kR, m / 2);
-  PfcBond bond;
-  const double rb = p.bond.radius_multiplier * kR, knb = p.bond.effective_modulus_pa / (2 * kR);
-  const double ksb = knb / p.bond.stiffness_ratio;
-  bond.area = kPi * rb * rb;
-  bond.inertia = kPi * rb * rb * rb * rb / 4;
-  bond.polar = 2 * bond.inertia;
-  bond.radius = rb;
-  bond.kn_a = knb * bond.area;
-  bond.ks_a = ksb * bond.area;
-  bond.kn_i = knb * bond.inertia;
-  bond.ks_j = ksb * bond.polar;
-  bond.sigma_c = bond.coh = 1e12;
-  bond.mcf = 1;
+  PfcBond bond = reference_bond(p.bond);
   auto script = [](int k) {
     const double u = 0.002, w = 0.3;
     Drive d;
@@ -328,19 +335,7 @@ TEST(PfcConformance, ParallelBondBreaksAtPfcStrength) {
     p.bond.cohesion_pa = tension ? 1e12 : 2e4;
     const double m = ball_mass();
     PfcLinear lin = reference_linear(p.ball_ball, kR, 2 * kR, m / 2);
-    PfcBond bond;
-    const double rb = kR, knb = p.bond.effective_modulus_pa / (2 * kR);
-    bond.area = kPi * rb * rb;
-    bond.inertia = kPi * rb * rb * rb * rb / 4;
-    bond.polar = 2 * bond.inertia;
-    bond.radius = rb;
-    bond.kn_a = knb * bond.area;
-    bond.ks_a = knb * bond.area;
-    bond.kn_i = knb * bond.inertia;
-    bond.ks_j = knb * bond.polar;
-    bond.sigma_c = p.bond.tensile_strength_pa;
-    bond.coh = p.bond.cohesion_pa;
-    bond.mcf = 1;
+    PfcBond bond = reference_bond(p.bond);
     auto script = [tension](int k) {
       Drive d;
       const double w = 2.0, u = 0.01;

@@ -74,6 +74,8 @@ int main(int argc, char** argv) {
   });
   set("kratio", [&](double v) { m.ball_ball.stiffness_ratio = m.ball_wall.stiffness_ratio = v; });
   set("bkratio", [&](double v) { m.bond.stiffness_ratio = v; });
+  set("brmul", [&](double v) { m.bond.radius_multiplier = v; });
+  set("bmcf", [&](double v) { m.bond.moment_factor = v; });
   set("muw_only", [&](double v) { m.ball_wall.friction = v; });
   set("mubb", [&](double v) { m.ball_ball.friction = v; });
   set("Ew", [&](double v) { m.ball_wall.effective_modulus_pa = v; });
