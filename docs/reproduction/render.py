@@ -646,7 +646,12 @@ def fnum(r, k):
 # under the changed one, Bed::pour_model) are compared with `base_relaxed`, which went through the
 # same relaxation unchanged; the others (a new bed, another step, the run undamped) with `base`.
 SCREEN_SAME_PACKING_KEYS = {"dpmode", "betabb", "betaw_only", "sratio", "kratio", "bkratio",
-                            "muw_only", "mubb", "Ew", "alpharun", "relax"}
+                            "brmul", "bmcf", "muw_only", "mubb", "Ew", "alpharun", "relax"}
+# The gang table: each leading input at the gang study's ends beside the shared point, as
+# (label, screen row at gang 10); its rows at gang G are "gang_G" and "gang_G,<row>".
+SCREEN_GANG_INPUTS = (("preset", "base"), ("wall friction 0", "wall_friction_0"),
+                      ("bond radius 0.5", "bond_radius_0.5"), ("density 1560", "density_1560"),
+                      ("run undamped", "run_undamped"), ("disc bevel band only", "disc_band_only"))
 SCREEN_QUANTITIES = (("draft_n", "draft_se_n", "draft (N)", 1.0),
                      ("vertical_n", "vertical_se_n", "vertical (N)", 1.0),
                      ("lateral_n", "lateral_se_n", "lateral (N)", 1.0),
@@ -706,7 +711,7 @@ def section_screen(out):
     out.append(hdr)
     out.append(sep)
     for name, per in by.items():
-        if name.startswith(("tilt_", "wall_friction_0,tilt")):
+        if name.startswith(("tilt_", "wall_friction_0,tilt", "gang_")):
             continue
         ref = by.get(screen_reference(next(iter(per.values()))), {})
         cells = [name, f"`{next(iter(per.values()))['keys']}`" if next(iter(per.values()))["keys"] else ""]
@@ -747,6 +752,50 @@ def section_screen(out):
                        f"{mean('vertical_n'):.1f} | {mean('lateral_n'):.1f} | "
                        f"{1000 * mean('throw_total_m'):.0f} | {', '.join(sorted(per, key=int))} |")
         out.append("")
+    section_screen_gang(out, by)
+
+
+def section_screen_gang(out, by):
+    """The leading inputs at gang 0 / 10 / 30 against the study's gang sweep (PFC)."""
+    gangs = (0, 10, 30)
+
+    def rows_at(row, g):
+        if g == 10:
+            return by.get(row, {})
+        return by.get(f"gang_{g}" if row == "base" else f"gang_{g},{row}", {})
+
+    inputs = [(label, row) for label, row in SCREEN_GANG_INPUTS
+              if any(rows_at(row, g) for g in (0, 30))]
+    if not inputs:
+        return
+    pfc = read_csv("disc_pfc_model.csv")
+
+    def ref(q, g):
+        v = pfc_value(pfc, "gang", q, gang_deg=g, depth_mm=37.5)
+        if v is None and g == 10 and q == "draft_force":  # the gang study prints no 10 deg draft
+            v = pfc_value(pfc, "tilt", q, tilt_deg=0, gang_deg=10, depth_mm=37.5)
+        return v
+
+    out.append("The leading inputs at the gang study's ends (gang 0 / 10 / 30 deg, tilt 0, 37.5 mm; "
+               "means over the seeds run). An input that closes the gap at 10 deg by changing the "
+               "model's shape should keep the study's shape at 0 and 30 deg too:\n")
+    out.append("| input | draft 0 / 10 / 30 (N) | vertical 0 / 10 / 30 (N) | lateral 0 / 10 / 30 (N) | "
+               "throw 0 / 10 / 30 (mm) | seeds |")
+    out.append("|---|---|---|---|---|---|")
+    out.append("| the study's PFC model (gang study; draft at 10 deg: tilt study) | " + " | ".join(
+        " / ".join(num(ref(q, g), "{:.1f}") for g in gangs)
+        for q in ("draft_force", "vertical_force", "lateral_force")) + " | | |")
+    for label, row in inputs:
+        cells = []
+        for q, scale in (("draft_n", 1), ("vertical_n", 1), ("lateral_n", 1), ("throw_total_m", 1000)):
+            vals = []
+            for g in gangs:
+                rs = list(rows_at(row, g).values())
+                vals.append(sum(scale * fnum(r, q) for r in rs) / len(rs) if rs else None)
+            cells.append(" / ".join(num(v, "{:.1f}" if scale == 1 else "{:.0f}") for v in vals))
+        seeds = sorted({s for g in gangs for s in rows_at(row, g)}, key=int)
+        out.append(f"| {label} | " + " | ".join(cells) + f" | {', '.join(seeds)} |")
+    out.append("")
 
 
 def section_direct(out):

@@ -66,6 +66,42 @@ TEST(DiscGeometry, FaceBevelEdgesAndBack) {
   EXPECT_EQ(hits(*d, {0, 0, -0.01}, r, 0.01).size(), 1u);
 }
 
+// The bevel band alone (make_cone_band): the disc's bevel contact from outside, the same
+// surface from inside (normal flipped), the rim edge, and nothing where the faces were.
+TEST(ConeBandGeometry, BevelFromBothSidesNoFaces) {
+  const double rf = 0.1525, rb = 0.1475, t = 0.0075, r = 0.0025;
+  const auto band = make_cone_band(rf, rb, t);
+  const auto disc = make_disc(rf, rb, t);
+  const double len = std::hypot(t, rf - rb);
+  const double nr = t / len, nz = (rf - rb) / len;
+  const double mr = 0.5 * (rf + rb), mz = 0.5 * t;
+  // outside, off the middle of the bevel: the disc's contact exactly
+  const Vec3 out{0, mr + 0.002 * nr, mz + 0.002 * nz};
+  auto h = hits(*band, out, r);
+  auto hd = hits(*disc, out, r);
+  ASSERT_EQ(h.size(), 1u);
+  ASSERT_EQ(hd.size(), 1u);
+  expect_vec(h[0].point, hd[0].point);
+  expect_vec(h[0].normal, hd[0].normal);
+  EXPECT_NEAR(h[0].gap, hd[0].gap, kTol);
+  // inside, the same distance off the bevel: the same point, the normal reversed
+  h = hits(*band, {0, mr - 0.002 * nr, mz - 0.002 * nz}, r);
+  ASSERT_EQ(h.size(), 1u);
+  expect_vec(h[0].point, {0, mr, mz});
+  expect_vec(h[0].normal, {0, -nr, -nz});
+  EXPECT_NEAR(h[0].gap, 0.002 - r, kTol);
+  // in front of the cutting edge: the rim vertex, as the disc's
+  h = hits(*band, {-(rf + 0.001), 0, -0.001}, r);
+  ASSERT_EQ(h.size(), 1u);
+  expect_vec(h[0].point, {-rf, 0, 0});
+  // where the disc has its faces, the band has nothing: in front, behind, in between
+  EXPECT_EQ(hits(*disc, {0.1, 0, -0.002}, r).size(), 1u);
+  EXPECT_TRUE(hits(*band, {0.1, 0, -0.002}, r).empty());
+  EXPECT_TRUE(hits(*band, {0.05, 0.05, t + 0.001}, r).empty());
+  EXPECT_TRUE(hits(*band, {0.1, 0, 0.5 * t}, r).empty());
+  EXPECT_THROW(make_cone_band(0, rb, t), std::invalid_argument);
+}
+
 TEST(BlockGeometry, FaceEdgeCornerOneContact) {
   const auto b = make_block({0.01, 0.02, 0.03});
   auto h = hits(*b, {0.012, 0, 0}, 0.003);
@@ -129,4 +165,46 @@ TEST(DiscContact, FaceImpactMatchesPlane) {
   }
   EXPECT_NEAR(z[0], z[1], 1e-12);
   EXPECT_GT(z[0], 0);
+}
+
+// Simulation::wall_particle_forces splits a wall's load by particle: one entry per touching
+// particle (none for a particle out of reach), each pushing the wall the way its overlap does,
+// and they sum to wall_load's force (same terms, another order: round-off).
+TEST(WallLoadSplit, ParticleForcesSumToTheWallLoad) {
+  ModelParams p;
+  p.track_energy = false;
+  p.fixed_timestep_s = 1e-6;
+  p.gravity = {0, 0, 0};
+  Simulation s(p);
+  const double r = 0.0025;
+  s.add_particle({-0.02, 0, 0.01 + r - 1e-5}, r, 2650, {});  // on the top face, overlapping
+  s.add_particle({0.02, 0, 0.01 + r - 2e-5}, r, 2650, {});   // the same, twice the overlap
+  s.add_particle({0.05 + r - 1e-5, 0, 0}, r, 2650, {});       // on the +x face
+  s.add_particle({0, 0, 0.1}, r, 2650, {});                   // out of reach
+  const std::size_t w = s.add_wall(make_block({0.05, 0.05, 0.01}), {}, {}, p.ball_wall);
+  s.step(1);
+  const auto split = s.wall_particle_forces(w);
+  ASSERT_EQ(split.size(), 3u);
+  Vec3 sum{};
+  int down = 0, sideways = 0;
+  for (const auto& pf : split) {
+    sum += pf.force;
+    const Vec3 x = s.position(pf.particle);
+    EXPECT_LT(x.z, 0.05) << "the particle out of reach has no entry";
+    if (x.z > 0.005) {
+      EXPECT_LT(pf.force.z, 0);
+      ++down;
+    } else {
+      EXPECT_LT(pf.force.x, 0);
+      ++sideways;
+    }
+  }
+  EXPECT_EQ(down, 2);
+  EXPECT_EQ(sideways, 1);
+  const Vec3 total = s.wall_load(w, {}).force;
+  const double scale = norm(total);
+  EXPECT_NEAR(sum.x, total.x, 1e-12 * scale);
+  EXPECT_NEAR(sum.y, total.y, 1e-12 * scale);
+  EXPECT_NEAR(sum.z, total.z, 1e-12 * scale);
+  EXPECT_THROW(s.wall_particle_forces(7), std::out_of_range);
 }

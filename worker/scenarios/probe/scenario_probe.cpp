@@ -98,12 +98,14 @@ int main(int argc, char** argv) {
   if (a.count("binh")) s.bed.bin_height_m = g("binh", 0);
   s.bed.seed = (std::uint64_t)g("seed", 1);
   if (a.count("settleE")) s.bed.settle_modulus_pa = g("settleE", 0);
+  s.bed.relax_after_assign = g("norelax", 0) == 0;  // norelax 1: the tool starts at once
   s.bed.soil.model.gravity.z = -9.81 * g("G", 1.0);
   s.tool.kind = k;
   if (k == ToolKind::kHoe) s.tool.hoe = hoe_preset(gs("preset", "single_shoot_spread"));
   s.point.gang_angle_deg = g("gang", 10);
   s.point.tilt_angle_deg = g("tilt", 0);
   s.tool.disc.imposed_spin_rad_s = g("spin", 0);
+  s.tool.disc.faces = g("faces", 1) != 0;  // faces 0: the bevel band alone (an uncapped cone)
   s.tool.blade.width_m = g("w", 0.06);
   s.tool.blade.rake_deg = g("rake", 90);
   s.point.depth_m = g("d", 0.025);
@@ -158,6 +160,12 @@ int main(int argc, char** argv) {
   std::printf("STATS gang %g tilt %g vert_se %.3f lat_se %.3f spin %.3f\n", s.point.gang_angle_deg,
               s.point.tilt_angle_deg, r.vertical_n.standard_error, r.lateral_n.standard_error,
               sink.h.empty() ? 0.0 : sink.h.back().spin_rad_s);
+  if (k == ToolKind::kVane) {  // the study's reading beside furrow's r x F torque (run_vane.cpp)
+    std::printf("VANE");
+    for (auto& m : r.metrics)
+      if (m.name.rfind("study_reading_", 0) == 0) std::printf(" %s %.5f", m.name.c_str(), m.value);
+    std::printf("\n");
+  }
   if (k == ToolKind::kBlade) {
     const double gz = 9.81 * g("G", 1.0);
     const double deg = 180 / 3.141592653589793,

@@ -347,9 +347,10 @@ std::size_t load_bed(dem::Simulation& sim, const Bed& b, const BedState& st,
   // Relax it, bonded, before the tool arrives: at least kRelaxSeconds (several elastic periods
   // of a 0.1 m column of soft grains, ~10 ms), then to the settling criterion (capped at
   // kMaxSettleSeconds).
-  if (b.pour_model.has_value() ||
-      (b.settle_modulus_pa > 0 &&
-       b.settle_modulus_pa != b.soil.model.ball_ball.effective_modulus_pa)) {
+  if (b.relax_after_assign &&
+      (b.pour_model.has_value() ||
+       (b.settle_modulus_pa > 0 &&
+        b.settle_modulus_pa != b.soil.model.ball_ball.effective_modulus_pa))) {
     sim.step(1);
     const auto min_steps = static_cast<std::int64_t>(kRelaxSeconds / sim.timestep());
     bool met = false;

@@ -42,8 +42,10 @@ ToolSetup setup_tool(const ScenarioSpec& spec, double zs, double dp, std::ostrin
   switch (tool.kind) {
     case ToolKind::kDisc: {
       t.place = place_disc(tool.disc, spec.point, zs, -tool.disc.lateral_offset_m, 0.0, dp);
-      t.wall =
-          dem::make_disc(tool.disc.face_radius_m, tool.disc.back_radius_m, tool.disc.thickness_m);
+      const DiscTool& d = tool.disc;
+      t.wall = d.faces ? dem::make_disc(d.face_radius_m, d.back_radius_m, d.thickness_m)
+                       : dem::make_cone_band(d.face_radius_m, d.back_radius_m, d.thickness_m);
+      if (!d.faces) notes << "disc: the bevel band alone, open faces (tool.disc.faces false)\n";
       t.outline = disc_outline_triangles(tool.disc.face_radius_m, tool.disc.back_radius_m,
                                          tool.disc.thickness_m);
       t.station_spacing_m = 0.05;  // the study: sections every 50 mm

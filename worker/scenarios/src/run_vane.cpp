@@ -2,7 +2,11 @@
 // the can axis, inserted at insertion_speed until their tops are flush with the surface, then
 // rotated at rotation_rpm through rotation_deg. Torque = -sum of the axial torques of the soil
 // on the vanes about the axis (PHYSICS.md section 8: exact sum of r x F), so a resisting
-// torque is positive.
+// torque is positive. Beside it, the study's own reading ("the total contact force [on a vane]
+// ... a concentrated force acting in the normal direction at the center of the vane", times
+// that centre's distance from the axis, summed over the vanes): a sum of force magnitudes, so it
+// also counts the vertical and radial load on the blades (the insertion's residue), which the
+// axial r x F does not.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,6 +22,33 @@ namespace furrow::scenarios {
 namespace {
 constexpr int kFlushEvery = 50;
 constexpr double kResidualFraction = 0.2;  // residual torque: mean over the last 20% of rotation
+
+// The study's torque reading at one instant: per blade, the resultant of the soil's contact
+// forces on it taken as acting at the blade's centre (half the blade width from the axis), as
+// its magnitude (the study's words) and as its component along the blade's normal. Each block
+// wall is two blades, one each side of the axis; a particle's force goes to the blade on its side.
+struct StudyReading {
+  double magnitude_nm = 0, normal_nm = 0;
+};
+StudyReading study_reading(const dem::Simulation& sim, const std::vector<std::size_t>& walls,
+                           double blade_width_m, double angle_rad) {
+  StudyReading r;
+  const double arm = blade_width_m / 2;
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    const double a = angle_rad + static_cast<double>(k) * std::numbers::pi / 2;
+    const dem::Vec3 along{std::cos(a), std::sin(a), 0}, normal{-std::sin(a), std::cos(a), 0};
+    dem::Vec3 side[2];
+    for (const auto& pf : sim.wall_particle_forces(walls[k])) {
+      const dem::Vec3 x = sim.position(pf.particle) - sim.wall_origin(walls[k]);
+      side[dem::dot(x, along) >= 0 ? 0 : 1] += pf.force;
+    }
+    for (const dem::Vec3& f : side) {
+      r.magnitude_nm += dem::norm(f) * arm;
+      r.normal_nm += std::abs(dem::dot(f, normal)) * arm;
+    }
+  }
+  return r;
+}
 }  // namespace
 
 ScenarioResult run_vane(const ScenarioSpec& spec, ProgressSink& sink, const RunOptions& options) {
@@ -102,6 +133,7 @@ ScenarioResult run_vane(const ScenarioSpec& spec, ProgressSink& sink, const RunO
     }
     return h;
   };
+  StudyReading at_insertion_end, study_peak;
   // Insertion.
   while (sim.wall_origin(walls[0]).z > z_flush) {
     const double remaining = sim.wall_origin(walls[0]).z - z_flush;
@@ -111,6 +143,7 @@ ScenarioResult run_vane(const ScenarioSpec& spec, ProgressSink& sink, const RunO
     if (sink.cancelled()) throw Cancelled{};
     sample(0.3 * (1 - remaining / insert_len), 0);
   }
+  at_insertion_end = study_reading(sim, walls, v.blade_width_m, 0);
   // Rotation about +z through the axis (each block's origin is on the axis).
   dem::WallMotion rot;
   rot.spin_axis = {0, 0, 1};
@@ -125,6 +158,9 @@ ScenarioResult run_vane(const ScenarioSpec& spec, ProgressSink& sink, const RunO
     const HistorySample h = sample(0.3 + 0.7 * a / angle_total, a);
     torque.push_back(h.torque_nm);
     angle.push_back(a);
+    const StudyReading sr = study_reading(sim, walls, v.blade_width_m, a);
+    study_peak.magnitude_nm = std::max(study_peak.magnitude_nm, sr.magnitude_nm);
+    study_peak.normal_nm = std::max(study_peak.normal_nm, sr.normal_nm);
   }
   if (!pending.empty()) sink.samples(pending);
   res.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -148,12 +184,18 @@ ScenarioResult run_vane(const ScenarioSpec& spec, ProgressSink& sink, const RunO
   const double k = std::numbers::pi * D * D * (H / 2 + D / 12);
   if (res.peak_torque_nm)
     res.metrics.push_back({"peak_shear_strength_pa", *res.peak_torque_nm / k});
+  res.metrics.push_back({"study_reading_peak_nm", study_peak.magnitude_nm});
+  res.metrics.push_back({"study_reading_normal_peak_nm", study_peak.normal_nm});
+  res.metrics.push_back({"study_reading_insertion_end_nm", at_insertion_end.magnitude_nm});
   notes << "vane: " << v.blades << " blades as " << v.blades / 2 << " crossed blocks "
         << 2 * v.blade_width_m << " x " << v.blade_thickness_m << " x " << v.blade_height_m
         << " m; insertion " << v.insertion_speed_m_s << " m/s to flush; rotation " << v.rotation_rpm
         << " rpm through " << v.rotation_deg
         << " deg; torque = -sum axial torque about +z; residual = mean of the last "
-        << kResidualFraction * 100 << "% of the rotation; torque Stat over the whole rotation\n";
+        << kResidualFraction * 100 << "% of the rotation; torque Stat over the whole rotation; "
+        << "study_reading_*: per blade |resultant| (or its normal part) x half the blade width, "
+        << "summed over the blades (the study's reading), peak over the rotation and at the end "
+           "of the insertion\n";
   res.notes += notes.str();
   if (spec.snapshot) {
     const Snapshot after = snapshot(sim);

@@ -341,6 +341,16 @@ WallLoad Simulation::wall_load(std::size_t wall, const Vec3& ref) const {
   l.moment = w.load.moment + cross(w.origin - ref, w.load.force);
   return l;
 }
+std::vector<Simulation::ParticleWallForce> Simulation::wall_particle_forces(
+    std::size_t wall) const {
+  const detail::Impl& m = *impl_;
+  if (wall >= m.walls.size()) throw std::out_of_range("wall_particle_forces: no such wall");
+  std::vector<ParticleWallForce> out;
+  for (std::size_t c = 0; c < m.wc.size(); ++c)
+    if (m.wc.wall[c] == wall && m.wc.ncontacts[c] > 0)
+      out.push_back({m.wc.particle[c], -detail::load3(m.wc.f, c)});
+  return out;
+}
 Vec3 Simulation::wall_origin(std::size_t wall) const { return impl_->walls.at(wall).origin; }
 Vec3 Simulation::wall_point_to_world(std::size_t wall, const Vec3& b) const {
   const detail::WallState& w = impl_->walls.at(wall);

@@ -71,7 +71,49 @@ class Disc final : public Wall {
   double t_, rmax_;
 };
 
+// The bevel alone: the lateral surface of the truncated cone, (Rf,0) -> (Rb,T), open at both
+// ends and touched from either side (PFC 5's "wall generate cone" without caps is such a
+// surface). One segment, so one closest point and one contact per particle.
+class ConeBand final : public Wall {
+ public:
+  ConeBand(double rf, double rb, double t) : a_{rf, 0}, b_{rb, t}, t_(t) {
+    const double len = std::hypot(t, rf - rb);
+    n_ = {t / len, (rf - rb) / len};
+    rmax_ = std::max(rf, rb);
+  }
+  void query(const Vec3& c, double radius, double range, std::vector<WallHit>& out) const override {
+    const double rho = std::sqrt(c.x * c.x + c.y * c.y);
+    if (rho - rmax_ - radius >= range || -c.z - radius >= range || c.z - t_ - radius >= range)
+      return;
+    const Vec3 er = rho > 0 ? Vec3{c.x / rho, c.y / rho, 0} : Vec3{1, 0, 0};
+    const double ex = b_.r - a_.r, ez = b_.z - a_.z;
+    const double u =
+        std::clamp(((rho - a_.r) * ex + (c.z - a_.z) * ez) / (ex * ex + ez * ez), 0.0, 1.0);
+    const P2 p{a_.r + u * ex, a_.z + u * ez};
+    const Vec3 p3{er.x * p.r, er.y * p.r, p.z};
+    const double dist = norm(c - p3);
+    const double gap = dist - radius;
+    if (gap >= range) return;
+    // On the surface itself (dist 0): the outer normal, so the particle is pushed outwards.
+    const Vec3 n3 = dist > 0 ? (c - p3) / dist : er * n_.r + Vec3{0, 0, n_.z};
+    out.push_back({p3, n3, gap, 0});
+  }
+  Aabb body_bounds() const override { return {{-rmax_, -rmax_, 0}, {rmax_, rmax_, t_}}; }
+  std::string kind() const override { return "cone_band"; }
+
+ private:
+  P2 a_, b_, n_;
+  double t_, rmax_;
+};
+
 }  // namespace
+
+std::unique_ptr<Wall> make_cone_band(double face_radius, double back_radius, double thickness) {
+  detail::require_positive(face_radius, "cone band face_radius");
+  detail::require_positive(back_radius, "cone band back_radius");
+  detail::require_positive(thickness, "cone band thickness");
+  return std::make_unique<ConeBand>(face_radius, back_radius, thickness);
+}
 
 std::unique_ptr<Wall> make_disc(double face_radius, double back_radius, double thickness) {
   detail::require_positive(face_radius, "disc face_radius");

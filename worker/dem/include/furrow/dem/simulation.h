@@ -91,6 +91,14 @@ class Simulation {
   std::size_t index_of(std::size_t id) const;
 
   WallLoad wall_load(std::size_t wall, const Vec3& reference_point) const;
+  // The same load particle by particle: the force each touching particle exerted ON the wall in
+  // the last step (N, world frame), in particle order; the forces sum to wall_load's. For
+  // readings that split one wall's load (a vane's blades, as the study's per-blade forces).
+  struct ParticleWallForce {
+    std::size_t particle = 0;  // index, as position(i)
+    Vec3 force;
+  };
+  std::vector<ParticleWallForce> wall_particle_forces(std::size_t wall) const;
   Vec3 wall_origin(std::size_t wall) const;
   // World position of a body-frame point of the wall, now.
   Vec3 wall_point_to_world(std::size_t wall, const Vec3& body_point) const;

@@ -89,5 +89,9 @@ std::unique_ptr<Wall> make_cylinder_interior(double radius, double height);
 // Bevelled disc (PHYSICS.md section 4): cutting face in the plane z = 0, axis +z (into the back
 // face), radius `face_radius` at z = 0, `back_radius` at z = thickness. Particles outside.
 std::unique_ptr<Wall> make_disc(double face_radius, double back_radius, double thickness);
+// The same disc's bevel alone, without its faces: the lateral surface of the truncated cone
+// between z = 0 (radius face_radius) and z = thickness (back_radius), touched from either side.
+// What PFC 5's "wall generate cone" makes when its caps are not asked for.
+std::unique_ptr<Wall> make_cone_band(double face_radius, double back_radius, double thickness);
 
 }  // namespace furrow::dem

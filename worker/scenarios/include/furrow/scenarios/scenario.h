@@ -42,6 +42,11 @@ struct Bed {
   // inputs keeps one packing this way (docs/scenarios.md, "Soil beds"). Unset: the soil's
   // model (with settle_modulus_pa applied either way).
   std::optional<dem::ModelParams> pour_model;
+  // With either of the two above, relax the loaded packing under the soil's model before the
+  // tool arrives (furrow's default). false: start the tool at once on the overlaps of the other
+  // model, as a PFC script that assigns new properties and cycles the test straight away (the
+  // linear force is absolute, so a stiffer modulus then pushes ~E* x the settled overlap).
+  bool relax_after_assign = true;
 };
 
 struct OperatingPoint {
@@ -60,6 +65,9 @@ struct DiscTool {
   double bearing_torque_nm = 0;
   double inertia_kg_m2 = 0.05;
   double lateral_offset_m = 0.05;  // furrow line off the bin centre, towards -x
+  // false: the bevel band alone, open faces (dem::make_cone_band), the study's "conical wall"
+  // if it was made without caps; a reading screened in docs/reproduction/direct (issue 15).
+  bool faces = true;
 };
 struct HoeTool {
   std::string preset;  // the study's four openers, or "custom"
