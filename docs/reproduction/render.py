@@ -650,7 +650,8 @@ SCREEN_SAME_PACKING_KEYS = {"dpmode", "betabb", "betaw_only", "sratio", "kratio"
 # The gang table: each leading input at the gang study's ends beside the shared point, as
 # (label, screen row at gang 10); its rows at gang G are "gang_G" and "gang_G,<row>".
 SCREEN_GANG_INPUTS = (("preset", "base"), ("wall friction 0", "wall_friction_0"),
-                      ("bond radius 0.5", "bond_radius_0.5"), ("density 1560", "density_1560"),
+                      ("bond radius 0.5", "bond_radius_0.5"), ("bond radius 0.7", "bond_radius_0.7"),
+                      ("density 1560", "density_1560"),
                       ("run undamped", "run_undamped"), ("disc bevel band only", "disc_band_only"))
 SCREEN_QUANTITIES = (("draft_n", "draft_se_n", "draft (N)", 1.0),
                      ("vertical_n", "vertical_se_n", "vertical (N)", 1.0),
@@ -753,6 +754,32 @@ def section_screen(out):
                        f"{1000 * mean('throw_total_m'):.0f} | {', '.join(sorted(per, key=int))} |")
         out.append("")
     section_screen_gang(out, by)
+    section_screen_fine(out)
+
+
+def section_screen_fine(out):
+    """Screen rows re-run at finer grains (direct/screen-fine.csv), against the study's PFC."""
+    rows = read_direct("screen-fine.csv")
+    if not rows:
+        return
+    pfc = read_csv("disc_pfc_model.csv")
+    p_draft = pfc_value(pfc, "tilt", "draft_force", tilt_deg=0, gang_deg=10, depth_mm=37.5)
+    p_vert = pfc_value(pfc, "tilt", "vertical_force", tilt_deg=0, gang_deg=10, depth_mm=37.5)
+    p_vert_gang = pfc_value(pfc, "gang", "vertical_force", gang_deg=10, depth_mm=37.5)
+    out.append("At finer grains (the study's bin; one run each, raw probe output in "
+               "`docs/reproduction/direct/screen-<fidelity>/`; the preset at the same fidelity is in "
+               "the grain-size table above):\n")
+    out.append("| input | probe keys | fidelity | seed | particles | draft (N) | vs PFC | vertical (N) | "
+               "vs PFC (tilt / gang) | lateral (N) | throw (mm) | steps | dt (s) | run (s) | model |")
+    out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        d, v = fnum(r, "draft_n"), fnum(r, "vertical_n")
+        out.append(f"| {r['input']} | `{r['keys']}` | `{r['fidelity']}` | {r['seed']} | {r['particles']} | "
+                   f"{num(d)} ± {num(fnum(r, 'draft_se_n'))} | {rel(d, p_draft)} | {num(v)} | "
+                   f"{rel(v, p_vert)} / {rel(v, p_vert_gang)} | {num(fnum(r, 'lateral_n'))} | "
+                   f"{1000 * fnum(r, 'throw_total_m'):.0f} | {r['steps']} | {r['dt_s']} | "
+                   f"{num(fnum(r, 'run_s'), '{:.0f}')} | {r['model_version']} |")
+    out.append("")
 
 
 def section_screen_gang(out, by):
