@@ -6,5 +6,6 @@ add_library(furrow_spec STATIC
   src/expand.cpp
   src/spec_io.cpp)
 target_include_directories(furrow_spec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(furrow_spec PUBLIC furrow_proto PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(furrow_spec PUBLIC furrow_proto PRIVATE furrow_scenario_ranges yaml-cpp
+  nlohmann_json::nlohmann_json)
 furrow_warnings(furrow_spec)

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "furrow/scenarios/ranges.h"
 #include "furrow/spec/expand.h"
 #include "furrow/spec/spec_version.h"
 
@@ -38,6 +39,12 @@ void range(const std::string& field, double v, double lo, double hi, const char*
     fail(field, "= " + num(v) + " is out of range; allowed " + num(lo) + " .. " + num(hi) + " " +
                     unit + (zero_default ? " (or 0 for the default)" : ""));
   }
+}
+
+// The same against a range the scenarios own (furrow/scenarios/ranges.h): what the worker accepts.
+void range(const std::string& field, double v, const furrow::scenarios::ranges::Range& r,
+           const char* unit, bool zero_default = false) {
+  range(field, v, r.lo, r.hi, unit, zero_default);
 }
 
 // Soil parameters are `optional`: absent keeps the preset's value, present is range-checked
@@ -106,13 +113,14 @@ void check_tool(const furrow::v1::Tool& t, const std::string& p) {
                                 "double_shoot_paired_row, triple_shoot, or empty for custom");
       }
       const bool custom = h.preset().empty();
-      range(q + ".point_width_m", h.point_width_m(), 0.005, 0.5, "m", !custom);
-      range(q + ".rake_deg", h.rake_deg(), 30, 90, "deg", true);
-      range(q + ".point_height_m", h.point_height_m(), 0.01, 0.5, "m", true);
-      range(q + ".wing_width_left_m", h.wing_width_left_m(), 0, 0.5, "m");
-      range(q + ".wing_width_right_m", h.wing_width_right_m(), 0, 0.5, "m");
-      range(q + ".wing_sweep_deg", h.wing_sweep_deg(), 0, 90, "deg");
-      range(q + ".wing_tilt_deg", h.wing_tilt_deg(), -45, 45, "deg");
+      namespace r = furrow::scenarios::ranges;
+      range(q + ".point_width_m", h.point_width_m(), r::kHoePointWidthM, "m", !custom);
+      range(q + ".rake_deg", h.rake_deg(), r::kHoeRakeDeg, "deg", true);
+      range(q + ".point_height_m", h.point_height_m(), r::kHoePointHeightM, "m", true);
+      range(q + ".wing_width_left_m", h.wing_width_left_m(), r::kHoeWingWidthM, "m");
+      range(q + ".wing_width_right_m", h.wing_width_right_m(), r::kHoeWingWidthM, "m");
+      range(q + ".wing_sweep_deg", h.wing_sweep_deg(), r::kHoeWingSweepDeg, "deg");
+      range(q + ".wing_tilt_deg", h.wing_tilt_deg(), r::kHoeWingTiltDeg, "deg");
       return;
     }
     case furrow::v1::Tool::kBlade: {
@@ -149,8 +157,8 @@ void check_tool(const furrow::v1::Tool& t, const std::string& p) {
 }
 
 void check_point(const furrow::v1::OperatingPoint& o, const std::string& p, bool vane) {
-  range(p + ".gang_angle_deg", o.gang_angle_deg(), -45, 45, "deg");
-  range(p + ".tilt_angle_deg", o.tilt_angle_deg(), -45, 45, "deg");
+  range(p + ".gang_angle_deg", o.gang_angle_deg(), furrow::scenarios::ranges::kGangAngleDeg, "deg");
+  range(p + ".tilt_angle_deg", o.tilt_angle_deg(), furrow::scenarios::ranges::kTiltAngleDeg, "deg");
   // A vane is inserted and turned: depth and speed of travel do not apply to it.
   range(p + ".depth_m", o.depth_m(), 0.001, 0.3, "m", vane);
   range(p + ".speed_m_s", o.speed_m_s(), 0.01, 10, "m/s", vane);
@@ -412,12 +420,15 @@ void validate_study(const furrow::v1::StudySpec& s) {
     check_tool(s.tools(i), "tools[" + std::to_string(i) + "]");
 
   const auto& g = s.grid();
-  check_axis(g.gang_angle_deg(), "grid.gang_angle_deg", -45, 45, "deg");
-  check_axis(g.tilt_angle_deg(), "grid.tilt_angle_deg", -45, 45, "deg");
+  namespace r = furrow::scenarios::ranges;
+  check_axis(g.gang_angle_deg(), "grid.gang_angle_deg", r::kGangAngleDeg.lo, r::kGangAngleDeg.hi,
+             "deg");
+  check_axis(g.tilt_angle_deg(), "grid.tilt_angle_deg", r::kTiltAngleDeg.lo, r::kTiltAngleDeg.hi,
+             "deg");
   check_axis(g.depth_m(), "grid.depth_m", 0.001, 0.3, "m");
   check_axis(g.speed_m_s(), "grid.speed_m_s", 0.01, 10, "m/s");
-  range("grid.base.gang_angle_deg", g.base().gang_angle_deg(), -45, 45, "deg");
-  range("grid.base.tilt_angle_deg", g.base().tilt_angle_deg(), -45, 45, "deg");
+  range("grid.base.gang_angle_deg", g.base().gang_angle_deg(), r::kGangAngleDeg, "deg");
+  range("grid.base.tilt_angle_deg", g.base().tilt_angle_deg(), r::kTiltAngleDeg, "deg");
   range("grid.base.depth_m", g.base().depth_m(), 0.001, 0.3, "m", true);
   range("grid.base.speed_m_s", g.base().speed_m_s(), 0.01, 10, "m/s", true);
   auto axis = [](int n) { return static_cast<double>(n > 0 ? n : 1); };

@@ -72,6 +72,27 @@ TEST(Spec, UnknownFieldIsRefusedByName) {
   }
 }
 
+// What the worker would refuse is refused at submit: the disc's tilt beyond the placement's
+// +-30 deg, and a hoe's wings tilted down (the scenarios' ranges, furrow/scenarios/ranges.h).
+TEST(Spec, TheScenariosRangesAreCheckedAtSubmit) {
+  auto s = furrow::spec::parse_study(kSweep);
+  auto bad = s;
+  bad.mutable_grid()->add_tilt_angle_deg(40);
+  EXPECT_EQ(field_of(bad), "grid.tilt_angle_deg[0]");
+  try {
+    furrow::spec::validate_study(bad);
+  } catch (const InvalidSpec& e) {
+    EXPECT_NE(std::string(e.what()).find("-30 .. 30"), std::string::npos) << e.what();
+  }
+  bad = s;
+  bad.mutable_grid()->add_tilt_angle_deg(30);  // the limit itself is allowed
+  EXPECT_NO_THROW(furrow::spec::validate_study(bad));
+  bad = s;
+  bad.mutable_tools(0)->mutable_hoe()->set_preset("single_shoot_spread");
+  bad.mutable_tools(0)->mutable_hoe()->set_wing_tilt_deg(-10);
+  EXPECT_EQ(field_of(bad), "tools[0].hoe.wing_tilt_deg");
+}
+
 TEST(Spec, BadValuesNameTheFieldAndRange) {
   auto s = furrow::spec::parse_study(kSweep);
   auto bad = s;

@@ -6,6 +6,10 @@ add_library(furrow_scenarios STATIC
 target_include_directories(furrow_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(furrow_scenarios PUBLIC furrow_dem)
 furrow_warnings(furrow_scenarios)
+# The scenarios' operating ranges alone (include/furrow/scenarios/ranges.h, header only): the
+# run spec's validation links this, not the scenarios, so it checks what the worker accepts.
+add_library(furrow_scenario_ranges INTERFACE)
+target_include_directories(furrow_scenario_ranges INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 # furrow-scenario-probe: one scenario run from key-value arguments (docs/reproduction/direct/).
 add_executable(furrow-scenario-probe probe/scenario_probe.cpp)

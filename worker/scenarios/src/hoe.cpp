@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "furrow/dem/mesh_io.h"
+#include "furrow/scenarios/ranges.h"
 
 namespace furrow::scenarios {
 namespace {
@@ -95,14 +96,17 @@ HoeTool hoe_preset(const std::string& name) {
 }
 
 OpenerGeometry build_opener(const HoeTool& h) {
-  check(h.point_width_m > 0.002 && h.point_width_m < 0.2, "point_width_m", "in (0.002, 0.2) m");
-  check(h.rake_deg >= 30 && h.rake_deg <= 90, "rake_deg", "in [30, 90] deg");
-  check(h.point_height_m > 0.01 && h.point_height_m < 0.5, "point_height_m", "in (0.01, 0.5) m");
+  using namespace ranges;
+  check(kHoePointWidthM.contains(h.point_width_m), "point_width_m", kHoePointWidthM.text("m"));
+  check(kHoeRakeDeg.contains(h.rake_deg), "rake_deg", kHoeRakeDeg.text("deg"));
+  check(kHoePointHeightM.contains(h.point_height_m), "point_height_m",
+        kHoePointHeightM.text("m"));
   check(h.point_length_m > 0.005 && h.point_length_m < 0.3, "point_length_m", "in (0.005, 0.3) m");
-  check(h.wing_left_m >= 0 && h.wing_left_m < 0.3, "wing_left_m", "in [0, 0.3) m");
-  check(h.wing_right_m >= 0 && h.wing_right_m < 0.3, "wing_right_m", "in [0, 0.3) m");
-  check(h.wing_sweep_deg >= 0 && h.wing_sweep_deg <= 75, "wing_sweep_deg", "in [0, 75] deg");
-  check(h.wing_tilt_deg >= 0 && h.wing_tilt_deg <= 45, "wing_tilt_deg", "in [0, 45] deg");
+  check(kHoeWingWidthM.contains(h.wing_left_m), "wing_left_m", kHoeWingWidthM.text("m"));
+  check(kHoeWingWidthM.contains(h.wing_right_m), "wing_right_m", kHoeWingWidthM.text("m"));
+  check(kHoeWingSweepDeg.contains(h.wing_sweep_deg), "wing_sweep_deg",
+        kHoeWingSweepDeg.text("deg"));
+  check(kHoeWingTiltDeg.contains(h.wing_tilt_deg), "wing_tilt_deg", kHoeWingTiltDeg.text("deg"));
   check(h.wing_chord_m > 0.005 && h.wing_chord_m < 0.2, "wing_chord_m", "in (0.005, 0.2) m");
   check(h.wing_thickness_m > 0.001 && h.wing_thickness_m < 0.05, "wing_thickness_m",
         "in (0.001, 0.05) m");

@@ -1,5 +1,7 @@
 #include "furrow/scenarios/tools.h"
 
+#include "furrow/scenarios/ranges.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -33,10 +35,11 @@ Vec3 disc_face_normal(double gang_deg, double tilt_deg) {
 
 Placement place_disc(const DiscTool& disc, const OperatingPoint& op, double zs, double x_f,
                      double y_f, double dp) {
-  if (!(op.gang_angle_deg >= -45 && op.gang_angle_deg <= 45))
-    throw std::invalid_argument("point.gang_angle_deg must be in [-45, 45] deg");
-  if (!(op.tilt_angle_deg >= -30 && op.tilt_angle_deg <= 30))
-    throw std::invalid_argument("point.tilt_angle_deg must be in [-30, 30] deg");
+  using ranges::kGangAngleDeg, ranges::kTiltAngleDeg;
+  if (!kGangAngleDeg.contains(op.gang_angle_deg))
+    throw std::invalid_argument("point.gang_angle_deg must be " + kGangAngleDeg.text("deg"));
+  if (!kTiltAngleDeg.contains(op.tilt_angle_deg))
+    throw std::invalid_argument("point.tilt_angle_deg must be " + kTiltAngleDeg.text("deg"));
   if (!(disc.face_radius_m > 0 && disc.back_radius_m > 0 &&
         disc.back_radius_m <= disc.face_radius_m && disc.thickness_m > 0))
     throw std::invalid_argument(
