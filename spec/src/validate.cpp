@@ -4,7 +4,11 @@
 #include <google/protobuf/unknown_field_set.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
+#include <set>
+#include <tuple>
 #include <sstream>
 
 #include "furrow/scenarios/ranges.h"
@@ -24,6 +28,64 @@ std::string num(double v) {
 
 [[noreturn]] void fail(const std::string& field, const std::string& what) {
   throw InvalidSpec(field, field + ": " + what);
+}
+
+const char* const kHoePresets[] = {"single_shoot_spread", "double_shoot_side_band",
+                                   "double_shoot_paired_row", "triple_shoot"};
+
+// A value echoed in an error: at most 40 bytes, anything outside printable ASCII as \xNN, so an
+// error never carries a megabyte or a terminal escape back to the caller.
+std::string quoted(const std::string& v) {
+  std::string out = "'";
+  for (std::size_t i = 0; i < v.size() && i < 40; ++i) {
+    const auto c = static_cast<unsigned char>(v[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      static const char* kHex = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  return out + (v.size() > 40 ? "'... (" + std::to_string(v.size()) + " bytes)" : "'");
+}
+
+// A name people read (a study, a dataset, a mesh): at most max_bytes of valid UTF-8 with no
+// control characters (C0, DEL, C1) and no bidirectional overrides or isolates, which would let
+// a name rewrite what `furrow list` prints around it. `multiline` allows tab and newline.
+void check_text(const std::string& field, const std::string& v, std::size_t max_bytes,
+                bool multiline = false) {
+  if (v.size() > max_bytes) {
+    fail(field, "is " + std::to_string(v.size()) + " bytes long; allowed up to " +
+                    std::to_string(max_bytes));
+  }
+  for (std::size_t i = 0; i < v.size();) {
+    const auto c = static_cast<unsigned char>(v[i]);
+    int len = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : (c >> 3) == 30 ? 4 : 0;
+    if (len == 0 || i + len > v.size()) fail(field, "is not valid UTF-8 at byte " + std::to_string(i));
+    std::uint32_t cp = len == 1 ? c : c & (0x7f >> len);
+    for (int k = 1; k < len; ++k) {
+      const auto d = static_cast<unsigned char>(v[i + k]);
+      if ((d >> 6) != 2) fail(field, "is not valid UTF-8 at byte " + std::to_string(i));
+      cp = (cp << 6) | (d & 0x3f);
+    }
+    const bool overlong = (len == 2 && cp < 0x80) || (len == 3 && cp < 0x800) ||
+                          (len == 4 && cp < 0x10000) || cp > 0x10ffff ||
+                          (cp >= 0xd800 && cp <= 0xdfff);
+    if (overlong) fail(field, "is not valid UTF-8 at byte " + std::to_string(i));
+    const bool allowed_space = multiline && (cp == '\t' || cp == '\n');
+    const bool control = (cp < 0x20 && !allowed_space) || (cp >= 0x7f && cp <= 0x9f);
+    const bool bidi = cp == 0x061c || cp == 0x200e || cp == 0x200f ||
+                      (cp >= 0x202a && cp <= 0x202e) || (cp >= 0x2066 && cp <= 0x2069);
+    if (control || bidi) {
+      char hex[16];
+      std::snprintf(hex, sizeof hex, "U+%04X", static_cast<unsigned>(cp));
+      fail(field, std::string("holds the ") + (bidi ? "bidirectional control " : "control character ") +
+                      hex + " at byte " + std::to_string(i) + "; names are plain text");
+    }
+    i += static_cast<std::size_t>(len);
+  }
 }
 
 void finite(const std::string& field, double v) {
@@ -52,8 +114,8 @@ void range(const std::string& field, double v, const furrow::scenarios::ranges::
 void check_soil(const furrow::v1::Soil& s, const std::string& p) {
   if (!s.preset().empty() && s.preset() != "sandy_loam" && s.preset() != "clay" &&
       s.preset() != "clay_vane_calibrated") {
-    fail(p + ".preset", "unknown preset '" + s.preset() +
-                            "'; allowed: sandy_loam, clay, clay_vane_calibrated");
+    fail(p + ".preset", "unknown preset " + quoted(s.preset()) +
+                            "; allowed: sandy_loam, clay, clay_vane_calibrated");
   }
 #define FURROW_SOIL(name, lo, hi, unit) \
   if (s.has_##name()) range(p + "." #name, s.name(), lo, hi, unit)
@@ -103,13 +165,11 @@ void check_tool(const furrow::v1::Tool& t, const std::string& p) {
     case furrow::v1::Tool::kHoe: {
       const auto& h = t.hoe();
       const std::string q = p + ".hoe";
-      static const char* kPresets[] = {"single_shoot_spread", "double_shoot_side_band",
-                                       "double_shoot_paired_row", "triple_shoot"};
       bool known = h.preset().empty();
-      for (const char* k : kPresets) known = known || h.preset() == k;
+      for (const char* k : kHoePresets) known = known || h.preset() == k;
       if (!known) {
-        fail(q + ".preset", "unknown preset '" + h.preset() +
-                                "'; allowed: single_shoot_spread, double_shoot_side_band, "
+        fail(q + ".preset", "unknown preset " + quoted(h.preset()) +
+                                "; allowed: single_shoot_spread, double_shoot_side_band, "
                                 "double_shoot_paired_row, triple_shoot, or empty for custom");
       }
       const bool custom = h.preset().empty();
@@ -147,6 +207,7 @@ void check_tool(const furrow::v1::Tool& t, const std::string& p) {
     case furrow::v1::Tool::kMesh: {
       const auto& m = t.mesh();
       const std::string q = p + ".mesh";
+      check_text(q + ".name", m.name(), 200);
       range(q + ".unit_m", m.unit_m(), 1e-6, 1, "m per STL unit (0.001 for mm files)");
       check_stl(m.stl(), q + ".stl");
       return;
@@ -229,6 +290,13 @@ void check_axis(const google::protobuf::RepeatedField<double>& values, const std
   }
   for (int i = 0; i < values.size(); ++i) {
     range(field + "[" + std::to_string(i) + "]", values[i], lo, hi, unit);
+    for (int j = 0; j < i; ++j) {
+      if (values[j] == values[i]) {
+        fail(field + "[" + std::to_string(i) + "]",
+             "= " + num(values[i]) + " repeats " + field + "[" + std::to_string(j) +
+                 "]; each value once (a repeated point would run the same simulation twice)");
+      }
+    }
   }
 }
 
@@ -407,7 +475,7 @@ void validate_study(const furrow::v1::StudySpec& s) {
     fail("spec_version",
          "= " + std::to_string(s.spec_version()) + "; allowed " + std::to_string(kSpecVersion));
   }
-  if (s.name().size() > 200) fail("name", "is longer than 200 characters");
+  check_text("name", s.name(), 200);
   if (!furrow::v1::StudyKind_IsValid(s.kind()) || s.kind() == furrow::v1::STUDY_KIND_UNSPECIFIED) {
     fail("kind", "must be one of sweep, comparison, calibration, validation, loop");
   }
@@ -520,15 +588,24 @@ void validate_study(const furrow::v1::StudySpec& s) {
 void validate_dataset(const furrow::v1::Dataset& d) {
   reject_unknown_fields(d, "dataset");
   if (d.name().empty()) fail("dataset.name", "is required");
+  check_text("dataset.name", d.name(), 200);
+  check_text("dataset.description", d.description(), 4000, true);
   check_soil(d.soil(), "dataset.soil");
   if (d.rows().empty()) fail("dataset.rows", "needs at least one row");
+  std::set<std::tuple<std::string, double, double, double, double, std::string>> seen;
   static const char* kOutputs[] = {"draft_n",        "vertical_n",    "lateral_n",
                                    "throw_total_m",  "throw_left_m",  "throw_right_m",
                                    "throw_height_m", "peak_torque_nm"};
   for (int i = 0; i < d.rows_size(); ++i) {
     const auto& r = d.rows(i);
     const std::string p = "dataset.rows[" + std::to_string(i) + "]";
-    if (r.tool().empty()) fail(p + ".tool", "is required (\"disc\" or a hoe preset)");
+    bool known_tool = r.tool() == "disc" || r.tool() == "blade" || r.tool() == "vane";
+    for (const char* k : kHoePresets) known_tool = known_tool || r.tool() == k;
+    if (!known_tool) {
+      fail(p + ".tool", (r.tool().empty() ? std::string("is required") : "is " + quoted(r.tool())) +
+                            "; allowed: disc, blade, vane, single_shoot_spread, "
+                            "double_shoot_side_band, double_shoot_paired_row, triple_shoot");
+    }
     check_point(r.point(), p + ".point", r.tool() == "vane");
     for (int j = 0; j < r.measurements_size(); ++j) {
       const auto& m = r.measurements(j);
@@ -536,9 +613,16 @@ void validate_dataset(const furrow::v1::Dataset& d) {
       bool known = false;
       for (const char* k : kOutputs) known = known || m.output() == k;
       if (!known) {
-        fail(q + ".output", "unknown output '" + m.output() +
-                                "'; allowed: draft_n, vertical_n, lateral_n, throw_total_m, "
+        fail(q + ".output", "unknown output " + quoted(m.output()) +
+                                "; allowed: draft_n, vertical_n, lateral_n, throw_total_m, "
                                 "throw_left_m, throw_right_m, throw_height_m, peak_torque_nm");
+      }
+      const auto& o = r.point();
+      if (!seen.insert({r.tool(), o.gang_angle_deg(), o.tilt_angle_deg(), o.depth_m(),
+                        o.speed_m_s(), m.output()})
+               .second) {
+        fail(q + ".output", quoted(m.output()) + " is given twice for this tool and point; one "
+                            "value per output and point (repeated measurements go in count, sd)");
       }
       finite(q + ".value", m.value());
       range(q + ".sd", m.sd(), 0, 1e12, "");

@@ -174,3 +174,85 @@ TEST(Spec, DatasetCsvGroupsRowsByToolAndPoint) {
 }
 
 }  // namespace
+
+// Names are plain text: control characters, terminal escapes, bidirectional overrides and
+// broken UTF-8 are refused naming the field; a repeated axis value, an unknown dataset tool and
+// a second value for one output at one point too; an error never echoes a huge value back.
+TEST(Spec, BadStringsAndRepeatsAreRefusedByField) {
+  const auto s = furrow::spec::parse_study(kSweep);
+  struct Case {
+    const char* what;
+    std::string name;
+  };
+  const Case bad_names[] = {
+      {"NUL", std::string("gang\0sweep", 10)},
+      {"ANSI escape", "gang \x1b[31mred\x1b[0m"},
+      {"OSC title", "gang \x1b]0;owned\x07"},
+      {"right-to-left override", "gang \xe2\x80\xae" "txt.exe"},
+      {"isolate", "gang \xe2\x81\xa6x\xe2\x81\xa9"},
+      {"C1 control", "gang \xc2\x9b" "31m"},
+      {"broken UTF-8", "gang \xff"},
+      {"overlong UTF-8", "gang \xc0\xaf"},
+      {"truncated UTF-8", "gang \xe2\x80"},
+      {"newline", "gang\nsweep"},
+      {"201 bytes", std::string(201, 'g')},
+  };
+  for (const Case& c : bad_names) {
+    auto bad = s;
+    bad.set_name(c.name);
+    EXPECT_EQ(field_of(bad), "name") << c.what;
+  }
+  auto good = s;
+  good.set_name("Gang sweep \xe2\x80\x93 Stra\xc3\x9f" "e, 10\xc2\xb0");  // en dash, sharp s, degree
+  EXPECT_NO_THROW(furrow::spec::validate_study(good));
+
+  auto bad = s;
+  bad.mutable_grid()->add_gang_angle_deg(10);  // [0, 10, 20, 10]
+  EXPECT_EQ(field_of(bad), "grid.gang_angle_deg[3]");
+
+  bad = s;
+  bad.mutable_soil()->set_preset(std::string(1 << 20, 'x'));
+  try {
+    furrow::spec::validate_study(bad);
+    FAIL() << "a 1 MiB preset was accepted";
+  } catch (const InvalidSpec& e) {
+    EXPECT_EQ(e.field(), "soil.preset");
+    EXPECT_LT(std::string(e.what()).size(), 300u) << "the error echoes the whole value";
+  }
+
+  furrow::v1::Dataset d;
+  d.set_name("bin 2025");
+  auto* row = d.add_rows();
+  row->set_tool("disc");
+  row->mutable_point()->set_gang_angle_deg(10);
+  row->mutable_point()->set_depth_m(0.0375);
+  row->mutable_point()->set_speed_m_s(2.22);
+  auto* m = row->add_measurements();
+  m->set_output("draft_n");
+  m->set_value(18);
+  EXPECT_NO_THROW(furrow::spec::validate_dataset(d));
+  auto dd = d;
+  dd.mutable_rows(0)->set_tool("spaceship");
+  try {
+    furrow::spec::validate_dataset(dd);
+    FAIL() << "an unknown tool was accepted";
+  } catch (const InvalidSpec& e) {
+    EXPECT_EQ(e.field(), "dataset.rows[0].tool");
+  }
+  dd = d;
+  *dd.add_rows() = d.rows(0);  // the same output at the same point again
+  try {
+    furrow::spec::validate_dataset(dd);
+    FAIL() << "two values for one output at one point were accepted";
+  } catch (const InvalidSpec& e) {
+    EXPECT_EQ(e.field(), "dataset.rows[1].measurements[0].output");
+  }
+  dd = d;
+  dd.set_name("bin \xe2\x80\xae" "2025");
+  try {
+    furrow::spec::validate_dataset(dd);
+    FAIL() << "a bidi override in a dataset name was accepted";
+  } catch (const InvalidSpec& e) {
+    EXPECT_EQ(e.field(), "dataset.name");
+  }
+}
