@@ -25,6 +25,7 @@
 #include "html_escape.h"
 #include "loop_report.h"
 #include "pictures.h"
+#include "terminal_text.h"
 
 namespace v1 = furrow::v1;
 
@@ -140,7 +141,13 @@ void print_table(const std::vector<std::string>& head,
                  const std::vector<std::vector<std::string>>& rows) {
   std::vector<size_t> w(head.size());
   for (size_t i = 0; i < head.size(); ++i) w[i] = head[i].size();
+  // Every cell made inert for the terminal first (names, labels, notes come from the store).
+  std::vector<std::vector<std::string>> safe;
   for (const auto& r : rows) {
+    safe.emplace_back();
+    for (const auto& cell : r) safe.back().push_back(furrow::client::terminal_safe(cell));
+  }
+  for (const auto& r : safe) {
     for (size_t i = 0; i < r.size() && i < w.size(); ++i) w[i] = std::max(w[i], r[i].size());
   }
   auto line = [&](const std::vector<std::string>& r) {
@@ -152,7 +159,7 @@ void print_table(const std::vector<std::string>& head,
     std::cout << out << "\n";
   };
   line(head);
-  for (const auto& r : rows) line(r);
+  for (const auto& r : safe) line(r);
 }
 
 std::string csv_cell(const std::string& s) {
@@ -654,7 +661,8 @@ int main(int argc, char** argv) {
     if (*status) {
       const auto res = fetch_results(c, study_id);
       const auto& s = res.study();
-      std::cout << s.study_id() << "  " << s.spec().name() << "  " << state_name(s.state()) << "  "
+      std::cout << s.study_id() << "  " << furrow::client::terminal_safe(s.spec().name()) << "  "
+                << state_name(s.state()) << "  "
                 << s.runs_done() << "/" << s.runs_total() << " done, " << s.runs_failed()
                 << " failed\n";
       if (!s.loop_stage().empty()) std::cout << "loop stage: " << s.loop_stage() << "\n";
