@@ -33,6 +33,13 @@ Auth Auth::from_file(const std::string& path) {
     if (!(ls >> role)) {
       throw std::runtime_error(path + ":" + std::to_string(n) + ": expected TOKEN ROLE [NAME]");
     }
+    // A bearer token is the whole secret: short ones can be guessed over the network.
+    if (token.size() < kMinTokenLength) {
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": the token is " +
+                               std::to_string(token.size()) + " characters; at least " +
+                               std::to_string(kMinTokenLength) +
+                               " (for example the output of `openssl rand -hex 16`)");
+    }
     if (role == "client") {
       a.tokens_[token] = Role::kClient;
     } else if (role == "worker") {

@@ -4,7 +4,9 @@
 //   worker  WorkerService (and reading datasets)
 //   admin   everything
 // Without a token file the server is in open mode: every caller may do everything. Open mode is
-// only allowed on a loopback address (main.cpp refuses otherwise).
+// only allowed on a loopback address, and tokens travel in plaintext only on loopback unless
+// the operator says --insecure-plaintext-remote (main.cpp refuses otherwise). Tokens are at
+// least kMinTokenLength characters.
 #include <grpcpp/grpcpp.h>
 
 #include <map>
@@ -13,6 +15,8 @@
 namespace furrow::server {
 
 enum class Role { kClient, kWorker, kAdmin };
+
+inline constexpr std::size_t kMinTokenLength = 16;
 
 class Auth {
  public:

@@ -69,6 +69,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(8, 1000000));
   app.add_flag("--insecure-open-remote", open_remote,
                "allow open mode (no tokens) on a non-loopback address");
+  bool plaintext_remote = false;
+  app.add_flag("--insecure-plaintext-remote", plaintext_remote,
+               "allow tokens over plaintext (no --tls-cert) on a non-loopback address");
   CLI11_PARSE(app, argc, argv);
   // --listen HOST:PORT (IPv6 as [::1]:PORT) sets the port too.
   if (const auto colon = host.rfind(':');
@@ -97,6 +100,17 @@ int main(int argc, char** argv) {
     if (auth.open() && !is_loopback(host) && !open_remote) {
       throw std::runtime_error("refusing open mode (no --tokens) on non-loopback address " + host +
                                "; give --tokens or --insecure-open-remote");
+    }
+    // Bearer tokens in the clear on a network address can be read by anyone on the path.
+    if (!auth.open() && tls_cert.empty() && !is_loopback(host)) {
+      if (!plaintext_remote) {
+        throw std::runtime_error("refusing plaintext on non-loopback address " + host +
+                                 ": the tokens would cross the network in the clear; give "
+                                 "--tls-cert and --tls-key, or --insecure-plaintext-remote");
+      }
+      spdlog::warn("plaintext on non-loopback address {} (--insecure-plaintext-remote): bearer "
+                   "tokens cross the network in the clear",
+                   host);
     }
     const auto parent = std::filesystem::path(db_path).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);

@@ -18,8 +18,11 @@ spec:
       containers:
         - name: server
           image: furrow:latest
+          # Plaintext inside the cluster network: the server refuses tokens over plaintext on a
+          # non-loopback address unless told so. Give --tls-cert / --tls-key (a mounted secret)
+          # and drop --insecure-plaintext-remote when traffic leaves the cluster.
           args: ["--db", "/var/lib/furrow/furrow.db", "--listen", "0.0.0.0", "--port", "50551",
-                 "--tokens", "/etc/furrow/tokens"]
+                 "--tokens", "/etc/furrow/tokens", "--insecure-plaintext-remote"]
           ports: [{name: grpc, containerPort: 50551}]
           volumeMounts:
             - {name: data, mountPath: /var/lib/furrow}

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "harness.h"
 
@@ -87,19 +88,39 @@ TEST(ServiceProtocol, InvalidSpecsNameTheFieldAndStoreNothing) {
   EXPECT_EQ(studies(*stub), 0);
 }
 
+// A guessable token or bearer tokens in the clear on a network address stop the server at
+// start, each with a message that says what to do.
+TEST(ServiceProtocol, ShortTokensAndRemotePlaintextStopTheServer) {
+  TempDir dir;
+  const std::string start = (build_dir() / "server" / "furrow-server").string() + " --db=" +
+                            (dir.path() / "furrow.db").string() + " --port=0";
+  std::ofstream(dir.path() / "short") << "# token role name\nc-secret client alice\n";
+  auto [rc, out] = run_command(start + " --tokens=" + (dir.path() / "short").string());
+  EXPECT_NE(rc, 0) << out;
+  EXPECT_NE(out.find("short:2: the token is 8 characters; at least 16"), std::string::npos) << out;
+  std::ofstream(dir.path() / "tokens") << "c-secret-0123456789 client alice\n";
+  std::tie(rc, out) =
+      run_command(start + " --listen=0.0.0.0 --tokens=" + (dir.path() / "tokens").string());
+  EXPECT_NE(rc, 0) << out;
+  EXPECT_NE(out.find("refusing plaintext on non-loopback address 0.0.0.0"), std::string::npos)
+      << out;
+}
+
 TEST(ServiceProtocol, TokensAndRoles) {
   TempDir dir;
-  std::ofstream(dir.path() / "tokens") << "# token role name\nc-secret client alice\n"
-                                          "w-secret worker pool\na-secret admin ops\n";
+  std::ofstream(dir.path() / "tokens") << "# token role name\n"
+                                          "c-secret-0123456789 client alice\n"
+                                          "w-secret-0123456789 worker pool\n"
+                                          "a-secret-0123456789 admin ops\n";
   Server server(dir.path(), {"--tokens=" + (dir.path() / "tokens").string()});
   auto stub = v1::StudyService::NewStub(server.channel());
   auto workers = v1::WorkerService::NewStub(server.channel());
   EXPECT_EQ(submit(*stub, small_sweep(1)).error_code(), grpc::StatusCode::UNAUTHENTICATED);
   EXPECT_EQ(submit(*stub, small_sweep(1), "nope").error_code(), grpc::StatusCode::UNAUTHENTICATED);
-  EXPECT_EQ(submit(*stub, small_sweep(1), "w-secret").error_code(),
+  EXPECT_EQ(submit(*stub, small_sweep(1), "w-secret-0123456789").error_code(),
             grpc::StatusCode::PERMISSION_DENIED);
-  EXPECT_TRUE(submit(*stub, small_sweep(1), "c-secret").ok());
-  EXPECT_TRUE(submit(*stub, small_sweep(1), "a-secret").ok());
+  EXPECT_TRUE(submit(*stub, small_sweep(1), "c-secret-0123456789").ok());
+  EXPECT_TRUE(submit(*stub, small_sweep(1), "a-secret-0123456789").ok());
   auto lease = [&](const std::string& token) {
     grpc::ClientContext ctx;
     with_token(ctx, token);
@@ -107,9 +128,9 @@ TEST(ServiceProtocol, TokensAndRoles) {
     return workers->Lease(&ctx, v1::LeaseRequest(), &r);
   };
   EXPECT_EQ(lease("").error_code(), grpc::StatusCode::UNAUTHENTICATED);
-  EXPECT_EQ(lease("c-secret").error_code(), grpc::StatusCode::PERMISSION_DENIED);
-  EXPECT_TRUE(lease("w-secret").ok());
-  EXPECT_EQ(studies(*stub, "c-secret"), 2);
+  EXPECT_EQ(lease("c-secret-0123456789").error_code(), grpc::StatusCode::PERMISSION_DENIED);
+  EXPECT_TRUE(lease("w-secret-0123456789").ok());
+  EXPECT_EQ(studies(*stub, "c-secret-0123456789"), 2);
 }
 
 TEST(ServiceProtocol, StaleLeaseIsRefusedAndCancellationReachesTheWorker) {
