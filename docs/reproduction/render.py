@@ -763,20 +763,28 @@ def section_screen_fine(out):
     if not rows:
         return
     pfc = read_csv("disc_pfc_model.csv")
-    p_draft = pfc_value(pfc, "tilt", "draft_force", tilt_deg=0, gang_deg=10, depth_mm=37.5)
-    p_vert = pfc_value(pfc, "tilt", "vertical_force", tilt_deg=0, gang_deg=10, depth_mm=37.5)
-    p_vert_gang = pfc_value(pfc, "gang", "vertical_force", gang_deg=10, depth_mm=37.5)
+
+    def ref(study, q, g):
+        if study == "tilt":
+            return pfc_value(pfc, "tilt", q, tilt_deg=0, gang_deg=g, depth_mm=37.5)
+        return pfc_value(pfc, "gang", q, gang_deg=g, depth_mm=37.5)
+
     out.append("At finer grains (the study's bin; one run each, raw probe output in "
                "`docs/reproduction/direct/screen-<fidelity>/`; the preset at the same fidelity is in "
-               "the grain-size table above):\n")
-    out.append("| input | probe keys | fidelity | seed | particles | draft (N) | vs PFC | vertical (N) | "
-               "vs PFC (tilt / gang) | lateral (N) | throw (mm) | steps | dt (s) | run (s) | model |")
-    out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+               "the grain-size table above; PFC: the tilt study at 10 deg gang, the gang study "
+               "elsewhere and for the second vertical figure):\n")
+    out.append("| input | probe keys | fidelity | gang (deg) | seed | particles | draft (N) | vs PFC | "
+               "vertical (N) | vs PFC (tilt / gang) | lateral (N) | throw (mm) | steps | dt (s) | "
+               "run (s) | model |")
+    out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
+        g = float(r["gang_deg"])
         d, v = fnum(r, "draft_n"), fnum(r, "vertical_n")
-        out.append(f"| {r['input']} | `{r['keys']}` | `{r['fidelity']}` | {r['seed']} | {r['particles']} | "
-                   f"{num(d)} ± {num(fnum(r, 'draft_se_n'))} | {rel(d, p_draft)} | {num(v)} | "
-                   f"{rel(v, p_vert)} / {rel(v, p_vert_gang)} | {num(fnum(r, 'lateral_n'))} | "
+        p_draft = ref("tilt", "draft_force", g) or ref("gang", "draft_force", g)
+        out.append(f"| {r['input']} | `{r['keys']}` | `{r['fidelity']}` | {g:g} | {r['seed']} | "
+                   f"{r['particles']} | {num(d)} ± {num(fnum(r, 'draft_se_n'))} | {rel(d, p_draft)} | "
+                   f"{num(v)} | {rel(v, ref('tilt', 'vertical_force', g))} / "
+                   f"{rel(v, ref('gang', 'vertical_force', g))} | {num(fnum(r, 'lateral_n'))} | "
                    f"{1000 * fnum(r, 'throw_total_m'):.0f} | {r['steps']} | {r['dt_s']} | "
                    f"{num(fnum(r, 'run_s'), '{:.0f}')} | {r['model_version']} |")
     out.append("")
