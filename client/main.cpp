@@ -662,9 +662,8 @@ int main(int argc, char** argv) {
       const auto res = fetch_results(c, study_id);
       const auto& s = res.study();
       std::cout << s.study_id() << "  " << furrow::client::terminal_safe(s.spec().name()) << "  "
-                << state_name(s.state()) << "  "
-                << s.runs_done() << "/" << s.runs_total() << " done, " << s.runs_failed()
-                << " failed\n";
+                << state_name(s.state()) << "  " << s.runs_done() << "/" << s.runs_total()
+                << " done, " << s.runs_failed() << " failed\n";
       if (!s.loop_stage().empty()) std::cout << "loop stage: " << s.loop_stage() << "\n";
       std::vector<std::vector<std::string>> rows;
       for (const auto& r : res.runs()) {

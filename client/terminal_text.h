@@ -28,8 +28,9 @@ inline std::string terminal_safe(const std::string& s) {
       valid = (d >> 6) == 2;
       cp = (cp << 6) | (d & 0x3fu);
     }
-    valid = valid && !((len == 2 && cp < 0x80) || (len == 3 && cp < 0x800) ||
-                       (len == 4 && cp < 0x10000) || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff));
+    valid =
+        valid && !((len == 2 && cp < 0x80) || (len == 3 && cp < 0x800) ||
+                   (len == 4 && cp < 0x10000) || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff));
     if (!valid) {
       hex("\\x%02x", c);
       ++i;

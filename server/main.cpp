@@ -108,9 +108,10 @@ int main(int argc, char** argv) {
                                  ": the tokens would cross the network in the clear; give "
                                  "--tls-cert and --tls-key, or --insecure-plaintext-remote");
       }
-      spdlog::warn("plaintext on non-loopback address {} (--insecure-plaintext-remote): bearer "
-                   "tokens cross the network in the clear",
-                   host);
+      spdlog::warn(
+          "plaintext on non-loopback address {} (--insecure-plaintext-remote): bearer "
+          "tokens cross the network in the clear",
+          host);
     }
     const auto parent = std::filesystem::path(db_path).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);

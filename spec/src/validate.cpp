@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <cstring>
 #include <set>
-#include <tuple>
 #include <sstream>
+#include <tuple>
 
 #include "furrow/scenarios/ranges.h"
 #include "furrow/spec/expand.h"
@@ -63,7 +63,8 @@ void check_text(const std::string& field, const std::string& v, std::size_t max_
   for (std::size_t i = 0; i < v.size();) {
     const auto c = static_cast<unsigned char>(v[i]);
     int len = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : (c >> 3) == 30 ? 4 : 0;
-    if (len == 0 || i + len > v.size()) fail(field, "is not valid UTF-8 at byte " + std::to_string(i));
+    if (len == 0 || i + len > v.size())
+      fail(field, "is not valid UTF-8 at byte " + std::to_string(i));
     std::uint32_t cp = len == 1 ? c : c & (0x7f >> len);
     for (int k = 1; k < len; ++k) {
       const auto d = static_cast<unsigned char>(v[i + k]);
@@ -81,8 +82,9 @@ void check_text(const std::string& field, const std::string& v, std::size_t max_
     if (control || bidi) {
       char hex[16];
       std::snprintf(hex, sizeof hex, "U+%04X", static_cast<unsigned>(cp));
-      fail(field, std::string("holds the ") + (bidi ? "bidirectional control " : "control character ") +
-                      hex + " at byte " + std::to_string(i) + "; names are plain text");
+      fail(field, std::string("holds the ") +
+                      (bidi ? "bidirectional control " : "control character ") + hex + " at byte " +
+                      std::to_string(i) + "; names are plain text");
     }
     i += static_cast<std::size_t>(len);
   }
@@ -621,8 +623,10 @@ void validate_dataset(const furrow::v1::Dataset& d) {
       if (!seen.insert({r.tool(), o.gang_angle_deg(), o.tilt_angle_deg(), o.depth_m(),
                         o.speed_m_s(), m.output()})
                .second) {
-        fail(q + ".output", quoted(m.output()) + " is given twice for this tool and point; one "
-                            "value per output and point (repeated measurements go in count, sd)");
+        fail(q + ".output",
+             quoted(m.output()) +
+                 " is given twice for this tool and point; one "
+                 "value per output and point (repeated measurements go in count, sd)");
       }
       finite(q + ".value", m.value());
       range(q + ".sd", m.sd(), 0, 1e12, "");

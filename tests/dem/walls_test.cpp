@@ -179,8 +179,8 @@ TEST(WallLoadSplit, ParticleForcesSumToTheWallLoad) {
   const double r = 0.0025;
   s.add_particle({-0.02, 0, 0.01 + r - 1e-5}, r, 2650, {});  // on the top face, overlapping
   s.add_particle({0.02, 0, 0.01 + r - 2e-5}, r, 2650, {});   // the same, twice the overlap
-  s.add_particle({0.05 + r - 1e-5, 0, 0}, r, 2650, {});       // on the +x face
-  s.add_particle({0, 0, 0.1}, r, 2650, {});                   // out of reach
+  s.add_particle({0.05 + r - 1e-5, 0, 0}, r, 2650, {});      // on the +x face
+  s.add_particle({0, 0, 0.1}, r, 2650, {});                  // out of reach
   const std::size_t w = s.add_wall(make_block({0.05, 0.05, 0.01}), {}, {}, p.ball_wall);
   s.step(1);
   const auto split = s.wall_particle_forces(w);

@@ -92,8 +92,8 @@ TEST(ServiceProtocol, InvalidSpecsNameTheFieldAndStoreNothing) {
 // start, each with a message that says what to do.
 TEST(ServiceProtocol, ShortTokensAndRemotePlaintextStopTheServer) {
   TempDir dir;
-  const std::string start = (build_dir() / "server" / "furrow-server").string() + " --db=" +
-                            (dir.path() / "furrow.db").string() + " --port=0";
+  const std::string start = (build_dir() / "server" / "furrow-server").string() +
+                            " --db=" + (dir.path() / "furrow.db").string() + " --port=0";
   std::ofstream(dir.path() / "short") << "# token role name\nc-secret client alice\n";
   auto [rc, out] = run_command(start + " --tokens=" + (dir.path() / "short").string());
   EXPECT_NE(rc, 0) << out;

@@ -188,9 +188,13 @@ TEST(Spec, BadStringsAndRepeatsAreRefusedByField) {
       {"NUL", std::string("gang\0sweep", 10)},
       {"ANSI escape", "gang \x1b[31mred\x1b[0m"},
       {"OSC title", "gang \x1b]0;owned\x07"},
-      {"right-to-left override", "gang \xe2\x80\xae" "txt.exe"},
+      {"right-to-left override",
+       "gang \xe2\x80\xae"
+       "txt.exe"},
       {"isolate", "gang \xe2\x81\xa6x\xe2\x81\xa9"},
-      {"C1 control", "gang \xc2\x9b" "31m"},
+      {"C1 control",
+       "gang \xc2\x9b"
+       "31m"},
       {"broken UTF-8", "gang \xff"},
       {"overlong UTF-8", "gang \xc0\xaf"},
       {"truncated UTF-8", "gang \xe2\x80"},
@@ -203,7 +207,9 @@ TEST(Spec, BadStringsAndRepeatsAreRefusedByField) {
     EXPECT_EQ(field_of(bad), "name") << c.what;
   }
   auto good = s;
-  good.set_name("Gang sweep \xe2\x80\x93 Stra\xc3\x9f" "e, 10\xc2\xb0");  // en dash, sharp s, degree
+  good.set_name(
+      "Gang sweep \xe2\x80\x93 Stra\xc3\x9f"
+      "e, 10\xc2\xb0");  // en dash, sharp s, degree
   EXPECT_NO_THROW(furrow::spec::validate_study(good));
 
   auto bad = s;
@@ -248,7 +254,9 @@ TEST(Spec, BadStringsAndRepeatsAreRefusedByField) {
     EXPECT_EQ(e.field(), "dataset.rows[1].measurements[0].output");
   }
   dd = d;
-  dd.set_name("bin \xe2\x80\xae" "2025");
+  dd.set_name(
+      "bin \xe2\x80\xae"
+      "2025");
   try {
     furrow::spec::validate_dataset(dd);
     FAIL() << "a bidi override in a dataset name was accepted";

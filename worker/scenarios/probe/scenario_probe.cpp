@@ -69,9 +69,8 @@ int main(int argc, char** argv) {
   set("dpmode", [&](double v) { m.ball_ball.dashpot_mode = m.ball_wall.dashpot_mode = (int)v; });
   set("betabb", [&](double v) { m.ball_ball.normal_damping_ratio = v; });
   set("betaw_only", [&](double v) { m.ball_wall.normal_damping_ratio = v; });
-  set("sratio", [&](double v) {
-    m.ball_ball.shear_damping_ratio = m.ball_wall.shear_damping_ratio = v;
-  });
+  set("sratio",
+      [&](double v) { m.ball_ball.shear_damping_ratio = m.ball_wall.shear_damping_ratio = v; });
   set("kratio", [&](double v) { m.ball_ball.stiffness_ratio = m.ball_wall.stiffness_ratio = v; });
   set("bkratio", [&](double v) { m.bond.stiffness_ratio = v; });
   set("brmul", [&](double v) { m.bond.radius_multiplier = v; });
@@ -202,8 +201,8 @@ int main(int argc, char** argv) {
     }
     std::printf("\nWEDGE_WITH_HEAP");  // the same three, under the measured surcharge
     for (const WedgeForces& wf : heaped)
-      std::printf(" %.3f %.3f (q %.1f Pa, beta %.1f)", wf.draft_n, wf.vertical_n,
-                  wf.surcharge_pa, wf.factors.beta_deg);
+      std::printf(" %.3f %.3f (q %.1f Pa, beta %.1f)", wf.draft_n, wf.vertical_n, wf.surcharge_pa,
+                  wf.factors.beta_deg);
     std::printf("\n");
   }
   std::printf(

@@ -99,8 +99,7 @@ OpenerGeometry build_opener(const HoeTool& h) {
   using namespace ranges;
   check(kHoePointWidthM.contains(h.point_width_m), "point_width_m", kHoePointWidthM.text("m"));
   check(kHoeRakeDeg.contains(h.rake_deg), "rake_deg", kHoeRakeDeg.text("deg"));
-  check(kHoePointHeightM.contains(h.point_height_m), "point_height_m",
-        kHoePointHeightM.text("m"));
+  check(kHoePointHeightM.contains(h.point_height_m), "point_height_m", kHoePointHeightM.text("m"));
   check(h.point_length_m > 0.005 && h.point_length_m < 0.3, "point_length_m", "in (0.005, 0.3) m");
   check(kHoeWingWidthM.contains(h.wing_left_m), "wing_left_m", kHoeWingWidthM.text("m"));
   check(kHoeWingWidthM.contains(h.wing_right_m), "wing_right_m", kHoeWingWidthM.text("m"));

@@ -275,8 +275,8 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
     }
     if (!section_taken && y_now >= y_section) {
       section_taken = true;
-      res.running_section = running_section(sim, wall, tool.outline, before, spec,
-                                            pl.furrow_point.x, section_half);
+      res.running_section =
+          running_section(sim, wall, tool.outline, before, spec, pl.furrow_point.x, section_half);
       res.running_section.tool_y_m = y_now;
       res.running_section.tool_tip_z_m = zs - spec.point.depth_m;
     }

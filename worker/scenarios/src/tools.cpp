@@ -1,12 +1,12 @@
 #include "furrow/scenarios/tools.h"
 
-#include "furrow/scenarios/ranges.h"
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <utility>
+
+#include "furrow/scenarios/ranges.h"
 
 namespace furrow::scenarios {
 namespace {
