@@ -16,18 +16,34 @@ struct P2 {
   double r, z;
 };
 
+// Unit outward normal of the bevel segment (Rf,0) -> (Rb,T) in the meridian plane.
+P2 bevel_normal(double rf, double rb, double t) {
+  const double len = std::hypot(t, rf - rb);
+  return {t / len, (rf - rb) / len};
+}
+// True when a sphere at radial distance rho and height z is out of range of the bounding
+// cylinder (radius rmax, 0 <= z <= t): both walls cull with it.
+bool beyond_bounds(double rho, double z, double rmax, double t, double radius, double range) {
+  return rho - rmax - radius >= range || -z - radius >= range || z - t - radius >= range;
+}
+// Closest point to q on the segment a -> b.
+P2 closest_on_segment(const P2& a, const P2& b, const P2& q) {
+  const double ex = b.r - a.r, ez = b.z - a.z;
+  const double u =
+      std::clamp(((q.r - a.r) * ex + (q.z - a.z) * ez) / (ex * ex + ez * ez), 0.0, 1.0);
+  return {a.r + u * ex, a.z + u * ez};
+}
+
 class Disc final : public Wall {
  public:
-  Disc(double rf, double rb, double t) : v_{{0, 0}, {rf, 0}, {rb, t}, {0, t}}, t_(t) {
-    const double len = std::hypot(t, rf - rb);
-    bevel_n_ = {t / len, (rf - rb) / len};
-    rmax_ = std::max(rf, rb);
-  }
+  Disc(double rf, double rb, double t)
+      : v_{{0, 0}, {rf, 0}, {rb, t}, {0, t}},
+        bevel_n_(bevel_normal(rf, rb, t)),
+        t_(t),
+        rmax_(std::max(rf, rb)) {}
   void query(const Vec3& c, double radius, double range, std::vector<WallHit>& out) const override {
     const double rho = std::sqrt(c.x * c.x + c.y * c.y);
-    // cull with the bounding cylinder
-    if (rho - rmax_ - radius >= range || -c.z - radius >= range || c.z - t_ - radius >= range)
-      return;
+    if (beyond_bounds(rho, c.z, rmax_, t_, radius, range)) return;
     const Vec3 er = rho > 0 ? Vec3{c.x / rho, c.y / rho, 0} : Vec3{1, 0, 0};
     const P2 q{rho, c.z};
     const P2 seg_n[3] = {{0, -1}, bevel_n_, {0, 1}};
@@ -35,11 +51,7 @@ class Disc final : public Wall {
     P2 bp{0, 0};
     int bs = 0;
     for (int s = 0; s < 3; ++s) {
-      const P2 a = v_[s], b = v_[s + 1];
-      const double ex = b.r - a.r, ez = b.z - a.z;
-      const double u =
-          std::clamp(((q.r - a.r) * ex + (q.z - a.z) * ez) / (ex * ex + ez * ez), 0.0, 1.0);
-      const P2 p{a.r + u * ex, a.z + u * ez};
+      const P2 p = closest_on_segment(v_[s], v_[s + 1], q);
       const double d2 = (q.r - p.r) * (q.r - p.r) + (q.z - p.z) * (q.z - p.z);
       if (d2 < best) {
         best = d2;
@@ -76,20 +88,13 @@ class Disc final : public Wall {
 // surface). One segment, so one closest point and one contact per particle.
 class ConeBand final : public Wall {
  public:
-  ConeBand(double rf, double rb, double t) : a_{rf, 0}, b_{rb, t}, t_(t) {
-    const double len = std::hypot(t, rf - rb);
-    n_ = {t / len, (rf - rb) / len};
-    rmax_ = std::max(rf, rb);
-  }
+  ConeBand(double rf, double rb, double t)
+      : a_{rf, 0}, b_{rb, t}, n_(bevel_normal(rf, rb, t)), t_(t), rmax_(std::max(rf, rb)) {}
   void query(const Vec3& c, double radius, double range, std::vector<WallHit>& out) const override {
     const double rho = std::sqrt(c.x * c.x + c.y * c.y);
-    if (rho - rmax_ - radius >= range || -c.z - radius >= range || c.z - t_ - radius >= range)
-      return;
+    if (beyond_bounds(rho, c.z, rmax_, t_, radius, range)) return;
     const Vec3 er = rho > 0 ? Vec3{c.x / rho, c.y / rho, 0} : Vec3{1, 0, 0};
-    const double ex = b_.r - a_.r, ez = b_.z - a_.z;
-    const double u =
-        std::clamp(((rho - a_.r) * ex + (c.z - a_.z) * ez) / (ex * ex + ez * ez), 0.0, 1.0);
-    const P2 p{a_.r + u * ex, a_.z + u * ez};
+    const P2 p = closest_on_segment(a_, b_, {rho, c.z});
     const Vec3 p3{er.x * p.r, er.y * p.r, p.z};
     const double dist = norm(c - p3);
     const double gap = dist - radius;
