@@ -84,6 +84,8 @@ std::string effect_registry_name(v1::Effect e) {
       return "strength_depth_gradient";
     case v1::EFFECT_RATE_DAMPING:
       return "rate_damping";
+    case v1::EFFECT_BOND_RADIUS_FACTOR:
+      return "bond_radius";
     default:
       return "";
   }
@@ -113,6 +115,9 @@ scenarios::Effects effects_from_proto(const v1::ModelOptions& model) {
       case v1::EFFECT_RATE_DAMPING:
         fx.rate_damping_per_m_s = e.value();
         break;
+      case v1::EFFECT_BOND_RADIUS_FACTOR:
+        fx.bond_radius_factor = e.value();
+        break;
       default:
         break;
     }
@@ -139,6 +144,8 @@ void effects_to_proto(const scenarios::Effects& fx, v1::ModelOptions* model) {
     add(v1::EFFECT_STRENGTH_DEPTH_GRADIENT, fx.strength_depth_gradient_per_m);
   if (fx.rate_damping_per_m_s != neutral.rate_damping_per_m_s)
     add(v1::EFFECT_RATE_DAMPING, fx.rate_damping_per_m_s);
+  if (fx.bond_radius_factor != neutral.bond_radius_factor)
+    add(v1::EFFECT_BOND_RADIUS_FACTOR, fx.bond_radius_factor);
 }
 
 loop::LoopOptions loop_options(const v1::StudySpec& spec) {

@@ -145,6 +145,9 @@ void apply_effect(const v1::EffectSetting& e, scenarios::Effects& fx) {
     case v1::EFFECT_RATE_DAMPING:
       fx.rate_damping_per_m_s = e.value();
       return;
+    case v1::EFFECT_BOND_RADIUS_FACTOR:
+      fx.bond_radius_factor = e.value();
+      return;
     default:
       break;
   }

@@ -652,7 +652,9 @@ SCREEN_SAME_PACKING_KEYS = {"dpmode", "betabb", "betaw_only", "sratio", "kratio"
 SCREEN_GANG_INPUTS = (("preset", "base"), ("wall friction 0", "wall_friction_0"),
                       ("bond radius 0.5", "bond_radius_0.5"), ("bond radius 0.7", "bond_radius_0.7"),
                       ("density 1560", "density_1560"),
-                      ("run undamped", "run_undamped"), ("disc bevel band only", "disc_band_only"))
+                      ("run undamped", "run_undamped"), ("disc bevel band only", "disc_band_only"),
+                      ("spin reversed (lowest point forwards)", "spin_reversed"),
+                      ("no spin", "spin_none"))
 SCREEN_QUANTITIES = (("draft_n", "draft_se_n", "draft (N)", 1.0),
                      ("vertical_n", "vertical_se_n", "vertical (N)", 1.0),
                      ("lateral_n", "lateral_se_n", "lateral (N)", 1.0),

@@ -3,6 +3,8 @@
 #include <array>
 #include <stdexcept>
 
+#include "furrow/scenarios/ranges.h"
+
 namespace furrow::loop {
 namespace {
 
@@ -10,7 +12,7 @@ namespace {
 // (PHYSICS.md s.3 and s.11); the step is large enough that 2 x step changes the outputs well above
 // the replicate noise at the test fidelity and stays inside the range, so step 1 and step 2 both
 // exist for the linearity check. The planner enlarges a step that proves too small.
-constexpr std::array<EffectInfo, 6> kEffects{{
+constexpr std::array<EffectInfo, 7> kEffects{{
     {"rolling_resistance", "rolling_resistance", "1",
      "rolling resistance mu_r (particle-shape surrogate): draft and vertical force rise, growing "
      "with depth; throw shortens",
@@ -42,11 +44,34 @@ constexpr std::array<EffectInfo, 6> kEffects{{
      "against speed",
      0.0, 0.0, 1.0, 0.2, false, 0.0,
      [](scenarios::Effects& e, double v) { e.rate_damping_per_m_s = v; }},
+    // The study gives the bonds' modulus and strength but not their radius; PFC's default
+    // multiplier is 1 (the preset's). The screen (docs/reproduction.md) moved the disc's forces
+    // by -30 to -45 % between 1 and 0.5, so the step 0.15 is well above the test fidelity's chaos.
+    // Below 0.3 a bond is thinner than a third of a grain and the bonded soil barely holds.
+    {"bond_radius", "bond_radius_factor", "1",
+     "factor on the parallel bond's radius (lambda-bar), an input the study does not state: "
+     "bond strength and stiffness fall as its square and cube, forces fall most at shallow cuts "
+     "and high gang angles",
+     1.0, scenarios::ranges::kBondRadiusFactor.lo, scenarios::ranges::kBondRadiusFactor.hi, 0.15,
+     false, 0.0,
+     [](scenarios::Effects& e, double v) { e.bond_radius_factor = v; },
+     CandidateKind::kUnstatedInput},
 }};
 
 }  // namespace
 
 std::span<const EffectInfo> effect_registry() { return kEffects; }
+
+std::string_view kind_name(CandidateKind kind) {
+  return kind == CandidateKind::kUnstatedInput ? "unstated input" : "effect";
+}
+
+std::vector<std::string> default_candidates() {
+  std::vector<std::string> names;
+  for (const auto& e : kEffects)
+    if (e.kind == CandidateKind::kEffect) names.emplace_back(e.name);
+  return names;
+}
 
 std::string effect_names_joined() {
   std::string names;

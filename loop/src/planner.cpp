@@ -60,6 +60,7 @@ std::string describe(const scenarios::Effects& e) {
   add("strength_depth_gradient_per_m", e.strength_depth_gradient_per_m,
       n.strength_depth_gradient_per_m);
   add("rate_damping_per_m_s", e.rate_damping_per_m_s, n.rate_damping_per_m_s);
+  add("bond_radius_factor", e.bond_radius_factor, n.bond_radius_factor);
   return os.tellp() > 0 ? os.str() : "none";
 }
 
@@ -396,6 +397,7 @@ struct LoopPlanner::State {
     const double ref = e.is_switch ? e.reference : e.neutral;
     EffectScore& s = c.score;
     s.name = std::string(e.name);
+    s.kind = std::string(kind_name(e.kind));
     s.step = c.step;
     s.parameters_charged = e.is_switch ? 2 : 1;
     ChordStats st = chord_stats(c);
@@ -746,7 +748,7 @@ LoopPlanner::LoopPlanner(Dataset dataset, LoopOptions options) : state_(std::mak
 
   s.obs = detail::build_observations(dataset, options.default_relative_uncertainty);
   if (options.effects.empty())
-    for (const auto& e : effect_registry()) options.effects.emplace_back(e.name);
+    options.effects = default_candidates();
   for (const auto& name : options.effects) {
     Candidate c;
     c.info = &find_effect(name);

@@ -91,6 +91,7 @@ std::string to_json(const LoopReport& r, int indent) {
   for (const auto& s : r.ranking)
     j["ranking"].push_back({{"rank", s.rank},
                             {"effect", s.name},
+                            {"kind", s.kind},
                             {"status", s.status},
                             {"step", s.step},
                             {"snr", s.snr},

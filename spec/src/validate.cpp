@@ -253,6 +253,10 @@ void check_model(const furrow::v1::ModelOptions& m, const std::string& p) {
       case furrow::v1::EFFECT_RATE_DAMPING:
         range(f, e.value(), 0, 1, "per m/s");
         break;
+      case furrow::v1::EFFECT_BOND_RADIUS_FACTOR:
+        range(f, e.value(), furrow::scenarios::ranges::kBondRadiusFactor.lo,
+              furrow::scenarios::ranges::kBondRadiusFactor.hi, "");
+        break;
       default:
         fail(q + ".effect", "unknown or unset effect " + std::to_string(e.effect()));
     }

@@ -2,6 +2,7 @@
 // the effect registry's table.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -106,6 +107,16 @@ TEST(ShippedDatasets, ParseAndHoldTheStudysNumbers) {
   const auto vane = read_dataset_file(dir + "hoe_field_vane_torque.csv");
   ASSERT_EQ(vane.rows.size(), 3u);
   EXPECT_EQ(vane.rows[0].measured[7]->value, 2.22);
+  // The study's PFC tables (simulated, not measured): 19 numbers in 8 rows at 7 points, with the shared
+  // point's two vertical forces kept as two rows.
+  const auto pfc = read_dataset_file(dir + "study_pfc_disc.csv");
+  ASSERT_EQ(pfc.rows.size(), 8u);
+  EXPECT_EQ(pfc.observation_count(), 19u);
+  EXPECT_NE(pfc.comments.front().find("SIMULATED, NOT MEASURED"), std::string::npos);
+  EXPECT_EQ(pfc.rows[0].measured[0]->value, 19.1);   // tilt 0: draft
+  EXPECT_EQ(pfc.rows[0].measured[1]->value, 13.71);  // tilt 0: vertical
+  EXPECT_EQ(pfc.rows[5].measured[1]->value, 28.39);  // gang 30: vertical
+  EXPECT_EQ(pfc.rows[7].measured[2]->value, 116.49);  // depth 75 mm: lateral
 }
 
 TEST(EffectRegistry, TableIsConsistent) {
@@ -127,12 +138,23 @@ TEST(EffectRegistry, TableIsConsistent) {
       EXPECT_EQ(n.free_rolling_disc, neutral.free_rolling_disc);
       EXPECT_EQ(n.strength_depth_gradient_per_m, neutral.strength_depth_gradient_per_m);
       EXPECT_EQ(n.rate_damping_per_m_s, neutral.rate_damping_per_m_s);
+      EXPECT_EQ(n.bond_radius_factor, neutral.bond_radius_factor);
     }
     EXPECT_EQ(&find_effect(e.name), &e);
   }
   const auto on = effects_with(find_effect("free_rolling_disc"), 0.3);
   EXPECT_TRUE(on.free_rolling_disc);
   EXPECT_EQ(on.bearing_torque_nm, 0.3);
+  // The loop tries the effects when no candidates are named; unstated inputs only when named.
+  const auto defaults = default_candidates();
+  EXPECT_EQ(std::count(defaults.begin(), defaults.end(), "bond_radius"), 0);
+  EXPECT_EQ(find_effect("bond_radius").kind, CandidateKind::kUnstatedInput);
+  EXPECT_EQ(effects_with(find_effect("bond_radius"), 0.7).bond_radius_factor, 0.7);
+  for (const auto& e : effect_registry()) {
+    if (e.kind == CandidateKind::kEffect) {
+      EXPECT_EQ(std::count(defaults.begin(), defaults.end(), std::string(e.name)), 1) << e.name;
+    }
+  }
 }
 
 TEST(EffectRegistry, UnknownNameListsValidNames) {

@@ -105,7 +105,7 @@ TEST(LoopPlanner, SensitivityUsesTheCommonSeedAndTwoSteps) {
       EXPECT_TRUE(e.is_switch);
     }
   }
-  EXPECT_EQ(params.size(), effect_registry().size());
+  EXPECT_EQ(params.size(), default_candidates().size());  // the effects, not the unstated inputs
   EXPECT_EQ(params["free_rolling_disc"].size(), 3u);   // reference (on) + two steps
   EXPECT_EQ(params["rolling_resistance"].size(), 2u);  // neutral is the baseline run itself
   EXPECT_EQ(params["tool_friction"], (std::set<double>{0.75, 1.25}));

@@ -209,7 +209,7 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
   if (spec.tool.kind == ToolKind::kDisc) {
     const DiscTool& d = spec.tool.disc;
     motion.spin_rate =
-        d.imposed_spin_rad_s > 0 ? d.imposed_spin_rad_s : spec.point.speed_m_s / d.face_radius_m;
+        d.imposed_spin_rad_s != 0 ? d.imposed_spin_rad_s : spec.point.speed_m_s / d.face_radius_m;
     motion.free_spin = d.free_rolling || spec.effects.free_rolling_disc;
     motion.moment_of_inertia = d.inertia_kg_m2;
     motion.bearing_torque = std::max(d.bearing_torque_nm, spec.effects.bearing_torque_nm);

@@ -32,7 +32,8 @@ void begin_result(const ScenarioSpec& spec, ScenarioResult& res, std::ostringstr
         << e.tool_friction_factor << ", tool adhesion " << e.tool_adhesion_pa
         << " Pa, free-rolling disc " << (e.free_rolling_disc ? "yes" : "no") << ", bearing "
         << e.bearing_torque_nm << " N m, strength gradient " << e.strength_depth_gradient_per_m
-        << " 1/m, rate damping " << e.rate_damping_per_m_s << " s/m\n";
+        << " 1/m, rate damping " << e.rate_damping_per_m_s << " s/m, bond radius x"
+        << e.bond_radius_factor << "\n";
 }
 
 BedState prepare_bed_for(const ScenarioSpec& spec, ProgressSink& sink, const RunOptions& options,
@@ -57,6 +58,7 @@ dem::ModelParams run_params(const ScenarioSpec& spec) {
   if (spec.undamped_tool_run) p.local_damping = 0;
   if (spec.effects.rolling_resistance > 0) p.rolling.coefficient = spec.effects.rolling_resistance;
   p.rate_damping_per_m_s = spec.effects.rate_damping_per_m_s;
+  p.bond.radius_multiplier *= spec.effects.bond_radius_factor;
   return p;
 }
 

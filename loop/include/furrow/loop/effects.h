@@ -11,6 +11,13 @@
 
 namespace furrow::loop {
 
+// What a candidate stands for. An effect is physics a sphere model lacks (PHYSICS.md s.11), fitted
+// against measurements; an unstated input is a value the reference model used but did not state
+// (the study's PFC model: docs/reproduction.md), fitted against that model's own results. Reports
+// say which; the loop's default candidates are the effects only.
+enum class CandidateKind { kEffect, kUnstatedInput };
+std::string_view kind_name(CandidateKind kind);  // "effect", "unstated input"
+
 struct EffectInfo {
   std::string_view name;         // registry name, e.g. "rolling_resistance"
   std::string_view field;        // the scenarios::Effects field the parameter sets
@@ -26,12 +33,15 @@ struct EffectInfo {
   double reference = 0;
   // Writes the parameter (and for a switch effect, the switch) into the effects.
   void (*apply)(scenarios::Effects& effects, double value) = nullptr;
+  CandidateKind kind = CandidateKind::kEffect;
 };
 
 std::span<const EffectInfo> effect_registry();
 // Throws std::invalid_argument naming the valid effects.
 const EffectInfo& find_effect(std::string_view name);
 std::string effect_names_joined();
+// The candidates a loop tries when none are named: every entry of kind kEffect.
+std::vector<std::string> default_candidates();
 
 // The effects with one effect set to `value` (all others neutral).
 scenarios::Effects effects_with(const EffectInfo& effect, double value);

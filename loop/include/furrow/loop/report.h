@@ -89,6 +89,7 @@ struct ModelNoise {
 // The screening of one effect (linearised around its reference with the sensitivity runs).
 struct EffectScore {
   std::string name;
+  std::string kind;    // "effect" or "unstated input" (effects.h, CandidateKind)
   std::string status;  // "ok", "insensitive", "nonlinear", "not applicable"
   double step = 0;     // step used (after any enlargement)
   double snr = 0;      // size of the 2-step response over the model noise (root sum of squares)

@@ -29,5 +29,9 @@ inline constexpr Range kHoePointHeightM{0.01, 0.5};
 inline constexpr Range kHoeWingWidthM{0, 0.3};
 inline constexpr Range kHoeWingSweepDeg{0, 75};
 inline constexpr Range kHoeWingTiltDeg{0, 45};  // "tilted up" towards the trailing edge
+// Effects::bond_radius_factor (the loop's registry and the run spec's validation): below 0.3 a
+// bond is thinner than a third of a grain and the bonded soil barely holds; above 1.5 the bonds
+// of neighbouring contacts overlap more than PFC's pb_rmul = 1 ever lets them.
+inline constexpr Range kBondRadiusFactor{0.3, 1.5};
 
 }  // namespace furrow::scenarios::ranges

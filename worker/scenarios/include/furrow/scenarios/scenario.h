@@ -60,7 +60,9 @@ struct DiscTool {
   double face_radius_m = 0.1525;
   double back_radius_m = 0.1475;
   double thickness_m = 0.0075;
-  double imposed_spin_rad_s = 0;  // 0: v / R (the study's 14.6 rad/s at 2.22 m/s)
+  // 0: v / R (the study's 14.6 rad/s at 2.22 m/s). Negative reverses the spin (lowest point
+  // forwards): a diagnostic the probe reaches; the service accepts 0 .. 1000 only.
+  double imposed_spin_rad_s = 0;
   bool free_rolling = false;
   double bearing_torque_nm = 0;
   double inertia_kg_m2 = 0.05;
@@ -122,6 +124,10 @@ struct Effects {
   double bearing_torque_nm = 0;
   double strength_depth_gradient_per_m = 0;  // bond strength x (1 + g * depth below surface)
   double rate_damping_per_m_s = 0;
+  // Not an effect but an input the study does not state (PFC's default pb_rmul is 1): multiplies
+  // the soil's parallel-bond radius multiplier (lambda-bar) when the bonds are installed, on the
+  // same packing, so the loop's finite differences keep their common bed.
+  double bond_radius_factor = 1;
 };
 
 struct ScenarioSpec {
