@@ -5,6 +5,8 @@ furrow_test(NAME loop_statistics_test LABEL unit SOURCES loop_statistics_test.cp
 furrow_test(NAME loop_dataset_test LABEL unit SOURCES loop_dataset_test.cpp LIBS furrow_loop)
 furrow_test(NAME loop_planner_test LABEL unit SOURCES loop_planner_test.cpp LIBS furrow_loop)
 furrow_test(NAME loop_synthetic_test LABEL unit SOURCES loop_synthetic_test.cpp LIBS furrow_loop)
+furrow_test(NAME loop_run_cache_test LABEL unit SOURCES loop_run_cache_test.cpp
+  LIBS furrow_loop_scenarios)
 
 # The loop on real furrow simulations: about 45 scenario runs per case (see the test's header),
 # so opt-in and outside CI.

@@ -4,12 +4,19 @@
 //                   [--seed S] [--fidelity F]
 //                   [--default-uncertainty X] [--fit-iterations N] [--bed-cache DIR]
 //                   [--threads N] [--json FILE] [--markdown FILE]
+//                   [--exclude-rows ID,..] [--run-cache FILE]
+// --exclude-rows leaves dataset rows out (a point the fidelity cannot run: deeper than its bed,
+// or shallower than two of its grains); --run-cache keeps every finished run in FILE and reuses
+// it, so a loop stopped by a crash or the end of a session resumes where it stopped.
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <sstream>
 #include <string>
 
+#include "furrow/loop/run_cache.h"
 #include "furrow/loop/scenario_simulator.h"
 
 namespace {
@@ -19,7 +26,7 @@ int usage(const std::string& why) {
             << "\nusage: furrow_loop_run DATASET.csv [--effects a,b,..] [--replicates N] "
                "[--sensitivity-beds S] [--seed S] [--fidelity F] [--default-uncertainty X] "
                "[--fit-iterations N] [--bed-cache DIR] [--threads N] [--json FILE] "
-               "[--markdown FILE]\n";
+               "[--markdown FILE] [--exclude-rows ID,..] [--run-cache FILE]\n";
   return 2;
 }
 
@@ -28,7 +35,8 @@ int usage(const std::string& why) {
 int main(int argc, char** argv) {
   using namespace furrow::loop;
   if (argc < 2) return usage("a dataset file is required");
-  std::string dataset_path, json_path, md_path;
+  std::string dataset_path, json_path, md_path, cache_path;
+  std::set<std::string> excluded;
   LoopOptions options;
   ScenarioSimulatorOptions sim_options;
   try {
@@ -62,6 +70,12 @@ int main(int argc, char** argv) {
         json_path = value();
       } else if (a == "--markdown") {
         md_path = value();
+      } else if (a == "--exclude-rows") {
+        std::stringstream ss(value());
+        std::string id;
+        while (std::getline(ss, id, ',')) excluded.insert(id);
+      } else if (a == "--run-cache") {
+        cache_path = value();
       } else if (!a.empty() && a[0] == '-') {
         return usage("unknown option " + a);
       } else {
@@ -69,17 +83,33 @@ int main(int argc, char** argv) {
       }
     }
     if (dataset_path.empty()) return usage("a dataset file is required");
-    LoopPlanner planner(read_dataset_file(dataset_path), options);
+    Dataset dataset = read_dataset_file(dataset_path);
+    for (const std::string& id : excluded) {
+      const auto it = std::find_if(dataset.rows.begin(), dataset.rows.end(),
+                                   [&](const DatasetRow& row) { return row.id == id; });
+      if (it == dataset.rows.end())
+        return usage("--exclude-rows: no row '" + id + "' in " + dataset_path);
+      dataset.rows.erase(it);
+      dataset.comments.push_back(" furrow_loop_run --exclude-rows left out row " + id);
+    }
+    LoopPlanner planner(std::move(dataset), options);
     const Simulator scenario = make_scenario_simulator(sim_options);
-    int done = 0;
+    RunCache cache(cache_path);
+    if (cache.size() > 0) std::cerr << "run cache " << cache_path << ": " << cache.size() << " runs\n";
+    int done = 0, reused = 0;
     const auto t0 = std::chrono::steady_clock::now();
     const Simulator logged = [&](const SimRequest& r) {
-      const Outputs out = scenario(r);
+      const std::string key = run_key(r);
+      const Outputs* hit = cache.find(key);
+      if (hit) ++reused;
+      const Outputs out = hit ? *hit : scenario(r);
+      if (!hit) cache.add(key, out);
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::cerr << "  run " << ++done << " (" << purpose_name(r.purpose) << ", row " << r.row
                 << ", " << (r.effect.empty() ? "baseline" : r.effect) << " "
                 << (r.effect.empty() ? 0.0 : r.parameter) << ", seed " << r.seed << ", tilt "
-                << r.point.tilt_deg << ") at " << s << " s:";
+                << r.point.tilt_deg << ") at " << s << " s" << (hit ? " (from the run cache)" : "")
+                << ":";
       // Every output, so a study stopped early still leaves its evidence in the log.
       for (std::size_t k = 0; k < kOutputCount; ++k)
         if (out.values[k])
@@ -94,6 +124,7 @@ int main(int argc, char** argv) {
     if (!json_path.empty()) std::ofstream(json_path) << to_json(report) << "\n";
     if (!md_path.empty()) std::ofstream(md_path) << to_markdown(report);
     std::cout << report.summary << "\n";
+    std::cerr << "runs: " << done << ", of which " << reused << " from the run cache\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "furrow_loop_run: " << e.what() << "\n";
