@@ -9,3 +9,4 @@ furrow_test(NAME dem_wall_motion_test LABEL physics SOURCES wall_motion_test.cpp
 furrow_test(NAME dem_api_test LABEL unit SOURCES api_test.cpp LIBS furrow_dem)
 furrow_test(NAME dem_rolling_test LABEL physics SOURCES rolling_test.cpp LIBS furrow_dem)
 furrow_test(NAME dem_pfc_conformance_test LABEL physics SOURCES pfc_conformance_test.cpp LIBS furrow_dem)
+furrow_test(NAME dem_sleep_test LABEL physics SOURCES sleep_test.cpp LIBS furrow_dem THREADS 2)

@@ -41,6 +41,10 @@ std::string describe(const ModelParams& p) {
     << "fixed_timestep_s = " << p.fixed_timestep_s << " (0 = automatic)\n"
     << "skin_fraction = " << p.skin_fraction << "\n"
     << "rate_damping_per_m_s = " << p.rate_damping_per_m_s << "\n"
+    << "sleep.enabled = " << (p.sleep.enabled ? "true" : "false") << "\n"
+    << "sleep.speed_m_s = " << p.sleep.speed_m_s << " (0 = |g| sqrt(m / kn))\n"
+    << "sleep.quiet_time_s = " << p.sleep.quiet_time_s << " (0 = two ball-ball contact periods)\n"
+    << "sleep.force_fraction = " << p.sleep.force_fraction << " (of the ball's weight)\n"
     << "shear_frame_update = minimal rotation n_old->n_new, then twist 1/2 (w1+w2).n dt\n"
     << "wall_contact_point = p + (g/2) n\n";
   return o.str();

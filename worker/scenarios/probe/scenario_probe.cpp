@@ -114,6 +114,10 @@ int main(int argc, char** argv) {
   s.tool.vane.rotation_deg = g("rot", 30);
   s.timestep_safety = g("safety", 0.8);
   s.undamped_tool_run = g("undamped", 0) != 0;
+  s.sleeping_soil = g("sleep", 0) != 0;
+  if (a.count("sleepv")) s.bed.soil.model.sleep.speed_m_s = g("sleepv", 0);  // 0 = derived
+  if (a.count("sleept")) s.bed.soil.model.sleep.quiet_time_s = g("sleept", 0);
+  if (a.count("sleepf")) s.bed.soil.model.sleep.force_fraction = g("sleepf", 0.01);
   s.history_every = (int)g("every", 10);
   Sink sink;
   RunOptions o;
@@ -156,9 +160,12 @@ int main(int argc, char** argv) {
       r.throw_total_m.value_or(-1), r.throw_height_m.value_or(-1), r.throw_left_m.value_or(-1),
       r.throw_right_m.value_or(-1), r.lateral_n.mean, (long long)r.bonds_installed,
       (long long)r.bonds_broken_tension, (long long)r.bonds_broken_shear);
-  std::printf("STATS gang %g tilt %g vert_se %.3f lat_se %.3f spin %.3f\n", s.point.gang_angle_deg,
-              s.point.tilt_angle_deg, r.vertical_n.standard_error, r.lateral_n.standard_error,
-              sink.h.empty() ? 0.0 : sink.h.back().spin_rad_s);
+  double asleep = 0;
+  for (auto& m : r.metrics)
+    if (m.name == "asleep_ball_step_fraction") asleep = m.value;
+  std::printf("STATS gang %g tilt %g vert_se %.3f lat_se %.3f spin %.3f asleep %.3f\n",
+              s.point.gang_angle_deg, s.point.tilt_angle_deg, r.vertical_n.standard_error,
+              r.lateral_n.standard_error, sink.h.empty() ? 0.0 : sink.h.back().spin_rad_s, asleep);
   if (k == ToolKind::kVane) {  // the study's reading beside furrow's r x F torque (run_vane.cpp)
     std::printf("VANE");
     for (auto& m : r.metrics)

@@ -291,6 +291,10 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
   res.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   res.steps = static_cast<std::int64_t>(sim.stats().steps);
   res.timestep_s = sim.timestep();
+  if (spec.sleeping_soil && res.steps > 0 && sim.size() > 0)  // the integration work saved
+    res.metrics.push_back({"asleep_ball_step_fraction",
+                           static_cast<double>(sim.stats().asleep_ball_steps) /
+                               (static_cast<double>(res.steps) * static_cast<double>(sim.size()))});
   res.draft_n = block_stat(draft, kStatBlocks);
   res.vertical_n = block_stat(vert, kStatBlocks);
   res.lateral_n = block_stat(lat, kStatBlocks);

@@ -26,6 +26,7 @@ void begin_result(const ScenarioSpec& spec, ScenarioResult& res, std::ostringstr
   notes << "timestep safety: " << spec.timestep_safety << "\n";
   notes << "local damping in the tool run: "
         << (spec.undamped_tool_run ? 0.0 : spec.bed.soil.model.local_damping) << "\n";
+  notes << "sleeping soil in the tool run: " << (spec.sleeping_soil ? "on" : "off") << "\n";
   notes << "disturbed: displaced more than " << spec.disturbed_threshold_m << " m\n";
   const Effects& e = spec.effects;
   notes << "effects: rolling " << e.rolling_resistance << ", tool friction x"
@@ -56,6 +57,7 @@ dem::ModelParams run_params(const ScenarioSpec& spec) {
   dem::ModelParams p = spec.bed.soil.model;
   p.timestep_safety = spec.timestep_safety;
   if (spec.undamped_tool_run) p.local_damping = 0;
+  p.sleep.enabled = spec.sleeping_soil;
   if (spec.effects.rolling_resistance > 0) p.rolling.coefficient = spec.effects.rolling_resistance;
   p.rate_damping_per_m_s = spec.effects.rate_damping_per_m_s;
   p.bond.radius_multiplier *= spec.effects.bond_radius_factor;

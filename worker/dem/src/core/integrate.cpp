@@ -2,8 +2,12 @@
 // gravity, PFC local damping per degree of freedom, and the leapfrog update (PHYSICS.md 6):
 //   F_d,k = -alpha |F_k| sign(v_k^{n-1/2}),  v^{n+1/2} = v^{n-1/2} + dt (F + F_d)/m,
 //   x^{n+1} = x^n + dt v^{n+1/2}  (likewise for the spin with I = 0.4 m R^2).
+// With sleeping soil (ModelParams::sleep) a sleeping ball is skipped (it wakes here when the
+// contact passes stirred it) and an awake one falls asleep after sleep_steps_ quiet steps.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 
 #include "core/state.h"
 
@@ -13,6 +17,32 @@ namespace {
 inline double sgn(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
 
 }  // namespace
+
+void Impl::wake_all() {
+  std::fill(p.asleep.begin(), p.asleep.end(), 0);
+  std::fill(p.quiet.begin(), p.quiet.end(), 0);
+  std::fill(p.fsum.begin(), p.fsum.end(), 0.0);
+  std::fill(p.moving.begin(), p.moving.end(), 1);
+}
+
+void Impl::derive_sleep_thresholds() {
+  double r_min = 0, m_max = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    r_min = i == 0 ? p.radius[i] : std::min(r_min, p.radius[i]);
+    m_max = std::max(m_max, p.mass[i]);
+  }
+  if (!(r_min > 0)) return;
+  const SleepParams& sp = params.sleep;
+  // the softest ball-ball contact (kn = A E*/L = pi r E*/2) under the heaviest ball
+  const double kn = std::numbers::pi * r_min * params.ball_ball.effective_modulus_pa / 2;
+  sleep_speed_ = sp.speed_m_s > 0 ? sp.speed_m_s : norm(params.gravity) * std::sqrt(m_max / kn);
+  // two periods of that contact: a window over which a vibration's force averages out, and
+  // long enough to see the slow collective mode of a settling column (one period was not: a
+  // 6-high stack then slept in it with 15 % of its weight missing from the floor)
+  const double t_q = sp.quiet_time_s > 0 ? sp.quiet_time_s
+                                         : 4 * std::numbers::pi * std::sqrt(m_max / kn);
+  sleep_steps_ = static_cast<std::uint32_t>(std::max(1.0, std::ceil(t_q / dt)));
+}
 
 void Impl::integrate() {
   const std::int64_t n = static_cast<std::int64_t>(p.size());
@@ -39,8 +69,35 @@ void Impl::integrate() {
   const double* inv_inertia = p.inv_inertia.data();
   const double* applied = p.any_applied ? p.applied.data() : nullptr;
   double* dwork = energy_on ? damp_work.data() : nullptr;
-#pragma omp parallel for schedule(static) reduction(max : max_d2)
+  const bool sleep = sleep_on_;
+  std::uint8_t* asleep = p.asleep.data();
+  std::uint8_t* moving = p.moving.data();
+  std::uint8_t* stir = p.stir.data();
+  std::uint32_t* quiet = p.quiet.data();
+  double* fsum = p.fsum.data();
+  const double vs2 = sleep_speed_ * sleep_speed_;
+  const double fs = params.sleep.force_fraction * norm(g), fs2 = fs * fs;  // per kg
+  const std::uint32_t quiet_steps = sleep_steps_;
+  const double* rad = p.radius.data();
+  std::uint64_t n_asleep = 0;
+#pragma omp parallel for schedule(static) reduction(max : max_d2) reduction(+ : n_asleep)
   for (std::int64_t i = 0; i < n; ++i) {
+    if (sleep && asleep[i]) {
+      // not integrated: it stays where it fell asleep, at rest, until a moving contact partner
+      // or a moving wall stirs it (it is integrated from the next step on)
+      if (stir[i]) {
+        asleep[i] = 0;
+        quiet[i] = 0;
+      } else {
+        ++n_asleep;
+      }
+      stir[i] = 0;
+      if (dwork) dwork[i] = 0;
+      const double d0 = x[3 * i] - ref[3 * i], d1 = x[3 * i + 1] - ref[3 * i + 1],
+                   d2c = x[3 * i + 2] - ref[3 * i + 2];
+      max_d2 = std::max(max_d2, d0 * d0 + d1 * d1 + d2c * d2c);
+      continue;
+    }
     const double* a = &acc[6 * i];
     double f0 = a[0], f1 = a[1], f2 = a[2], t0 = a[3], t1 = a[4], t2 = a[5];
     for (std::uint32_t k = sstart[i]; k < sstart[i + 1]; ++k) {
@@ -81,6 +138,38 @@ void Impl::integrate() {
     w[3 * i] = w1.x;
     w[3 * i + 1] = w1.y;
     w[3 * i + 2] = w1.z;
+    if (sleep) {
+      const double r = rad[i];
+      // f and t: the unbalanced force and moment (contacts, gravity, applied; before damping)
+      // moving: faster than the threshold (it stirs its partners); quiet: not moving and not
+      // stirred. The unbalanced force is summed over the quiet window: a ball vibrating on its
+      // stiff bonds has large forces of either sign at a small speed, a ball creeping in a slow
+      // collective mode a small speed and a force of one sign; only the second must not sleep.
+      const bool mv = dot(v1, v1) > vs2 || dot(w1, w1) * r * r > vs2;
+      moving[i] = mv ? 1 : 0;
+      double* fw = &fsum[3 * i];
+      if (mv || stir[i]) {
+        quiet[i] = 0;
+        fw[0] = fw[1] = fw[2] = 0;
+      } else {
+        ++quiet[i];
+        fw[0] += f.x;
+        fw[1] += f.y;
+        fw[2] += f.z;
+      }
+      stir[i] = 0;
+      if (quiet[i] >= quiet_steps) {
+        const double q = quiet[i];
+        if (fw[0] * fw[0] + fw[1] * fw[1] + fw[2] * fw[2] <= fs2 * m * m * q * q) {
+          asleep[i] = 1;  // falls asleep at rest
+          moving[i] = 0;
+          for (int k = 0; k < 3; ++k) v[3 * i + k] = w[3 * i + k] = 0;
+          ++n_asleep;
+        }
+        quiet[i] = 0;  // a new window either way
+        fw[0] = fw[1] = fw[2] = 0;
+      }
+    }
     const double x0 = x[3 * i] + h * v1.x, x1 = x[3 * i + 1] + h * v1.y,
                  x2 = x[3 * i + 2] + h * v1.z;
     x[3 * i] = x0;
@@ -96,6 +185,8 @@ void Impl::integrate() {
     energy.dissipated_local_damping += s;
   }
   max_disp_ = std::sqrt(max_d2);
+  stats.asleep = static_cast<std::size_t>(n_asleep);
+  stats.asleep_ball_steps += n_asleep;
 }
 
 }  // namespace furrow::dem::detail

@@ -1,6 +1,7 @@
 // The ball-ball contact pass: one parallel loop over the Verlet pairs, each writing its own
 // force slot (no atomics; the per-particle gather in integrate.cpp sums in a fixed order).
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -314,6 +315,17 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
   // their separation, in the block; the force pass runs over a full block (which may span
   // several particles, or part of one), in the same pair order.
   const double rs0 = K.rs0, rs0_sq = K.rs0 * K.rs0;
+  // Sleeping soil: a pair of sleeping balls is skipped (neither moves, so nothing in it can
+  // change; its slot is read by no one until one of them wakes, and then it is recomputed the
+  // step it is first integrated); a touching or bonded pair whose one ball moves stirs the
+  // other (integrate.cpp wakes it or holds it awake).
+  const bool sleep = s.sleep_on_;
+  const std::uint8_t* asleep = P.asleep.data();
+  const std::uint8_t* moving = P.moving.data();
+  std::uint8_t* stir = s.p.stir.data();
+  auto stir_ball = [stir](std::uint32_t k) {
+    std::atomic_ref<std::uint8_t>(stir[k]).store(1, std::memory_order_relaxed);
+  };
 #pragma omp parallel
   {
     Block B;
@@ -325,9 +337,11 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
       const double ri = kUniform ? K.r0 : rad[i];
       double* a = acc + 6 * std::size_t{i};
       for (int k = 0; k < 6; ++k) a[k] = 0;
+      const bool i_asleep = sleep && asleep[i];
       const std::uint32_t p_end = first[i + 1];
       for (std::uint32_t p = first[i]; p < p_end; ++p) {
         const std::uint32_t j = pj[p];
+        if (i_asleep && asleep[j]) continue;
         const double dx = x[3 * j] - xi0, dy = x[3 * j + 1] - xi1, dz = x[3 * j + 2] - xi2;
         const double d2 = dx * dx + dy * dy + dz * dz;
         const double rs = kUniform ? rs0 : ri + rad[j];
@@ -339,6 +353,10 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
         if constexpr (kBonds) {
           const std::int32_t b = bond_of[p];
           keep = keep || (b >= 0 && bonds[b].state == 3);
+        }
+        if (sleep && keep) {
+          if (moving[i] && (asleep[j] || !moving[j])) stir_ball(j);
+          if (moving[j] && (asleep[i] || !moving[i])) stir_ball(i);
         }
         B.pair[m] = p;
         B.i[m] = i;
@@ -398,8 +416,10 @@ void Impl::pair_forces() {
   if (params.track_energy) {
     // fixed order: deterministic for any thread count
     double ef = 0, ed = 0;
+    const bool sleep = sleep_on_;
     for (std::size_t p = 0; p < pairs.size(); ++p) {
       if (!pairs.active[p]) continue;
+      if (sleep && this->p.asleep[pairs.i[p]] && this->p.asleep[pairs.j[p]]) continue;  // skipped
       ef += pairs.e_fric[p];
       ed += pairs.e_dash[p];
     }

@@ -64,6 +64,9 @@ void validate(const ModelParams& p) {
   pos(p.skin_fraction, "skin_fraction");
   nonneg(p.rate_damping_per_m_s, "rate_damping_per_m_s");
   nonneg(p.fixed_timestep_s, "fixed_timestep_s");
+  nonneg(p.sleep.speed_m_s, "sleep.speed_m_s");
+  nonneg(p.sleep.quiet_time_s, "sleep.quiet_time_s");
+  nonneg(p.sleep.force_fraction, "sleep.force_fraction");
 }
 
 Vec3 unit(const Vec3& v, const char* field) {
@@ -101,6 +104,7 @@ std::size_t Simulation::add_particle(const Vec3& x, double radius, double densit
   p.id.push_back(static_cast<std::uint32_t>(i));
   p.index.push_back(static_cast<std::uint32_t>(i));
   impl_->need_rebuild = true;
+  impl_->wake_all();
   return i;
 }
 
@@ -182,6 +186,7 @@ void Simulation::remove_particles(const std::function<bool(const Vec3&, double)>
   }
   W.particle.resize(u);
   W.wall.resize(u);
+  p.asleep.clear();  // the rebuild starts every ball awake
   s.rebuild();
 }
 
@@ -217,6 +222,7 @@ std::size_t Simulation::add_wall(std::unique_ptr<Wall> wall, const WallPose& pos
   w.geometry = std::move(wall);
   impl_->walls.push_back(std::move(w));
   impl_->need_rebuild = true;
+  impl_->wake_all();
   return impl_->walls.size() - 1;
 }
 
@@ -235,6 +241,7 @@ void Simulation::set_wall_motion(std::size_t wall, const WallMotion& motion) {
   w.motion = motion;
   w.motion.spin_axis = axis;
   w.spin_rate = motion.spin_rate;
+  impl_->wake_all();
 }
 
 std::size_t Simulation::install_bonds(double max_gap,
@@ -279,32 +286,38 @@ std::size_t Simulation::install_bonds(double max_gap,
     ++added;
   }
   s.estimate_timestep();
+  s.wake_all();
   return added;
 }
 
 void Simulation::zero_velocities() {
   std::fill(impl_->p.vel.begin(), impl_->p.vel.end(), 0.0);
   std::fill(impl_->p.spin.begin(), impl_->p.spin.end(), 0.0);
+  impl_->wake_all();
 }
 
 void Simulation::set_velocity(std::size_t i, const Vec3& v) {
   if (i >= size()) throw std::out_of_range("set_velocity: particle index out of range");
   store3(impl_->p.vel, i, v);
+  impl_->wake_all();
 }
 void Simulation::set_spin(std::size_t i, const Vec3& w) {
   if (i >= size()) throw std::out_of_range("set_spin: particle index out of range");
   store3(impl_->p.spin, i, w);
+  impl_->wake_all();
 }
 void Simulation::set_applied_force(std::size_t i, const Vec3& f) {
   if (i >= size()) throw std::out_of_range("set_applied_force: particle index out of range");
   store3(impl_->p.applied, i, f);
   impl_->p.any_applied = true;
+  impl_->wake_all();
 }
 
 void Simulation::set_params(const ModelParams& params) {
   validate(params);
   impl_->params = params;
   impl_->need_rebuild = true;
+  impl_->wake_all();
 }
 const ModelParams& Simulation::params() const { return impl_->params; }
 

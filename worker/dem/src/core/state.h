@@ -28,6 +28,13 @@ struct Particles {
   std::vector<double> ref_pos;  // position at the last neighbour build (3 per particle)
   std::vector<double> applied;  // applied force (3 per particle), N
   bool any_applied = false;
+  // Sleeping soil (ModelParams::sleep), sized with the particles at each rebuild: asleep; moving
+  // (speed above the threshold after the last step); stir (this step: a moving contact partner
+  // or a moving wall nearby; written by the contact passes, read and cleared in integrate);
+  // quiet (consecutive quiet steps) and fsum (the unbalanced force summed over them, 3 each).
+  std::vector<std::uint8_t> asleep, moving, stir;
+  std::vector<std::uint32_t> quiet;
+  std::vector<double> fsum;
   std::vector<std::uint32_t> id;     // stable id
   std::vector<std::uint32_t> index;  // id -> current index
   std::size_t size() const { return radius.size(); }
@@ -118,6 +125,7 @@ struct RebuildScratch {
   std::vector<std::uint32_t> cell, order, count, fill;
   std::vector<double> perm_d3, perm_d1;  // one per stride, so capacities stay put
   std::vector<std::uint32_t> perm_u;
+  std::vector<std::uint8_t> perm_u8;
   std::vector<std::vector<std::uint32_t>> local_j;  // per thread
   std::vector<std::uint32_t> xstart, xj;            // intact bonds by smaller index
   std::vector<std::uint32_t> entry_of, bucket_counts;  // stable_bucket's place and scratch
@@ -143,6 +151,12 @@ struct Impl {
   // All particles share one radius and one mass (checked at each rebuild): the ball-ball law's
   // constants are then the same for every contact and computed once per pass.
   bool uniform_ = false;
+  // Sleeping soil: on, and the thresholds derived at the last build (ModelParams::sleep).
+  bool sleep_on_ = false;
+  double sleep_speed_ = 0;         // m/s
+  std::uint32_t sleep_steps_ = 0;  // quiet steps before sleeping
+  void wake_all();                 // any change made through the API wakes every ball
+  void derive_sleep_thresholds();  // after the step is known (core/integrate.cpp)
 
   // neighbour/build.cpp
   void rebuild(double extra_cutoff = 0.0);

@@ -110,6 +110,20 @@ void Impl::rebuild(double extra_cutoff) {
   permute(p.inv_inertia, order, 1, S.perm_d1);
   permute(p.id, order, 1, S.perm_u);
   permute(cell, order, 1, S.perm_u);
+  // Sleeping soil: the state follows its ball; balls new since the last build start awake.
+  sleep_on_ = params.sleep.enabled;
+  if (p.asleep.size() == n) {
+    permute(p.asleep, order, 1, S.perm_u8);
+    permute(p.moving, order, 1, S.perm_u8);
+    permute(p.quiet, order, 1, S.perm_u);
+    permute(p.fsum, order, 3, S.perm_d3);
+  } else {
+    p.asleep.assign(n, 0);
+    p.moving.assign(n, 1);
+    p.quiet.assign(n, 0);
+    p.fsum.assign(3 * n, 0.0);
+  }
+  p.stir.assign(n, 0);
   p.index.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::int64_t k = 0; k < sn; ++k) p.index[p.id[k]] = static_cast<std::uint32_t>(k);
@@ -277,6 +291,7 @@ void Impl::rebuild(double extra_cutoff) {
   // A fixed step needs no estimate at every rebuild (the plate bench rebuilds every ~30 steps);
   // the first build still reports the critical step it is checked against.
   if (params.fixed_timestep_s <= 0 || !built_once) estimate_timestep();
+  if (sleep_on_) derive_sleep_thresholds();
   need_rebuild = false;
   built_once = true;
   ++stats.neighbour_rebuilds;

@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 
@@ -93,12 +94,22 @@ void Impl::wall_forces() {
   const bool energy_on = params.track_energy;
   const bool roll_on = params.rolling.coefficient > 0;
   const double mu_r = params.rolling.coefficient, eta_r = params.rolling.damping_ratio;
+  // Sleeping soil: a ball within the skin of a moving wall is stirred (woken, or held awake); the
+  // contacts of sleeping balls with still walls are computed as usual (the walls' loads stay
+  // whole; they cannot change while neither side moves).
+  std::vector<std::uint8_t> wall_moves(walls.size(), 0);
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    wall_moves[k] = sleep_on_ && (norm(walls[k].motion.velocity) > 0 || walls[k].spin_rate != 0 ||
+                                  walls[k].motion.free_spin);
+  std::uint8_t* stir = p.stir.data();
 #pragma omp parallel
   {
     static thread_local std::vector<WallHit> hits;
 #pragma omp for schedule(static)
     for (std::int64_t c = 0; c < nc; ++c) {
       const std::uint32_t i = wc.particle[c];
+      if (wall_moves[wc.wall[c]])
+        std::atomic_ref<std::uint8_t>(stir[i]).store(1, std::memory_order_relaxed);
       const WallState& w = walls[wc.wall[c]];
       const LinearContactParams& m = w.material;
       const Vec3 xb = load3(p.pos, i), vb = load3(p.vel, i), wb = load3(p.spin, i);

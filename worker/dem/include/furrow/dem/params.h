@@ -37,6 +37,27 @@ struct RollingResistanceParams {
   double damping_ratio = 0.3;  // eta_r
 };
 
+// Sleeping soil (docs/models.md, "Sleeping soil"): a ball that has stayed quiet (speed and spin
+// times radius below speed_m_s) for quiet_time_s with its unbalanced force, averaged over that
+// time, below force_fraction of its weight, with no moving contact partner and no moving
+// wall within its skin, is no longer integrated, and its contacts and bonds with other sleeping
+// balls are no longer recomputed (they cannot change: neither side moves). Contacts with awake
+// balls act on both sides as usual, the sleeping side held fixed. A sleeping ball wakes when a
+// contact partner moves or a moving wall comes within its skin. Off by default.
+struct SleepParams {
+  bool enabled = false;
+  // 0 = derived at each neighbour build from the softest ball-ball contact (kn = pi r E*/2 of the
+  // smallest ball, m of the heaviest): speed |g| sqrt(m / kn), the speed of a ball vibrating
+  // with the amplitude of its own gravity overlap m |g| / kn; quiet time two periods of that
+  // contact, 4 pi sqrt(m / kn) (10 mm grains at E* = 2.5e5 Pa: 8.3 mm/s, 10.6 ms).
+  double speed_m_s = 0;
+  double quiet_time_s = 0;
+  // A sleeping ball holds its unbalanced force frozen: the loads it passes on (to a wall, to the
+  // awake soil) are then off, on average over its last quiet time, by at most this fraction of
+  // the sleeping balls' weight.
+  double force_fraction = 0.01;
+};
+
 struct ModelParams {
   LinearContactParams ball_ball;
   ParallelBondParams bond;
@@ -53,6 +74,7 @@ struct ModelParams {
   // stiffest springs), and whether per-step dissipation is accumulated for energy().
   double fixed_timestep_s = 0.0;
   bool track_energy = true;
+  SleepParams sleep;
 };
 
 // One line per parameter, for the run log and RunSummary.notes.

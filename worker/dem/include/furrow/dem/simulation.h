@@ -2,6 +2,7 @@
 // The engine's one entry point: particles, bonds and walls of one scene, stepped in time.
 // Deterministic: the same inputs give bit-identical results for any OpenMP thread count.
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <span>
@@ -39,6 +40,8 @@ struct StepStats {
   std::size_t wall_contacts = 0;
   std::size_t neighbour_rebuilds = 0;
   std::size_t steps = 0;
+  std::size_t asleep = 0;              // balls asleep after the last step (ModelParams::sleep)
+  std::uint64_t asleep_ball_steps = 0;  // summed over the steps: the integration work saved
 };
 
 class Simulation {

@@ -139,6 +139,9 @@ struct ScenarioSpec {
   int history_every = 10;         // steps between history samples
   double disturbed_threshold_m = 0.005;
   bool undamped_tool_run = false;  // local damping off during the tool run
+  // Quiet soil sleeps during the tool run (dem::SleepParams, derived thresholds; docs/models.md
+  // "Sleeping soil"); the bed is prepared awake either way.
+  bool sleeping_soil = false;
   double timestep_safety = 0.5;
   // Added by the artefacts branch (pictures.h): top-view raster cell, and whether to keep the
   // final particle state as a VTK snapshot (ScenarioResult::snapshot_vtp).
