@@ -3,6 +3,7 @@
 // and on the same packing as the study's bonded sandy loam (soil `sandy_loam`).
 //   furrow_bench_engine [small|big] [static|plate] [timed_steps] [settle_steps] [threads: 1|2|12]
 //                       [warmup_steps, default 200] [soil: bench|sandy_loam, default bench]
+//                       [sleep: awake|sleep, default awake]
 // sandy_loam: Table 1 of the study with the choices of worker/scenarios/src/presets.cpp (the bench
 // links the engine only, so they are restated in sandy_loam_params below): the settled bench
 // packing, parallel bonds installed at every touching pair, the timestep from the engine's
@@ -116,7 +117,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   const bool bonded = soil == "sandy_loam";
-  const ModelParams p = bonded ? sandy_loam_params() : bench_params();
+  ModelParams p = bonded ? sandy_loam_params() : bench_params();
+  // argument 8: sleeping soil (docs/models.md) with its derived thresholds; nothing sleeps before
+  // its quiet time (two contact periods: ~1,600 steps of the bonded soil), so give the warm-up
+  p.sleep.enabled = argc > 8 && std::string(argv[8]) == "sleep";
 
   // --- settle once ---
   std::vector<Vec3> bed;
@@ -198,6 +202,7 @@ int main(int argc, char** argv) {
     const std::size_t bonds_installed = bonded ? s.install_bonds(0.0) : 0;
     s.step(warmup);
     const std::size_t r0 = s.stats().neighbour_rebuilds;
+    const std::uint64_t asleep0 = s.stats().asleep_ball_steps;
     const double c0 = cpu_seconds();
     const auto t0 = std::chrono::steady_clock::now();
     s.step(steps);
@@ -210,6 +215,9 @@ int main(int argc, char** argv) {
                 static_cast<double>(st.contacts) / static_cast<double>(s.size()),
                 st.neighbour_rebuilds - r0, sec, ps / sec / 1e6, cpu, ps / cpu / 1e6, peak_mb());
     std::fflush(stdout);
+    if (p.sleep.enabled)
+      std::printf("       sleeping soil: %.3f of the timed ball-steps asleep\n",
+                  static_cast<double>(st.asleep_ball_steps - asleep0) / ps);
     if (bonded) {
       const BondCounts b = s.bonds();
       std::printf("       bonds installed %zu, intact %zu, broken in tension %zu, in shear %zu\n",

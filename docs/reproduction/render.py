@@ -14,6 +14,7 @@ direct runs in docs/reproduction/direct/vane.csv (`--direct-into` then re-render
 """
 import argparse
 import csv
+import json
 import math
 import os
 import re
@@ -835,6 +836,86 @@ def section_screen_gang(out, by):
     out.append("")
 
 
+LOOP_PFC = os.path.join(DIRECT, "loop-pfc")
+# The loops run on the study's PFC tables (one run cache, loop-pfc/runs.tsv; each loop's report
+# in its own folder): folder, what it fitted.
+LOOP_PFC_RUNS = (
+    ("loop-pfc", "every row the test fidelity can run (the tilt study, the gang study, the shared "
+                 "point; not the depth study's 12.5 and 75 mm)"),
+    ("loop-pfc-gang", "the gang study's rows and the shared point only (gang 0 / 10 / 30 deg): "
+                      "the tilt study's 10 and 20 deg left out, whose trend no input tried "
+                      "reverses (the tilt table above)"),
+)
+
+
+def section_loop_pfc(out):
+    """The loop fitted against the study's own PFC tables (direct/loop-pfc*/: the report JSON of
+    furrow_loop_run; the shared run cache names the model version of every run)."""
+    out.append("## The study's unstated inputs, fitted by the loop to its PFC tables (local driver)\n")
+    versions = set()
+    cache = os.path.join(LOOP_PFC, "runs.tsv")
+    if os.path.exists(cache):
+        with open(cache) as f:
+            versions = {line.split(" ", 1)[0] for line in f if line.strip()}
+    ran = False
+    for folder, what in LOOP_PFC_RUNS:
+        path = os.path.join(DIRECT, folder, "loop.json")
+        if os.path.exists(path):
+            with open(path) as f:
+                section_loop_report(out, json.load(f), folder, what, versions)
+            ran = True
+    if not ran:
+        out.append("Not run yet (`docs/reproduction/direct/loop-pfc/loop.json`).\n")
+
+
+def section_loop_report(out, rep, folder, what, versions):
+    opts = rep.get("options", {})
+    sims = rep.get("simulations")
+    total = sum(sims.values()) if isinstance(sims, dict) else sims
+    out.append(f"### `{folder}`: {what}\n")
+    out.append(f"*`furrow_loop_run` (docs/loop.md) on `datasets/study_pfc_disc.csv`, the study's PFC "
+               f"numbers (SIMULATED, not measured), at the `{rep['fidelity']}` fidelity, common bed "
+               f"seed {opts.get('base_seed', '1')} and {opts.get('replicates', '?')} replicate seeds, "
+               f"model {', '.join(sorted(versions)) or 'not recorded'}; {total} simulations asked "
+               f"for (runs shared with an earlier loop come from the run cache). Commands and the rows "
+               f"left out: `docs/reproduction/direct/loop-pfc/README.md`. Candidates: the study's "
+               f"unstated inputs (kind \"unstated input\") beside the registry's effects.*\n")
+    out.append("| rank | candidate | kind | status | parameter | sigma | delta chi2 | delta BIC |")
+    out.append("|---|---|---|---|---|---|---|---|")
+    for c in rep["ranking"]:
+        out.append(f"| {c['rank']} | `{c['effect']}` | {c.get('kind', 'effect')} | {c['status']} | "
+                   f"{num(c['parameter'], '{:.3g}')}{' (bound)' if c.get('at_bound') else ''} | "
+                   f"{num(c['parameter_sigma'], '{:.2g}')} | {num(c['delta_chi2'], '{:.1f}')} | "
+                   f"{num(c['delta_bic'], '{:.1f}')} |")
+    out.append("")
+    out.append(f"Decision: {rep['decision']}\n")
+    fitted = rep.get("fitted")
+    if fitted:
+        out.append(f"Fitted `{rep['added_effect']}` = {fitted['parameter']:.3g} +- {fitted['sigma']:.2g} "
+                   f"(95 % {fitted['low95']:.3g} .. {fitted['high95']:.3g}); verdict `{rep['verdict']}`.\n")
+    after = rep.get("after") or {}
+    after_obs = {(o["row_id"], o["output"]): o for o in after.get("observations", [])}
+    out.append("| row | output | PFC (N) | furrow before (N) | before vs PFC | furrow after (N) | after vs PFC |")
+    out.append("|---|---|---|---|---|---|---|")
+    for o in rep["before"]["observations"]:
+        a = after_obs.get((o["row_id"], o["output"]))
+        out.append(f"| {o['row_id']} | {o['output']} | {o['measured']:.2f} | {o['model']:.2f} | "
+                   f"{rel(o['model'], o['measured'])} | {num(a['model'] if a else None)} | "
+                   f"{rel(a['model'], o['measured']) if a else '-'} |")
+    out.append("")
+    out.append("| output | n | RMSE before (N) | MARE before | RMSE after (N) | MARE after | MARE after, cross-validated |")
+    out.append("|---|---|---|---|---|---|---|")
+    after_err = {e["output"]: e for e in after.get("errors", [])}
+
+    def pct(v):
+        return "-" if v is None else f"{100 * v:.0f} %"
+    for e in rep["before"]["errors"]:
+        a = after_err.get(e["output"], {})
+        out.append(f"| {e['output']} | {e['n']} | {e['rmse']:.2f} | {pct(e['mare'])} | "
+                   f"{num(a.get('rmse'))} | {pct(a.get('mare'))} | {pct(a.get('mare_cv'))} |")
+    out.append("")
+
+
 def section_direct(out):
     """Runs made with the scenario runner directly (docs/reproduction/direct/README.md), not
     through the service: each row carries its fidelity, seed and wall time."""
@@ -864,6 +945,7 @@ def section_direct(out):
                        f"{r.get('model_version') or 'not recorded'} |")
         out.append("")
     section_screen(out)
+    section_loop_pfc(out)
     hoe = read_direct("hoe.csv")
     out.append("## Hoe openers (scenario runner, direct)\n")
     if not hoe:

@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "furrow/scenarios/ranges.h"
+#include "furrow/spec/text.h"
 #include "furrow/spec/expand.h"
 #include "furrow/spec/spec_version.h"
 
@@ -61,24 +62,12 @@ void check_text(const std::string& field, const std::string& v, std::size_t max_
                     std::to_string(max_bytes));
   }
   for (std::size_t i = 0; i < v.size();) {
-    const auto c = static_cast<unsigned char>(v[i]);
-    int len = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : (c >> 3) == 30 ? 4 : 0;
-    if (len == 0 || i + len > v.size())
-      fail(field, "is not valid UTF-8 at byte " + std::to_string(i));
-    std::uint32_t cp = len == 1 ? c : c & (0x7f >> len);
-    for (int k = 1; k < len; ++k) {
-      const auto d = static_cast<unsigned char>(v[i + k]);
-      if ((d >> 6) != 2) fail(field, "is not valid UTF-8 at byte " + std::to_string(i));
-      cp = (cp << 6) | (d & 0x3f);
-    }
-    const bool overlong = (len == 2 && cp < 0x80) || (len == 3 && cp < 0x800) ||
-                          (len == 4 && cp < 0x10000) || cp > 0x10ffff ||
-                          (cp >= 0xd800 && cp <= 0xdfff);
-    if (overlong) fail(field, "is not valid UTF-8 at byte " + std::to_string(i));
+    const text::CodePoint c = text::decode_utf8(v, i);
+    if (c.length == 0) fail(field, "is not valid UTF-8 at byte " + std::to_string(i));
+    const std::uint32_t cp = c.value;
     const bool allowed_space = multiline && (cp == '\t' || cp == '\n');
-    const bool control = (cp < 0x20 && !allowed_space) || (cp >= 0x7f && cp <= 0x9f);
-    const bool bidi = cp == 0x061c || cp == 0x200e || cp == 0x200f ||
-                      (cp >= 0x202a && cp <= 0x202e) || (cp >= 0x2066 && cp <= 0x2069);
+    const bool control = text::is_control(cp) && !allowed_space;
+    const bool bidi = text::is_bidi_control(cp);
     if (control || bidi) {
       char hex[16];
       std::snprintf(hex, sizeof hex, "U+%04X", static_cast<unsigned>(cp));
@@ -86,7 +75,7 @@ void check_text(const std::string& field, const std::string& v, std::size_t max_
                       (bidi ? "bidirectional control " : "control character ") + hex + " at byte " +
                       std::to_string(i) + "; names are plain text");
     }
-    i += static_cast<std::size_t>(len);
+    i += static_cast<std::size_t>(c.length);
   }
 }
 

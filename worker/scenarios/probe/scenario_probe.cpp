@@ -115,6 +115,9 @@ int main(int argc, char** argv) {
   s.timestep_safety = g("safety", 0.8);
   s.undamped_tool_run = g("undamped", 0) != 0;
   s.sleeping_soil = g("sleep", 0) != 0;
+  // The loop's candidates (Effects), on the bed as poured: what the loop's runs do.
+  s.effects.bond_radius_factor = g("brfac", 1);
+  s.effects.tool_friction_factor = g("mufac", 1);
   if (a.count("sleepv")) s.bed.soil.model.sleep.speed_m_s = g("sleepv", 0);  // 0 = derived
   if (a.count("sleept")) s.bed.soil.model.sleep.quiet_time_s = g("sleept", 0);
   if (a.count("sleepf")) s.bed.soil.model.sleep.force_fraction = g("sleepf", 0.01);
