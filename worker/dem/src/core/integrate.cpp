@@ -140,7 +140,7 @@ void Impl::integrate() {
     w[3 * i + 2] = w1.z;
     if (sleep) {
       const double r = rad[i];
-      // f and t: the unbalanced force and moment (contacts, gravity, applied; before damping)
+      // f: the unbalanced force (contacts, gravity, applied; before local damping).
       // moving: faster than the threshold (it stirs its partners); quiet: not moving and not
       // stirred. The unbalanced force is summed over the quiet window: a ball vibrating on its
       // stiff bonds has large forces of either sign at a small speed, a ball creeping in a slow

@@ -1,5 +1,6 @@
 // The ball-ball contact pass: one parallel loop over the Verlet pairs, each writing its own
-// force slot (no atomics; the per-particle gather in integrate.cpp sums in a fixed order).
+// force slot (no atomic sums; the per-particle gather in integrate.cpp sums in a fixed order).
+// With sleeping soil the pass also sets per-ball "stirred" flags, each only ever to 1.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
