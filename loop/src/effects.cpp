@@ -49,9 +49,9 @@ constexpr std::array<EffectInfo, 7> kEffects{{
     // by -30 to -45 % between 1 and 0.5, so the step 0.15 is well above the test fidelity's chaos.
     // Below 0.3 a bond is thinner than a third of a grain and the bonded soil barely holds.
     {"bond_radius", "bond_radius_factor", "1",
-     "factor on the parallel bond's radius (lambda-bar), an input the study does not state: "
-     "bond strength and stiffness fall as its square and cube, forces fall most at shallow cuts "
-     "and high gang angles",
+     "factor on the parallel bond's radius (lambda-bar), an input the study does not state: the "
+     "bonds' force strength and axial stiffness scale as its square, their moment strength as "
+     "its cube; the disc's forces fall with it, most at the shallow edge-on cut (gang 0)",
      1.0, scenarios::ranges::kBondRadiusFactor.lo, scenarios::ranges::kBondRadiusFactor.hi, 0.15,
      false, 0.0,
      [](scenarios::Effects& e, double v) { e.bond_radius_factor = v; },
