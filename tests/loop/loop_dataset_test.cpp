@@ -117,6 +117,15 @@ TEST(ShippedDatasets, ParseAndHoldTheStudysNumbers) {
   EXPECT_EQ(pfc.rows[0].measured[1]->value, 13.71);  // tilt 0: vertical
   EXPECT_EQ(pfc.rows[5].measured[1]->value, 28.39);  // gang 30: vertical
   EXPECT_EQ(pfc.rows[7].measured[2]->value, 116.49);  // depth 75 mm: lateral
+  // The hoes' PFC numbers: 14 in four rows, one per opener.
+  const auto hoes = read_dataset_file(dir + "study_pfc_hoe.csv");
+  ASSERT_EQ(hoes.rows.size(), 4u);
+  EXPECT_EQ(hoes.observation_count(), 14u);
+  EXPECT_NE(hoes.comments.front().find("SIMULATED, NOT MEASURED"), std::string::npos);
+  EXPECT_EQ(hoes.rows[0].points[0].tool, "hoe/single_shoot_spread");
+  EXPECT_EQ(hoes.rows[0].measured[1]->value, 87.19);   // single shoot spread: vertical
+  EXPECT_EQ(hoes.rows[1].measured[0]->value, 287.16);  // side band: draft
+  EXPECT_EQ(hoes.rows[3].measured[6]->value, 0.14046);  // triple shoot: throw height
 }
 
 TEST(EffectRegistry, TableIsConsistent) {
