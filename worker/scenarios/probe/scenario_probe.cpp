@@ -169,6 +169,12 @@ int main(int argc, char** argv) {
   std::printf("STATS gang %g tilt %g vert_se %.3f lat_se %.3f spin %.3f asleep %.3f\n",
               s.point.gang_angle_deg, s.point.tilt_angle_deg, r.vertical_n.standard_error,
               r.lateral_n.standard_error, sink.h.empty() ? 0.0 : sink.h.back().spin_rad_s, asleep);
+  if (k == ToolKind::kDisc) {  // the load by part of the disc (run_travel.cpp)
+    std::printf("PARTS");
+    for (auto& m : r.metrics)
+      if (m.name.rfind("disc_", 0) == 0) std::printf(" %s %.3f", m.name.c_str() + 5, m.value);
+    std::printf("\n");
+  }
   if (k == ToolKind::kVane) {  // the study's reading beside furrow's r x F torque (run_vane.cpp)
     std::printf("VANE");
     for (auto& m : r.metrics)

@@ -3,6 +3,7 @@
 // diameter from the far wall, and the forces are averaged over the steady window defined by
 // the tool's position (docs/scenarios.md, "Steady window").
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -242,6 +243,14 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
   const double section_half = std::max(0.01, dp) / 2;
   const double y_section = (w0 + w1) / 2;
   bool section_taken = false;
+  // The disc's load by part over the steady window (cutting face, back face, bevel band): which
+  // part of the tool carries which force. A touching ball is on the cutting face's side when its
+  // centre lies before the face's plane, on the back face when behind it within the back face's
+  // radius, on the band otherwise (the band's normal leans back by 34 deg: its balls sit beyond
+  // the back radius).
+  const bool split_disc = spec.tool.kind == ToolKind::kDisc;
+  std::array<Vec3, 3> part_load{};
+  int part_samples = 0;
   while (true) {
     const double y_ref = y_start + (sim.wall_origin(wall).y - origin0.y);
     if (y_ref >= y_end) break;
@@ -264,6 +273,16 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
       vert.push_back(h.vertical_n);
       lat.push_back(h.lateral_n);
       torque.push_back(h.torque_nm);
+      if (split_disc) {
+        const Vec3 o = sim.wall_origin(wall), axis = pl.spin_axis;  // axis: face -> back
+        for (const auto& pf : sim.wall_particle_forces(wall)) {
+          const Vec3 d = sim.position(pf.particle) - o;
+          const double z = dot(d, axis), rho = norm(d - axis * z);
+          const int part = z < 0 ? 0 : rho <= spec.tool.disc.back_radius_m ? 1 : 2;
+          part_load[static_cast<std::size_t>(part)] += pf.force;
+        }
+        ++part_samples;
+      }
       if (sample_count % kHeightEvery == 0) {
         height.update(sim, y_now - dp, y_now + pl.ahead_m + kHeightWindowM, pl.x_lo_m - 2 * dp,
                       pl.x_hi_m + 2 * dp);
@@ -291,6 +310,16 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
   res.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   res.steps = static_cast<std::int64_t>(sim.stats().steps);
   res.timestep_s = sim.timestep();
+  if (split_disc && part_samples > 0) {
+    static const char* kPart[3] = {"face", "back", "band"};
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Vec3 f = part_load[k] / static_cast<double>(part_samples);
+      const std::string q = std::string("disc_") + kPart[k];
+      res.metrics.push_back({q + "_draft_n", -f.y});
+      res.metrics.push_back({q + "_vertical_n", f.z});
+      res.metrics.push_back({q + "_lateral_n", -f.x});
+    }
+  }
   if (spec.sleeping_soil && res.steps > 0 && sim.size() > 0)  // the integration work saved
     res.metrics.push_back({"asleep_ball_step_fraction",
                            static_cast<double>(sim.stats().asleep_ball_steps) /
