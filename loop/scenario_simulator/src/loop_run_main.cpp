@@ -90,7 +90,6 @@ int main(int argc, char** argv) {
       if (it == dataset.rows.end())
         return usage("--exclude-rows: no row '" + id + "' in " + dataset_path);
       dataset.rows.erase(it);
-      dataset.comments.push_back(" furrow_loop_run --exclude-rows left out row " + id);
     }
     LoopPlanner planner(std::move(dataset), options);
     const Simulator scenario = make_scenario_simulator(sim_options);

@@ -97,10 +97,10 @@ void Impl::wall_forces() {
   // Sleeping soil: a ball within the skin of a moving wall is stirred (woken, or held awake); the
   // contacts of sleeping balls with still walls are computed as usual (the walls' loads stay
   // whole; they cannot change while neither side moves).
-  std::vector<std::uint8_t> wall_moves(walls.size(), 0);
-  for (std::size_t k = 0; k < walls.size(); ++k)
-    wall_moves[k] = sleep_on_ && (norm(walls[k].motion.velocity) > 0 || walls[k].spin_rate != 0 ||
-                                  walls[k].motion.free_spin);
+  std::vector<std::uint8_t> wall_moves;  // filled only with sleeping on: no work otherwise
+  if (sleep_on_)
+    for (const WallState& w : walls)
+      wall_moves.push_back(norm(w.motion.velocity) > 0 || w.spin_rate != 0 || w.motion.free_spin);
   std::uint8_t* stir = p.stir.data();
 #pragma omp parallel
   {
@@ -108,7 +108,7 @@ void Impl::wall_forces() {
 #pragma omp for schedule(static)
     for (std::int64_t c = 0; c < nc; ++c) {
       const std::uint32_t i = wc.particle[c];
-      if (wall_moves[wc.wall[c]])
+      if (!wall_moves.empty() && wall_moves[wc.wall[c]])
         std::atomic_ref<std::uint8_t>(stir[i]).store(1, std::memory_order_relaxed);
       const WallState& w = walls[wc.wall[c]];
       const LinearContactParams& m = w.material;
