@@ -16,28 +16,51 @@ struct BondOut {
   Vec3 force, moment;  // on piece 2
 };
 
+// A bond's constants, as the law reads them (Bond holds the same; the contact pass gathers them
+// into lanes).
+struct BondConsts {
+  double kn_a, ks_a, kn_i, ks_j;            // kn-bar A-bar, ks-bar A-bar, kn-bar I-bar, ks-bar J-bar
+  double area, radius, inertia, polar;      // A-bar, R-bar, I-bar, J-bar
+  double tensile, cohesion, tan_phi, mcf;   // sigma_c, c, tan phi-bar, beta-bar
+};
+
+// The law for one step on the carried load (fn, fs, mt, mb), carried into the current frame by
+// `rot`: returns 0 while intact, 1 for a tensile break, 2 for a shear break (the caller releases
+// a broken bond's load). Branch-free (selects only), so that the contact pass can run it in SIMD
+// lanes and give the same bits as one lane alone. The min is a select, not std::fmin (which does
+// not vectorise): the two differ only for a NaN second operand, and sigma_c is a finite strength.
+[[gnu::always_inline]] inline double bond_step(double& fn, Vec3& fs, Vec3& mt, Vec3& mb,
+                                               const BondConsts& k, const FrameRotation& rot,
+                                               const Vec3& n, double vn, const Vec3& vs,
+                                               const Vec3& dtheta, double dt) {
+  const Vec3 dth_t = n * dot(dtheta, n);
+  const Vec3 dth_b = dtheta - dth_t;
+  fn += k.kn_a * vn * dt;
+  fs = rot.apply_in_plane(fs) - vs * (k.ks_a * dt);
+  mt = rot.apply(mt);
+  mt = n * dot(mt, n) - dth_t * k.ks_j;
+  mb = rot.apply_in_plane(mb) - dth_b * k.kn_i;
+  const double sigma_n = fn / k.area;
+  const double sigma = sigma_n + k.mcf * norm(mb) * k.radius / k.inertia;
+  const double tau = norm(fs) / k.area + k.mcf * norm(mt) * k.radius / k.polar;
+  const double sigma_min = sigma_n < k.tensile ? sigma_n : k.tensile;
+  const double tau_c = k.cohesion - sigma_min * k.tan_phi;
+  return sigma >= k.tensile ? 1.0 : (tau >= tau_c ? 2.0 : 0.0);
+}
+
+inline BondConsts bond_consts(const Bond& b) {
+  return {b.kn_a, b.ks_a, b.kn_i, b.ks_j, b.area, b.radius, b.inertia, b.polar,
+          b.tensile_pa, b.cohesion_pa, b.tan_phi, b.mcf};
+}
+
 // Updates `b` (carried into the current frame by `rot`); on breakage sets the state and
 // returns zero load (the bond's stored force is released at once).
 inline BondOut bond_update(Bond& b, const FrameRotation& rot, const Vec3& n, double vn,
                            const Vec3& vs, const Vec3& dtheta, double dt) {
   BondOut o;
-  const Vec3 dth_t = n * dot(dtheta, n);
-  const Vec3 dth_b = dtheta - dth_t;
-  b.fn += b.kn_a * vn * dt;
-  b.fs = rot.apply_in_plane(b.fs) - vs * (b.ks_a * dt);
-  b.mt = rot.apply(b.mt);
-  b.mt = n * dot(b.mt, n) - dth_t * b.ks_j;
-  b.mb = rot.apply_in_plane(b.mb) - dth_b * b.kn_i;
-  const double sigma_n = b.fn / b.area;
-  const double sigma = sigma_n + b.mcf * norm(b.mb) * b.radius / b.inertia;
-  const double tau = norm(b.fs) / b.area + b.mcf * norm(b.mt) * b.radius / b.polar;
-  const double tau_c = b.cohesion_pa - std::fmin(sigma_n, b.tensile_pa) * b.tan_phi;
-  if (sigma >= b.tensile_pa) {
-    b.state = 1;
-  } else if (tau >= tau_c) {
-    b.state = 2;
-  }
-  if (b.state != 3) {
+  const double broke = bond_step(b.fn, b.fs, b.mt, b.mb, bond_consts(b), rot, n, vn, vs, dtheta, dt);
+  if (broke != 0) {
+    b.state = broke == 1 ? 1 : 2;
     b.fn = 0;
     b.fs = b.mt = b.mb = Vec3{};
     return o;

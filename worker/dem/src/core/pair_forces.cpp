@@ -18,8 +18,28 @@ namespace {
 
 // The touching (or bonded) contacts of a stretch of particles, gathered into per-lane arrays
 // (structure of arrays) so that the contact law runs over them in SIMD lanes. 32 lanes: the
-// block (~15 KB) stays in L1 beside the particle data.
+// block (~15 KB; ~22 KB with its bonds) stays in L1 beside the particle data.
 constexpr std::uint32_t kBlock = 32;
+
+// The parallel bonds of a block's lanes, gathered (structure of arrays) so that the bond law runs
+// in SIMD lanes too: state, then constants; a lane without an intact bond holds neutral values
+// (zeros, unit divisors) whose result is discarded.
+struct alignas(64) BondLanes {
+  double on[kBlock];  // 1: an intact bond
+  double fn[kBlock], fs[3][kBlock], mt[3][kBlock], mb[3][kBlock];
+  double kn_a[kBlock], ks_a[kBlock], kn_i[kBlock], ks_j[kBlock];
+  double area[kBlock], radius[kBlock], inertia[kBlock], polar[kBlock];
+  double tensile[kBlock], cohesion[kBlock], tan_phi[kBlock], mcf[kBlock];
+  double broke[kBlock];  // out: 0 intact, 1 broken in tension, 2 in shear
+};
+
+// What a lane without an intact bond gathers: no load, unit divisors (its result is discarded).
+constexpr Bond make_no_bond() {
+  Bond b;
+  b.area = b.inertia = b.polar = 1;
+  return b;
+}
+constexpr Bond kNoBond = make_no_bond();
 
 struct alignas(64) Block {
   // inputs, gathered
@@ -39,6 +59,7 @@ struct alignas(64) Block {
   double tix[kBlock], tiy[kBlock], tiz[kBlock], tjx[kBlock], tjy[kBlock], tjz[kBlock];
   double e_fric[kBlock], e_dash[kBlock];
   double exact[kBlock];  // 1: the frame rotation's series were out of range: lane redone exactly
+  BondLanes bond;        // the lanes' parallel bonds (bonded soil without rolling)
 };
 
 // Constants of the ball-ball law for one pass.
@@ -137,6 +158,63 @@ template <bool kExact, bool kMoment, bool kEnergy, bool kUniform>
   }
 }
 
+// One lane's bond (bonded soil without rolling): bond_step on the gathered load, the bond's
+// force and moment added to the lane's contact force, the torques, and the new load (zero once
+// broken) back into the lanes. The same expressions as the per-lane path in pair_kernel, so the
+// same bits. A function of its own, as contact_lane: inlined into the SIMD loop after OpenMP's
+// lowering, its locals stay registers instead of per-lane arrays (which stop the vectoriser).
+[[gnu::always_inline]] inline void bond_lane(Block& B, std::uint32_t e, double dt) {
+  BondLanes& L = B.bond;
+  const Vec3 nn{B.nx[e], B.ny[e], B.nz[e]};
+  const FrameRotation rot(nn, {B.kx[e], B.ky[e], B.kz[e]}, B.c[e], B.inv_1pc[e], B.tc[e],
+                          B.ts[e]);
+  const Vec3 dth{(B.wjx[e] - B.wix[e]) * dt, (B.wjy[e] - B.wiy[e]) * dt,
+                 (B.wjz[e] - B.wiz[e]) * dt};
+  const Vec3 vs{B.vsx[e], B.vsy[e], B.vsz[e]};
+  double fn = L.fn[e];
+  Vec3 fs{L.fs[0][e], L.fs[1][e], L.fs[2][e]}, mt{L.mt[0][e], L.mt[1][e], L.mt[2][e]},
+      mb{L.mb[0][e], L.mb[1][e], L.mb[2][e]};
+  const BondConsts k{L.kn_a[e],   L.ks_a[e],   L.kn_i[e],     L.ks_j[e],
+                     L.area[e],   L.radius[e], L.inertia[e],  L.polar[e],
+                     L.tensile[e], L.cohesion[e], L.tan_phi[e], L.mcf[e]};
+  const double broke = bond_step(fn, fs, mt, mb, k, rot, nn, B.vn[e], vs, dth, dt);
+  const bool on = L.on[e] != 0;
+  const bool intact = on & (broke == 0);
+  // a broken bond releases its load at once (bond_update); without a bond nothing is added
+  fn = intact ? fn : 0.0;
+  fs = {intact ? fs.x : 0.0, intact ? fs.y : 0.0, intact ? fs.z : 0.0};
+  mt = {intact ? mt.x : 0.0, intact ? mt.y : 0.0, intact ? mt.z : 0.0};
+  mb = {intact ? mb.x : 0.0, intact ? mb.y : 0.0, intact ? mb.z : 0.0};
+  const Vec3 bf = fs - nn * fn, bm = mt + mb;
+  const Vec3 f0{B.fx[e], B.fy[e], B.fz[e]};
+  const Vec3 fb = f0 + bf, mcb = Vec3{} + bm;
+  const Vec3 force{on ? fb.x : f0.x, on ? fb.y : f0.y, on ? fb.z : f0.z};
+  const Vec3 mc{on ? mcb.x : 0.0, on ? mcb.y : 0.0, on ? mcb.z : 0.0};
+  const Vec3 nf = cross(nn, force);
+  const Vec3 ti = -(nf * B.li[e]) - mc;
+  const Vec3 tj = mc - nf * B.lj[e];
+  B.fx[e] = force.x;
+  B.fy[e] = force.y;
+  B.fz[e] = force.z;
+  B.tix[e] = ti.x;
+  B.tiy[e] = ti.y;
+  B.tiz[e] = ti.z;
+  B.tjx[e] = tj.x;
+  B.tjy[e] = tj.y;
+  B.tjz[e] = tj.z;
+  L.fn[e] = fn;
+  L.fs[0][e] = fs.x;
+  L.fs[1][e] = fs.y;
+  L.fs[2][e] = fs.z;
+  L.mt[0][e] = mt.x;
+  L.mt[1][e] = mt.y;
+  L.mt[2][e] = mt.z;
+  L.mb[0][e] = mb.x;
+  L.mb[1][e] = mb.y;
+  L.mb[2][e] = mb.z;
+  L.broke[e] = on ? broke : 0.0;
+}
+
 // The pass is compiled three times on x86-64, for the baseline (SSE2: 2 lanes), AVX2 (4 lanes) and
 // AVX-512F (8 lanes), and the loader picks the best one the CPU runs (GCC function
 // multiversioning). None has FMA (the engine builds with -ffp-contract=off, so no a*b+c is fused),
@@ -200,6 +278,53 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
     K.law0.dp_mode = bb.dashpot_mode;
   }
 
+  // Bonded soil without rolling resistance: the bonds and the torques in SIMD lanes too (the
+  // bond law is most of a bonded pass). Gather each lane's bond, run bond_step over the block,
+  // then write the bonds back and record breaks. The force and moment sums are the same
+  // expressions as the per-lane path below, so both give the same bits.
+  auto bond_block = [=](Block& B, std::uint32_t m) __attribute__((always_inline)) {
+    BondLanes& L = B.bond;
+    for (std::uint32_t e = 0; e < m; ++e) {
+      const std::int32_t b = bond_of[B.pair[e]];
+      const bool on = b >= 0 && bonds[b].state == 3;
+      const Bond& bd = on ? bonds[b] : kNoBond;
+      L.on[e] = on ? 1.0 : 0.0;
+      L.fn[e] = bd.fn;
+      L.fs[0][e] = bd.fs.x;
+      L.fs[1][e] = bd.fs.y;
+      L.fs[2][e] = bd.fs.z;
+      L.mt[0][e] = bd.mt.x;
+      L.mt[1][e] = bd.mt.y;
+      L.mt[2][e] = bd.mt.z;
+      L.mb[0][e] = bd.mb.x;
+      L.mb[1][e] = bd.mb.y;
+      L.mb[2][e] = bd.mb.z;
+      L.kn_a[e] = bd.kn_a;
+      L.ks_a[e] = bd.ks_a;
+      L.kn_i[e] = bd.kn_i;
+      L.ks_j[e] = bd.ks_j;
+      L.area[e] = bd.area;
+      L.radius[e] = bd.radius;
+      L.inertia[e] = bd.inertia;
+      L.polar[e] = bd.polar;
+      L.tensile[e] = bd.tensile_pa;
+      L.cohesion[e] = bd.cohesion_pa;
+      L.tan_phi[e] = bd.tan_phi;
+      L.mcf[e] = bd.mcf;
+    }
+#pragma omp simd
+    for (std::uint32_t e = 0; e < m; ++e) bond_lane(B, e, dt);
+    for (std::uint32_t e = 0; e < m; ++e) {
+      if (L.on[e] == 0) continue;
+      Bond& bd = bonds[bond_of[B.pair[e]]];
+      bd.fn = L.fn[e];
+      bd.fs = {L.fs[0][e], L.fs[1][e], L.fs[2][e]};
+      bd.mt = {L.mt[0][e], L.mt[1][e], L.mt[2][e]};
+      bd.mb = {L.mb[0][e], L.mb[1][e], L.mb[2][e]};
+      if (L.broke[e] != 0) bd.state = L.broke[e] == 1 ? 1 : 2;
+    }
+  };
+
   // The force pass over one block: gather, the law in SIMD lanes, the rare lanes whose frame
   // rotation needs the exact functions, rolling and bonds per lane, then the stores in pair
   // order (the reaction on i summed into acc[i] in pair order, as a running sum would).
@@ -230,7 +355,9 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
       contact_lane<false, kMoment, kEnergy, kUniform>(B, e, K);
     for (std::uint32_t e = 0; e < m; ++e)
       if (B.exact[e] != 0) contact_lane<true, kMoment, kEnergy, kUniform>(B, e, K);
-    if constexpr (kMoment) {
+    if constexpr (kBonds && !kRoll) {
+      bond_block(B, m);
+    } else if constexpr (kMoment) {
       for (std::uint32_t e = 0; e < m; ++e) {
         const std::uint32_t p = B.pair[e];
         const Vec3 nn{B.nx[e], B.ny[e], B.nz[e]};
