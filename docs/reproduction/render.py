@@ -647,15 +647,18 @@ def fnum(r, k):
 # under the changed one, Bed::pour_model) are compared with `base_relaxed`, which went through the
 # same relaxation unchanged; the others (a new bed, another step, the run undamped) with `base`.
 SCREEN_SAME_PACKING_KEYS = {"dpmode", "betabb", "betaw_only", "sratio", "kratio", "bkratio",
-                            "brmul", "bmcf", "muw_only", "mubb", "Ew", "alpharun", "relax"}
+                            "brmul", "bmcf", "bdash", "muw_only", "mubb", "Ew", "alpharun", "relax"}
 # The gang table: each leading input at the gang study's ends beside the shared point, as
 # (label, screen row at gang 10); its rows at gang G are "gang_G" and "gang_G,<row>".
-SCREEN_GANG_INPUTS = (("preset", "base"), ("wall friction 0", "wall_friction_0"),
+SCREEN_GANG_INPUTS = (("preset", "base"),
+                      ("preset, relaxed again (the baseline of the same-packing rows)", "base_relaxed"),
+                      ("wall friction 0", "wall_friction_0"),
                       ("bond radius 0.5", "bond_radius_0.5"), ("bond radius 0.7", "bond_radius_0.7"),
                       ("density 1560", "density_1560"),
                       ("run undamped", "run_undamped"), ("disc bevel band only", "disc_band_only"),
                       ("spin reversed (lowest point forwards)", "spin_reversed"),
-                      ("no spin", "spin_none"))
+                      ("no spin", "spin_none"),
+                      ("bonded pairs' dashpots kept while apart", "bond_dashpots_apart"))
 SCREEN_QUANTITIES = (("draft_n", "draft_se_n", "draft (N)", 1.0),
                      ("vertical_n", "vertical_se_n", "vertical (N)", 1.0),
                      ("lateral_n", "lateral_se_n", "lateral (N)", 1.0),

@@ -40,11 +40,19 @@ struct PfcLinear {
   double kn, ks, mu, cn, cs;
   int dp_mode;
   Vec3 fs{};  // linear shear force (PFC F_s^l)
+  // The reading of ParallelBondParams::dashpots_while_apart: a bonded pair apart keeps the
+  // dashpots (F_n^d = c_n delta_n-dot, limited by dp_mode 1 / 3 to a compressive total; F_s^d =
+  // -c_s delta_s-dot) and has no spring force.
+  bool dashpots_apart = false;
   // Returns F_c on piece 2 for surface gap g and relative contact velocity V.
   Vec3 force(double g, const Vec3& n, const Vec3& V, double dt) {
     if (g >= 0) {  // inactive: PFC sets the linear and dashpot forces to zero
       fs = {};
-      return {};
+      if (!dashpots_apart) return {};
+      const double vn = dot(V, n);
+      double fn_d = cn * vn;
+      if (dp_mode & 1) fn_d = std::min(fn_d, 0.0);
+      return n * (-fn_d) + (V - n * vn) * (-cs);
     }
     const double fn_l = kn * g;  // absolute mode, reference gap 0: F_n^l = kn g_s (< 0)
     const double vn = dot(V, n);
@@ -320,6 +328,43 @@ TEST(PfcConformance, ParallelBondTensionGapBendTwistShear) {
   const Trace t = run_pair(p, 900, script, -0.1e-6, &lin, &bond);
   expect_same(t, "bonded pair");
   EXPECT_EQ(bond.state, 3);
+}
+
+// The same bonded pair with the dashpots kept while it is apart (the named option for a point
+// PFC's documentation leaves open): both dashpot modes that differ in tension. The option must
+// change the forces (the script pulls the pair apart at 2 mm/s), so the test cannot pass by the
+// option doing nothing.
+TEST(PfcConformance, ParallelBondDashpotsWhileApart) {
+  for (int mode : {0, 1}) {
+    ModelParams p = base_params();
+    p.ball_ball.dashpot_mode = mode;
+    p.bond.effective_modulus_pa = 2.5e7;
+    p.bond.tensile_strength_pa = 1e12;
+    p.bond.cohesion_pa = 1e12;
+    p.bond.dashpots_while_apart = true;
+    const double m = ball_mass();
+    PfcLinear lin = reference_linear(p.ball_ball, kR, 2 * kR, m / 2);
+    lin.dashpots_apart = true;
+    PfcBond bond = reference_bond(p.bond);
+    auto script = [](int k) {
+      const double u = 0.002, w = 0.3;
+      Drive d;
+      if (k < 100) d.v2 = {u, 0, 0};                        // into a gap, separating
+      else if (k < 150) d.v2 = {-u, 0, 0};                  // closing, still apart
+      else d.w1 = d.w2 = {0, w, 0};                         // sheared while apart
+      return d;
+    };
+    const Trace t = run_pair(p, 250, script, -0.1e-6, &lin, &bond);
+    expect_same(t, mode == 0 ? "dashpots while apart, dp_mode 0" : "dp_mode 1");
+    p.bond.dashpots_while_apart = false;
+    PfcLinear lin_off = reference_linear(p.ball_ball, kR, 2 * kR, m / 2);
+    PfcBond bond_off = reference_bond(p.bond);
+    const Trace off = run_pair(p, 250, script, -0.1e-6, &lin_off, &bond_off);
+    double diff = 0;
+    for (std::size_t k = 0; k < t.f_engine.size(); ++k)
+      diff = std::max(diff, norm(t.f_engine[k] - off.f_engine[k]));
+    EXPECT_GT(diff, 100 * kTol * max_norm(t.f_ref)) << "dp_mode " << mode << ": no effect";
+  }
 }
 
 // The bond breaks at PFC's strength: sigma-bar = F_n/A + beta-bar |M_b| R/I reaching pb_ten in

@@ -32,6 +32,7 @@ std::string describe(const ModelParams& p) {
     << "bond.cohesion_pa = " << p.bond.cohesion_pa << "\n"
     << "bond.friction_angle_deg = " << p.bond.friction_angle_deg << "\n"
     << "bond.moment_factor = " << p.bond.moment_factor << "\n"
+    << "bond.dashpots_while_apart = " << (p.bond.dashpots_while_apart ? 1 : 0) << "\n"
     << "rolling.model = epsd type C (Ai et al. 2011; k_r = 2.25 kn mu_r^2 R_r^2)\n"
     << "rolling.coefficient = " << p.rolling.coefficient << "\n"
     << "rolling.damping_ratio = " << p.rolling.damping_ratio << "\n"

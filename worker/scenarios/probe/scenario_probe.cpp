@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
   set("bkratio", [&](double v) { m.bond.stiffness_ratio = v; });
   set("brmul", [&](double v) { m.bond.radius_multiplier = v; });
   set("bmcf", [&](double v) { m.bond.moment_factor = v; });
+  set("bdash", [&](double v) { m.bond.dashpots_while_apart = v != 0; });
   set("muw_only", [&](double v) { m.ball_wall.friction = v; });
   set("mubb", [&](double v) { m.ball_ball.friction = v; });
   set("Ew", [&](double v) { m.ball_wall.effective_modulus_pa = v; });

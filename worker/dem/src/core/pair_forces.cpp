@@ -59,6 +59,7 @@ struct alignas(64) Block {
   double tix[kBlock], tiy[kBlock], tiz[kBlock], tjx[kBlock], tjy[kBlock], tjz[kBlock];
   double e_fric[kBlock], e_dash[kBlock];
   double exact[kBlock];  // 1: the frame rotation's series were out of range: lane redone exactly
+  double bonded[kBlock];  // 1: an intact bond (only with bonds' dashpots while apart)
   BondLanes bond;        // the lanes' parallel bonds (bonded soil without rolling)
 };
 
@@ -70,6 +71,7 @@ struct LawConsts {
   double friction = 0, beta_n = 0, beta_s = 0, rate = 0;
   int dp_mode = 0;
   double dt = 0;
+  bool bond_dashpots_apart = false;  // ParallelBondParams::dashpots_while_apart
 };
 
 // One contact: geometry, frame rotation, linear law, torques (the moment-free part when
@@ -112,7 +114,21 @@ template <bool kExact, bool kMoment, bool kEnergy, bool kUniform>
   // g >= 0 only for a bonded pair apart (or a pair at exactly the touching distance): no
   // contact force, no shear history
   const bool touch = g < 0;
-  const Vec3 force{touch ? lo.force.x : 0.0, touch ? lo.force.y : 0.0, touch ? lo.force.z : 0.0};
+  Vec3 force{touch ? lo.force.x : 0.0, touch ? lo.force.y : 0.0, touch ? lo.force.z : 0.0};
+  double e_dash_apart = 0;
+  if constexpr (kMoment) {
+    if (K.bond_dashpots_apart) {
+      // a bonded pair apart: the dashpots alone (no spring, no shear history; dp_mode 1 / 3:
+      // no tensile normal total)
+      const double approach = vn < 0 ? -vn : 0.0;
+      double fnd = -(law.cn + law.cn_per_speed * approach) * vn;
+      fnd = ((law.dp_mode & 1) != 0) & (fnd < 0) ? 0.0 : fnd;
+      const Vec3 fa = n * fnd - vs * law.cs;
+      const bool on = (B.bonded[e] != 0) & !touch;
+      force = {on ? fa.x : force.x, on ? fa.y : force.y, on ? fa.z : force.z};
+      if constexpr (kEnergy) e_dash_apart = on ? -(fnd * vn - dot(vs, vs) * law.cs) * K.dt : 0.0;
+    }
+  }
   B.sx[e] = touch ? fs.x : 0.0;
   B.sy[e] = touch ? fs.y : 0.0;
   B.sz[e] = touch ? fs.z : 0.0;
@@ -125,7 +141,7 @@ template <bool kExact, bool kMoment, bool kEnergy, bool kUniform>
   B.fz[e] = force.z;
   if constexpr (kEnergy) {
     B.e_fric[e] = touch ? lo.e_fric : 0.0;
-    B.e_dash[e] = touch ? lo.e_dash : 0.0;
+    B.e_dash[e] = touch ? lo.e_dash : e_dash_apart;
   }
   if constexpr (kMoment) {
     // rolling and bonds run after this loop, per lane, with these
@@ -261,6 +277,7 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
   K.beta_s = bb.shear_damping_ratio;
   K.rate = mp.rate_damping_per_m_s;
   K.dp_mode = bb.dashpot_mode;
+  K.bond_dashpots_apart = kBonds && mp.bond.dashpots_while_apart;
   K.dt = s.dt;
   const double dt = s.dt;
   const double mu_r = mp.rolling.coefficient, eta_r = mp.rolling.damping_ratio;
@@ -343,6 +360,12 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
       B.wjz[e] = w[3 * j + 2];
       const double* hp = hist + 6 * std::size_t{p};
       for (int k = 0; k < 6; ++k) B.h[k][e] = hp[k];
+      if constexpr (kBonds) {
+        if (K.bond_dashpots_apart) {
+          const std::int32_t b = bond_of[p];
+          B.bonded[e] = b >= 0 && bonds[b].state == 3 ? 1.0 : 0.0;
+        }
+      }
       if constexpr (!kUniform || kRoll) {
         B.ri[e] = rad[i];
         B.rj[e] = rad[j];

@@ -29,6 +29,11 @@ struct ParallelBondParams {
   double cohesion_pa = 0.0;           // c-bar
   double friction_angle_deg = 0.0;    // phi-bar
   double moment_factor = 1.0;         // beta-bar (pb_mcf)
+  // Whether a bonded pair pulled apart (gap > 0) keeps its linear part's dashpots. PFC 5's
+  // linearpbond contact is active while bonded at any gap, and its documentation does not say
+  // whether the dashpot force is then computed; false (the default): no linear or dashpot force
+  // while apart (docs/models.md, "What the conformance tests do not settle").
+  bool dashpots_while_apart = false;
 };
 
 // Rolling resistance, Ai et al. (2011) type C (elastic-plastic spring-dashpot). Neutral: 0.
