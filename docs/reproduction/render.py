@@ -658,7 +658,8 @@ SCREEN_GANG_INPUTS = (("preset", "base"),
                       ("run undamped", "run_undamped"), ("disc bevel band only", "disc_band_only"),
                       ("spin reversed (lowest point forwards)", "spin_reversed"),
                       ("no spin", "spin_none"),
-                      ("bonded pairs' dashpots kept while apart", "bond_dashpots_apart"))
+                      ("bonded pairs' dashpots kept while apart", "bond_dashpots_apart"),
+                      ("disc faceted, 64 facets around", "disc_faceted_64"))
 SCREEN_QUANTITIES = (("draft_n", "draft_se_n", "draft (N)", 1.0),
                      ("vertical_n", "vertical_se_n", "vertical (N)", 1.0),
                      ("lateral_n", "lateral_se_n", "lateral (N)", 1.0),

@@ -106,6 +106,7 @@ int main(int argc, char** argv) {
   s.point.tilt_angle_deg = g("tilt", 0);
   s.tool.disc.imposed_spin_rad_s = g("spin", 0);
   s.tool.disc.faces = g("faces", 1) != 0;  // faces 0: the bevel band alone (an uncapped cone)
+  s.tool.disc.facets = (int)g("facets", 0);  // N > 0: a triangle mesh, N facets around
   s.tool.blade.width_m = g("w", 0.06);
   s.tool.blade.rake_deg = g("rake", 90);
   s.point.depth_m = g("d", 0.025);
@@ -122,6 +123,7 @@ int main(int argc, char** argv) {
   if (a.count("sleepv")) s.bed.soil.model.sleep.speed_m_s = g("sleepv", 0);  // 0 = derived
   if (a.count("sleept")) s.bed.soil.model.sleep.quiet_time_s = g("sleept", 0);
   if (a.count("sleepf")) s.bed.soil.model.sleep.force_fraction = g("sleepf", 0.01);
+  if (a.count("sleepw")) s.bed.soil.model.sleep.wake_force_fraction = g("sleepw", 0);
   s.history_every = (int)g("every", 10);
   Sink sink;
   RunOptions o;

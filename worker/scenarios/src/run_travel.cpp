@@ -44,8 +44,15 @@ ToolSetup setup_tool(const ScenarioSpec& spec, double zs, double dp, std::ostrin
     case ToolKind::kDisc: {
       t.place = place_disc(tool.disc, spec.point, zs, -tool.disc.lateral_offset_m, 0.0, dp);
       const DiscTool& d = tool.disc;
-      t.wall = d.faces ? dem::make_disc(d.face_radius_m, d.back_radius_m, d.thickness_m)
-                       : dem::make_cone_band(d.face_radius_m, d.back_radius_m, d.thickness_m);
+      if (d.facets > 0) {
+        if (!d.faces) throw std::invalid_argument("tool.disc: facets needs the faces");
+        t.wall = dem::make_mesh(
+            disc_outline_triangles(d.face_radius_m, d.back_radius_m, d.thickness_m, d.facets));
+        notes << "disc: faceted, " << d.facets << " facets around (tool.disc.facets)\n";
+      } else {
+        t.wall = d.faces ? dem::make_disc(d.face_radius_m, d.back_radius_m, d.thickness_m)
+                         : dem::make_cone_band(d.face_radius_m, d.back_radius_m, d.thickness_m);
+      }
       if (!d.faces) notes << "disc: the bevel band alone, open faces (tool.disc.faces false)\n";
       t.outline = disc_outline_triangles(tool.disc.face_radius_m, tool.disc.back_radius_m,
                                          tool.disc.thickness_m);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 
 #include "core/state.h"
@@ -79,15 +80,56 @@ void Impl::integrate() {
   const double fs = params.sleep.force_fraction * norm(g), fs2 = fs * fs;  // per kg
   const std::uint32_t quiet_steps = sleep_steps_;
   const double* rad = p.radius.data();
+  const double* frozen = p.frozen.data();
+  const double wake_f = params.sleep.wake_force_fraction * norm(g);  // per kg
+  const bool wake_on_force = sleep && wake_f > 0;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   std::uint64_t n_asleep = 0;
 #pragma omp parallel for schedule(static) reduction(max : max_d2) reduction(+ : n_asleep)
   for (std::int64_t i = 0; i < n; ++i) {
     if (sleep && asleep[i]) {
       // not integrated: it stays where it fell asleep, at rest, until a moving contact partner
-      // or a moving wall stirs it (it is integrated from the next step on)
-      if (stir[i]) {
+      // or a moving wall stirs it, or (force wake rule) its force moves away from what it was
+      // when it fell asleep; it is integrated from the next step on
+      bool wake = stir[i] != 0;
+      if (wake_on_force && !wake) {
+        const double* a = &acc[6 * i];
+        double f0 = a[0] + frozen[3 * i], f1 = a[1] + frozen[3 * i + 1],
+               f2 = a[2] + frozen[3 * i + 2];
+        for (std::uint32_t k = sstart[i]; k < sstart[i + 1]; ++k) {
+          const double* o = &slot[6 * std::size_t{k}];
+          f0 += o[0];
+          f1 += o[1];
+          f2 += o[2];
+        }
+        for (std::uint32_t c = wfirst[i]; c < wfirst[i + 1]; ++c) {
+          f0 += wf[3 * c];
+          f1 += wf[3 * c + 1];
+          f2 += wf[3 * c + 2];
+        }
+        const double m = mass[i];
+        f0 += g.x * m;
+        f1 += g.y * m;
+        f2 += g.z * m;
+        if (applied) {
+          f0 += applied[3 * i];
+          f1 += applied[3 * i + 1];
+          f2 += applied[3 * i + 2];
+        }
+        double* fr = &fsum[3 * i];
+        if (std::isnan(fr[0])) {  // the first step asleep: the force where it sleeps
+          fr[0] = f0;
+          fr[1] = f1;
+          fr[2] = f2;
+        } else {
+          const double d0 = f0 - fr[0], d1 = f1 - fr[1], d2 = f2 - fr[2];
+          wake = d0 * d0 + d1 * d1 + d2 * d2 > wake_f * wake_f * m * m;
+        }
+      }
+      if (wake) {
         asleep[i] = 0;
         quiet[i] = 0;
+        fsum[3 * i] = fsum[3 * i + 1] = fsum[3 * i + 2] = 0;
       } else {
         ++n_asleep;
       }
@@ -168,6 +210,8 @@ void Impl::integrate() {
         }
         quiet[i] = 0;  // a new window either way
         fw[0] = fw[1] = fw[2] = 0;
+        // the force wake rule's reference is taken at the next step, where the ball sleeps
+        if (wake_on_force && asleep[i]) fw[0] = nan;
       }
     }
     const double x0 = x[3 * i] + h * v1.x, x1 = x[3 * i + 1] + h * v1.y,

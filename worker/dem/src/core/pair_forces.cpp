@@ -477,6 +477,10 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
   auto stir_ball = [stir](std::uint32_t k) {
     std::atomic_ref<std::uint8_t>(stir[k]).store(1, std::memory_order_relaxed);
   };
+  // The force wake rule needs a sleeping ball's whole force: a skipped pair of two sleeping balls
+  // still pushes with the force its slot holds (on j; -that on i), unchanged since neither moved.
+  const bool wake_on_force = sleep && mp.sleep.wake_force_fraction > 0;
+  double* frozen = s.p.frozen.data();
 #pragma omp parallel
   {
     Block B;
@@ -489,10 +493,19 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
       double* a = acc + 6 * std::size_t{i};
       for (int k = 0; k < 6; ++k) a[k] = 0;
       const bool i_asleep = sleep && asleep[i];
+      double fz0 = 0, fz1 = 0, fz2 = 0;  // i's force from its sleeping partners (wake rule)
       const std::uint32_t p_end = first[i + 1];
       for (std::uint32_t p = first[i]; p < p_end; ++p) {
         const std::uint32_t j = pj[p];
-        if (i_asleep && asleep[j]) continue;
+        if (i_asleep && asleep[j]) {
+          if (wake_on_force) {
+            const double* o = slot + 6 * std::size_t{sec_pos[p]};
+            fz0 -= o[0];
+            fz1 -= o[1];
+            fz2 -= o[2];
+          }
+          continue;
+        }
         const double dx = x[3 * j] - xi0, dy = x[3 * j + 1] - xi1, dz = x[3 * j + 2] - xi2;
         const double d2 = dx * dx + dy * dy + dz * dz;
         const double rs = kUniform ? rs0 : ri + rad[j];
@@ -526,6 +539,11 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
           run_block(B, m);
           m = 0;
         }
+      }
+      if (wake_on_force && i_asleep) {
+        frozen[3 * i] = fz0;
+        frozen[3 * i + 1] = fz1;
+        frozen[3 * i + 2] = fz2;
       }
     }
     run_block(B, m);

@@ -67,6 +67,7 @@ void validate(const ModelParams& p) {
   nonneg(p.sleep.speed_m_s, "sleep.speed_m_s");
   nonneg(p.sleep.quiet_time_s, "sleep.quiet_time_s");
   nonneg(p.sleep.force_fraction, "sleep.force_fraction");
+  nonneg(p.sleep.wake_force_fraction, "sleep.wake_force_fraction");
 }
 
 Vec3 unit(const Vec3& v, const char* field) {

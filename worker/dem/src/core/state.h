@@ -34,7 +34,12 @@ struct Particles {
   // quiet (consecutive quiet steps) and fsum (the unbalanced force summed over them, 3 each).
   std::vector<std::uint8_t> asleep, moving, stir;
   std::vector<std::uint32_t> quiet;
+  // fsum: while awake the unbalanced force summed over the quiet window; while asleep (with the
+  // force wake rule) the unbalanced force at the position it sleeps in (NaN until known).
   std::vector<double> fsum;
+  // With the force wake rule: a sleeping ball's force from its own pairs (i < j) with sleeping
+  // partners, this step (3 each; the contact pass writes it, integrate reads it).
+  std::vector<double> frozen;
   std::vector<std::uint32_t> id;     // stable id
   std::vector<std::uint32_t> index;  // id -> current index
   std::size_t size() const { return radius.size(); }

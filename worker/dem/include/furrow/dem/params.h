@@ -61,6 +61,11 @@ struct SleepParams {
   // awake soil) are then off, on average over its last quiet time, by at most this fraction of
   // the sleeping balls' weight.
   double force_fraction = 0.01;
+  // A sleeping ball also wakes when its unbalanced force (every contact, bond and wall on it, and
+  // gravity) has moved by more than this fraction of its weight from what it was when the ball
+  // fell asleep: an awake neighbour pressing on it, or pulling a bond, too slowly to count as
+  // moving. 0: that rule off (only moving partners and walls wake).
+  double wake_force_fraction = 0;
 };
 
 struct ModelParams {

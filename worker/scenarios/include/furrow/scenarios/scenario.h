@@ -70,6 +70,10 @@ struct DiscTool {
   // false: the bevel band alone, open faces (dem::make_cone_band), the study's "conical wall"
   // if it was made without caps; a reading screened in docs/reproduction/direct (issue 15).
   bool faces = true;
+  // > 0: the disc as a triangle mesh with this many facets around (PFC's cone wall is faceted;
+  // the study does not give its resolution); 0: the exact solid of revolution (dem::make_disc).
+  // A reading screened in docs/reproduction/direct (issue 15), reached by the probe only.
+  int facets = 0;
 };
 struct HoeTool {
   std::string preset;  // the study's four openers, or "custom"
