@@ -1,6 +1,7 @@
 // Sleeping soil (ModelParams::sleep; docs/models.md "Sleeping soil"): a settled bed falls asleep
 // and then stays bit for bit where it is; a ball dropped onto it wakes the balls it hits and only
-// those near it, and they sleep again once it has settled; the same for one and two threads.
+// those near it, and they sleep again once it has settled; a lid pressed on it slowly wakes the
+// layers it loads (the force wake rule); the same for one and two threads.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -114,6 +115,60 @@ TEST(SleepingSoil, ADroppedBallWakesWhatItHitsAndTheBedSleepsAgain) {
   EXPECT_GT(d.asleep_after_impact, n_stack / 2);  // ... and not the far ones, not yet
   EXPECT_EQ(d.asleep_at_end, n_stack + 1);  // all asleep again, the dropped ball too
   EXPECT_GT(d.rise_near, 0.0);  // the woken balls moved under the impact
+}
+
+// The force wake rule: a lid comes down onto the sleeping stack at a quarter of the sleep speed.
+// It stirs only the balls within its skin (the top layer), which then press on the layer below
+// too slowly to count as moving. With the rule the layers below wake as the push's force
+// reaches them (a change of one weight, the derived threshold of an unbonded soil); without it
+// they stay asleep under the load, a rigid floor for the top layer.
+struct Lid {
+  std::size_t asleep_before = 0, awake_below_top = 0;
+  double lid_force = 0;  // N, on the lid at the end
+};
+
+Lid press(bool wake_on_force, bool sleep = true) {
+  ModelParams p = soil();
+  p.sleep.enabled = sleep;
+  p.sleep.wake_on_force = wake_on_force;
+  Simulation s(p);
+  stack(s, 0);
+  const std::size_t n = s.size();
+  const double m = s.mass(0);
+  const double kn = std::acos(-1.0) * kR * p.ball_ball.effective_modulus_pa / 2;
+  const double u = 0.25 * 9.81 * std::sqrt(m / kn);  // a quarter of the derived sleep speed
+  WallPose pose;
+  pose.origin = {0, 0, 2 * kSide * kR + 3.5e-3};  // 3.5 mm above the stack's top
+  WallMotion motion;
+  motion.velocity = {0, 0, -u};
+  const std::size_t lid = s.add_wall(make_plane({0, 0, -1}), pose, motion, p.ball_wall);
+  Lid r;
+  const double t_touch = 3.5e-3 / u;
+  while (s.time() < 1.5e-3 / u) s.step();  // the lid 2 mm above: beyond every ball's skin
+  r.asleep_before = s.stats().asleep;
+  // on until the lid has pressed 0.1 mm into the top layer: 13 weights a contact at kn
+  while (s.time() < t_touch + 1e-4 / u) s.step();
+  for (std::size_t id = 0; id < n; ++id) {
+    const std::size_t i = s.index_of(id);
+    if (s.position(i).z < (2 * kSide - 2) * kR && !s.asleep(i)) ++r.awake_below_top;
+  }
+  r.lid_force = s.wall_load(lid, {}).force.z;
+  return r;
+}
+
+TEST(SleepingSoil, ASlowPushWakesTheLayersItLoads) {
+  const std::size_t n = kSide * kSide * kSide;
+  const Lid with = press(true), without = press(false), awake = press(false, false);
+  EXPECT_EQ(with.asleep_before, n) << "the stack was not asleep before the lid arrived";
+  EXPECT_EQ(without.asleep_before, n);
+  EXPECT_GT(with.awake_below_top, kSide * kSide) << "the push did not wake the layers below";
+  EXPECT_EQ(without.awake_below_top, 0u) << "without the rule nothing below the top layer wakes";
+  // Each ball under the lid sleeps at most one threshold (its weight here) away from its
+  // awake force, so the lid's load can be off by at most that times the top layer's count.
+  const double bound = kSide * kSide * 2650 * 4.0 / 3 * std::acos(-1.0) * kR * kR * kR * 9.81;
+  EXPECT_GT(awake.lid_force, 4 * bound) << "the lid does not load the stack";
+  EXPECT_LT(std::abs(with.lid_force - awake.lid_force), bound);
+  EXPECT_GT(std::abs(without.lid_force - awake.lid_force), bound) << "the rule makes no difference";
 }
 
 TEST(SleepingSoil, OneAndTwoThreadsGiveTheSameBits) {

@@ -46,7 +46,9 @@ std::string describe(const ModelParams& p) {
     << "sleep.speed_m_s = " << p.sleep.speed_m_s << " (0 = |g| sqrt(m / kn))\n"
     << "sleep.quiet_time_s = " << p.sleep.quiet_time_s << " (0 = two ball-ball contact periods)\n"
     << "sleep.force_fraction = " << p.sleep.force_fraction << " (of the ball's weight)\n"
-    << "sleep.wake_force_fraction = " << p.sleep.wake_force_fraction << " (of the ball's weight)\n"
+    << "sleep.wake_on_force = " << (p.sleep.wake_on_force ? "true" : "false") << "\n"
+    << "sleep.wake_force_fraction = " << p.sleep.wake_force_fraction
+    << " (of the ball's weight; 0 = sqrt(stiffest spring / softest contact))\n"
     << "shear_frame_update = minimal rotation n_old->n_new, then twist 1/2 (w1+w2).n dt\n"
     << "wall_contact_point = p + (g/2) n\n";
   return o.str();

@@ -123,7 +123,8 @@ int main(int argc, char** argv) {
   if (a.count("sleepv")) s.bed.soil.model.sleep.speed_m_s = g("sleepv", 0);  // 0 = derived
   if (a.count("sleept")) s.bed.soil.model.sleep.quiet_time_s = g("sleept", 0);
   if (a.count("sleepf")) s.bed.soil.model.sleep.force_fraction = g("sleepf", 0.01);
-  if (a.count("sleepw")) s.bed.soil.model.sleep.wake_force_fraction = g("sleepw", 0);
+  if (a.count("sleepw")) s.bed.soil.model.sleep.wake_force_fraction = g("sleepw", 0);  // 0 = derived
+  if (a.count("sleepwake")) s.bed.soil.model.sleep.wake_on_force = g("sleepwake", 1) != 0;
   s.history_every = (int)g("every", 10);
   Sink sink;
   RunOptions o;

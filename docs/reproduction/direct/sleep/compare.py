@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
 """Sleeping soil against the awake engine on the same beds: for each point, the mean over the
 seeds of (asleep - awake) and its standard error, per output. Awake runs: the loop's run cache
-(../loop-pfc/runs.tsv, baseline model); asleep runs: on_g<gang>_t<tilt>_s<seed>.txt here."""
+(../loop-pfc/runs.tsv, baseline model); asleep runs: on_g<gang>_t<tilt>_s<seed>.txt here, or in
+the directory given (compare.py [DIR], e.g. wake10/)."""
 import glob, os, re, statistics as st
+import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
+runs_dir = os.path.join(here, sys.argv[1]) if len(sys.argv) > 1 else here
 QUANTITIES = ("draft_n", "vertical_n", "lateral_n", "throw_total_m")
 BASELINE_EFFECTS = ["0", "1", "0", "0", "0", "0", "1", "imposed"]  # run_key's effect fields, neutral
 
@@ -18,7 +21,7 @@ for line in open(os.path.join(here, "..", "loop-pfc", "runs.tsv")):
     awake[(float(k[6]), float(k[7]), int(k[3]))] = {q: float(d[q]) for q in QUANTITIES}
 
 asleep = {}
-for f in glob.glob(os.path.join(here, "on_g*_t*_s*.txt")):
+for f in glob.glob(os.path.join(runs_dir, "on_g*_t*_s*.txt")):
     m = re.search(r"on_g([\d.]+)_t([\d.]+)_s(\d+)", f)
     t = open(f).read()
     r = re.search(r"draft ([\d.]+) se [\d.]+ vert ([\d.]+)", t)

@@ -43,6 +43,16 @@ void Impl::derive_sleep_thresholds() {
   const double t_q = sp.quiet_time_s > 0 ? sp.quiet_time_s
                                          : 4 * std::numbers::pi * std::sqrt(m_max / kn);
   sleep_steps_ = static_cast<std::uint32_t>(std::max(1.0, std::ceil(t_q / dt)));
+  // the stiffest ball-ball spring over the softest contact: the bond of two equal balls has
+  // kn-bar A-bar / kn = lambda-bar^2 E-bar* / E*
+  const double lambda = params.bond.radius_multiplier;
+  const double ratio = params.bond.effective_modulus_pa > 0
+                           ? lambda * lambda * params.bond.effective_modulus_pa /
+                                 params.ball_ball.effective_modulus_pa
+                           : 1.0;
+  wake_force_fraction_ = !sp.wake_on_force             ? 0.0
+                         : sp.wake_force_fraction > 0 ? sp.wake_force_fraction
+                                                      : std::sqrt(std::max(1.0, ratio));
 }
 
 void Impl::integrate() {
@@ -81,7 +91,7 @@ void Impl::integrate() {
   const std::uint32_t quiet_steps = sleep_steps_;
   const double* rad = p.radius.data();
   const double* frozen = p.frozen.data();
-  const double wake_f = params.sleep.wake_force_fraction * norm(g);  // per kg
+  const double wake_f = wake_force_fraction_ * norm(g);  // per kg
   const bool wake_on_force = sleep && wake_f > 0;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::uint64_t n_asleep = 0;

@@ -479,7 +479,7 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
   };
   // The force wake rule needs a sleeping ball's whole force: a skipped pair of two sleeping balls
   // still pushes with the force its slot holds (on j; -that on i), unchanged since neither moved.
-  const bool wake_on_force = sleep && mp.sleep.wake_force_fraction > 0;
+  const bool wake_on_force = sleep && s.wake_force_fraction_ > 0;
   double* frozen = s.p.frozen.data();
 #pragma omp parallel
   {

@@ -346,6 +346,10 @@ Vec3 Simulation::velocity(std::size_t i) const { return load3(impl_->p.vel, i); 
 Vec3 Simulation::spin(std::size_t i) const { return load3(impl_->p.spin, i); }
 double Simulation::radius(std::size_t i) const { return impl_->p.radius.at(i); }
 double Simulation::mass(std::size_t i) const { return impl_->p.mass.at(i); }
+bool Simulation::asleep(std::size_t i) const {
+  const auto& a = impl_->p.asleep;
+  return i < a.size() && a[i] != 0;
+}
 std::size_t Simulation::id(std::size_t i) const { return impl_->p.id.at(i); }
 std::size_t Simulation::index_of(std::size_t id) const { return impl_->p.index.at(id); }
 

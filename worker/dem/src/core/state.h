@@ -160,6 +160,7 @@ struct Impl {
   bool sleep_on_ = false;
   double sleep_speed_ = 0;         // m/s
   std::uint32_t sleep_steps_ = 0;  // quiet steps before sleeping
+  double wake_force_fraction_ = 0;  // of the weight; 0: the force wake rule off
   void wake_all();                 // any change made through the API wakes every ball
   void derive_sleep_thresholds();  // after the step is known (core/integrate.cpp)
 

@@ -124,7 +124,7 @@ void Impl::rebuild(double extra_cutoff) {
     p.fsum.assign(3 * n, 0.0);
   }
   p.stir.assign(n, 0);
-  p.frozen.assign(params.sleep.wake_force_fraction > 0 ? 3 * n : 0, 0.0);
+  p.frozen.assign(sleep_on_ && params.sleep.wake_on_force ? 3 * n : 0, 0.0);
   p.index.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::int64_t k = 0; k < sn; ++k) p.index[p.id[k]] = static_cast<std::uint32_t>(k);

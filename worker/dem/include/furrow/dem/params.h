@@ -62,9 +62,13 @@ struct SleepParams {
   // the sleeping balls' weight.
   double force_fraction = 0.01;
   // A sleeping ball also wakes when its unbalanced force (every contact, bond and wall on it, and
-  // gravity) has moved by more than this fraction of its weight from what it was when the ball
-  // fell asleep: an awake neighbour pressing on it, or pulling a bond, too slowly to count as
-  // moving. 0: that rule off (only moving partners and walls wake).
+  // gravity) has moved by more than wake_force_fraction of its weight from what it was where the
+  // ball fell asleep: an awake neighbour pressing on it, or pulling a bond, too slowly to count as
+  // moving. 0 = derived at each neighbour build: sqrt(k / kn), k the stiffest spring between two
+  // balls (the bond's kn-bar A-bar, or kn), kn the softest contact: the force amplitude, in
+  // weights, that a neighbour vibrating at the sleep speed exerts through that spring (10 for the
+  // study's sandy loam: E-bar* / E* = 100; 1 unbonded).
+  bool wake_on_force = true;
   double wake_force_fraction = 0;
 };
 

@@ -88,6 +88,8 @@ class Simulation {
   Vec3 spin(std::size_t i) const;
   double radius(std::size_t i) const;
   double mass(std::size_t i) const;
+  // Sleeping soil (ModelParams::sleep): whether particle i is asleep (false with sleep off).
+  bool asleep(std::size_t i) const;
   // Stable id given at add_particle (survives spatial sorting; compacted by remove_particles).
   std::size_t id(std::size_t i) const;
   // Index of the particle with a given stable id.
