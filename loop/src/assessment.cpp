@@ -170,30 +170,50 @@ NoiseEstimate estimate_noise(const ObservationSet& obs,
     for (const auto& v : per_seed) var[i] += (v[i] - e.mean[i]) * (v[i] - e.mean[i]);
     var[i] /= static_cast<double>(seeds - 1);
   }
+  // Pooling, per output, in two groups (issue 20 item 2). A row whose mean is resolved (|mean| >
+  // 3 sd of one run, a relative spread under 1/3) pools its relative variance var / mean^2 with
+  // the other resolved rows (the mean over them: the efficient pool when the noise is relative);
+  // a row near zero pools its ABSOLUTE variance with the other such rows of its output. Pooling
+  // every row's var / mean^2 let a lateral force near zero at gang 0 make the pooled lateral
+  // spread 0.98 and the sigma at gang 30 several times one run's scatter. Each row then combines
+  // its own sample variance with its group's pool, by degrees of freedom, because 3 - 4 seeds
+  // alone give a very rough variance.
   const double dof_one = static_cast<double>(seeds - 1);
-  std::map<Output, std::pair<double, double>> pooled;  // output -> (dof, dof * rel var)
+  struct Pool {
+    double dof_rel = 0, sum_rel = 0;  // resolved rows: sum dof, sum dof * var / mean^2
+    double dof_abs = 0, sum_abs = 0;  // rows near zero: sum dof, sum dof * var
+  };
+  std::map<Output, Pool> pooled;
+  std::vector<bool> resolved(n, false);
   for (std::size_t i = 0; i < n; ++i) {
-    if (e.mean[i] == 0) continue;
-    auto& [dof, sum] = pooled[obs.keys[i].output];
-    dof += dof_one;
-    sum += dof_one * var[i] / (e.mean[i] * e.mean[i]);
+    Pool& pool = pooled[obs.keys[i].output];
+    resolved[i] = e.mean[i] * e.mean[i] > 9 * var[i];
+    if (resolved[i]) {
+      pool.dof_rel += dof_one;
+      pool.sum_rel += dof_one * var[i] / (e.mean[i] * e.mean[i]);
+    } else {
+      pool.dof_abs += dof_one;
+      pool.sum_abs += dof_one * var[i];
+    }
   }
   e.sd_single.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    const auto it = pooled.find(obs.keys[i].output);
+    const Pool& pool = pooled.at(obs.keys[i].output);
     double v = var[i];
-    if (it != pooled.end() && it->second.first > 0) {
-      const double dof_pool = it->second.first;
-      const double rel = it->second.second / dof_pool;
-      v = (dof_one * var[i] + dof_pool * rel * e.mean[i] * e.mean[i]) / (dof_one + dof_pool);
+    if (resolved[i]) {
+      const double rel = pool.sum_rel / pool.dof_rel;
+      v = (dof_one * var[i] + pool.dof_rel * rel * e.mean[i] * e.mean[i]) /
+          (dof_one + pool.dof_rel);
+    } else {
+      v = (dof_one * var[i] + pool.sum_abs) / (dof_one + pool.dof_abs);
     }
     e.sd_single[i] = std::sqrt(v);
   }
   for (const auto& [output, p] : pooled) {
     ModelNoise m;
     m.output = output;
-    m.dof = static_cast<int>(p.first);
-    m.relative_sd = p.first > 0 ? std::sqrt(p.second / p.first) : 0;
+    m.dof = static_cast<int>(p.dof_rel + p.dof_abs);
+    m.relative_sd = p.dof_rel > 0 ? std::sqrt(p.sum_rel / p.dof_rel) : 0;
     e.per_output.push_back(m);
   }
   return e;

@@ -24,9 +24,10 @@ struct ObservationSet {
 };
 ObservationSet build_observations(const Dataset& ds, double default_relative_uncertainty);
 
-// Model noise from replicate seeds: per observation the sd of ONE run, pooling the relative
-// variance per output across observations (weighted by degrees of freedom) with each
-// observation's own sample variance, because 3-4 seeds alone give a very rough variance.
+// Model noise from replicate seeds: per observation the sd of ONE run, its own sample variance
+// combined (by degrees of freedom) with its output's pool, because 3-4 seeds alone give a very
+// rough variance. Rows with a resolved mean (|mean| > 2 sd) pool a relative variance, sum(var) /
+// sum(mean^2); rows near zero pool the absolute variance (assessment.cpp says why).
 struct NoiseEstimate {
   std::vector<double> mean;       // per observation, mean over seeds
   std::vector<double> sd_single;  // per observation, sd of one run

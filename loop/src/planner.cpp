@@ -476,6 +476,23 @@ struct LoopPlanner::State {
       finish();
       return;
     }
+    // An effect is added only to explain a residual: when the baseline's is consistent with the
+    // noise, a candidate's likelihood-ratio test (one degree of freedom, more powerful than the
+    // omnibus chi-square) could still pass and would explain noise (issue 20: on a 6-row disc
+    // grid with a residual at p 0.029, tool friction passed every add test).
+    if (!report.before.test.significant) {
+      why << "the baseline's residual is consistent with the noise (chi2 "
+          << num(report.before.test.chi2) << " on " << report.before.test.dof << " dof, p = "
+          << num(report.before.test.p_value) << " >= alpha " << num(report.before.test.alpha)
+          << "): there is nothing to explain, so no effect is added";
+      if (best)
+        why << " (best candidate " << best->name << ", LRT p = " << num(best->lrt_p_value) << ")";
+      why << ".";
+      report.decision = why.str();
+      report.verdict = Verdict::kNoSignificantResidual;
+      finish();
+      return;
+    }
     if (!best || !significant(*best)) {
       why << (best ? "best candidate " + best->name +
                          " is not significant (LRT p = " + num(best->lrt_p_value) +

@@ -2,6 +2,8 @@
 # driven by a synthetic analytic simulator (synthetic_model.h; a closed-form response, not the
 # DEM). Simulation-backed loop tests (label loop) need the scenarios library: see docs/loop.md.
 furrow_test(NAME loop_statistics_test LABEL unit SOURCES loop_statistics_test.cpp LIBS furrow_loop)
+# the noise estimate is an internal stage of the planner (loop/src/internal.h)
+target_include_directories(loop_statistics_test PRIVATE ${CMAKE_SOURCE_DIR}/loop/src)
 furrow_test(NAME loop_dataset_test LABEL unit SOURCES loop_dataset_test.cpp LIBS furrow_loop)
 furrow_test(NAME loop_planner_test LABEL unit SOURCES loop_planner_test.cpp LIBS furrow_loop)
 furrow_test(NAME loop_synthetic_test LABEL unit SOURCES loop_synthetic_test.cpp LIBS furrow_loop)

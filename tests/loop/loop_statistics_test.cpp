@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "furrow/loop/statistics.h"
+#include "internal.h"
 
 namespace furrow::loop {
 namespace {
@@ -64,6 +65,38 @@ TEST(FitLine, ExactLineAndUnitVarianceError) {
   EXPECT_NEAR(f.intercept, 1, 1e-14);
   EXPECT_NEAR(f.slope_se_unit, 1 / std::sqrt(5.0), 1e-14);  // Sxx = 5
   EXPECT_FALSE(fit_line(std::vector<double>{1, 1, 1}, std::vector<double>{1, 2, 3}).ok);
+}
+
+// The model noise of a lateral force sampled at gang 0 (near zero: a few N either way), 15 and
+// 30 deg (50 and 100 N, one run's scatter 2 - 3 N), four seeds. The near-zero row must not set
+// the other rows' sigma (issue 20: a relative pool made the gang-30 sigma tens of N and hid the
+// lateral force, a free-rolling disc's fingerprint), and its own sigma must stay its scatter.
+TEST(ModelNoise, ARowNearZeroDoesNotSetTheOthersSigma) {
+  detail::ObservationSet obs;
+  for (std::size_t row = 0; row < 3; ++row) obs.keys.push_back({row, Output::kLateral});
+  const std::vector<std::vector<double>> per_seed = {
+      {-3.0, 50.0, 100.0}, {2.0, 52.0, 104.0}, {-1.0, 48.0, 97.0}, {4.0, 51.0, 101.0}};
+  const detail::NoiseEstimate e = detail::estimate_noise(obs, per_seed);
+  // each row's own sample sd
+  std::vector<double> own(3, 0);
+  for (std::size_t i = 0; i < 3; ++i) {
+    double m = 0, v = 0;
+    for (const auto& s : per_seed) m += s[i] / 4;
+    for (const auto& s : per_seed) v += (s[i] - m) * (s[i] - m) / 3;
+    own[i] = std::sqrt(v);
+  }
+  // The two resolved rows pool their var / mean^2 (2.92 / 50.25^2 and 8.33 / 100.5^2), an sd of
+  // 3.1 % (3.1 N at 100 N): each row's sigma lies between its own scatter and that pool's, so
+  // within a factor 1.5 of its own here; pooling the gang-0 row's too (9.7 / 0.25) gave 156 and
+  // 312 N at gang 15 and 30.
+  for (std::size_t i = 1; i < 3; ++i) {
+    EXPECT_LT(e.sd_single[i], 1.5 * own[i]) << "row " << i;
+    EXPECT_GT(e.sd_single[i], own[i] / 1.5) << "row " << i;
+  }
+  // The near-zero row keeps its absolute scatter (the only such row: its own variance).
+  EXPECT_NEAR(e.sd_single[0], own[0], 1e-12);
+  ASSERT_EQ(e.per_output.size(), 1u);
+  EXPECT_LT(e.per_output[0].relative_sd, 0.05);
 }
 
 }  // namespace

@@ -133,6 +133,35 @@ TEST(LoopSynthetic, EffectOutsideRegistryIsUnexplained) {
   }
 }
 
+// An effect too small for the baseline's residual to stand out of the noise (chi-square p above
+// alpha_residual), yet with a fingerprint a one-parameter likelihood-ratio test can see (the
+// LRT's one degree of freedom against the omnibus test's 68): the loop must add nothing and
+// say the residual is not significant, whatever the candidate's LRT says (issue 20: on a 6-row
+// disc grid with a residual at p 0.029, tool friction passed every add test). The effect's size
+// (tool friction x1.04: 0.48 measurement sigmas RMS) is chosen so that some of the ten draws
+// have such a candidate, which the test asserts, so that the rule is exercised and not vacuous.
+TEST(LoopSynthetic, NoEffectIsAddedToAResidualConsistentWithNoise) {
+  const SyntheticModel model;
+  const auto& info = find_effect("tool_friction");
+  const scenarios::Effects truth = effects_with(info, 1.04);
+  const double level = LoopOptions{}.alpha_add / static_cast<double>(default_candidates().size());
+  int insignificant = 0, would_add = 0;
+  for (int k = 0; k < kDatasets; ++k) {
+    const Dataset ds = testing::synthetic_dataset(model, truth, 7000 + k, "small_effect");
+    ASSERT_LT(injected_size_sigmas(ds, model, truth), 0.6);
+    const LoopReport r = run_synthetic(ds, model);
+    if (k == 0) std::cout << r.summary << "\n";
+    const EffectScore& best = r.ranking.front();
+    if (r.before.test.significant) continue;
+    ++insignificant;
+    would_add += best.lrt_p_value < level && best.delta_bic < 0;
+    EXPECT_FALSE(r.added_effect.has_value()) << k << ": " << r.summary;
+    EXPECT_EQ(r.verdict, Verdict::kNoSignificantResidual) << k << ": " << r.summary;
+  }
+  EXPECT_GT(insignificant, 0);
+  EXPECT_GT(would_add, 0) << "no draw exercised the rule: the effect is too small or too large";
+}
+
 // Draft-only rows of the disc at one depth, speed and tilt, gang angle swept (4 rows): here
 // rolling resistance, tool friction and rate damping all scale the draft by a constant factor
 // (synthetic_model.h), so any one of them fits the others' data exactly.
