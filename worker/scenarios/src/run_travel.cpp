@@ -256,7 +256,9 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
   // radius, on the band otherwise (the band's normal leans back by 34 deg: its balls sit beyond
   // the back radius).
   const bool split_disc = spec.tool.kind == ToolKind::kDisc;
-  std::array<Vec3, 3> part_load{};
+  // 0 cutting face, 1 back face, 2 band; 3: the band's balls ahead of the disc's axis (along
+  // travel), where the rolling rim comes down into the soil (the rest: where it rises out of it)
+  std::array<Vec3, 4> part_load{};
   int part_samples = 0;
   while (true) {
     const double y_ref = y_start + (sim.wall_origin(wall).y - origin0.y);
@@ -287,6 +289,7 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
           const double z = dot(d, axis), rho = norm(d - axis * z);
           const int part = z < 0 ? 0 : rho <= spec.tool.disc.back_radius_m ? 1 : 2;
           part_load[static_cast<std::size_t>(part)] += pf.force;
+          if (part == 2 && d.y > 0) part_load[3] += pf.force;  // travel is +y
         }
         ++part_samples;
       }
@@ -318,8 +321,8 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
   res.steps = static_cast<std::int64_t>(sim.stats().steps);
   res.timestep_s = sim.timestep();
   if (split_disc && part_samples > 0) {
-    static const char* kPart[3] = {"face", "back", "band"};
-    for (std::size_t k = 0; k < 3; ++k) {
+    static const char* kPart[4] = {"face", "back", "band", "band_ahead"};
+    for (std::size_t k = 0; k < 4; ++k) {
       const Vec3 f = part_load[k] / static_cast<double>(part_samples);
       const std::string q = std::string("disc_") + kPart[k];
       res.metrics.push_back({q + "_draft_n", -f.y});
