@@ -659,7 +659,10 @@ SCREEN_GANG_INPUTS = (("preset", "base"),
                       ("spin reversed (lowest point forwards)", "spin_reversed"),
                       ("no spin", "spin_none"),
                       ("bonded pairs' dashpots kept while apart", "bond_dashpots_apart"),
-                      ("disc faceted, 64 facets around", "disc_faceted_64"))
+                      ("disc faceted, 64 facets around", "disc_faceted_64"),
+                      ("wall modulus x0.5", "wall_modulus_x0.5"),
+                      ("wall modulus x0.2", "wall_modulus_x0.2"),
+                      ("wall modulus x0.1", "wall_modulus_x0.1"))
 SCREEN_QUANTITIES = (("draft_n", "draft_se_n", "draft (N)", 1.0),
                      ("vertical_n", "vertical_se_n", "vertical (N)", 1.0),
                      ("lateral_n", "lateral_se_n", "lateral (N)", 1.0),
