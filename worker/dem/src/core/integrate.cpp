@@ -95,6 +95,29 @@ void Impl::integrate() {
   const bool wake_on_force = sleep && wake_f > 0;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::uint64_t n_asleep = 0;
+  // The unbalanced force and torque on ball i in the fixed order: its own pairs, the pairs where
+  // it is the second piece, its wall contacts, gravity, the applied force.
+  auto gather = [&](std::int64_t i, Vec3& f, Vec3& t) {
+    const double* a = &acc[6 * i];
+    double f0 = a[0], f1 = a[1], f2 = a[2], t0 = a[3], t1 = a[4], t2 = a[5];
+    for (std::uint32_t k = sstart[i]; k < sstart[i + 1]; ++k) {
+      const double* o = &slot[6 * std::size_t{k}];  // zero for inactive pairs
+      f0 += o[0];
+      f1 += o[1];
+      f2 += o[2];
+      t0 += o[3];
+      t1 += o[4];
+      t2 += o[5];
+    }
+    f = {f0, f1, f2};
+    t = {t0, t1, t2};
+    for (std::uint32_t c = wfirst[i]; c < wfirst[i + 1]; ++c) {
+      f += Vec3{wf[3 * c], wf[3 * c + 1], wf[3 * c + 2]};
+      t += Vec3{wt[3 * c], wt[3 * c + 1], wt[3 * c + 2]};
+    }
+    f += g * mass[i];
+    if (applied) f += Vec3{applied[3 * i], applied[3 * i + 1], applied[3 * i + 2]};
+  };
 #pragma omp parallel for schedule(static) reduction(max : max_d2) reduction(+ : n_asleep)
   for (std::int64_t i = 0; i < n; ++i) {
     if (sleep && asleep[i]) {
@@ -103,37 +126,19 @@ void Impl::integrate() {
       // when it fell asleep; it is integrated from the next step on
       bool wake = stir[i] != 0;
       if (wake_on_force && !wake) {
-        const double* a = &acc[6 * i];
-        double f0 = a[0] + frozen[3 * i], f1 = a[1] + frozen[3 * i + 1],
-               f2 = a[2] + frozen[3 * i + 2];
-        for (std::uint32_t k = sstart[i]; k < sstart[i + 1]; ++k) {
-          const double* o = &slot[6 * std::size_t{k}];
-          f0 += o[0];
-          f1 += o[1];
-          f2 += o[2];
-        }
-        for (std::uint32_t c = wfirst[i]; c < wfirst[i + 1]; ++c) {
-          f0 += wf[3 * c];
-          f1 += wf[3 * c + 1];
-          f2 += wf[3 * c + 2];
-        }
-        const double m = mass[i];
-        f0 += g.x * m;
-        f1 += g.y * m;
-        f2 += g.z * m;
-        if (applied) {
-          f0 += applied[3 * i];
-          f1 += applied[3 * i + 1];
-          f2 += applied[3 * i + 2];
-        }
+        // its whole force: the pairs with sleeping partners it owns are skipped by the contact
+        // pass, which leaves their (unchanged) force in `frozen`
+        Vec3 f, t;
+        gather(i, f, t);
+        f += Vec3{frozen[3 * i], frozen[3 * i + 1], frozen[3 * i + 2]};
         double* fr = &fsum[3 * i];
         if (std::isnan(fr[0])) {  // the first step asleep: the force where it sleeps
-          fr[0] = f0;
-          fr[1] = f1;
-          fr[2] = f2;
+          fr[0] = f.x;
+          fr[1] = f.y;
+          fr[2] = f.z;
         } else {
-          const double d0 = f0 - fr[0], d1 = f1 - fr[1], d2 = f2 - fr[2];
-          wake = d0 * d0 + d1 * d1 + d2 * d2 > wake_f * wake_f * m * m;
+          const Vec3 d = f - Vec3{fr[0], fr[1], fr[2]};
+          wake = dot(d, d) > wake_f * wake_f * mass[i] * mass[i];
         }
       }
       if (wake) {
@@ -150,25 +155,9 @@ void Impl::integrate() {
       max_d2 = std::max(max_d2, d0 * d0 + d1 * d1 + d2c * d2c);
       continue;
     }
-    const double* a = &acc[6 * i];
-    double f0 = a[0], f1 = a[1], f2 = a[2], t0 = a[3], t1 = a[4], t2 = a[5];
-    for (std::uint32_t k = sstart[i]; k < sstart[i + 1]; ++k) {
-      const double* o = &slot[6 * std::size_t{k}];  // zero for inactive pairs
-      f0 += o[0];
-      f1 += o[1];
-      f2 += o[2];
-      t0 += o[3];
-      t1 += o[4];
-      t2 += o[5];
-    }
-    Vec3 f{f0, f1, f2}, t{t0, t1, t2};
-    for (std::uint32_t c = wfirst[i]; c < wfirst[i + 1]; ++c) {
-      f += Vec3{wf[3 * c], wf[3 * c + 1], wf[3 * c + 2]};
-      t += Vec3{wt[3 * c], wt[3 * c + 1], wt[3 * c + 2]};
-    }
+    Vec3 f, t;
+    gather(i, f, t);
     const double m = mass[i];
-    f += g * m;
-    if (applied) f += Vec3{applied[3 * i], applied[3 * i + 1], applied[3 * i + 2]};
     const Vec3 v0{v[3 * i], v[3 * i + 1], v[3 * i + 2]};
     const Vec3 w0{w[3 * i], w[3 * i + 1], w[3 * i + 2]};
     Vec3 fd{}, td{};
