@@ -146,7 +146,7 @@ Lid press(bool wake_on_force, bool sleep = true) {
   const double t_touch = 3.5e-3 / u;
   while (s.time() < 1.5e-3 / u) s.step();  // the lid 2 mm above: beyond every ball's skin
   r.asleep_before = s.stats().asleep;
-  // on until the lid has pressed 0.1 mm into the top layer: 13 weights a contact at kn
+  // on until the lid has come 0.1 mm below the stack's top (it then carries ~7 weights a top ball)
   while (s.time() < t_touch + 1e-4 / u) s.step();
   for (std::size_t id = 0; id < n; ++id) {
     const std::size_t i = s.index_of(id);

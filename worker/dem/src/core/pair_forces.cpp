@@ -343,8 +343,9 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
   };
 
   // The force pass over one block: gather, the law in SIMD lanes, the rare lanes whose frame
-  // rotation needs the exact functions, rolling and bonds per lane, then the stores in pair
-  // order (the reaction on i summed into acc[i] in pair order, as a running sum would).
+  // rotation needs the exact functions, the bonds in lanes (with rolling resistance: rolling and
+  // bonds per lane), then the stores in pair order (the reaction on i summed into acc[i] in pair
+  // order, as a running sum would).
   // captures by value: the pointers and constants stay in registers, not behind the closure
   auto run_block = [=](Block& B, std::uint32_t m) __attribute__((always_inline)) {
     for (std::uint32_t e = 0; e < m; ++e) {
@@ -481,6 +482,9 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
   // still pushes with the force its slot holds (on j; -that on i), unchanged since neither moved.
   const bool wake_on_force = sleep && s.wake_force_fraction_ > 0;
   double* frozen = s.p.frozen.data();
+  // after a neighbour build the slots are zero: compute every pair once (two balls at rest: the
+  // pair's force is recomputed, not changed) so that the skipped pairs' slots hold their forces
+  const bool skip_sleeping_pairs = sleep && !(wake_on_force && s.slots_zeroed_);
 #pragma omp parallel
   {
     Block B;
@@ -497,7 +501,7 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
       const std::uint32_t p_end = first[i + 1];
       for (std::uint32_t p = first[i]; p < p_end; ++p) {
         const std::uint32_t j = pj[p];
-        if (i_asleep && asleep[j]) {
+        if (skip_sleeping_pairs && i_asleep && asleep[j]) {
           if (wake_on_force) {
             const double* o = slot + 6 * std::size_t{sec_pos[p]};
             fz0 -= o[0];
@@ -569,6 +573,8 @@ void dispatch_energy(Impl& s) {
 }  // namespace
 
 void Impl::pair_forces() {
+  // the pairs of two sleeping balls the contact pass skips (pair_kernel's skip_sleeping_pairs)
+  const bool skipped = sleep_on_ && !(wake_force_fraction_ > 0 && slots_zeroed_);
   const bool with_bonds = !bonds.empty();
   const bool with_roll = params.rolling.coefficient > 0;
   if (with_bonds) {
@@ -585,16 +591,16 @@ void Impl::pair_forces() {
   if (params.track_energy) {
     // fixed order: deterministic for any thread count
     double ef = 0, ed = 0;
-    const bool sleep = sleep_on_;
     for (std::size_t p = 0; p < pairs.size(); ++p) {
       if (!pairs.active[p]) continue;
-      if (sleep && this->p.asleep[pairs.i[p]] && this->p.asleep[pairs.j[p]]) continue;  // skipped
+      if (skipped && this->p.asleep[pairs.i[p]] && this->p.asleep[pairs.j[p]]) continue;
       ef += pairs.e_fric[p];
       ed += pairs.e_dash[p];
     }
     energy.dissipated_friction += ef;
     energy.dissipated_dashpots += ed;
   }
+  slots_zeroed_ = false;
 }
 
 }  // namespace furrow::dem::detail

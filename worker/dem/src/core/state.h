@@ -161,6 +161,9 @@ struct Impl {
   double sleep_speed_ = 0;         // m/s
   std::uint32_t sleep_steps_ = 0;  // quiet steps before sleeping
   double wake_force_fraction_ = 0;  // of the weight; 0: the force wake rule off
+  // Set by the neighbour build, which zeroes the force slots: the next contact pass computes the
+  // pairs of two sleeping balls too, so that the force wake rule finds their forces in the slots.
+  bool slots_zeroed_ = false;
   void wake_all();                 // any change made through the API wakes every ball
   void derive_sleep_thresholds();  // after the step is known (core/integrate.cpp)
 

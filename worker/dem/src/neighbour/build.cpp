@@ -294,6 +294,7 @@ void Impl::rebuild(double extra_cutoff) {
   if (params.fixed_timestep_s <= 0 || !built_once) estimate_timestep();
   if (sleep_on_) derive_sleep_thresholds();
   need_rebuild = false;
+  slots_zeroed_ = true;
   built_once = true;
   ++stats.neighbour_rebuilds;
 }
