@@ -176,13 +176,8 @@ loop::LoopOptions loop_options(const v1::StudySpec& spec) {
   if (l.default_relative_uncertainty() != 0) {
     o.default_relative_uncertainty = l.default_relative_uncertainty();
   }
-  if (l.max_effects() > 1) {
-    throw InvalidSpec("loop.max_effects",
-                      "loop.max_effects: " + std::to_string(l.max_effects()) +
-                          "; this server adds at most one effect per loop study (allowed 0 .. 1). "
-                          "For a second effect, submit a new loop study with the first effect's "
-                          "fitted value in model.effects");
-  }
+  // validate.cpp has checked 0 .. 3; 0 is proto3's unset, the default 1.
+  o.max_effects = l.max_effects() == 0 ? 1 : l.max_effects();
   o.base_seed = spec.seed();
   o.fidelity = furrow::spec::fidelity_name(spec.fidelity());
   o.base_effects = effects_from_proto(spec.model());

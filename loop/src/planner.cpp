@@ -123,8 +123,11 @@ struct LoopPlanner::State {
   std::vector<FitIteration> fit;
   double current = 0;  // parameter of the pending fit iteration / final
   double fit_sigma = 0;
+  std::vector<Vec> final_per_seed;  // the final runs per seed: the next stage's baseline
 
   LoopReport report;
+
+  static std::unique_ptr<State> make(Dataset dataset, LoopOptions options);
 
   std::vector<std::uint64_t> seeds() const {
     std::vector<std::uint64_t> s;
@@ -224,8 +227,21 @@ struct LoopPlanner::State {
 
   void finish_baseline() {
     const std::size_t m = points.size();
+    std::vector<Vec> per_seed;
     for (std::size_t k = 0; k <= static_cast<std::size_t>(options.replicates); ++k)
-      base_per_seed.push_back(values_from(k * m));
+      per_seed.push_back(values_from(k * m));
+    judge_baseline(std::move(per_seed));
+  }
+
+  // A later stage starts here, on the previous stage's final runs (the same seeds and points with
+  // the effects fitted so far): its baseline costs no simulation.
+  void start_from_baseline(std::vector<Vec> per_seed) {
+    judge_baseline(std::move(per_seed));
+    stage = Stage::kSensitivity;
+  }
+
+  void judge_baseline(std::vector<Vec> per_seed) {
+    base_per_seed = std::move(per_seed);
     base_noise = detail::estimate_noise(obs, base_per_seed);
     base_sensitivity_mean = mean_of_first_beds(base_per_seed);
     const double n_seeds = static_cast<double>(base_per_seed.size());
@@ -624,6 +640,7 @@ struct LoopPlanner::State {
     for (std::size_t k = 0; k <= static_cast<std::size_t>(options.replicates); ++k)
       per_seed.push_back(values_from(k * m));
     const auto noise = detail::estimate_noise(obs, per_seed);
+    final_per_seed = per_seed;
     const double n_seeds = static_cast<double>(per_seed.size());
     Vec sigma_model(n), sig(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -742,8 +759,9 @@ struct LoopPlanner::State {
   }
 };
 
-LoopPlanner::LoopPlanner(Dataset dataset, LoopOptions options) : state_(std::make_unique<State>()) {
-  auto& s = *state_;
+std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, LoopOptions options) {
+  auto state = std::make_unique<State>();
+  auto& s = *state;
   auto bad = [](const std::string& what) { throw std::invalid_argument("loop options: " + what); };
   if (options.replicates < 2 || options.replicates > 100)
     bad("replicates must be in [2, 100] (model noise needs several seeds)");
@@ -761,6 +779,9 @@ LoopPlanner::LoopPlanner(Dataset dataset, LoopOptions options) : state_(std::mak
   if (options.min_rows_to_add < 2) bad("min_rows_to_add must be >= 2");
   if (options.max_fit_iterations < 1 || options.max_fit_iterations > 20)
     bad("max_fit_iterations must be in [1, 20]");
+  if (options.max_effects < 1 || options.max_effects > 3)
+    bad("max_effects must be in [1, 3] (effects the loop may add), got " +
+        std::to_string(options.max_effects));
   if (dataset.rows.empty()) throw std::invalid_argument("dataset " + dataset.name + " is empty");
 
   s.obs = detail::build_observations(dataset, options.default_relative_uncertainty);
@@ -815,7 +836,8 @@ LoopPlanner::LoopPlanner(Dataset dataset, LoopOptions options) : state_(std::mak
                  {"max_fit_iterations", std::to_string(o.max_fit_iterations)},
                  {"fit_tolerance_sigmas", num(o.fit_tolerance_sigmas)},
                  {"fidelity", o.fidelity},
-                 {"base_effects", describe(o.base_effects)}};
+                 {"base_effects", describe(o.base_effects)},
+                 {"max_effects", std::to_string(o.max_effects)}};
   std::ostringstream rules;
   rules << "Residuals are normalised by sqrt(sigma_measured^2 + sigma_model^2); sigma_measured is "
            "the row's standard error (else sd/sqrt(count), else sd, else "
@@ -849,7 +871,47 @@ LoopPlanner::LoopPlanner(Dataset dataset, LoopOptions options) : state_(std::mak
            "at 1 and 2 steps. "
            "After the fit, a residual still significant at the same alpha (dof N - k) is "
            "unexplained.";
+  if (o.max_effects > 1)
+    rules << " Up to " << o.max_effects
+          << " effects are added by forward selection: while an added effect leaves the residual "
+             "more than noise, a further stage fits one more on top of the fitted ones, its "
+             "baseline the previous stage's final runs, with the same rules over the candidates "
+             "left.";
   rep.rules = rules.str();
+  return state;
+}
+
+LoopPlanner::LoopPlanner(Dataset dataset, LoopOptions options) {
+  stages_.push_back(State::make(std::move(dataset), std::move(options)));
+}
+
+void LoopPlanner::next_stage_or_finish() {
+  State& last = *stages_.back();
+  const LoopReport& r = last.report;
+  const bool another = r.added_effect && r.verdict == Verdict::kUnexplained &&
+                       static_cast<int>(stages_.size()) < last.options.max_effects &&
+                       last.candidates.size() > 1;
+  if (another) {
+    LoopOptions o = last.options;
+    last.chosen->info->apply(o.base_effects, *r.fitted_parameter);
+    o.effects.clear();
+    for (const auto& c : last.candidates)
+      if (&c != last.chosen) o.effects.emplace_back(c.info->name);
+    auto next = State::make(last.dataset, std::move(o));
+    next->next_id = last.next_id;
+    next->start_from_baseline(last.final_per_seed);
+    stages_.push_back(std::move(next));
+    return;
+  }
+  report_ = stages_.front()->report;
+  for (std::size_t k = 1; k < stages_.size(); ++k) {
+    const LoopReport& stage = stages_[k]->report;
+    report_.further_stages.push_back(stage);
+    report_.summary += " Effect " + std::to_string(k + 1) + ": " + stage.summary;
+    for (const auto& [purpose, n] : stage.simulations) report_.simulations[purpose] += n;
+    if (stage.after) report_.after = stage.after;
+    report_.verdict = stage.verdict;
+  }
 }
 
 LoopPlanner::~LoopPlanner() = default;
@@ -857,7 +919,8 @@ LoopPlanner::LoopPlanner(LoopPlanner&&) noexcept = default;
 LoopPlanner& LoopPlanner::operator=(LoopPlanner&&) noexcept = default;
 
 std::vector<SimRequest> LoopPlanner::next_batch() {
-  auto& s = *state_;
+  if (done()) return {};
+  auto& s = *stages_.back();
   if (s.stage == Stage::kDone) return {};
   if (s.batch_issued) {
     if (s.outstanding > 0)
@@ -893,7 +956,7 @@ std::vector<SimRequest> LoopPlanner::next_batch() {
 }
 
 void LoopPlanner::submit_results(std::span<const SimResult> results) {
-  auto& s = *state_;
+  auto& s = *stages_.back();
   if (!s.batch_issued) throw std::logic_error("loop: no batch is waiting for results");
   for (const auto& r : results) {
     const auto it = s.batch_index.find(r.request_id);
@@ -916,15 +979,35 @@ void LoopPlanner::submit_results(std::span<const SimResult> results) {
     slot = r.outputs;
     --s.outstanding;
   }
-  if (s.outstanding == 0) s.complete_batch();
+  if (s.outstanding == 0) {
+    s.complete_batch();
+    if (s.stage == Stage::kDone) next_stage_or_finish();
+  }
 }
 
-bool LoopPlanner::done() const { return state_->stage == Stage::kDone; }
-std::string LoopPlanner::stage() const { return stage_name(state_->stage); }
+// Done when the last stage is and no further one was started (next_stage_or_finish).
+bool LoopPlanner::done() const { return stages_.back()->stage == Stage::kDone; }
+
+std::string LoopPlanner::stage() const {
+  const std::string name = stage_name(stages_.back()->stage);
+  return stages_.size() == 1 ? name : name + " (effect " + std::to_string(stages_.size()) + ")";
+}
 
 const LoopReport& LoopPlanner::report() const {
   if (!done()) throw std::logic_error("loop: report() before the loop is done");
-  return state_->report;
+  return report_;
+}
+
+std::vector<AddedEffect> added_effects(const LoopReport& report) {
+  std::vector<AddedEffect> added;
+  auto add = [&added](const LoopReport& r) {
+    if (r.added_effect && r.fitted_parameter)
+      added.push_back({*r.added_effect, *r.fitted_parameter, *r.fitted_sigma, *r.fitted_low95,
+                       *r.fitted_high95});
+  };
+  add(report);
+  for (const auto& stage : report.further_stages) add(stage);
+  return added;
 }
 
 }  // namespace furrow::loop

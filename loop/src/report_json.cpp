@@ -74,9 +74,7 @@ json to_j(const Assessment& a) {
   return j;
 }
 
-}  // namespace
-
-std::string to_json(const LoopReport& r, int indent) {
+json report_j(const LoopReport& r) {
   json j;
   j["dataset"] = r.dataset;
   j["fidelity"] = r.fidelity;
@@ -122,7 +120,13 @@ std::string to_json(const LoopReport& r, int indent) {
   j["summary"] = r.summary;
   j["simulations"] = r.simulations;
   j["crn_noise_ratio"] = r.crn_noise_ratio;
-  return j.dump(indent);
+  j["further_stages"] = json::array();
+  for (const auto& stage : r.further_stages) j["further_stages"].push_back(report_j(stage));
+  return j;
 }
+
+}  // namespace
+
+std::string to_json(const LoopReport& r, int indent) { return report_j(r).dump(indent); }
 
 }  // namespace furrow::loop

@@ -69,6 +69,18 @@ std::string to_markdown(const LoopReport& r) {
   md << "# Loop report: " << r.dataset << "\n\n";
   md << "Fidelity `" << r.fidelity << "`. Verdict: **" << verdict_name(r.verdict) << "**.\n\n"
      << r.summary << "\n\n";
+  const auto added = added_effects(r);
+  if (added.size() > 1) {
+    md << "Effects added, stage by stage:\n\n| stage | effect | parameter | sigma | 95 % interval "
+          "|\n|---|---|---|---|---|\n";
+    for (std::size_t k = 0; k < added.size(); ++k)
+      md << "| " << k + 1 << " | " << added[k].name << " | " << g(added[k].parameter) << " | "
+         << g(added[k].sigma) << " | " << g(added[k].low95) << " .. " << g(added[k].high95)
+         << " |\n";
+    md << "\nThe error table and the \"after\" section below are after the last stage's fit; "
+          "the ranking and the fit iterations are the first stage's (each later stage follows "
+          "the rules section).\n\n";
+  }
   md << "## Error before and after\n\n"
         "| output | n | RMSE before | RMSE after | RMSE after (CV) | MARE before | MARE after | "
         "MARE after (CV) |\n|---|---|---|---|---|---|---|---|\n";
@@ -147,6 +159,16 @@ std::string to_markdown(const LoopReport& r) {
     first = false;
   }
   md << ".\n";
+  for (std::size_t k = 0; k < r.further_stages.size(); ++k) {
+    // Each later stage's own report, its headings one level down.
+    std::string stage = to_markdown(r.further_stages[k]);
+    std::string shifted;
+    std::istringstream lines(stage);
+    for (std::string line; std::getline(lines, line);)
+      shifted += (line.rfind("#", 0) == 0 ? "#" + line : line) + "\n";
+    md << "\n# Stage " << k + 2 << " (effect " << k + 2 << ", on top of the fitted ones)\n\n"
+       << shifted.substr(shifted.find('\n') + 1);
+  }
   return md.str();
 }
 

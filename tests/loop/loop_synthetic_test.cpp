@@ -48,6 +48,11 @@ double injected_size_sigmas(const Dataset& ds, const SyntheticModel& model,
   return std::sqrt(s / n);
 }
 
+// A dataset holding one effect only, to size that effect on its own.
+Dataset ds_for_size(const SyntheticModel& model, const std::string& name, double value) {
+  return testing::synthetic_dataset(model, effects_with(find_effect(name), value), 1, name);
+}
+
 // Each case runs the loop on kDatasets independent noise draws (different measurement-noise
 // seeds), so the coverage of the reported interval is tested as a rate, not on one lucky draw.
 constexpr int kDatasets = 10;
@@ -130,6 +135,72 @@ TEST(LoopSynthetic, EffectOutsideRegistryIsUnexplained) {
     if (r.after) {
       EXPECT_TRUE(r.after->test.significant);
     }
+  }
+}
+
+// Two effects in the data at once (issue 20 item 4). With max_effects 2 the loop adds one, finds
+// the residual still more than noise, and adds the other on top of it (forward selection, each
+// stage charged by the same likelihood-ratio, BIC and cross-validation rules); with the default
+// max_effects 1 it adds one and must call the rest unexplained. Rolling resistance and the
+// strength-depth gradient have distinct fingerprints (synthetic_model.h: a throw factor with no
+// depth dependence against a depth slope of every force), each alone over 3 measurement sigmas
+// RMS, so each stage faces a clear signal.
+TEST(LoopSynthetic, RecoversTwoEffectsAtOnceWithMaxEffectsTwo) {
+  const SyntheticModel model;
+  scenarios::Effects truth;
+  const std::map<std::string, double> injected = {{"rolling_resistance", 0.12},
+                                                  {"strength_depth_gradient", 12}};
+  for (const auto& [name, value] : injected) find_effect(name).apply(truth, value);
+  for (const auto& [name, value] : injected)
+    ASSERT_GT(injected_size_sigmas(ds_for_size(model, name, value), model,
+                                   effects_with(find_effect(name), value)),
+              3.0)
+        << name;
+  std::map<std::string, int> covered;
+  for (int k = 0; k < kDatasets; ++k) {
+    const Dataset ds = testing::synthetic_dataset(model, truth, 8000 + k, "two_effects");
+    LoopOptions two;
+    two.max_effects = 2;
+    LoopPlanner planner(ds, two);
+    const LoopReport r = run_loop(planner, model);
+    if (k == 0) std::cout << to_markdown(r) << "\n";
+    const auto added = added_effects(r);
+    ASSERT_EQ(added.size(), 2u) << k << ": " << r.summary;
+    EXPECT_NE(added[0].name, added[1].name);
+    for (const auto& a : added) {
+      ASSERT_TRUE(injected.count(a.name)) << k << ": " << a.name << " was not in the data";
+      covered[a.name] += a.low95 <= injected.at(a.name) && injected.at(a.name) <= a.high95;
+    }
+    EXPECT_EQ(r.further_stages.size(), 1u);
+    EXPECT_EQ(r.verdict, Verdict::kExplained) << k << ": " << r.summary;
+    // After both, the normalised RMS is about 1, as for one effect (the bound of that test).
+    ASSERT_TRUE(r.after);
+    EXPECT_LT(r.after->rms_normalised, 1.3) << k;
+    // One effect is not enough: with max_effects 1 the same data stay unexplained.
+    LoopPlanner one(ds, LoopOptions{});
+    const LoopReport r1 = run_loop(one, model);
+    EXPECT_EQ(added_effects(r1).size(), 1u) << k << ": " << r1.summary;
+    EXPECT_EQ(r1.verdict, Verdict::kUnexplained) << k << ": " << r1.summary;
+    EXPECT_TRUE(r1.further_stages.empty());
+  }
+  // Binomial(10, 0.95): at least 8 of 10 intervals hold the true value (as for one effect).
+  for (const auto& [name, value] : injected) EXPECT_GE(covered[name], 8) << name;
+}
+
+// max_effects 2 on data with ONE effect: the first stage explains the residual, so no second
+// stage runs and nothing more is added.
+TEST(LoopSynthetic, MaxEffectsTwoAddsOnlyWhatTheResidualNeeds) {
+  const SyntheticModel model;
+  for (int k = 0; k < 3; ++k) {
+    const Dataset ds = testing::synthetic_dataset(
+        model, effects_with(find_effect("rolling_resistance"), 0.12), 1000 + k, "one_effect");
+    LoopOptions two;
+    two.max_effects = 2;
+    LoopPlanner planner(ds, two);
+    const LoopReport r = run_loop(planner, model);
+    EXPECT_EQ(r.verdict, Verdict::kExplained) << k << ": " << r.summary;
+    ASSERT_EQ(added_effects(r).size(), 1u) << k << ": " << r.summary;
+    EXPECT_TRUE(r.further_stages.empty());
   }
 }
 

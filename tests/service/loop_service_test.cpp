@@ -466,7 +466,7 @@ TEST(ServiceLoop, BadLoopSpecsAreInvalidArgumentNamingTheFieldAndStoreNothing) {
       {"loop.dataset_id", [](v1::StudySpec& s) { s.mutable_loop()->set_dataset_id("ds-nope"); }},
       {"loop.replicate_seeds", [](v1::StudySpec& s) { s.mutable_loop()->set_replicate_seeds(9); }},
       {"loop.replicate_seeds", [](v1::StudySpec& s) { s.mutable_loop()->set_replicate_seeds(2); }},
-      {"loop.max_effects", [](v1::StudySpec& s) { s.mutable_loop()->set_max_effects(2); }},
+      {"loop.max_effects", [](v1::StudySpec& s) { s.mutable_loop()->set_max_effects(4); }},
       {"loop.sensitivity_beds",
        [](v1::StudySpec& s) { s.mutable_loop()->set_sensitivity_beds(-1); }},
       {"loop.sensitivity_beds",  // more beds than the study has (loop_spec: 3)

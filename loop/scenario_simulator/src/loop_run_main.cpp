@@ -4,7 +4,7 @@
 //                   [--seed S] [--fidelity F]
 //                   [--default-uncertainty X] [--fit-iterations N] [--bed-cache DIR]
 //                   [--threads N] [--json FILE] [--markdown FILE]
-//                   [--exclude-rows ID,..] [--run-cache FILE]
+//                   [--exclude-rows ID,..] [--run-cache FILE] [--max-effects N]
 // --exclude-rows leaves dataset rows out (a point the fidelity cannot run: deeper than its bed,
 // or shallower than two of its grains); --run-cache keeps every finished run in FILE and reuses
 // it, so a loop stopped by a crash or the end of a session resumes where it stopped.
@@ -26,7 +26,7 @@ int usage(const std::string& why) {
             << "\nusage: furrow_loop_run DATASET.csv [--effects a,b,..] [--replicates N] "
                "[--sensitivity-beds S] [--seed S] [--fidelity F] [--default-uncertainty X] "
                "[--fit-iterations N] [--bed-cache DIR] [--threads N] [--json FILE] "
-               "[--markdown FILE] [--exclude-rows ID,..] [--run-cache FILE]\n";
+               "[--markdown FILE] [--exclude-rows ID,..] [--run-cache FILE] [--max-effects N]\n";
   return 2;
 }
 
@@ -76,6 +76,8 @@ int main(int argc, char** argv) {
         while (std::getline(ss, id, ',')) excluded.insert(id);
       } else if (a == "--run-cache") {
         cache_path = value();
+      } else if (a == "--max-effects") {
+        options.max_effects = std::stoi(value());
       } else if (!a.empty() && a[0] == '-') {
         return usage("unknown option " + a);
       } else {

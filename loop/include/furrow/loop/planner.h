@@ -5,7 +5,8 @@
 // through a function. Stages: baseline + replicate seeds -> sensitivities of every candidate
 // (common random numbers on one or more beds; a step that stays below the noise or bends is
 // enlarged once) -> ranking and decision -> Gauss-Newton iterations of the chosen effect (on the
-// same beds) -> final re-simulation on every seed.
+// same beds) -> final re-simulation on every seed; with max_effects > 1, the same again for a
+// further effect on top of the fitted ones while the residual stays more than noise.
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -41,9 +42,14 @@ struct LoopOptions {
   int max_fit_iterations = 3;         // Gauss-Newton steps with real simulations
   double fit_tolerance_sigmas = 0.1;  // stop when a step is below this fraction of sigma_p
   std::string fidelity = "test";
-  // The current model's effects (neutral = furrow's baseline). A second effect follows the same
-  // way: run a new planner with the first effect's fitted value here and the rest as candidates.
+  // The current model's effects (neutral = furrow's baseline).
   scenarios::Effects base_effects;
+  // How many effects the loop may add (1 .. 3). Forward selection: when a stage has added an
+  // effect and the residual is still more than noise, the next stage is a loop of its own with
+  // the fitted effects in base_effects, the remaining candidates, and the previous stage's final
+  // runs as its baseline (no simulation is repeated); each stage's add test is charged as the
+  // first's (likelihood ratio, BIC, cross-validation, Bonferroni over the candidates left).
+  int max_effects = 1;
 };
 
 class LoopPlanner {
@@ -62,13 +68,15 @@ class LoopPlanner {
   // std::invalid_argument for an unknown id, a duplicate, or a missing output the dataset needs.
   void submit_results(std::span<const SimResult> results);
   bool done() const;
-  std::string stage() const;  // for progress displays
+  std::string stage() const;  // for progress displays ("sensitivity", "fit (effect 2)", ...)
   // Throws std::logic_error before done().
   const LoopReport& report() const;
 
  private:
-  struct State;
-  std::unique_ptr<State> state_;
+  struct State;  // one stage: the loop for one effect on top of the fitted ones
+  std::vector<std::unique_ptr<State>> stages_;
+  LoopReport report_;  // the whole loop's, made when the last stage is done
+  void next_stage_or_finish();
 };
 
 }  // namespace furrow::loop

@@ -118,6 +118,9 @@ enum class Verdict {
 };
 std::string_view verdict_name(Verdict v);
 
+// One loop's report. The top level is its first stage (the first effect), except `after`,
+// `verdict`, `summary` and `simulations`, which are the whole loop's; with max_effects > 1 each
+// later stage is a report of its own in `further_stages`, its `before` the previous stage's fit.
 struct LoopReport {
   std::string dataset;
   std::string fidelity;
@@ -138,7 +141,15 @@ struct LoopReport {
   // seeds of (fitted - baseline) on the same seed, over sqrt(2) x the sd of one run. 0: perfect
   // cancellation; about 1: none (the sensitivities were then as noisy as independent runs).
   std::map<std::string, double> crn_noise_ratio;
+  std::vector<LoopReport> further_stages;  // the second effect's stage, then the third's
 };
+
+// Every effect the loop added, stage by stage, with its fitted parameter and 95 % interval.
+struct AddedEffect {
+  std::string name;
+  double parameter = 0, sigma = 0, low95 = 0, high95 = 0;
+};
+std::vector<AddedEffect> added_effects(const LoopReport& report);
 
 std::string to_json(const LoopReport& report, int indent = 2);
 std::string to_markdown(const LoopReport& report);
