@@ -225,9 +225,17 @@ std::string loop_html(const std::string& analysis_json) {
   h << "<p>" << esc(r.value("summary", std::string())) << "</p>";
   h << "<p>Verdict: <b>" << esc(str(r["verdict"]))
     << "</b>. Decision: " << esc(r.value("decision", std::string())) << "</p>";
-  if (r.contains("fitted")) {
-    const json& f = r["fitted"];
-    h << "<p>Added effect <b>" << esc(str(r["added_effect"])) << "</b>: parameter "
+  // The first stage's effect, then each further stage's (loop.max_effects > 1).
+  std::vector<const json*> stages = {&r};
+  for (const auto& s : r.value("further_stages", json::array())) stages.push_back(&s);
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    const json& st = *stages[k];
+    if (k > 0)
+      h << "<p>Stage " << k + 1 << " (on top of the fitted effects): "
+        << esc(st.value("decision", std::string())) << "</p>";
+    if (!st.contains("fitted")) continue;
+    const json& f = st["fitted"];
+    h << "<p>Added effect <b>" << esc(str(st["added_effect"])) << "</b>: parameter "
       << num(f["parameter"]) << " &plusmn; " << num(f["sigma"]) << " (95 %: " << num(f["low95"])
       << " .. " << num(f["high95"]) << ")</p>";
   }

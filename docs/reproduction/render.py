@@ -662,7 +662,10 @@ SCREEN_GANG_INPUTS = (("preset", "base"),
                       ("disc faceted, 64 facets around", "disc_faceted_64"),
                       ("wall modulus x0.5", "wall_modulus_x0.5"),
                       ("wall modulus x0.2", "wall_modulus_x0.2"),
-                      ("wall modulus x0.1", "wall_modulus_x0.1"))
+                      ("wall modulus x0.1", "wall_modulus_x0.1"),
+                      ("bond strength x0.5", "bond_strength_x0.5"),
+                      ("bond strength x0.3", "bond_strength_x0.3"),
+                      ("no bonds", "bonds_none"))
 SCREEN_QUANTITIES = (("draft_n", "draft_se_n", "draft (N)", 1.0),
                      ("vertical_n", "vertical_se_n", "vertical (N)", 1.0),
                      ("lateral_n", "lateral_se_n", "lateral (N)", 1.0),
@@ -852,6 +855,9 @@ LOOP_PFC_RUNS = (
     ("loop-pfc-gang", "the gang study's rows and the shared point only (gang 0 / 10 / 30 deg): "
                       "the tilt study's 10 and 20 deg left out, whose trend no input tried "
                       "reverses (the tilt table above)"),
+    ("loop-pfc-gang2", "the same rows with two inputs allowed (`--max-effects 2`) and the noise "
+                       "model of 22 December (pooled in two groups per output: docs/loop.md): "
+                       "does the wall friction on top of the bond radius close the rest?"),
 )
 
 
@@ -875,18 +881,8 @@ def section_loop_pfc(out):
         out.append("Not run yet (`docs/reproduction/direct/loop-pfc/loop.json`).\n")
 
 
-def section_loop_report(out, rep, folder, what, versions):
-    opts = rep.get("options", {})
-    sims = rep.get("simulations")
-    total = sum(sims.values()) if isinstance(sims, dict) else sims
-    out.append(f"### `{folder}`: {what}\n")
-    out.append(f"*`furrow_loop_run` (docs/loop.md) on `datasets/study_pfc_disc.csv`, the study's PFC "
-               f"numbers (SIMULATED, not measured), at the `{rep['fidelity']}` fidelity, common bed "
-               f"seed {opts.get('base_seed', '1')} and {opts.get('replicates', '?')} replicate seeds, "
-               f"model {', '.join(sorted(versions)) or 'not recorded'}; {total} simulations asked "
-               f"for (runs shared with an earlier loop come from the run cache). Commands and the rows "
-               f"left out: `docs/reproduction/direct/loop-pfc/README.md`. Candidates: the study's "
-               f"unstated inputs (kind \"unstated input\") beside the registry's effects.*\n")
+def loop_stage_ranking(out, rep):
+    """One stage of a loop report: its candidates' ranking, its decision and its fit."""
     out.append("| rank | candidate | kind | status | parameter | sigma | delta chi2 | delta BIC |")
     out.append("|---|---|---|---|---|---|---|---|")
     for c in rep["ranking"]:
@@ -900,6 +896,29 @@ def section_loop_report(out, rep, folder, what, versions):
     if fitted:
         out.append(f"Fitted `{rep['added_effect']}` = {fitted['parameter']:.3g} +- {fitted['sigma']:.2g} "
                    f"(95 % {fitted['low95']:.3g} .. {fitted['high95']:.3g}); verdict `{rep['verdict']}`.\n")
+
+
+def section_loop_report(out, rep, folder, what, versions):
+    opts = rep.get("options", {})
+    sims = rep.get("simulations")
+    total = sum(sims.values()) if isinstance(sims, dict) else sims
+    out.append(f"### `{folder}`: {what}\n")
+    out.append(f"*`furrow_loop_run` (docs/loop.md) on `datasets/study_pfc_disc.csv`, the study's PFC "
+               f"numbers (SIMULATED, not measured), at the `{rep['fidelity']}` fidelity, common bed "
+               f"seed {opts.get('base_seed', '1')} and {opts.get('replicates', '?')} replicate seeds, "
+               f"model {', '.join(sorted(versions)) or 'not recorded'}; {total} simulations asked "
+               f"for (runs shared with an earlier loop come from the run cache). Commands and the rows "
+               f"left out: `docs/reproduction/direct/loop-pfc/README.md`. Candidates: the study's "
+               f"unstated inputs (kind \"unstated input\") beside the registry's effects.*\n")
+    loop_stage_ranking(out, rep)
+    for k, stage in enumerate(rep.get("further_stages", [])):
+        out.append(f"Stage {k + 2} (one more candidate on top of the fitted ones, "
+                   f"`base_effects` {stage.get('options', {}).get('base_effects', '?')}; its "
+                   f"baseline the previous stage's final runs):\n")
+        loop_stage_ranking(out, stage)
+    if rep.get("further_stages"):
+        out.append(f"Verdict of the whole loop: `{rep['verdict']}`; \"after\" below is after the "
+                   f"last effect added.\n")
     after = rep.get("after") or {}
     after_obs = {(o["row_id"], o["output"]): o for o in after.get("observations", [])}
     out.append("| row | output | PFC (N) | furrow before (N) | before vs PFC | furrow after (N) | after vs PFC |")

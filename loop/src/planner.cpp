@@ -124,6 +124,8 @@ struct LoopPlanner::State {
   double current = 0;  // parameter of the pending fit iteration / final
   double fit_sigma = 0;
   std::vector<Vec> final_per_seed;  // the final runs per seed: the next stage's baseline
+  // Parameters the earlier stages fitted (charged in this stage's chi-square degrees of freedom).
+  int parameters_fitted_earlier = 0;
 
   LoopReport report;
 
@@ -252,7 +254,8 @@ struct LoopPlanner::State {
       sigma[i] = std::hypot(obs.sigma_measured[i], sigma_model[i]);
     }
     report.model_noise = base_noise.per_output;
-    report.before = detail::assess(obs, base_noise.mean, sigma_model, base_noise.mean, 0,
+    report.before = detail::assess(obs, base_noise.mean, sigma_model, base_noise.mean,
+                                   parameters_fitted_earlier,
                                    options.alpha_residual);
     chi2_base = report.before.test.chi2;
     for (auto& c : candidates) set_probes(c, c.info->fd_step);
@@ -440,7 +443,8 @@ struct LoopPlanner::State {
     const LinearFit1 f = fit_one_parameter(a, b, e.min - ref, e.max - ref);
     s.parameter = ref + f.delta;
     s.at_bound = f.at_bound;
-    const double dof = std::max(1.0, static_cast<double>(n) - s.parameters_charged);
+    const double dof =
+        std::max(1.0, static_cast<double>(n) - parameters_fitted_earlier - s.parameters_charged);
     s.parameter_sigma = f.sigma * std::max(1.0, std::sqrt(f.chi2 / dof));
     s.chi2 = f.chi2;
     s.delta_chi2 = chi2_base - f.chi2;
@@ -669,10 +673,11 @@ struct LoopPlanner::State {
     const Vec cv =
         detail::loo_predictions(obs, noise.mean, j, sig, e.min - current, e.max - current, cv_chi2);
     const int k = chosen->score.parameters_charged;
-    Assessment after = detail::assess(obs, noise.mean, sigma_model, cv, k, options.alpha_residual);
+    Assessment after = detail::assess(obs, noise.mean, sigma_model, cv,
+                                      parameters_fitted_earlier + k, options.alpha_residual);
     double saa = 0;
     for (std::size_t i = 0; i < n; ++i) saa += (j[i] / sig[i]) * (j[i] / sig[i]);
-    const double dof = std::max(1.0, static_cast<double>(n) - k);
+    const double dof = std::max(1.0, static_cast<double>(n) - parameters_fitted_earlier - k);
     const double s = saa > 0 ? std::max(1.0, std::sqrt(after.test.chi2 / dof)) / std::sqrt(saa)
                              : std::numeric_limits<double>::infinity();
     report.fitted_parameter = current;
@@ -899,6 +904,8 @@ void LoopPlanner::next_stage_or_finish() {
       if (&c != last.chosen) o.effects.emplace_back(c.info->name);
     auto next = State::make(last.dataset, std::move(o));
     next->next_id = last.next_id;
+    next->parameters_fitted_earlier =
+        last.parameters_fitted_earlier + last.chosen->score.parameters_charged;
     next->start_from_baseline(last.final_per_seed);
     stages_.push_back(std::move(next));
     return;
