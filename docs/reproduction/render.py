@@ -665,7 +665,9 @@ SCREEN_GANG_INPUTS = (("preset", "base"),
                       ("wall modulus x0.1", "wall_modulus_x0.1"),
                       ("bond strength x0.5", "bond_strength_x0.5"),
                       ("bond strength x0.3", "bond_strength_x0.3"),
-                      ("no bonds", "bonds_none"))
+                      ("no bonds", "bonds_none"),
+                      ("no bonds, on the study's packing (poured frictionless)",
+                       "pour_friction_0,bonds_none"))
 SCREEN_QUANTITIES = (("draft_n", "draft_se_n", "draft (N)", 1.0),
                      ("vertical_n", "vertical_se_n", "vertical (N)", 1.0),
                      ("lateral_n", "lateral_se_n", "lateral (N)", 1.0),
