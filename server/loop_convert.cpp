@@ -71,81 +71,27 @@ loop::Dataset loop_dataset(const v1::Dataset& d) {
 }
 
 std::string effect_registry_name(v1::Effect e) {
-  switch (e) {
-    case v1::EFFECT_ROLLING_RESISTANCE:
-      return "rolling_resistance";
-    case v1::EFFECT_SOIL_TOOL_FRICTION:
-      return "tool_friction";
-    case v1::EFFECT_SOIL_TOOL_ADHESION:
-      return "tool_adhesion";
-    case v1::EFFECT_FREE_ROLLING_DISC:
-      return "free_rolling_disc";
-    case v1::EFFECT_STRENGTH_DEPTH_GRADIENT:
-      return "strength_depth_gradient";
-    case v1::EFFECT_RATE_DAMPING:
-      return "rate_damping";
-    case v1::EFFECT_BOND_RADIUS_FACTOR:
-      return "bond_radius";
-    default:
-      return "";
-  }
+  const auto* row = scenarios::effect_by_proto_number(e);
+  return row ? std::string(row->name) : std::string();
 }
 
 scenarios::Effects effects_from_proto(const v1::ModelOptions& model) {
-  // The same meaning as the worker's conversion (worker/run_spec_convert.cpp).
+  // The same meaning as the worker's conversion (worker/run_spec_convert.cpp): the effect table.
   scenarios::Effects fx;
-  for (const auto& e : model.effects()) {
-    switch (e.effect()) {
-      case v1::EFFECT_ROLLING_RESISTANCE:
-        fx.rolling_resistance = e.value();
-        break;
-      case v1::EFFECT_SOIL_TOOL_FRICTION:
-        fx.tool_friction_factor = e.value();
-        break;
-      case v1::EFFECT_SOIL_TOOL_ADHESION:
-        fx.tool_adhesion_pa = e.value();
-        break;
-      case v1::EFFECT_FREE_ROLLING_DISC:
-        fx.free_rolling_disc = e.value() >= 0;
-        fx.bearing_torque_nm = e.value() >= 0 ? e.value() : 0;
-        break;
-      case v1::EFFECT_STRENGTH_DEPTH_GRADIENT:
-        fx.strength_depth_gradient_per_m = e.value();
-        break;
-      case v1::EFFECT_RATE_DAMPING:
-        fx.rate_damping_per_m_s = e.value();
-        break;
-      case v1::EFFECT_BOND_RADIUS_FACTOR:
-        fx.bond_radius_factor = e.value();
-        break;
-      default:
-        break;
-    }
-  }
+  for (const auto& e : model.effects())
+    if (const auto* row = scenarios::effect_by_proto_number(e.effect())) row->apply(fx, e.value());
   return fx;
 }
 
 void effects_to_proto(const scenarios::Effects& fx, v1::ModelOptions* model) {
   model->clear_effects();
-  const scenarios::Effects neutral;
-  auto add = [&](v1::Effect e, double value) {
+  for (const auto& row : scenarios::effect_table()) {
+    const auto value = row.value_in(fx);
+    if (!value) continue;
     auto* s = model->add_effects();
-    s->set_effect(e);
-    s->set_value(value);
-  };
-  if (fx.rolling_resistance != neutral.rolling_resistance)
-    add(v1::EFFECT_ROLLING_RESISTANCE, fx.rolling_resistance);
-  if (fx.tool_friction_factor != neutral.tool_friction_factor)
-    add(v1::EFFECT_SOIL_TOOL_FRICTION, fx.tool_friction_factor);
-  if (fx.tool_adhesion_pa != neutral.tool_adhesion_pa)
-    add(v1::EFFECT_SOIL_TOOL_ADHESION, fx.tool_adhesion_pa);
-  if (fx.free_rolling_disc) add(v1::EFFECT_FREE_ROLLING_DISC, fx.bearing_torque_nm);
-  if (fx.strength_depth_gradient_per_m != neutral.strength_depth_gradient_per_m)
-    add(v1::EFFECT_STRENGTH_DEPTH_GRADIENT, fx.strength_depth_gradient_per_m);
-  if (fx.rate_damping_per_m_s != neutral.rate_damping_per_m_s)
-    add(v1::EFFECT_RATE_DAMPING, fx.rate_damping_per_m_s);
-  if (fx.bond_radius_factor != neutral.bond_radius_factor)
-    add(v1::EFFECT_BOND_RADIUS_FACTOR, fx.bond_radius_factor);
+    s->set_effect(static_cast<v1::Effect>(row.proto_number));
+    s->set_value(*value);
+  }
 }
 
 loop::LoopOptions loop_options(const v1::StudySpec& spec) {

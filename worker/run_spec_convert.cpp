@@ -123,35 +123,13 @@ void convert_tool(const v1::Tool& in, scenarios::Tool& out) {
   }
 }
 
+// The effect table (furrow/scenarios/effects.h): a switch effect's negative value is "off".
 void apply_effect(const v1::EffectSetting& e, scenarios::Effects& fx) {
-  switch (e.effect()) {
-    case v1::EFFECT_ROLLING_RESISTANCE:
-      fx.rolling_resistance = e.value();
-      return;
-    case v1::EFFECT_SOIL_TOOL_FRICTION:
-      fx.tool_friction_factor = e.value();
-      return;
-    case v1::EFFECT_SOIL_TOOL_ADHESION:
-      fx.tool_adhesion_pa = e.value();
-      return;
-    case v1::EFFECT_FREE_ROLLING_DISC:
-      // Negative = neutral (imposed spin); >= 0 = free rolling with that bearing torque.
-      fx.free_rolling_disc = e.value() >= 0;
-      fx.bearing_torque_nm = e.value() >= 0 ? e.value() : 0;
-      return;
-    case v1::EFFECT_STRENGTH_DEPTH_GRADIENT:
-      fx.strength_depth_gradient_per_m = e.value();
-      return;
-    case v1::EFFECT_RATE_DAMPING:
-      fx.rate_damping_per_m_s = e.value();
-      return;
-    case v1::EFFECT_BOND_RADIUS_FACTOR:
-      fx.bond_radius_factor = e.value();
-      return;
-    default:
-      break;
-  }
-  throw std::invalid_argument("model.effects.effect: unknown effect " + std::to_string(e.effect()));
+  const auto* row = scenarios::effect_by_proto_number(e.effect());
+  if (!row)
+    throw std::invalid_argument("model.effects.effect: unknown effect " +
+                                std::to_string(e.effect()));
+  row->apply(fx, e.value());
 }
 
 }  // namespace

@@ -47,20 +47,14 @@ std::string num(double v) {
 
 // The non-neutral fields of an Effects, for the report ("none" = furrow's baseline).
 std::string describe(const scenarios::Effects& e) {
-  const scenarios::Effects n;
   std::ostringstream os;
-  auto add = [&](const char* name, double v, double neutral) {
-    if (v != neutral) os << (os.tellp() > 0 ? ", " : "") << name << " = " << v;
-  };
-  add("rolling_resistance", e.rolling_resistance, n.rolling_resistance);
-  add("tool_friction_factor", e.tool_friction_factor, n.tool_friction_factor);
-  add("tool_adhesion_pa", e.tool_adhesion_pa, n.tool_adhesion_pa);
-  if (e.free_rolling_disc) os << (os.tellp() > 0 ? ", " : "") << "free_rolling_disc";
-  add("bearing_torque_nm", e.bearing_torque_nm, n.bearing_torque_nm);
-  add("strength_depth_gradient_per_m", e.strength_depth_gradient_per_m,
-      n.strength_depth_gradient_per_m);
-  add("rate_damping_per_m_s", e.rate_damping_per_m_s, n.rate_damping_per_m_s);
-  add("bond_radius_factor", e.bond_radius_factor, n.bond_radius_factor);
+  for (const auto& row : scenarios::effect_table()) {
+    const auto value = row.value_in(e);
+    if (!value) continue;
+    if (os.tellp() > 0) os << ", ";
+    if (row.is_switch) os << row.name << ", ";
+    os << row.field << " = " << *value;
+  }
   return os.tellp() > 0 ? os.str() : "none";
 }
 

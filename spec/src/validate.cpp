@@ -11,6 +11,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "furrow/scenarios/effects.h"
 #include "furrow/scenarios/ranges.h"
 #include "furrow/spec/text.h"
 #include "furrow/spec/expand.h"
@@ -221,34 +222,14 @@ void check_model(const furrow::v1::ModelOptions& m, const std::string& p) {
     const auto& e = m.effects(i);
     const std::string q = p + ".effects[" + std::to_string(i) + "]";
     const std::string f = q + ".value";
-    switch (e.effect()) {
-      case furrow::v1::EFFECT_ROLLING_RESISTANCE:
-        range(f, e.value(), 0, 0.5, "");
-        break;
-      case furrow::v1::EFFECT_SOIL_TOOL_FRICTION:
-        range(f, e.value(), 0.2, 3, "");
-        break;
-      case furrow::v1::EFFECT_SOIL_TOOL_ADHESION:
-        range(f, e.value(), 0, 2e4, "Pa");
-        break;
-      case furrow::v1::EFFECT_FREE_ROLLING_DISC:
-        // Negative = neutral (imposed spin); otherwise the bearing friction torque.
-        finite(f, e.value());
-        if (e.value() >= 0) range(f, e.value(), 0, 50, "N m (or < 0 for imposed spin)");
-        break;
-      case furrow::v1::EFFECT_STRENGTH_DEPTH_GRADIENT:
-        range(f, e.value(), 0, 50, "1/m");
-        break;
-      case furrow::v1::EFFECT_RATE_DAMPING:
-        range(f, e.value(), 0, 1, "per m/s");
-        break;
-      case furrow::v1::EFFECT_BOND_RADIUS_FACTOR:
-        range(f, e.value(), furrow::scenarios::ranges::kBondRadiusFactor.lo,
-              furrow::scenarios::ranges::kBondRadiusFactor.hi, "");
-        break;
-      default:
-        fail(q + ".effect", "unknown or unset effect " + std::to_string(e.effect()));
-    }
+    // The one effect table (furrow/scenarios/effects.h) says what each effect may be set to.
+    const auto* row = furrow::scenarios::effect_by_proto_number(e.effect());
+    if (!row) fail(q + ".effect", "unknown or unset effect " + std::to_string(e.effect()));
+    const std::string unit = row->unit == "1" ? "" : std::string(row->unit);
+    finite(f, e.value());
+    if (row->is_switch && e.value() < 0) continue;  // negative: the switch off (the baseline)
+    range(f, e.value(), row->accepted,
+          (unit + (row->is_switch ? std::string(" (or < 0 for off)") : "")).c_str());
   }
   range(p + ".timestep_safety_factor", m.timestep_safety_factor(), 0.05, 1, "", true);
 }

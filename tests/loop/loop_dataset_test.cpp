@@ -2,6 +2,8 @@
 // the effect registry's table.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -164,6 +166,25 @@ TEST(EffectRegistry, TableIsConsistent) {
       EXPECT_EQ(std::count(defaults.begin(), defaults.end(), std::string(e.name)), 1) << e.name;
     }
   }
+}
+
+// docs/loop.md's registry table is the registry's own rendering (registry_markdown): a row
+// changed in the effect table and not in the docs, or the other way round, fails here.
+TEST(EffectRegistry, TheDocsTableIsTheRegistry) {
+  const char* src = std::getenv("FURROW_SOURCE_DIR");
+  ASSERT_NE(src, nullptr) << "FURROW_SOURCE_DIR is set by furrow_test()";
+  std::ifstream in(std::string(src) + "/docs/loop.md");
+  ASSERT_TRUE(in) << "docs/loop.md";
+  std::string line, table;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("| name | Effects field |", 0) == 0) inside = true;
+    if (inside && line.rfind("|", 0) != 0) break;
+    if (inside) table += line + "\n";
+  }
+  EXPECT_EQ(table, registry_markdown())
+      << "replace the table in docs/loop.md (\"The effect registry\") with:\n"
+      << registry_markdown();
 }
 
 TEST(EffectRegistry, UnknownNameListsValidNames) {

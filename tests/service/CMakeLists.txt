@@ -1,7 +1,7 @@
 # Service tests: furrow_spec and hub unit tests, and integration tests that start real
 # furrow-server and furrow-worker processes on loopback. The workers use the synthetic test
 # runner (a deterministic made-up force history), so these tests do not depend on the physics.
-furrow_test(NAME spec_test LABEL unit SOURCES spec_test.cpp LIBS furrow_spec)
+furrow_test(NAME spec_test LABEL unit SOURCES spec_test.cpp LIBS furrow_spec furrow_scenario_ranges)
 furrow_test(NAME hub_test LABEL unit SOURCES hub_test.cpp LIBS furrow_server_core)
 furrow_test(NAME analysis_test LABEL unit SOURCES analysis_test.cpp LIBS furrow_server_core)
 # The worker's spec conversion, compiled in (the worker has no library of its own).

@@ -7,6 +7,7 @@
 
 #include "furrow/spec/expand.h"
 #include "furrow/spec/spec_io.h"
+#include "furrow/scenarios/effects.h"
 #include "furrow/spec/validate.h"
 
 namespace {
@@ -91,6 +92,39 @@ TEST(Spec, TheScenariosRangesAreCheckedAtSubmit) {
   bad.mutable_tools(0)->mutable_hoe()->set_preset("single_shoot_spread");
   bad.mutable_tools(0)->mutable_hoe()->set_wing_tilt_deg(-10);
   EXPECT_EQ(field_of(bad), "tools[0].hoe.wing_tilt_deg");
+}
+
+// The one effect table (furrow/scenarios/effects.h) against the contract: every row's proto
+// number and name are the .proto's, every effect of the .proto has a row, the loop's fit range
+// lies inside what a run spec accepts (a fitted value can always be put back into
+// model.effects), and validation refuses just outside the accepted range, naming the field.
+TEST(Spec, EveryEffectOfTheContractHasOneRowOfTheEffectTable) {
+  using furrow::scenarios::effect_table;
+  for (int n = furrow::v1::Effect_MIN + 1; n <= furrow::v1::Effect_MAX; ++n) {
+    if (!furrow::v1::Effect_IsValid(n)) continue;
+    const auto* row = furrow::scenarios::effect_by_proto_number(n);
+    ASSERT_NE(row, nullptr) << furrow::v1::Effect_Name(static_cast<furrow::v1::Effect>(n));
+    EXPECT_EQ(furrow::v1::Effect_Name(static_cast<furrow::v1::Effect>(n)), row->proto_name);
+  }
+  for (const auto& row : effect_table()) {
+    EXPECT_TRUE(furrow::v1::Effect_IsValid(row.proto_number)) << row.name;
+    EXPECT_LE(row.accepted.lo, row.min) << row.name;
+    EXPECT_GE(row.accepted.hi, row.max) << row.name;
+    EXPECT_TRUE(row.is_switch || row.accepted.contains(row.neutral)) << row.name;
+    auto s = furrow::spec::parse_study(kSweep);
+    auto* e = s.mutable_model()->add_effects();
+    e->set_effect(static_cast<furrow::v1::Effect>(row.proto_number));
+    for (double v : {row.min, row.max, row.accepted.lo, row.accepted.hi}) {
+      e->set_value(v);
+      EXPECT_NO_THROW(furrow::spec::validate_study(s)) << row.name << " = " << v;
+    }
+    e->set_value(row.accepted.hi * 1.01 + 0.01);
+    EXPECT_EQ(field_of(s), "model.effects[0].value") << row.name;
+    if (!row.is_switch) {  // a switch's negative value is "off", not an error
+      e->set_value(row.accepted.lo - 0.01 * std::abs(row.accepted.lo) - 0.01);
+      EXPECT_EQ(field_of(s), "model.effects[0].value") << row.name;
+    }
+  }
 }
 
 TEST(Spec, BadValuesNameTheFieldAndRange) {

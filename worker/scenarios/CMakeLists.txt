@@ -6,8 +6,9 @@ add_library(furrow_scenarios STATIC
 target_include_directories(furrow_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(furrow_scenarios PUBLIC furrow_dem)
 furrow_warnings(furrow_scenarios)
-# The scenarios' operating ranges alone (include/furrow/scenarios/ranges.h, header only): the
-# run spec's validation links this, not the scenarios, so it checks what the worker accepts.
+# The scenarios' operating ranges and the effect table alone (include/furrow/scenarios/ranges.h
+# and effects.h, header only, free of the engine): the run spec's validation links this, not the
+# scenarios, so it checks what the worker accepts.
 add_library(furrow_scenario_ranges INTERFACE)
 target_include_directories(furrow_scenario_ranges INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 

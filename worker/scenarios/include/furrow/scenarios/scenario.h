@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "furrow/dem/params.h"
+#include "furrow/scenarios/effects.h"
 
 namespace furrow::scenarios {
 
@@ -122,21 +123,6 @@ struct Tool {
   BladeTool blade;
   VaneTool vane;
   MeshTool mesh;
-};
-
-// The loop's candidate effects (DESIGN.md); neutral values reproduce the baseline exactly.
-struct Effects {
-  double rolling_resistance = 0;    // mu_r
-  double tool_friction_factor = 1;  // multiplies the particle-wall friction
-  double tool_adhesion_pa = 0;
-  bool free_rolling_disc = false;
-  double bearing_torque_nm = 0;
-  double strength_depth_gradient_per_m = 0;  // bond strength x (1 + g * depth below surface)
-  double rate_damping_per_m_s = 0;
-  // Not an effect but an input the study does not state (PFC's default pb_rmul is 1): multiplies
-  // the soil's parallel-bond radius multiplier (lambda-bar) when the bonds are installed, on the
-  // same packing, so the loop's finite differences keep their common bed.
-  double bond_radius_factor = 1;
 };
 
 struct ScenarioSpec {
