@@ -23,6 +23,9 @@ pid_t LocalWorkers::spawn(int index) {
   std::vector<std::string> argv_s = {binary_};
   argv_s.insert(argv_s.end(), args_.begin(), args_.end());
   argv_s.push_back("--name=local-" + std::to_string(index));
+  // The worker dies with this server (kill -9 included): no orphan keeps working, and a
+  // restarted server does not find strays beside the workers it starts (worker/main.cpp).
+  argv_s.push_back("--parent-pid=" + std::to_string(getpid()));
   std::vector<char*> argv;
   for (auto& a : argv_s) argv.push_back(a.data());
   argv.push_back(nullptr);

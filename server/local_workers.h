@@ -2,6 +2,8 @@
 // Local worker processes for the single-host default (`--workers N`). Started with posix_spawn
 // (never fork: the workers use OpenMP and the server uses gRPC threads, neither fork-safe),
 // restarted when they die unexpectedly, and stopped with SIGTERM so they hand their runs back.
+// Each gets --parent-pid: it asks the kernel for SIGTERM when the server dies (even by kill -9),
+// so no local worker outlives its server.
 #include <sys/types.h>
 
 #include <atomic>

@@ -4,6 +4,7 @@
 #include <grpcpp/grpcpp.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -95,6 +96,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000000));
   app.add_option("--synthetic-seconds", synthetic_seconds, "synthetic runner: wall time per run")
       ->check(CLI::Range(0.0, 3600.0));
+  int parent_pid = 0;
+  app.add_option("--parent-pid", parent_pid,
+                 "stop (as on SIGTERM) when this process dies: a server's local workers")
+      ->check(CLI::Range(1, 1 << 30));
   CLI11_PARSE(app, argc, argv);
 
   std::string token = std::getenv("FURROW_TOKEN") ? std::getenv("FURROW_TOKEN") : "";
@@ -111,6 +116,17 @@ int main(int argc, char** argv) {
   sigaddset(&sigs, SIGINT);
   sigaddset(&sigs, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
+  if (parent_pid > 0) {
+    // SIGTERM when the thread that started us exits (the server's main or monitor thread, both
+    // alive as long as the server); delivered to the blocked set, so the sigwait below hands
+    // the run back as on any SIGTERM. If the server died before this call, leave at once.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent_pid) {
+      std::fprintf(stderr, "furrow-worker: the server (pid %d) is gone; not starting\n",
+                   parent_pid);
+      return 1;
+    }
+  }
   std::thread signals([&] {
     int sig = 0;
     sigwait(&sigs, &sig);

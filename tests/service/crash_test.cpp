@@ -162,3 +162,64 @@ TEST(ServiceCrash, ServerKilledMidStudyRestartsAndNothingIsLostOrDuplicated) {
 }
 
 }  // namespace
+
+namespace {
+
+// The live (not zombie) processes whose parent is `parent`, from /proc.
+std::vector<pid_t> children_of(pid_t parent) {
+  std::vector<pid_t> out;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string line;
+    if (!std::getline(stat, line)) continue;
+    // pid (comm) state ppid ...: comm may hold spaces, so read after the last ')'.
+    std::istringstream rest(line.substr(line.rfind(')') + 1));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent && state != 'Z') out.push_back(std::stoi(name));
+  }
+  return out;
+}
+
+// Whether `pid` is gone (or a zombie nobody has reaped yet: it runs no more).
+bool gone(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return true;
+  return line.substr(line.rfind(')') + 2, 1) == "Z";
+}
+
+}  // namespace
+
+// A server's local workers die with it, kill -9 included (issue 17: after five server restarts
+// twelve worker processes were running, the killed servers' workers re-parented to init and
+// still leasing): each restart finds only the workers it started.
+TEST(ServiceCrash, LocalWorkersDieWithTheirServerKilledHard) {
+  TempDir dir;
+  Server server(dir.path(), {"--lease-seconds=2", "--workers=2", "--worker-arg=--runner=synthetic",
+                             "--worker-arg=--synthetic-seconds=5"});
+  std::vector<pid_t> workers;
+  ASSERT_TRUE(wait_for(
+      [&] {
+        workers = children_of(server.process().pid());
+        return workers.size() == 2;
+      },
+      10));
+  const int port = server.port();
+  server.process().stop(SIGKILL);
+  for (pid_t w : workers) EXPECT_TRUE(wait_for([&] { return gone(w); }, 10)) << "worker " << w;
+  server.start(port);
+  std::vector<pid_t> second;
+  ASSERT_TRUE(wait_for(
+      [&] {
+        second = children_of(server.process().pid());
+        return second.size() == 2;
+      },
+      10));
+  for (pid_t w : workers) EXPECT_TRUE(gone(w)) << "a first server's worker is still running";
+  server.process().stop(SIGTERM);
+  for (pid_t w : second) EXPECT_TRUE(wait_for([&] { return gone(w); }, 10)) << "worker " << w;
+}
