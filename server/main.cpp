@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
   int port = 50551;
   std::string tokens_path, tls_cert, tls_key, worker_binary, bed_cache;
   double lease_s = 30;
-  int max_attempts = 3, workers = 0;
+  int max_attempts = 3, max_handbacks = 20, workers = 0;
   size_t watch_buffer = 1024;
   std::vector<std::string> worker_args;
   bool open_remote = false;
@@ -59,6 +59,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.2, 3600.0));
   app.add_option("--max-attempts", max_attempts, "lost leases before a run fails")
       ->check(CLI::Range(1, 100));
+  app.add_option("--max-handbacks", max_handbacks,
+                 "hand-backs (a worker's retryable failure, e.g. on SIGTERM) before a run fails")
+      ->check(CLI::Range(1, 10000));
   app.add_option("--workers", workers, "local furrow-worker processes to start")
       ->check(CLI::Range(0, 256));
   app.add_option("--worker-binary", worker_binary, "default: furrow-worker next to this binary");
@@ -115,7 +118,8 @@ int main(int argc, char** argv) {
     }
     const auto parent = std::filesystem::path(db_path).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);
-    furrow::server::Store store(db_path, {static_cast<std::int64_t>(lease_s * 1000), max_attempts});
+    furrow::server::Store store(
+        db_path, {static_cast<std::int64_t>(lease_s * 1000), max_attempts, max_handbacks});
     store.grace_leases();  // workers of a previous server process get time to reconnect
     furrow::server::Hub hub(watch_buffer);
     furrow::server::Shared shared(store, hub, auth);

@@ -597,12 +597,18 @@ void Store::requeue_or_fail(const std::string& run_id, const std::string& reason
     h.bind(1, run_id);
     h.run();
   }
-  Stmt s(db_, "SELECT attempts - handbacks FROM runs WHERE run_id = ?");
+  Stmt s(db_, "SELECT attempts - handbacks, handbacks FROM runs WHERE run_id = ?");
   s.bind(1, run_id);
-  const std::int64_t lost = s.step() ? s.i64(0) : 0;
-  if (lost >= options_.max_attempts) {
+  const bool found = s.step();
+  const std::int64_t lost = found ? s.i64(0) : 0, handbacks = found ? s.i64(1) : 0;
+  const bool too_many_lost = lost >= options_.max_attempts;
+  const bool too_many_handbacks = handbacks >= options_.max_handbacks;
+  if (too_many_lost || too_many_handbacks) {
     Stmt r(db_, "UPDATE runs SET state = 4, error = ?, updated_unix_ms = ? WHERE run_id = ?");
-    r.bind(1, reason + "; gave up after " + std::to_string(lost) + " lost attempts");
+    r.bind(1, reason + "; gave up after " +
+                  (too_many_lost ? std::to_string(lost) + " lost attempts"
+                                 : std::to_string(handbacks) +
+                                       " hand-backs (the server's --max-handbacks)"));
     r.bind(2, now_ms()).bind(3, run_id);
     r.run();
   } else {

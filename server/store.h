@@ -22,6 +22,10 @@ std::string random_id(const char* prefix, int hex_digits);
 struct StoreOptions {
   std::int64_t lease_ms = 30'000;  // lease length; every heartbeat renews it by this much
   int max_attempts = 3;            // leases a run may lose (expiry, crash) before it fails
+  // Hand-backs (a worker's retryable Fail: SIGTERM, shutdown) a run may take before it fails
+  // with the reason: polite, so not counted as lost attempts, but not endless either (issue 17:
+  // one worker handed a run back 41 times).
+  int max_handbacks = 20;
 };
 
 struct LeaseGrant {

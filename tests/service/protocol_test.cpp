@@ -326,3 +326,48 @@ TEST(ServiceProtocol, LeasesGoByPriorityThenFirstSubmitted) {
 }
 
 }  // namespace
+
+namespace {
+
+// A worker that hands the same run back again and again (a retryable Fail, as on SIGTERM) does not
+// keep it in the queue forever: after --max-handbacks the run fails with the reason, and hand-backs
+// below the cap requeue it as before (issue 17: 41 attempts, no cap).
+TEST(ServiceProtocol, HandBacksAreCappedAndTheRunFailsWithTheReason) {
+  TempDir dir;
+  Server server(dir.path(), {"--max-handbacks=3"});
+  auto stub = v1::StudyService::NewStub(server.channel());
+  auto workers = v1::WorkerService::NewStub(server.channel());
+  std::string id;
+  ASSERT_TRUE(submit(*stub, small_sweep(1), "", &id).ok());
+  for (int k = 1; k <= 3; ++k) {
+    grpc::ClientContext ctx;
+    with_token(ctx, "");
+    v1::LeaseRequest req;
+    req.set_worker_name("polite");
+    req.set_wait_ms(2000);
+    v1::LeaseResponse lease;
+    ASSERT_TRUE(workers->Lease(&ctx, req, &lease).ok());
+    ASSERT_TRUE(lease.has_run()) << "hand-back " << k << ": the run was not requeued";
+    grpc::ClientContext c2;
+    with_token(c2, "");
+    v1::FailRequest fail;
+    fail.set_lease_token(lease.lease_token());
+    fail.set_error("stopping");
+    fail.set_retryable(true);
+    v1::Ack ack;
+    ASSERT_TRUE(workers->Fail(&c2, fail, &ack).ok());
+  }
+  const auto study = wait_study(*stub, id, 5);
+  EXPECT_EQ(study.state(), v1::STUDY_STATE_FAILED);
+  grpc::ClientContext ctx;
+  with_token(ctx, "");
+  v1::GetResultsRequest r;
+  r.set_study_id(id);
+  v1::GetResultsResponse res;
+  ASSERT_TRUE(stub->GetResults(&ctx, r, &res).ok());
+  ASSERT_EQ(res.runs_size(), 1);
+  EXPECT_EQ(res.runs(0).state(), v1::RUN_STATE_FAILED);
+  EXPECT_NE(res.runs(0).error().find("3 hand-backs"), std::string::npos) << res.runs(0).error();
+}
+
+}  // namespace
