@@ -1,6 +1,9 @@
 #include "store.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <sstream>
 #include <random>
 
 #include "analysis.h"
@@ -502,6 +505,37 @@ LeaseStatus Store::add_chunk(const std::string& token, const furrow::v1::History
   return st;
 }
 
+// A worker's summary must be what its streamed history can give: a run with no history, or a
+// mean force or torque outside the range of the attempt's own samples (every mean the runners
+// report is over a window of those samples), is a forged or broken completion. A zero mean is
+// not checked: it is also what a runner reports for a quantity it does not measure (the vane's
+// draft). Empty when the summary is consistent.
+std::string Store::summary_contradicts_history(const std::string& run_id, std::int64_t attempt,
+                                               const furrow::v1::RunSummary& m) {
+  Stmt q(db_,
+         "SELECT COUNT(*), MIN(draft_n), MAX(draft_n), MIN(vertical_n), MAX(vertical_n), "
+         "MIN(lateral_n), MAX(lateral_n), MIN(torque_nm), MAX(torque_nm) FROM history_samples "
+         "WHERE run_id = ? AND attempt = ?");
+  q.bind(1, run_id).bind(2, attempt);
+  if (!q.step() || q.i64(0) == 0) return "it sent no history samples";
+  const std::pair<const char*, double> means[] = {{"draft_n", m.draft_n().mean()},
+                                                  {"vertical_n", m.vertical_n().mean()},
+                                                  {"lateral_n", m.lateral_n().mean()},
+                                                  {"torque_nm", m.torque_nm().mean()}};
+  for (int k = 0; k < 4; ++k) {
+    const auto [name, mean] = means[k];
+    const double lo = q.f64(1 + 2 * k), hi = q.f64(2 + 2 * k);
+    const double tol = 1e-9 * std::max({1.0, std::abs(lo), std::abs(hi)});  // rounding of a mean
+    if (mean != 0 && (!std::isfinite(mean) || mean < lo - tol || mean > hi + tol)) {
+      std::ostringstream os;
+      os << "summary " << name << " mean " << mean << " lies outside its " << q.i64(0)
+         << " history samples' range [" << lo << ", " << hi << "]";
+      return os.str();
+    }
+  }
+  return "";
+}
+
 LeaseStatus Store::complete(const std::string& token, const furrow::v1::RunSummary& m,
                             std::int64_t chunks) {
   std::lock_guard lock(mu_);
@@ -518,6 +552,12 @@ LeaseStatus Store::complete(const std::string& token, const furrow::v1::RunSumma
     st.code = LeaseStatus::kBadChunk;
     st.message = "completion says " + std::to_string(chunks) + " history chunks, the server has " +
                  std::to_string(st.next_sequence);
+    return st;
+  }
+  if (const std::string why = summary_contradicts_history(st.run_id, st.attempt, m); !why.empty()) {
+    st.code = LeaseStatus::kBadSummary;
+    st.message = "completion of " + st.run_id + " attempt " + std::to_string(st.attempt) +
+                 " refused: " + why;
     return st;
   }
   const std::int64_t now = now_ms();

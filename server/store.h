@@ -36,7 +36,7 @@ struct LeaseGrant {
 
 // The answer to anything a worker sends on a lease.
 struct LeaseStatus {
-  enum Code { kOk, kStale, kCancelled, kBadChunk } code = kOk;
+  enum Code { kOk, kStale, kCancelled, kBadChunk, kBadSummary } code = kOk;
   std::string message;  // why, for the worker's log
   std::string run_id, study_id;
   std::int64_t attempt = 0, deadline_ms = 0, next_sequence = 0;
@@ -131,6 +131,9 @@ class Store {
   void grace_leases();
 
  private:
+  // Why a completion's summary cannot be what its stored history gives ("" = consistent).
+  std::string summary_contradicts_history(const std::string& run_id, std::int64_t attempt,
+                                          const furrow::v1::RunSummary& summary);
   // With mu_ held; opens its own transaction (submit and submit_loop).
   Submitted insert_study(const furrow::v1::StudySpec& spec,
                          const std::vector<furrow::v1::RunSpec>& runs,

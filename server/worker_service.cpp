@@ -16,6 +16,8 @@ Status to_status(const LeaseStatus& st) {
       return {StatusCode::FAILED_PRECONDITION, st.message};
     case LeaseStatus::kCancelled:
       return {StatusCode::ABORTED, st.message};
+    case LeaseStatus::kBadSummary:
+      return {StatusCode::INVALID_ARGUMENT, st.message};
     default:
       return {StatusCode::OUT_OF_RANGE, st.message};
   }

@@ -150,12 +150,28 @@ TEST(ServiceSnapshot, ServerStoresAMultiChunkUploadAndServesItBackInSmallChunks)
     EXPECT_EQ(r->Finish().error_code(), grpc::StatusCode::NOT_FOUND);
   }
   {
+    // A completion carries its history (the server refuses one without: protocol_test).
+    grpc::ClientContext ctx;
+    with_token(ctx, "");
+    auto stream = workers->Report(&ctx);
+    v1::WorkerReport chunk;
+    chunk.set_lease_token(lease.lease_token());
+    chunk.mutable_chunk()->set_sequence(0);
+    chunk.mutable_chunk()->add_samples()->set_step(0);
+    ASSERT_TRUE(stream->Write(chunk));
+    stream->WritesDone();
+    v1::ServerDirective d;
+    while (stream->Read(&d)) {
+    }
+    ASSERT_TRUE(stream->Finish().ok());
+  }
+  {
     grpc::ClientContext ctx;
     with_token(ctx, "");
     v1::CompleteRequest req;
     req.set_lease_token(lease.lease_token());
     req.mutable_summary()->set_has_snapshot(true);
-    req.set_chunks(0);
+    req.set_chunks(1);
     v1::Ack ack;
     const auto st = workers->Complete(&ctx, req, &ack);
     ASSERT_TRUE(st.ok()) << st.error_message();

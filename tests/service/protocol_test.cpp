@@ -371,3 +371,79 @@ TEST(ServiceProtocol, HandBacksAreCappedAndTheRunFailsWithTheReason) {
 }
 
 }  // namespace
+
+namespace {
+
+// A worker cannot complete a run with a summary its history does not give (issue 17: a lease
+// completed with draft 123456 N and no history was stored as succeeded): no history, or a mean
+// outside the range of the attempt's own samples, is refused with INVALID_ARGUMENT and nothing
+// is stored; the honest completion of the same lease then succeeds.
+TEST(ServiceProtocol, ACompletionThatItsHistoryContradictsIsRefused) {
+  TempDir dir;
+  Server server(dir.path(), {});
+  auto stub = v1::StudyService::NewStub(server.channel());
+  auto workers = v1::WorkerService::NewStub(server.channel());
+  std::string id;
+  ASSERT_TRUE(submit(*stub, small_sweep(1), "", &id).ok());
+  v1::LeaseResponse lease;
+  {
+    grpc::ClientContext ctx;
+    with_token(ctx, "");
+    v1::LeaseRequest req;
+    req.set_worker_name("forger");
+    req.set_wait_ms(2000);
+    ASSERT_TRUE(workers->Lease(&ctx, req, &lease).ok());
+    ASSERT_TRUE(lease.has_run());
+  }
+  auto complete = [&](double draft, int chunks) {
+    grpc::ClientContext ctx;
+    with_token(ctx, "");
+    v1::CompleteRequest c;
+    c.set_lease_token(lease.lease_token());
+    c.set_chunks(chunks);
+    c.mutable_summary()->mutable_draft_n()->set_mean(draft);
+    c.mutable_summary()->mutable_vertical_n()->set_mean(5);
+    v1::Ack ack;
+    return workers->Complete(&ctx, c, &ack);
+  };
+  const auto no_history = complete(123456, 0);
+  EXPECT_EQ(no_history.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(no_history.error_message().find("no history"), std::string::npos)
+      << no_history.error_message();
+  {
+    grpc::ClientContext ctx;
+    with_token(ctx, "");
+    auto stream = workers->Report(&ctx);
+    v1::WorkerReport chunk;
+    chunk.set_lease_token(lease.lease_token());
+    chunk.mutable_chunk()->set_sequence(0);
+    for (int k = 0; k < 3; ++k) {
+      auto* h = chunk.mutable_chunk()->add_samples();
+      h->set_step(10 * k);
+      h->set_draft_n(10.0 * (k + 1));  // 10, 20, 30 N
+      h->set_vertical_n(5);
+    }
+    ASSERT_TRUE(stream->Write(chunk));
+    stream->WritesDone();
+    v1::ServerDirective d;
+    while (stream->Read(&d)) {
+    }
+    EXPECT_TRUE(stream->Finish().ok());
+  }
+  const auto forged = complete(123456, 1);
+  EXPECT_EQ(forged.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(forged.error_message().find("draft_n mean 123456 lies outside"), std::string::npos)
+      << forged.error_message();
+  grpc::ClientContext ctx;
+  with_token(ctx, "");
+  v1::GetResultsRequest r;
+  r.set_study_id(id);
+  v1::GetResultsResponse res;
+  ASSERT_TRUE(stub->GetResults(&ctx, r, &res).ok());
+  ASSERT_EQ(res.runs_size(), 1);
+  EXPECT_NE(res.runs(0).state(), v1::RUN_STATE_SUCCEEDED);
+  EXPECT_TRUE(complete(20, 1).ok());
+  EXPECT_EQ(wait_study(*stub, id, 5).state(), v1::STUDY_STATE_SUCCEEDED);
+}
+
+}  // namespace
