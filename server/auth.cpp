@@ -40,12 +40,15 @@ Auth Auth::from_file(const std::string& path) {
                                std::to_string(kMinTokenLength) +
                                " (for example the output of `openssl rand -hex 16`)");
     }
+    std::string name;
+    ls >> name;
+    if (name.empty()) name = role + "-line-" + std::to_string(n);
     if (role == "client") {
-      a.tokens_[token] = Role::kClient;
+      a.tokens_[token] = {Role::kClient, name};
     } else if (role == "worker") {
-      a.tokens_[token] = Role::kWorker;
+      a.tokens_[token] = {Role::kWorker, name};
     } else if (role == "admin") {
-      a.tokens_[token] = Role::kAdmin;
+      a.tokens_[token] = {Role::kAdmin, name};
     } else {
       throw std::runtime_error(path + ":" + std::to_string(n) + ": unknown role '" + role +
                                "'; allowed: client, worker, admin");
@@ -70,7 +73,7 @@ grpc::Status Auth::check(const grpc::ServerContext* ctx, Role needed, const char
   }
   auto t = tokens_.find(value.substr(prefix.size()));
   if (t == tokens_.end()) return {grpc::StatusCode::UNAUTHENTICATED, "unknown token"};
-  const Role have = t->second;
+  const Role have = t->second.role;
   const bool allowed =
       have == Role::kAdmin || have == needed ||
       (needed == Role::kClient && std::string(method) == "DatasetService.GetDataset" &&
@@ -84,13 +87,25 @@ grpc::Status Auth::check(const grpc::ServerContext* ctx, Role needed, const char
 }
 
 std::string Auth::worker_token() const {
-  for (const auto& [token, role] : tokens_) {
-    if (role == Role::kWorker) return token;
+  for (const auto& [token, holder] : tokens_) {
+    if (holder.role == Role::kWorker) return token;
   }
-  for (const auto& [token, role] : tokens_) {
-    if (role == Role::kAdmin) return token;
+  for (const auto& [token, holder] : tokens_) {
+    if (holder.role == Role::kAdmin) return token;
   }
   return "";
+}
+
+std::string Auth::identity(const grpc::ServerContext* ctx) const {
+  if (open_) return "";
+  const auto& md = ctx->client_metadata();
+  const auto it = md.find("authorization");
+  if (it == md.end()) return "";
+  const std::string value(it->second.data(), it->second.size());
+  const std::string prefix = "Bearer ";
+  if (value.rfind(prefix, 0) != 0) return "";
+  const auto t = tokens_.find(value.substr(prefix.size()));
+  return t == tokens_.end() ? "" : t->second.name;
 }
 
 }  // namespace furrow::server

@@ -28,10 +28,18 @@ class Auth {
   grpc::Status check(const grpc::ServerContext* context, Role needed, const char* method) const;
   // A token with the worker (or admin) role, for workers the server starts itself.
   std::string worker_token() const;
+  // The name the token file gives the call's token (its NAME, or "ROLE-line-N" without one);
+  // empty in open mode or for an unknown token. What the server records as the caller's
+  // identity, whatever the caller claims.
+  std::string identity(const grpc::ServerContext* context) const;
 
  private:
+  struct Holder {
+    Role role;
+    std::string name;
+  };
   bool open_ = true;
-  std::map<std::string, Role> tokens_;
+  std::map<std::string, Holder> tokens_;
 };
 
 }  // namespace furrow::server

@@ -31,7 +31,11 @@ Status WorkerServiceImpl::Lease(grpc::ServerContext* ctx, const v1::LeaseRequest
   }
   const std::vector<std::string> caps(req->capabilities().begin(), req->capabilities().end());
   const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(req->wait_ms());
-  const std::string worker = req->worker_name().empty() ? ctx->peer() : req->worker_name();
+  // The worker's name is its token's (the token file's NAME), with what it calls itself after a
+  // slash: a worker cannot pass for another token's (issue 17). Open mode has only the claim.
+  const std::string claim = req->worker_name().empty() ? ctx->peer() : req->worker_name();
+  const std::string holder = s_.auth.identity(ctx);
+  const std::string worker = holder.empty() ? claim : holder + "/" + claim;
   while (true) {
     // A caller that went away (worker stopped mid long-poll) must not be handed a run: that
     // lease would only expire and cost the run an attempt.

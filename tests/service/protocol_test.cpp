@@ -131,6 +131,27 @@ TEST(ServiceProtocol, TokensAndRoles) {
   EXPECT_EQ(lease("c-secret-0123456789").error_code(), grpc::StatusCode::PERMISSION_DENIED);
   EXPECT_TRUE(lease("w-secret-0123456789").ok());
   EXPECT_EQ(studies(*stub, "c-secret-0123456789"), 2);
+  // The worker recorded on a run is its token's name, whatever it claims to be.
+  grpc::ClientContext ctx;
+  with_token(ctx, "w-secret-0123456789");
+  v1::LeaseRequest claim;
+  claim.set_worker_name("ops");
+  v1::LeaseResponse r;
+  ASSERT_TRUE(workers->Lease(&ctx, claim, &r).ok());
+  ASSERT_TRUE(r.has_run());
+  grpc::ClientContext c2;
+  with_token(c2, "a-secret-0123456789");
+  v1::GetResultsRequest req;
+  req.set_study_id(r.run_id().substr(0, r.run_id().rfind("-r")));  // run ids are STUDY-rN
+  v1::GetResultsResponse res;
+  ASSERT_TRUE(stub->GetResults(&c2, req, &res).ok()) << "run " << r.run_id();
+  bool found = false;
+  for (const auto& run : res.runs())
+    if (run.run_id() == r.run_id()) {
+      found = true;
+      EXPECT_EQ(run.worker(), "pool/ops");
+    }
+  EXPECT_TRUE(found);
 }
 
 TEST(ServiceProtocol, StaleLeaseIsRefusedAndCancellationReachesTheWorker) {
