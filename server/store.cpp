@@ -344,7 +344,8 @@ std::optional<LeaseGrant> Store::lease(const std::string& worker,
                                        const std::vector<std::string>& caps) {
   std::lock_guard lock(mu_);
   Transaction tx(db_);
-  // Capabilities filter by tool kind; no capabilities = can run anything.
+  // Capabilities filter by tool kind (WorkerService.Lease refuses an empty list; the store's own
+  // callers may pass none for "anything").
   std::string sql = "SELECT run_id, study_id, spec, attempts FROM runs WHERE state = 1";
   if (!caps.empty()) {
     sql += " AND tool_kind IN (";

@@ -1,5 +1,7 @@
 #include <spdlog/spdlog.h>
 
+#include <set>
+
 #include "services.h"
 
 namespace furrow::server {
@@ -29,7 +31,17 @@ Status WorkerServiceImpl::Lease(grpc::ServerContext* ctx, const v1::LeaseRequest
   if (req->wait_ms() < 0 || req->wait_ms() > 30000) {
     return {StatusCode::INVALID_ARGUMENT, "wait_ms: allowed 0 .. 30000 ms"};
   }
+  // A lease matches what the worker says it runs: no capabilities is no match, not "anything".
   const std::vector<std::string> caps(req->capabilities().begin(), req->capabilities().end());
+  static const std::set<std::string> kKinds = {"disc", "hoe", "blade", "vane", "mesh"};
+  if (caps.empty())
+    return {StatusCode::INVALID_ARGUMENT,
+            "capabilities: name the tool kinds this worker runs (disc, hoe, blade, vane, mesh)"};
+  for (int i = 0; i < req->capabilities_size(); ++i)
+    if (!kKinds.count(req->capabilities(i)))
+      return {StatusCode::INVALID_ARGUMENT,
+              "capabilities[" + std::to_string(i) + "]: unknown tool kind; allowed: disc, hoe, "
+              "blade, vane, mesh"};
   const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(req->wait_ms());
   // The worker's name is its token's (the token file's NAME), with what it calls itself after a
   // slash: a worker cannot pass for another token's (issue 17). Open mode has only the claim.

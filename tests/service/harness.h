@@ -170,6 +170,14 @@ inline std::vector<std::string> synthetic_worker(const std::string& address,
           "--wait-ms=500"};
 }
 
+// A raw Lease request as a worker that runs every tool kind sends it (the server refuses a lease
+// that names no capabilities).
+inline furrow::v1::LeaseRequest any_tool_lease() {
+  furrow::v1::LeaseRequest r;
+  for (const char* kind : {"disc", "hoe", "blade", "vane", "mesh"}) r.add_capabilities(kind);
+  return r;
+}
+
 inline void with_token(grpc::ClientContext& ctx, const std::string& token) {
   if (!token.empty()) ctx.AddMetadata("authorization", "Bearer " + token);
   ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(20));

@@ -375,7 +375,7 @@ TEST(ServiceLoop, AFailedRunFailsTheLoopStudyWithTheReasonAndCancelsTheRest) {
   {
     grpc::ClientContext ctx;
     with_token(ctx, "");
-    v1::LeaseRequest req;
+    v1::LeaseRequest req = any_tool_lease();
     req.set_worker_name("failing");
     ASSERT_TRUE(workers->Lease(&ctx, req, &lease).ok());
     ASSERT_TRUE(lease.has_run());

@@ -125,7 +125,7 @@ TEST(ServiceProtocol, TokensAndRoles) {
     grpc::ClientContext ctx;
     with_token(ctx, token);
     v1::LeaseResponse r;
-    return workers->Lease(&ctx, v1::LeaseRequest(), &r);
+    return workers->Lease(&ctx, any_tool_lease(), &r);
   };
   EXPECT_EQ(lease("").error_code(), grpc::StatusCode::UNAUTHENTICATED);
   EXPECT_EQ(lease("c-secret-0123456789").error_code(), grpc::StatusCode::PERMISSION_DENIED);
@@ -134,7 +134,7 @@ TEST(ServiceProtocol, TokensAndRoles) {
   // The worker recorded on a run is its token's name, whatever it claims to be.
   grpc::ClientContext ctx;
   with_token(ctx, "w-secret-0123456789");
-  v1::LeaseRequest claim;
+  v1::LeaseRequest claim = any_tool_lease();
   claim.set_worker_name("ops");
   v1::LeaseResponse r;
   ASSERT_TRUE(workers->Lease(&ctx, claim, &r).ok());
@@ -164,7 +164,7 @@ TEST(ServiceProtocol, StaleLeaseIsRefusedAndCancellationReachesTheWorker) {
   auto lease = [&] {
     grpc::ClientContext ctx;
     with_token(ctx, "");
-    v1::LeaseRequest req;
+    v1::LeaseRequest req = any_tool_lease();
     req.set_worker_name("raw");
     req.set_wait_ms(2000);
     v1::LeaseResponse r;
@@ -331,7 +331,7 @@ TEST(ServiceProtocol, LeasesGoByPriorityThenFirstSubmitted) {
     grpc::ClientContext ctx;
     with_token(ctx, "");
     v1::LeaseResponse r;
-    ASSERT_TRUE(workers->Lease(&ctx, v1::LeaseRequest(), &r).ok());
+    ASSERT_TRUE(workers->Lease(&ctx, any_tool_lease(), &r).ok());
     order.push_back(r.run_id());
   }
   EXPECT_EQ(order, (std::vector<std::string>{high + "-r0", low + "-r0", low + "-r1"}));
@@ -344,6 +344,19 @@ TEST(ServiceProtocol, LeasesGoByPriorityThenFirstSubmitted) {
   v1::LeaseResponse r;
   ASSERT_TRUE(workers->Lease(&ctx, hoe_only, &r).ok());
   EXPECT_FALSE(r.has_run());
+  // A lease that names no capabilities, or an unknown one, matches nothing: it is refused
+  // (issue 17: it used to get any kind of run).
+  for (const std::string& cap : {std::string(), std::string("spaceship")}) {
+    grpc::ClientContext c;
+    with_token(c, "");
+    v1::LeaseRequest req;
+    if (!cap.empty()) req.add_capabilities(cap);
+    const auto st = workers->Lease(&c, req, &r);
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << cap;
+    EXPECT_NE(st.error_message().find(cap.empty() ? "capabilities:" : "capabilities[0]"),
+              std::string::npos)
+        << st.error_message();
+  }
 }
 
 }  // namespace
@@ -363,7 +376,7 @@ TEST(ServiceProtocol, HandBacksAreCappedAndTheRunFailsWithTheReason) {
   for (int k = 1; k <= 3; ++k) {
     grpc::ClientContext ctx;
     with_token(ctx, "");
-    v1::LeaseRequest req;
+    v1::LeaseRequest req = any_tool_lease();
     req.set_worker_name("polite");
     req.set_wait_ms(2000);
     v1::LeaseResponse lease;
@@ -410,7 +423,7 @@ TEST(ServiceProtocol, ACompletionThatItsHistoryContradictsIsRefused) {
   {
     grpc::ClientContext ctx;
     with_token(ctx, "");
-    v1::LeaseRequest req;
+    v1::LeaseRequest req = any_tool_lease();
     req.set_worker_name("forger");
     req.set_wait_ms(2000);
     ASSERT_TRUE(workers->Lease(&ctx, req, &lease).ok());

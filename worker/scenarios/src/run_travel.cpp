@@ -188,8 +188,9 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
   if (pl.x_lo_m < -half_w + dp || pl.x_hi_m > half_w - dp) {
     std::ostringstream e;
     e << "tool: engaged part spans x = [" << pl.x_lo_m << ", " << pl.x_hi_m
-      << "] m, outside the bin (|x| < " << half_w - dp << " m); change bed.bin_width_m or the "
-      << "lateral offset";
+      << "] m, outside the bin (|x| < " << half_w - dp << " m of the " << bed.bin_width_m
+      << " m bin); widen the bin (a run spec's soil.bin_width_m, else the fidelity's) or choose "
+      << "a finer fidelity, a smaller gang angle or depth";
     throw std::invalid_argument(e.str());
   }
   // Steady window of the reference point (the tool's lowest point).
