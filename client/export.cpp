@@ -69,17 +69,22 @@ std::vector<std::filesystem::path> export_run(const std::shared_ptr<grpc::Channe
   const auto cut = run_id.rfind("-r");
   if (cut == std::string::npos) throw std::runtime_error("RUN: not a run id (STUDY-r<index>)");
   auto stub = v1::StudyService::NewStub(channel);
+  // Page through the study's runs until this one (a loop study's do not fit one message).
   v1::GetResultsResponse res;
-  {
+  const v1::Run* run = nullptr;
+  std::string token;
+  do {
     grpc::ClientContext ctx;
     setup(ctx, 60);
     v1::GetResultsRequest req;
     req.set_study_id(run_id.substr(0, cut));
+    req.set_page_size(200);
+    req.set_page_token(token);
     ok_or_throw(stub->GetResults(&ctx, req, &res), "run " + run_id);
-  }
-  const v1::Run* run = nullptr;
-  for (const auto& r : res.runs())
-    if (r.run_id() == run_id) run = &r;
+    for (const auto& r : res.runs())
+      if (r.run_id() == run_id) run = &r;
+    token = res.next_page_token();
+  } while (run == nullptr && !token.empty());
   if (run == nullptr) throw std::runtime_error("not found: no run '" + run_id + "'");
 
   std::filesystem::create_directories(dir);

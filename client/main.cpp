@@ -376,15 +376,26 @@ std::vector<v1::HistorySample> fetch_history(const Conn& c, const std::string& r
   return out;
 }
 
+// The study and all its runs, fetched a page at a time (a loop study's runs do not fit one
+// message).
 v1::GetResultsResponse fetch_results(const Conn& c, const std::string& study_id) {
   auto stub = v1::StudyService::NewStub(c.channel);
-  grpc::ClientContext ctx;
-  c.setup(ctx, 60);
-  v1::GetResultsRequest req;
-  req.set_study_id(study_id);
-  v1::GetResultsResponse resp;
-  check(stub->GetResults(&ctx, req, &resp), c);
-  return resp;
+  v1::GetResultsResponse all;
+  std::string token;
+  do {
+    grpc::ClientContext ctx;
+    c.setup(ctx, 60);
+    v1::GetResultsRequest req;
+    req.set_study_id(study_id);
+    req.set_page_size(200);
+    req.set_page_token(token);
+    v1::GetResultsResponse page;
+    check(stub->GetResults(&ctx, req, &page), c);
+    *all.mutable_study() = page.study();
+    for (auto& r : *page.mutable_runs()) *all.add_runs() = std::move(r);
+    token = page.next_page_token();
+  } while (!token.empty());
+  return all;
 }
 
 // Per run: the top view of disturbed soil, the furrow cross-section and the particle sections

@@ -106,6 +106,12 @@ Status StudyServiceImpl::ListStudies(grpc::ServerContext* ctx, const v1::ListStu
   if (req->page_size() < 0 || req->page_size() > 1000) {
     return {StatusCode::INVALID_ARGUMENT, "page_size: allowed 1 .. 1000 (0 for the default 50)"};
   }
+  if (!v1::StudyState_IsValid(req->state())) {
+    return {StatusCode::INVALID_ARGUMENT,
+            "state: unknown study state " + std::to_string(req->state()) + "; allowed " +
+                std::to_string(v1::StudyState_MIN) + " .. " + std::to_string(v1::StudyState_MAX) +
+                " (0 = any)"};
+  }
   if (!req->page_token().empty() &&
       req->page_token().find_first_not_of("0123456789") != std::string::npos) {
     return {StatusCode::INVALID_ARGUMENT, "page_token: not a token this server gave out"};
@@ -178,8 +184,32 @@ Status StudyServiceImpl::GetResults(grpc::ServerContext* ctx, const v1::GetResul
   if (auto a = s_.auth.check(ctx, Role::kClient, "StudyService.GetResults"); !a.ok()) return a;
   auto st = s_.store.study(req->study_id());
   if (!st) return {StatusCode::NOT_FOUND, "no study '" + req->study_id() + "'"};
+  constexpr int kMaxPage = 1000;
+  if (req->page_size() < 0 || req->page_size() > kMaxPage) {
+    return {StatusCode::INVALID_ARGUMENT,
+            "page_size: allowed 1 .. 1000 runs (0 for all of a study of at most 1000)"};
+  }
+  std::size_t from = 0;
+  if (!req->page_token().empty()) {
+    if (req->page_token().size() > 9 ||
+        req->page_token().find_first_not_of("0123456789") != std::string::npos) {
+      return {StatusCode::INVALID_ARGUMENT, "page_token: not a token this server gave out"};
+    }
+    from = std::stoul(req->page_token());
+  }
+  auto runs = s_.store.runs(req->study_id(), true);
+  if (req->page_size() == 0 && runs.size() > static_cast<std::size_t>(kMaxPage)) {
+    return {StatusCode::RESOURCE_EXHAUSTED,
+            "page_size: the study has " + std::to_string(runs.size()) +
+                " runs, more than one answer holds (1000); ask for pages (page_size 1 .. 1000, "
+                "then next_page_token)"};
+  }
+  const std::size_t size = req->page_size() == 0 ? runs.size() : req->page_size();
+  const std::size_t to = std::min(runs.size(), from + size);
   *resp->mutable_study() = std::move(*st);
-  for (auto& r : s_.store.runs(req->study_id(), true)) *resp->add_runs() = std::move(r);
+  for (std::size_t k = std::min(from, runs.size()); k < to; ++k)
+    *resp->add_runs() = std::move(runs[k]);
+  if (to < runs.size()) resp->set_next_page_token(std::to_string(to));
   return Status::OK;
 }
 

@@ -481,3 +481,61 @@ TEST(ServiceProtocol, ACompletionThatItsHistoryContradictsIsRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+// A study's runs page (issue 17: `furrow status` on a ~700-run loop study failed with "Received
+// message larger than max"): 10,000 runs come back in pages of 1000, each run once and in index
+// order; asking for all at once is refused naming page_size; a bad token or size is refused.
+TEST(ServiceProtocol, ResultsOfATenThousandRunStudyComeInPages) {
+  TempDir dir;
+  Server server(dir.path(), {});
+  auto stub = v1::StudyService::NewStub(server.channel());
+  v1::StudySpec spec = small_sweep(0);
+  spec.mutable_grid()->clear_gang_angle_deg();
+  for (int k = 0; k < 100; ++k) {
+    spec.mutable_grid()->add_gang_angle_deg(-45 + 0.9 * k);
+    spec.mutable_grid()->add_depth_m(0.01 + 0.0005 * k);
+  }
+  std::string id;
+  ASSERT_TRUE(submit(*stub, spec, "", &id).ok());
+  auto page = [&](int size, const std::string& token, v1::GetResultsResponse* res) {
+    grpc::ClientContext ctx;
+    with_token(ctx, "");
+    v1::GetResultsRequest r;
+    r.set_study_id(id);
+    r.set_page_size(size);
+    r.set_page_token(token);
+    return stub->GetResults(&ctx, r, res);
+  };
+  v1::GetResultsResponse res;
+  const auto all = page(0, "", &res);
+  EXPECT_EQ(all.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_NE(all.error_message().find("page_size"), std::string::npos) << all.error_message();
+  EXPECT_EQ(page(1001, "", &res).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(page(10, "x1", &res).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  std::string token;
+  int pages = 0, next_index = 0;
+  do {
+    v1::GetResultsResponse p;
+    ASSERT_TRUE(page(1000, token, &p).ok());
+    ++pages;
+    for (const auto& run : p.runs())
+      EXPECT_EQ(run.run_id(), id + "-r" + std::to_string(next_index++));
+    token = p.next_page_token();
+  } while (!token.empty() && pages < 20);
+  EXPECT_EQ(pages, 10);
+  EXPECT_EQ(next_index, 10000);
+  // Listing studies by an unknown state is refused, not answered with nothing.
+  grpc::ClientContext ctx;
+  with_token(ctx, "");
+  v1::ListStudiesRequest l;
+  l.set_state(static_cast<v1::StudyState>(42));
+  v1::ListStudiesResponse lr;
+  const auto st = stub->ListStudies(&ctx, l, &lr);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(st.error_message().find("state: unknown study state 42"), std::string::npos)
+      << st.error_message();
+}
+
+}  // namespace
