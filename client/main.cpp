@@ -594,6 +594,9 @@ int main(int argc, char** argv) {
   dadd->add_option("--description", description);
   dadd->add_option("--soil-preset", soil_preset, "soil of the measurements (sandy_loam, clay)");
   auto* dlist = dataset->add_subcommand("list", "list datasets");
+  std::string dataset_id;
+  auto* dshow = dataset->add_subcommand("show", "a dataset's rows: point and measured outputs");
+  dshow->add_option("DATASET", dataset_id)->required();
   auto* loop_cmd = app.add_subcommand("loop", "loop studies (closing the loop with data)");
   loop_cmd->require_subcommand(1);
   auto* loop_report = loop_cmd->add_subcommand("report", "a loop study's report (Markdown)");
@@ -792,6 +795,41 @@ int main(int argc, char** argv) {
       c.setup(ctx);
       check(studies->CancelStudy(&ctx, req, &resp), c);
       std::cout << "cancelled " << resp.runs_cancelled() << " runs of " << study_id << "\n";
+      return 0;
+    }
+    if (*dshow) {
+      auto ds = v1::DatasetService::NewStub(c.channel);
+      grpc::ClientContext ctx;
+      c.setup(ctx);
+      v1::GetDatasetRequest req;
+      req.set_dataset_id(dataset_id);
+      v1::Dataset d;
+      check(ds->GetDataset(&ctx, req, &d), c);
+      std::cout << d.dataset_id() << "  " << furrow::client::terminal_safe(d.name()) << "  soil "
+                << (d.soil().preset().empty() ? "-" : furrow::client::terminal_safe(d.soil().preset()))
+                << "  " << d.rows_size() << " rows\n";
+      if (!d.description().empty())
+        std::cout << furrow::client::terminal_safe(d.description()) << "\n";
+      std::vector<std::vector<std::string>> rows;
+      auto g = [](double v) {
+        std::ostringstream os;
+        os << v;
+        return os.str();
+      };
+      for (int i = 0; i < d.rows_size(); ++i) {
+        const auto& r = d.rows(i);
+        const auto& p = r.point();
+        for (const auto& m : r.measurements()) {
+          rows.push_back({std::to_string(i), r.tool(), g(p.gang_angle_deg()), g(p.tilt_angle_deg()),
+                          g(p.depth_m()), g(p.speed_m_s()), m.output(), g(m.value()),
+                          m.sd() > 0 ? g(m.sd()) : "-",
+                          m.standard_error() > 0 ? g(m.standard_error()) : "-",
+                          m.count() > 0 ? std::to_string(m.count()) : "-"});
+        }
+      }
+      print_table({"row", "tool", "gang (deg)", "tilt (deg)", "depth (m)", "speed (m/s)", "output",
+                   "value (SI)", "sd", "se", "count"},
+                  rows);
       return 0;
     }
     if (*dadd || *dlist) {

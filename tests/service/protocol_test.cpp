@@ -289,6 +289,13 @@ TEST(ServiceProtocol, DatasetsFromCsvFeedValidationStudies) {
   auto [lrc, list] = run_command(cli + " dataset list");
   EXPECT_EQ(lrc, 0);
   EXPECT_NE(list.find(id + "  bin-2019"), std::string::npos) << list;
+  // `furrow dataset show`: every measured output of every row, with its point and scatter.
+  auto [src, shown] = run_command(cli + " dataset show " + id);
+  EXPECT_EQ(src, 0) << shown;
+  EXPECT_NE(shown.find("2 rows"), std::string::npos) << shown;  // two points, three outputs
+  for (const char* cell : {"draft_n", "vertical_n", "120", "80", "150", "0.0375", "2.22"})
+    EXPECT_NE(shown.find(cell), std::string::npos) << cell << "\n" << shown;
+  EXPECT_NE(run_command(cli + " dataset show ds-missing").first, 0);
 
   auto stub = v1::StudyService::NewStub(server.channel());
   v1::StudySpec spec = small_sweep(1);
