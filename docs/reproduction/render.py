@@ -863,6 +863,35 @@ LOOP_PFC_RUNS = (
 )
 
 
+def section_paper_service(out):
+    """Service runs at the paper fidelity whose store is not this session's (direct/
+    paper-service.csv: `furrow results STUDY --format csv` of each, the study named per row)."""
+    rows = read_direct("paper-service.csv")
+    if not rows:
+        return
+    pfc = read_csv("disc_pfc_model.csv")
+    out.append("The gang study's points at the paper fidelity (5 mm grains, the study's bin and bed; "
+               "through the service, one run per point; `furrow results STUDY --format csv` "
+               "committed as `docs/reproduction/direct/paper-service.csv`; studies in "
+               "`docs/reproduction/studies/`). The shared point is the grain-size table's:\n")
+    out.append("| study | gang (deg) | tilt (deg) | depth (mm) | draft (N) | PFC | vs PFC | vertical (N) | "
+               "PFC | vs PFC | lateral (N) | PFC | throw (mm) | fidelity | seed | model |")
+    out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        g, depth_mm = float(r["gang_angle_deg"]), 1000 * float(r["depth_m"])
+        point = dict(gang_deg=g, depth_mm=round(depth_mm, 1))
+        p = {q: pfc_value(pfc, "gang", q, **point)
+             for q in ("draft_force", "vertical_force", "lateral_force")}
+        d, v, lat = fnum(r, "draft_n"), abs(fnum(r, "vertical_n")), fnum(r, "lateral_n")
+        out.append(f"| `{r['study']}` | {g:g} | {float(r['tilt_angle_deg']):g} | {depth_mm:g} | "
+                   f"{num(d)} ± {num(fnum(r, 'draft_n_se'))} | {num(p['draft_force'])} | "
+                   f"{rel(d, p['draft_force'])} | {num(v)} | {num(p['vertical_force'])} | "
+                   f"{rel(v, p['vertical_force'])} | {num(lat)} | {num(p['lateral_force'])} | "
+                   f"{1000 * fnum(r, 'throw_total_m'):.0f} | {r['fidelity']} | {r['seed']} | "
+                   f"{r['model_version']} |")
+    out.append("")
+
+
 def section_loop_pfc(out):
     """The loop fitted against the study's own PFC tables (direct/loop-pfc*/: the report JSON of
     furrow_loop_run; the shared run cache names the model version of every run)."""
@@ -973,6 +1002,7 @@ def section_direct(out):
                        f"{r.get('model_version') or 'not recorded'} |")
         out.append("")
     section_screen(out)
+    section_paper_service(out)
     section_loop_pfc(out)
     hoe = read_direct("hoe.csv")
     out.append("## Hoe openers (scenario runner, direct)\n")
