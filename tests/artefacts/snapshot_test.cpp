@@ -149,22 +149,8 @@ TEST(ServiceSnapshot, ServerStoresAMultiChunkUploadAndServesItBackInSmallChunks)
     }
     EXPECT_EQ(r->Finish().error_code(), grpc::StatusCode::NOT_FOUND);
   }
-  {
-    // A completion carries its history (the server refuses one without: protocol_test).
-    grpc::ClientContext ctx;
-    with_token(ctx, "");
-    auto stream = workers->Report(&ctx);
-    v1::WorkerReport chunk;
-    chunk.set_lease_token(lease.lease_token());
-    chunk.mutable_chunk()->set_sequence(0);
-    chunk.mutable_chunk()->add_samples()->set_step(0);
-    ASSERT_TRUE(stream->Write(chunk));
-    stream->WritesDone();
-    v1::ServerDirective d;
-    while (stream->Read(&d)) {
-    }
-    ASSERT_TRUE(stream->Finish().ok());
-  }
+  // A completion carries its history (the server refuses one without: protocol_test).
+  ASSERT_TRUE(send_history_chunk(*workers, lease.lease_token(), {v1::HistorySample()}).ok());
   {
     grpc::ClientContext ctx;
     with_token(ctx, "");

@@ -178,6 +178,40 @@ inline furrow::v1::LeaseRequest any_tool_lease() {
   return r;
 }
 
+inline void with_token(grpc::ClientContext& ctx, const std::string& token);
+
+// One Lease call as a worker named `name` that runs every tool kind, waiting up to 2 s.
+inline furrow::v1::LeaseResponse lease_one(furrow::v1::WorkerService::Stub& workers,
+                                           const std::string& name) {
+  grpc::ClientContext ctx;
+  with_token(ctx, "");
+  furrow::v1::LeaseRequest req = any_tool_lease();
+  req.set_worker_name(name);
+  req.set_wait_ms(2000);
+  furrow::v1::LeaseResponse r;
+  EXPECT_TRUE(workers.Lease(&ctx, req, &r).ok());
+  return r;
+}
+
+// Streams one history chunk (sequence 0) on a lease, as a worker's Report does; OK when stored.
+inline grpc::Status send_history_chunk(furrow::v1::WorkerService::Stub& workers,
+                                       const std::string& lease_token,
+                                       const std::vector<furrow::v1::HistorySample>& samples) {
+  grpc::ClientContext ctx;
+  with_token(ctx, "");
+  auto stream = workers.Report(&ctx);
+  furrow::v1::WorkerReport chunk;
+  chunk.set_lease_token(lease_token);
+  chunk.mutable_chunk()->set_sequence(0);
+  for (const auto& h : samples) *chunk.mutable_chunk()->add_samples() = h;
+  stream->Write(chunk);
+  stream->WritesDone();
+  furrow::v1::ServerDirective d;
+  while (stream->Read(&d)) {
+  }
+  return stream->Finish();
+}
+
 inline void with_token(grpc::ClientContext& ctx, const std::string& token) {
   if (!token.empty()) ctx.AddMetadata("authorization", "Bearer " + token);
   ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(20));

@@ -381,13 +381,7 @@ TEST(ServiceProtocol, HandBacksAreCappedAndTheRunFailsWithTheReason) {
   std::string id;
   ASSERT_TRUE(submit(*stub, small_sweep(1), "", &id).ok());
   for (int k = 1; k <= 3; ++k) {
-    grpc::ClientContext ctx;
-    with_token(ctx, "");
-    v1::LeaseRequest req = any_tool_lease();
-    req.set_worker_name("polite");
-    req.set_wait_ms(2000);
-    v1::LeaseResponse lease;
-    ASSERT_TRUE(workers->Lease(&ctx, req, &lease).ok());
+    const v1::LeaseResponse lease = lease_one(*workers, "polite");
     ASSERT_TRUE(lease.has_run()) << "hand-back " << k << ": the run was not requeued";
     grpc::ClientContext c2;
     with_token(c2, "");
@@ -426,16 +420,8 @@ TEST(ServiceProtocol, ACompletionThatItsHistoryContradictsIsRefused) {
   auto workers = v1::WorkerService::NewStub(server.channel());
   std::string id;
   ASSERT_TRUE(submit(*stub, small_sweep(1), "", &id).ok());
-  v1::LeaseResponse lease;
-  {
-    grpc::ClientContext ctx;
-    with_token(ctx, "");
-    v1::LeaseRequest req = any_tool_lease();
-    req.set_worker_name("forger");
-    req.set_wait_ms(2000);
-    ASSERT_TRUE(workers->Lease(&ctx, req, &lease).ok());
-    ASSERT_TRUE(lease.has_run());
-  }
+  const v1::LeaseResponse lease = lease_one(*workers, "forger");
+  ASSERT_TRUE(lease.has_run());
   auto complete = [&](double draft, int chunks) {
     grpc::ClientContext ctx;
     with_token(ctx, "");
@@ -451,26 +437,13 @@ TEST(ServiceProtocol, ACompletionThatItsHistoryContradictsIsRefused) {
   EXPECT_EQ(no_history.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_NE(no_history.error_message().find("no history"), std::string::npos)
       << no_history.error_message();
-  {
-    grpc::ClientContext ctx;
-    with_token(ctx, "");
-    auto stream = workers->Report(&ctx);
-    v1::WorkerReport chunk;
-    chunk.set_lease_token(lease.lease_token());
-    chunk.mutable_chunk()->set_sequence(0);
-    for (int k = 0; k < 3; ++k) {
-      auto* h = chunk.mutable_chunk()->add_samples();
-      h->set_step(10 * k);
-      h->set_draft_n(10.0 * (k + 1));  // 10, 20, 30 N
-      h->set_vertical_n(5);
-    }
-    ASSERT_TRUE(stream->Write(chunk));
-    stream->WritesDone();
-    v1::ServerDirective d;
-    while (stream->Read(&d)) {
-    }
-    EXPECT_TRUE(stream->Finish().ok());
+  std::vector<v1::HistorySample> samples(3);
+  for (int k = 0; k < 3; ++k) {
+    samples[k].set_step(10 * k);
+    samples[k].set_draft_n(10.0 * (k + 1));  // 10, 20, 30 N
+    samples[k].set_vertical_n(5);
   }
+  ASSERT_TRUE(send_history_chunk(*workers, lease.lease_token(), samples).ok());
   const auto forged = complete(123456, 1);
   EXPECT_EQ(forged.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_NE(forged.error_message().find("draft_n mean 123456 lies outside"), std::string::npos)
