@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "export.h"
+#include "furrow/spec/dataset.h"
 #include "furrow/spec/expand.h"
 #include "furrow/spec/spec_io.h"
 #include "furrow/v1/dataset_service.grpc.pb.h"
@@ -127,14 +128,6 @@ std::string state_name(v1::StudyState s) {
 bool terminal(v1::StudyState s) {
   return s == v1::STUDY_STATE_SUCCEEDED || s == v1::STUDY_STATE_FAILED ||
          s == v1::STUDY_STATE_CANCELLED;
-}
-
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Failure{"cannot read " + path};
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 void print_table(const std::vector<std::string>& head,
@@ -588,9 +581,9 @@ int main(int argc, char** argv) {
   cancel->add_option("STUDY", study_id)->required();
   auto* dataset = app.add_subcommand("dataset", "measured datasets");
   dataset->require_subcommand(1);
-  auto* dadd = dataset->add_subcommand("add", "upload a CSV dataset (docs/service.md)");
+  auto* dadd = dataset->add_subcommand("add", "upload a CSV dataset (docs/datasets.md)");
   dadd->add_option("FILE", file)->required();
-  dadd->add_option("--name", name, "dataset name")->required();
+  dadd->add_option("--name", name, "dataset name (default: the file's name without .csv)");
   dadd->add_option("--description", description);
   dadd->add_option("--soil-preset", soil_preset, "soil of the measurements (sandy_loam, clay)");
   auto* dlist = dataset->add_subcommand("list", "list datasets");
@@ -817,19 +810,31 @@ int main(int argc, char** argv) {
         os << v;
         return os.str();
       };
+      for (const auto& line : d.comments()) std::cout << "# " << furrow::client::terminal_safe(line) << "\n";
       for (int i = 0; i < d.rows_size(); ++i) {
         const auto& r = d.rows(i);
-        const auto& p = r.point();
+        // A mean row's operating columns list its points, as the CSV does ("0;10;20").
+        std::string gang, tilt, depth, speed;
+        for (const auto& p : furrow::spec::row_points(r)) {
+          const char* sep = gang.empty() ? "" : ";";
+          gang += sep + g(p.gang_angle_deg());
+          tilt += sep + g(p.tilt_angle_deg());
+          depth += sep + g(p.depth_m());
+          speed += sep + g(p.speed_m_s());
+        }
+        const std::string id = r.row_id().empty() ? std::to_string(i) : r.row_id();
         for (const auto& m : r.measurements()) {
-          rows.push_back({std::to_string(i), r.tool(), g(p.gang_angle_deg()), g(p.tilt_angle_deg()),
-                          g(p.depth_m()), g(p.speed_m_s()), m.output(), g(m.value()),
+          rows.push_back({furrow::client::terminal_safe(id), furrow::client::terminal_safe(r.tool()),
+                          r.soil().empty() ? "-" : furrow::client::terminal_safe(r.soil()), gang,
+                          tilt, depth, speed, m.output(), g(m.value()),
                           m.sd() > 0 ? g(m.sd()) : "-",
                           m.standard_error() > 0 ? g(m.standard_error()) : "-",
-                          m.count() > 0 ? std::to_string(m.count()) : "-"});
+                          m.count() > 0 ? std::to_string(m.count()) : "-",
+                          furrow::client::terminal_safe(m.note())});
         }
       }
-      print_table({"row", "tool", "gang (deg)", "tilt (deg)", "depth (m)", "speed (m/s)", "output",
-                   "value (SI)", "sd", "se", "count"},
+      print_table({"row", "tool", "soil", "gang (deg)", "tilt (deg)", "depth (m)", "speed (m/s)",
+                   "output", "value (SI)", "sd", "se", "count", "note"},
                   rows);
       return 0;
     }
@@ -840,11 +845,11 @@ int main(int argc, char** argv) {
       if (*dadd) {
         v1::AddDatasetRequest req;
         try {
-          *req.mutable_dataset() = furrow::spec::parse_dataset_csv(read_all(file));
-        } catch (const std::invalid_argument& e) {
-          throw Failure{file + ": " + e.what()};
+          *req.mutable_dataset() = furrow::spec::read_dataset_file(file);
+        } catch (const furrow::loop::DatasetError& e) {
+          throw Failure{e.what()};  // names the file, line and column
         }
-        req.mutable_dataset()->set_name(name);
+        if (!name.empty()) req.mutable_dataset()->set_name(name);
         req.mutable_dataset()->set_description(description);
         if (!soil_preset.empty()) req.mutable_dataset()->mutable_soil()->set_preset(soil_preset);
         v1::AddDatasetResponse resp;

@@ -1,6 +1,6 @@
 // The validation section of a finished validation study's analysis (docs/service.md
-// "Validation studies"): every dataset row's measured outputs against the run that simulated
-// that row, and the error per output. Conventions (the same as the loop's report):
+// "Validation studies"): every dataset row's measured outputs against the runs that simulated
+// that row (one, or one per point of a row measured as a mean), and the error per output. Conventions (the same as the loop's report):
 //   residual = measured - simulated; sigma = sqrt(u_measured^2 + se_simulated^2);
 //   normalised = residual / sigma; relative_error = (simulated - measured) / |measured|;
 //   per output: RMSE = sqrt(mean residual^2), MARE = mean |residual| / |measured| (rows with
@@ -8,11 +8,13 @@
 // u_measured is the row's standard error, else sd / sqrt(count), else sd (one observation), else
 // the stated default relative uncertainty times |measured| (loop.default_relative_uncertainty
 // when given, else 0.1); `uncertainty_source` says which.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
 
 #include "analysis.h"
+#include "furrow/spec/dataset.h"
 #include "furrow/spec/expand.h"
 
 namespace furrow::server {
@@ -61,9 +63,14 @@ json validation_section(const v1::StudySpec& spec, const std::vector<v1::Run>& r
   }
   out["dataset"] = dataset->name();
   std::set<std::string> models;
-  // expand() gives one run per dataset row, in row order (replicate seeds only for loops).
-  std::map<int, const v1::Run*> by_row;
-  for (const auto& r : runs) by_row[r.index()] = &r;
+  // expand() gives one run per point of every row, in the order of spec::dataset_runs (a mean
+  // row's points one after another; replicate seeds only for loops).
+  const auto run_rows = furrow::spec::dataset_runs(*dataset);
+  std::map<int, std::vector<const v1::Run*>> runs_of_row;
+  for (const auto& r : runs) {
+    if (r.index() >= 0 && r.index() < static_cast<int>(run_rows.size()))
+      runs_of_row[run_rows[static_cast<std::size_t>(r.index())].row].push_back(&r);
+  }
   json rows = json::array();
   struct Acc {
     int n = 0, n_rel = 0;
@@ -72,20 +79,35 @@ json validation_section(const v1::StudySpec& spec, const std::vector<v1::Run>& r
   std::map<std::string, Acc> acc;
   for (int i = 0; i < dataset->rows_size(); ++i) {
     const auto& row = dataset->rows(i);
-    const auto it = by_row.find(i);
-    const v1::Run* run = it == by_row.end() ? nullptr : it->second;
-    const bool ok = run != nullptr && run->state() == v1::RUN_STATE_SUCCEEDED;
-    if (ok) models.insert(run->summary().model_version());
+    const auto points = furrow::spec::row_points(row);
+    const auto& row_runs = runs_of_row[i];
+    bool ok = row_runs.size() == points.size();
+    json run_ids = json::array();
+    for (const v1::Run* run : row_runs) {
+      ok = ok && run->state() == v1::RUN_STATE_SUCCEEDED;
+      run_ids.push_back(run->run_id());
+    }
+    if (ok)
+      for (const v1::Run* run : row_runs) models.insert(run->summary().model_version());
     for (const auto& m : row.measurements()) {
-      json e = {{"row", i},
-                {"tool", row.tool()},
-                {"gang_angle_deg", row.point().gang_angle_deg()},
-                {"tilt_angle_deg", row.point().tilt_angle_deg()},
-                {"depth_m", row.point().depth_m()},
-                {"speed_m_s", row.point().speed_m_s()},
-                {"output", m.output()},
-                {"measured", m.value()},
-                {"run_id", run ? run->run_id() : ""}};
+      json e = {{"row", i}, {"row_id", row.row_id()}, {"tool", row.tool()},
+                {"output", m.output()}, {"measured", m.value()}};
+      if (row.mean_over_size() == 0) {
+        e["gang_angle_deg"] = row.point().gang_angle_deg();
+        e["tilt_angle_deg"] = row.point().tilt_angle_deg();
+        e["depth_m"] = row.point().depth_m();
+        e["speed_m_s"] = row.point().speed_m_s();
+        e["run_id"] = row_runs.empty() ? "" : row_runs.front()->run_id();
+      } else {  // the measurement is the mean over these points: so is the simulated value
+        json over = json::array();
+        for (const auto& p : points)
+          over.push_back({{"gang_angle_deg", p.gang_angle_deg()},
+                          {"tilt_angle_deg", p.tilt_angle_deg()},
+                          {"depth_m", p.depth_m()},
+                          {"speed_m_s", p.speed_m_s()}});
+        e["mean_over"] = over;
+        e["run_ids"] = run_ids;
+      }
       double u = 0;
       std::string source;
       if (m.standard_error() > 0) {
@@ -103,10 +125,19 @@ json validation_section(const v1::StudySpec& spec, const std::vector<v1::Run>& r
       }
       e["uncertainty"] = u;
       e["uncertainty_source"] = source;
-      const Simulated sim = ok ? simulated(run->summary(), m.output()) : Simulated{};
+      // A mean row's simulated value: the mean of its points' runs, se = sqrt(sum se^2) / n.
+      Simulated sim{ok, 0, 0};
+      for (const v1::Run* run : row_runs) {
+        if (!sim.ok) break;
+        const Simulated one = simulated(run->summary(), m.output());
+        sim.ok = one.ok;
+        sim.mean += one.mean / static_cast<double>(row_runs.size());
+        sim.se += one.se * one.se;
+      }
+      sim.se = std::sqrt(sim.se) / static_cast<double>(std::max<std::size_t>(1, row_runs.size()));
       if (!sim.ok) {
         e["simulated"] = nullptr;
-        e["note"] = ok ? "the runs do not produce this output" : "the row's run did not succeed";
+        e["note"] = ok ? "the runs do not produce this output" : "the row's runs did not all succeed";
         rows.push_back(e);
         continue;
       }

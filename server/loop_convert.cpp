@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "furrow/loop/effects.h"
+#include "furrow/spec/dataset.h"
 #include "furrow/spec/expand.h"
 #include "furrow/spec/spec_version.h"
 #include "furrow/spec/validate.h"
@@ -15,13 +16,6 @@ using furrow::spec::InvalidSpec;
 
 namespace {
 
-std::string loop_tool(const std::string& name) {
-  if (name == "disc" || name == "blade" || name == "vane") return name;
-  if (name.rfind("hoe/", 0) == 0) return name;
-  if (name.rfind("hoe:", 0) == 0) return "hoe/" + name.substr(4);
-  return "hoe/" + name;
-}
-
 std::string fmt(double v) {
   std::ostringstream s;
   s << v;
@@ -29,46 +23,6 @@ std::string fmt(double v) {
 }
 
 }  // namespace
-
-loop::Dataset loop_dataset(const v1::Dataset& d) {
-  loop::Dataset out;
-  out.name = d.name().empty() ? d.dataset_id() : d.name();
-  if (!d.description().empty()) out.comments.push_back(d.description());
-  const std::string soil = d.soil().preset();
-  for (int i = 0; i < d.rows_size(); ++i) {
-    const auto& row = d.rows(i);
-    loop::DatasetRow r;
-    r.id = "row" + std::to_string(i);
-    r.line = i + 1;
-    loop::PointSpec p;
-    p.tool = loop_tool(row.tool());
-    p.soil = soil;
-    p.gang_deg = row.point().gang_angle_deg();
-    p.tilt_deg = row.point().tilt_angle_deg();
-    p.depth_m = row.point().depth_m();
-    p.speed_m_s = row.point().speed_m_s();
-    r.points.push_back(p);
-    for (int j = 0; j < row.measurements_size(); ++j) {
-      const auto& m = row.measurements(j);
-      loop::Output o{};
-      try {
-        o = loop::output_from_name(m.output());
-      } catch (const std::invalid_argument& e) {
-        const std::string field = "dataset.rows[" + std::to_string(i) + "].measurements[" +
-                                  std::to_string(j) + "].output";
-        throw InvalidSpec(field, field + ": " + e.what());
-      }
-      loop::Measurement lm;
-      lm.value = m.value();
-      if (m.sd() > 0) lm.sd = m.sd();
-      if (m.standard_error() > 0) lm.standard_error = m.standard_error();
-      if (m.count() > 0) lm.count = m.count();
-      r.measured[static_cast<std::size_t>(o)] = lm;
-    }
-    out.rows.push_back(std::move(r));
-  }
-  return out;
-}
 
 std::string effect_registry_name(v1::Effect e) {
   const auto* row = scenarios::effect_by_proto_number(e);
@@ -133,7 +87,14 @@ loop::LoopOptions loop_options(const v1::StudySpec& spec) {
 v1::RunSpec run_spec_for(const v1::StudySpec& s, const v1::Dataset& d, const loop::SimRequest& r) {
   v1::RunSpec run;
   run.set_spec_version(furrow::spec::kSpecVersion);
-  *run.mutable_soil() = s.has_soil() ? s.soil() : d.soil();
+  // The study's soil, else the row's (the point carries it: furrow/spec/dataset.h), else the
+  // dataset's.
+  if (s.has_soil()) {
+    *run.mutable_soil() = s.soil();
+  } else {
+    *run.mutable_soil() = d.soil();
+    if (!r.point.soil.empty()) run.mutable_soil()->set_preset(r.point.soil);
+  }
   run.set_fidelity(s.fidelity());
   run.set_seed(r.seed);
   *run.mutable_model() = s.model();

@@ -13,12 +13,6 @@
 
 namespace furrow::server {
 
-// Rows become one-point loop rows with ids "row<i>"; a row's tool "disc", "blade" or "vane"
-// stays, a hoe preset name becomes "hoe/<preset>". A zero sd, standard_error or count means
-// "not given" (proto3). Throws furrow::spec::InvalidSpec naming the dataset field for an output
-// name the loop does not know.
-loop::Dataset loop_dataset(const furrow::v1::Dataset& dataset);
-
 // The registry name of a proto Effect ("rolling_resistance", "tool_friction", ...).
 std::string effect_registry_name(furrow::v1::Effect effect);
 

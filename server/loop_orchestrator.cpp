@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "furrow/spec/dataset.h"
 #include "furrow/spec/validate.h"
 #include "loop_convert.h"
 
@@ -52,7 +53,7 @@ LoopOrchestrator::~LoopOrchestrator() { store_.set_loop_hook({}); }
 
 Store::Submitted LoopOrchestrator::submit(const v1::StudySpec& spec, const v1::Dataset& dataset,
                                           const std::string& key, const std::string& owner) {
-  const loop::Dataset data = loop_dataset(dataset);
+  const loop::Dataset data = furrow::spec::to_loop(dataset);
   const loop::LoopOptions options = loop_options(spec);
   auto active = std::unique_ptr<Active>(
       new Active{[&] {
@@ -167,7 +168,7 @@ int LoopOrchestrator::recover() {
     }
     try {
       auto active = std::unique_ptr<Active>(new Active{
-          loop::LoopPlanner(loop_dataset(*dataset), loop_options(spec)), spec, *dataset, 0});
+          loop::LoopPlanner(furrow::spec::to_loop(*dataset), loop_options(spec)), spec, *dataset, 0});
       int max_batch = 0;
       for (const auto& r : runs) max_batch = std::max(max_batch, r.loop_batch());
       std::string mismatch;

@@ -4,8 +4,10 @@ add_library(furrow_spec STATIC
   src/spec_version.cpp
   src/validate.cpp
   src/expand.cpp
-  src/spec_io.cpp)
+  src/spec_io.cpp
+  src/dataset.cpp)
 target_include_directories(furrow_spec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(furrow_spec PUBLIC furrow_proto PRIVATE furrow_scenario_ranges yaml-cpp
+# The dataset reader is the loop's (furrow/spec/dataset.h): furrow_loop is pure C++ and Eigen.
+target_link_libraries(furrow_spec PUBLIC furrow_proto furrow_loop PRIVATE furrow_scenario_ranges yaml-cpp
   nlohmann_json::nlohmann_json)
 furrow_warnings(furrow_spec)

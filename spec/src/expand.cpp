@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "furrow/spec/dataset.h"
 #include "furrow/spec/spec_version.h"
 
 namespace furrow::spec {
@@ -169,14 +170,22 @@ std::vector<RunSpec> expand(const StudySpec& s, const furrow::v1::Dataset* datas
       const bool loop = s.kind() == furrow::v1::STUDY_KIND_LOOP;
       const int replicates =
           loop && s.loop().replicate_seeds() > 0 ? s.loop().replicate_seeds() : 1;
-      for (int i = 0; i < dataset->rows_size(); ++i) {
+      // One run per point of every row (a mean row has several: furrow/spec/dataset.h).
+      for (const auto& [i, k] : dataset_runs(*dataset)) {
         const auto& row = dataset->rows(i);
-        for (int k = 0; k < replicates; ++k) {
+        const bool mean = row.mean_over_size() > 0;
+        for (int rep = 0; rep < replicates; ++rep) {
           RunSpec r = base_run(s);
+          // The study's soil, else the row's, else the dataset's.
+          if (!s.has_soil()) {
+            *r.mutable_soil() = dataset->soil();
+            if (!row.soil().empty()) r.mutable_soil()->set_preset(row.soil());
+          }
           *r.mutable_tool() = tool_for_row(s, row.tool());
-          *r.mutable_point() = row.point();
-          r.set_seed(s.seed() + static_cast<std::uint64_t>(k));
+          *r.mutable_point() = mean ? row.mean_over(k) : row.point();
+          r.set_seed(s.seed() + static_cast<std::uint64_t>(rep));
           std::string l = "row=" + std::to_string(i) + " tool=" + row.tool();
+          if (mean) l += " point=" + std::to_string(k);
           if (replicates > 1) l += " seed=" + std::to_string(r.seed());
           r.set_label(l);
           runs.push_back(std::move(r));

@@ -103,12 +103,16 @@ void range(const std::string& field, double v, const furrow::scenarios::ranges::
 
 // Soil parameters are `optional`: absent keeps the preset's value, present is range-checked
 // as given (an explicit 0 is a real value, e.g. frictionless).
-void check_soil(const furrow::v1::Soil& s, const std::string& p) {
-  if (!s.preset().empty() && s.preset() != "sandy_loam" && s.preset() != "clay" &&
-      s.preset() != "clay_vane_calibrated") {
-    fail(p + ".preset", "unknown preset " + quoted(s.preset()) +
-                            "; allowed: sandy_loam, clay, clay_vane_calibrated");
+void check_soil_preset(const std::string& field, const std::string& preset) {
+  if (!preset.empty() && preset != "sandy_loam" && preset != "clay" &&
+      preset != "clay_vane_calibrated") {
+    fail(field, "unknown preset " + quoted(preset) +
+                    "; allowed: sandy_loam, clay, clay_vane_calibrated");
   }
+}
+
+void check_soil(const furrow::v1::Soil& s, const std::string& p) {
+  check_soil_preset(p + ".preset", s.preset());
 #define FURROW_SOIL(name, lo, hi, unit) \
   if (s.has_##name()) range(p + "." #name, s.name(), lo, hi, unit)
   FURROW_SOIL(particle_diameter_m, 0.001, 0.05, "m");
@@ -566,15 +570,25 @@ void validate_dataset(const furrow::v1::Dataset& d) {
   if (d.name().empty()) fail("dataset.name", "is required");
   check_text("dataset.name", d.name(), 200);
   check_text("dataset.description", d.description(), 4000, true);
+  if (d.comments_size() > 1000) fail("dataset.comments", "has more than 1000 lines");
+  for (int i = 0; i < d.comments_size(); ++i)
+    check_text("dataset.comments[" + std::to_string(i) + "]", d.comments(i), 4000);
   check_soil(d.soil(), "dataset.soil");
   if (d.rows().empty()) fail("dataset.rows", "needs at least one row");
-  std::set<std::tuple<std::string, double, double, double, double, std::string>> seen;
+  // A named row may share its point with another named row (the study's two PFC values for one
+  // point are two rows); rows without a name are keyed by their tool and point, so a second value
+  // for one output there is a mistake, not a second observation.
+  std::set<std::string> ids;
+  std::set<std::tuple<std::string, std::string, double, double, double, double, std::string>> seen;
   static const char* kOutputs[] = {"draft_n",        "vertical_n",    "lateral_n",
                                    "throw_total_m",  "throw_left_m",  "throw_right_m",
                                    "throw_height_m", "peak_torque_nm"};
   for (int i = 0; i < d.rows_size(); ++i) {
     const auto& r = d.rows(i);
     const std::string p = "dataset.rows[" + std::to_string(i) + "]";
+    check_text(p + ".row_id", r.row_id(), 200);
+    if (!r.row_id().empty() && !ids.insert(r.row_id()).second)
+      fail(p + ".row_id", quoted(r.row_id()) + " names two rows; one row per row_id");
     bool known_tool = r.tool() == "disc" || r.tool() == "blade" || r.tool() == "vane";
     for (const char* k : kHoePresets) known_tool = known_tool || r.tool() == k;
     if (!known_tool) {
@@ -582,7 +596,21 @@ void validate_dataset(const furrow::v1::Dataset& d) {
                             "; allowed: disc, blade, vane, single_shoot_spread, "
                             "double_shoot_side_band, double_shoot_paired_row, triple_shoot");
     }
-    check_point(r.point(), p + ".point", r.tool() == "vane");
+    check_soil_preset(p + ".soil", r.soil());
+    const bool vane = r.tool() == "vane";
+    if (r.mean_over_size() > 0) {
+      if (r.has_point())
+        fail(p + ".point", "is set beside mean_over; a mean row gives its points in mean_over only");
+      if (r.mean_over_size() < 2)
+        fail(p + ".mean_over", "has 1 point; a mean row needs 2 or more (one point: use point)");
+      if (r.mean_over_size() > 64) fail(p + ".mean_over", "has more than 64 points");
+      for (int k = 0; k < r.mean_over_size(); ++k)
+        check_point(r.mean_over(k), p + ".mean_over[" + std::to_string(k) + "]", vane);
+    } else {
+      check_point(r.point(), p + ".point", vane);
+    }
+    if (r.measurements().empty()) fail(p + ".measurements", "needs at least one measured output");
+    std::set<std::string> outputs;
     for (int j = 0; j < r.measurements_size(); ++j) {
       const auto& m = r.measurements(j);
       const std::string q = p + ".measurements[" + std::to_string(j) + "]";
@@ -594,18 +622,22 @@ void validate_dataset(const furrow::v1::Dataset& d) {
                                 "throw_left_m, throw_right_m, throw_height_m, peak_torque_nm");
       }
       const auto& o = r.point();
-      if (!seen.insert({r.tool(), o.gang_angle_deg(), o.tilt_angle_deg(), o.depth_m(),
-                        o.speed_m_s(), m.output()})
-               .second) {
+      if (!outputs.insert(m.output()).second ||
+          (r.row_id().empty() && r.mean_over_size() == 0 &&
+           !seen.insert({r.tool(), r.soil(), o.gang_angle_deg(), o.tilt_angle_deg(), o.depth_m(),
+                         o.speed_m_s(), m.output()})
+                .second)) {
         fail(q + ".output",
              quoted(m.output()) +
-                 " is given twice for this tool and point; one "
-                 "value per output and point (repeated measurements go in count, sd)");
+                 " is given twice for this row; one value per output and row (repeated "
+                 "measurements go in count and sd; a second source at the same point is a "
+                 "second row with its own row_id)");
       }
       finite(q + ".value", m.value());
       range(q + ".sd", m.sd(), 0, 1e12, "");
       range(q + ".standard_error", m.standard_error(), 0, 1e12, "");
       range(q + ".count", m.count(), 0, 1e9, "");
+      check_text(q + ".note", m.note(), 1000);
     }
   }
 }

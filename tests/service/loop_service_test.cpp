@@ -11,6 +11,7 @@
 #include <set>
 
 #include "furrow/loop/driver.h"
+#include "furrow/spec/dataset.h"
 #include "harness.h"
 #include "loop_convert.h"
 #include "synthetic_response.h"
@@ -156,7 +157,7 @@ struct InProcess {
   int runs = 0;
 };
 InProcess drive_in_process(const v1::StudySpec& spec, const v1::Dataset& dataset) {
-  loop::LoopPlanner planner(furrow::server::loop_dataset(dataset),
+  loop::LoopPlanner planner(furrow::spec::to_loop(dataset),
                             furrow::server::loop_options(spec));
   InProcess out;
   const auto sim = [&](const loop::SimRequest& r) {
@@ -286,6 +287,18 @@ TEST(ServiceValidation, ValidationErrorsEqualTheValuesRecomputedFromStoredSummar
   v1::Dataset data = measured_dataset();
   // One row without an uncertainty: the stated default relative uncertainty applies.
   data.mutable_rows(0)->mutable_measurements(0)->set_standard_error(0);
+  // And a row measured as the mean over two speeds: simulated as the mean of its two runs.
+  {
+    v1::DatasetRow mean = data.rows(1);
+    mean.set_row_id("mean over speeds");
+    mean.clear_point();
+    for (double speed : {1.5, 3.0}) {
+      auto* p = mean.add_mean_over();
+      *p = data.rows(1).point();
+      p->set_speed_m_s(speed);
+    }
+    *data.add_rows() = mean;
+  }
   const v1::Dataset ds = c.upload(data);
   v1::StudySpec spec = loop_spec("");
   spec.clear_loop();
@@ -302,8 +315,15 @@ TEST(ServiceValidation, ValidationErrorsEqualTheValuesRecomputedFromStoredSummar
   EXPECT_EQ(v["seed"], 5);
   EXPECT_EQ(v["model_versions"], json::array({"synthetic-test-double"}));
   const auto res = c.results(id);
-  ASSERT_EQ(res.runs_size(), ds.rows_size());
-  // Recompute from the stored summaries (run i simulates row i).
+  ASSERT_EQ(res.runs_size(), ds.rows_size() + 1);  // the mean row's two points
+  // Recompute from the stored summaries: a row's value is the mean of its runs (run i simulates
+  // dataset_runs(ds)[i]), its se sqrt(sum se^2) / n.
+  std::map<int, std::vector<const v1::RunSummary*>> of_row;
+  const auto run_rows = furrow::spec::dataset_runs(ds);
+  for (int i = 0; i < res.runs_size(); ++i)
+    of_row[run_rows.at(static_cast<std::size_t>(res.runs(i).index())).row].push_back(
+        &res.runs(i).summary());
+  EXPECT_EQ(of_row.at(ds.rows_size() - 1).size(), 2u);
   struct Acc {
     int n = 0;
     double ss = 0, rel = 0, chi2 = 0;
@@ -311,12 +331,17 @@ TEST(ServiceValidation, ValidationErrorsEqualTheValuesRecomputedFromStoredSummar
   std::map<std::string, Acc> acc;
   int defaulted = 0;
   for (int i = 0; i < ds.rows_size(); ++i) {
-    const auto& s = res.runs(i).summary();
     for (const auto& m : ds.rows(i).measurements()) {
-      const double sim =
-          m.output() == "draft_n" ? s.draft_n().mean() : std::abs(s.vertical_n().mean());
-      const double se =
-          m.output() == "draft_n" ? s.draft_n().standard_error() : s.vertical_n().standard_error();
+      double sim = 0, se = 0;
+      const auto& runs = of_row.at(i);
+      for (const v1::RunSummary* s : runs) {
+        sim += (m.output() == "draft_n" ? s->draft_n().mean() : std::abs(s->vertical_n().mean())) /
+               static_cast<double>(runs.size());
+        const double e = m.output() == "draft_n" ? s->draft_n().standard_error()
+                                                 : s->vertical_n().standard_error();
+        se += e * e;
+      }
+      se = std::sqrt(se) / static_cast<double>(runs.size());
       double u = m.standard_error();
       if (u == 0) {
         u = 0.1 * std::abs(m.value());  // the stated default
@@ -336,6 +361,15 @@ TEST(ServiceValidation, ValidationErrorsEqualTheValuesRecomputedFromStoredSummar
     if (row["uncertainty_source"] == "default_relative") ++rows_defaulted;
   }
   EXPECT_EQ(rows_defaulted, 1);
+  int mean_rows = 0;
+  for (const auto& row : v["rows"]) {
+    if (row["row_id"] != "mean over speeds") continue;
+    ++mean_rows;
+    EXPECT_EQ(row["mean_over"].size(), 2u) << row.dump();
+    EXPECT_EQ(row["run_ids"].size(), 2u) << row.dump();
+    EXPECT_TRUE(row["simulated"].is_number()) << row.dump();
+  }
+  EXPECT_EQ(mean_rows, 2);  // draft and vertical
   ASSERT_EQ(v["outputs"].size(), 2u);
   for (const auto& o : v["outputs"]) {
     const Acc& a = acc.at(o["output"].get<std::string>());

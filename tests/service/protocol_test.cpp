@@ -426,11 +426,14 @@ namespace {
 TEST(ServiceProtocol, DatasetsFromCsvFeedValidationStudies) {
   TempDir dir;
   Server server(dir.path(), {});
-  std::ofstream(dir.path() / "m.csv") << "tool,gang_angle_deg,tilt_angle_deg,depth_m,speed_m_s,"
-                                         "output,value,sd,standard_error,count\n"
-                                         "disc,10,0,0.0375,2.22,draft_n,120,10,,5\n"
-                                         "disc,10,0,0.0375,2.22,vertical_n,80,8,,5\n"
-                                         "disc,20,0,0.0375,2.22,draft_n,150,12,,5\n";
+  // The documented format (docs/datasets.md), a row measured as the mean over three tilts too.
+  std::ofstream(dir.path() / "m.csv") << "# soil bin\n"
+                                         "row_id,tool,gang_deg,tilt_deg,depth_m,speed_m_s,"
+                                         "output,value,sd,count\n"
+                                         "g10,disc,10,0,0.0375,2.22,draft_n,120,10,5\n"
+                                         "g10,disc,10,0,0.0375,2.22,vertical_n,80,8,5\n"
+                                         "g20,disc,20,0,0.0375,2.22,draft_n,150,12,5\n"
+                                         "tilts,disc,10,0;10;20,0.0375,2.22,draft_n,18,,\n";
   const std::string cli =
       (build_dir() / "client" / "furrow").string() + " --server=" + server.address();
   auto [rc, id] = run_command(cli + " dataset add " + (dir.path() / "m.csv").string() +
@@ -443,8 +446,9 @@ TEST(ServiceProtocol, DatasetsFromCsvFeedValidationStudies) {
   // `furrow dataset show`: every measured output of every row, with its point and scatter.
   auto [src, shown] = run_command(cli + " dataset show " + id);
   EXPECT_EQ(src, 0) << shown;
-  EXPECT_NE(shown.find("2 rows"), std::string::npos) << shown;  // two points, three outputs
-  for (const char* cell : {"draft_n", "vertical_n", "120", "80", "150", "0.0375", "2.22"})
+  EXPECT_NE(shown.find("3 rows"), std::string::npos) << shown;  // two points and a mean row
+  for (const char* cell : {"draft_n", "vertical_n", "120", "80", "150", "0.0375", "2.22", "g20",
+                           "0;10;20", "# soil bin"})
     EXPECT_NE(shown.find(cell), std::string::npos) << cell << "\n" << shown;
   EXPECT_NE(run_command(cli + " dataset show ds-missing").first, 0);
 
@@ -465,8 +469,11 @@ TEST(ServiceProtocol, DatasetsFromCsvFeedValidationStudies) {
   r.set_study_id(study);
   v1::GetResultsResponse res;
   ASSERT_TRUE(stub->GetResults(&ctx, r, &res).ok());
-  ASSERT_EQ(res.runs_size(), 2);  // one run per measured operating point
+  ASSERT_EQ(res.runs_size(), 5);  // one run per measured operating point, the mean row's three
   EXPECT_EQ(res.runs(1).spec().point().gang_angle_deg(), 20);
+  EXPECT_EQ(res.runs(4).spec().point().tilt_angle_deg(), 20);
+  EXPECT_EQ(res.runs(4).spec().label(), "row=2 tool=disc point=2");
+  EXPECT_EQ(res.runs(0).spec().soil().preset(), "sandy_loam");  // the dataset's soil
   EXPECT_TRUE(res.runs(0).spec().tool().has_disc());
 }
 

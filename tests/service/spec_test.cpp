@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 
+#include "furrow/spec/dataset.h"
 #include "furrow/spec/expand.h"
 #include "furrow/spec/spec_io.h"
 #include "furrow/scenarios/effects.h"
@@ -195,16 +197,117 @@ TEST(Spec, MalformedStlIsRefused) {
   EXPECT_THROW(furrow::spec::check_stl(binary, "stl"), InvalidSpec);
 }
 
-TEST(Spec, DatasetCsvGroupsRowsByToolAndPoint) {
-  const auto d = furrow::spec::parse_dataset_csv(
-      "tool,gang_angle_deg,tilt_angle_deg,depth_m,speed_m_s,output,value,sd,standard_error,count\n"
-      "disc,10,0,0.0375,2.22,draft_n,120,10,,5\n"
-      "disc,10,0,0.0375,2.22,vertical_n,80,8,,5\n"
-      "disc,20,0,0.0375,2.22,draft_n,150,12,,5\n");
-  ASSERT_EQ(d.rows_size(), 2);
+// One dataset reader (docs/datasets.md): the file the CLI sends is the loop's reading of it,
+// mean rows, soils, notes and comments included, and it comes back to the loop unchanged.
+TEST(Spec, DatasetFileIsTheDocumentedFormatEndToEnd) {
+  const std::string csv =
+      "# soil bin, 2019\n"
+      "row_id,tool,soil,gang_deg,tilt_deg,depth_m,speed_m_s,output,value,sd,se,count,note\n"
+      "a,disc,,10,0,0.0375,2.22,draft_n,120,10,,5,\n"
+      "a,disc,,10,0,0.0375,2.22,vertical_n,80,8,,5,\"plate, calibrated\"\n"
+      "tilts,disc,,10,0;10;20,0.0375,2.22,draft_n,18,,,,mean over tilts\n"
+      "hoe,hoe/single_shoot_spread,clay,0,0,0.038,2.22,throw_total_m,0.2124,,0.01,,\n";
+  std::istringstream in(csv);
+  const auto loop_ds = furrow::loop::read_dataset_csv(in, "m.csv", "m");
+  const auto d = furrow::spec::to_proto(loop_ds);
+  EXPECT_NO_THROW(furrow::spec::validate_dataset(d));
+  ASSERT_EQ(d.rows_size(), 3);
+  EXPECT_EQ(d.name(), "m");
+  ASSERT_EQ(d.comments_size(), 1);
+  EXPECT_EQ(d.comments(0), "soil bin, 2019");
+  EXPECT_EQ(d.rows(0).row_id(), "a");
   EXPECT_EQ(d.rows(0).measurements_size(), 2);
-  EXPECT_EQ(d.rows(1).point().gang_angle_deg(), 20);
-  EXPECT_THROW(furrow::spec::parse_dataset_csv("a,b\n"), std::invalid_argument);
+  EXPECT_EQ(d.rows(0).measurements(1).note(), "plate, calibrated");
+  EXPECT_EQ(d.rows(0).measurements(0).count(), 5);
+  EXPECT_EQ(d.rows(1).mean_over_size(), 3);
+  EXPECT_FALSE(d.rows(1).has_point());
+  EXPECT_EQ(d.rows(1).mean_over(2).tilt_angle_deg(), 20);
+  EXPECT_EQ(d.rows(2).tool(), "single_shoot_spread");
+  EXPECT_EQ(d.rows(2).soil(), "clay");
+  EXPECT_EQ(d.rows(2).measurements(0).standard_error(), 0.01);
+  // A validation study simulates every point of every row: 1 + 3 + 1 runs.
+  const auto runs = furrow::spec::dataset_runs(d);
+  ASSERT_EQ(runs.size(), 5u);
+  EXPECT_EQ(runs[3].row, 1);
+  EXPECT_EQ(runs[3].point, 2);
+  // And back to the loop: the same rows, points and measurements as the file read directly.
+  const auto back = furrow::spec::to_loop(d);
+  ASSERT_EQ(back.rows.size(), loop_ds.rows.size());
+  for (std::size_t i = 0; i < back.rows.size(); ++i) {
+    const auto &x = back.rows[i], &y = loop_ds.rows[i];
+    EXPECT_EQ(x.id, y.id);
+    ASSERT_EQ(x.points.size(), y.points.size());
+    for (std::size_t k = 0; k < x.points.size(); ++k) {
+      EXPECT_EQ(x.points[k].tool, y.points[k].tool);
+      EXPECT_EQ(x.points[k].soil, y.points[k].soil);
+      EXPECT_EQ(x.points[k].tilt_deg, y.points[k].tilt_deg);
+      EXPECT_EQ(x.points[k].depth_m, y.points[k].depth_m);
+    }
+    for (std::size_t o = 0; o < furrow::loop::kOutputCount; ++o) {
+      ASSERT_EQ(x.measured[o].has_value(), y.measured[o].has_value()) << i << " " << o;
+      if (!x.measured[o]) continue;
+      EXPECT_EQ(x.measured[o]->value, y.measured[o]->value);
+      EXPECT_EQ(x.measured[o]->sd, y.measured[o]->sd);
+      EXPECT_EQ(x.measured[o]->standard_error, y.measured[o]->standard_error);
+      EXPECT_EQ(x.measured[o]->count, y.measured[o]->count);
+      EXPECT_EQ(x.measured[o]->note, y.measured[o]->note);
+    }
+  }
+  // The old fixed header is refused by the reader, naming the column it does not know.
+  std::istringstream old("tool,gang_angle_deg,tilt_angle_deg,depth_m,speed_m_s,output,value\n");
+  EXPECT_THROW(furrow::loop::read_dataset_csv(old, "old.csv", "old"), furrow::loop::DatasetError);
+}
+
+// A mean row gives its points in mean_over only, two or more; a row_id names one row; two named
+// rows may share a point (the study's two PFC values for its shared point).
+TEST(Spec, DatasetMeanRowsAndRowIdsAreChecked) {
+  furrow::v1::Dataset d;
+  d.set_name("pfc");
+  auto* r = d.add_rows();
+  r->set_tool("disc");
+  r->set_row_id("tilt_study");
+  auto* p = r->mutable_point();
+  p->set_gang_angle_deg(10);
+  p->set_depth_m(0.0375);
+  p->set_speed_m_s(2.22);
+  auto* m = r->add_measurements();
+  m->set_output("vertical_n");
+  m->set_value(13.71);
+  *d.add_rows() = *r;
+  d.mutable_rows(1)->set_row_id("gang_study");
+  d.mutable_rows(1)->mutable_measurements(0)->set_value(21.25);
+  EXPECT_NO_THROW(furrow::spec::validate_dataset(d));
+  auto refused = [](const furrow::v1::Dataset& bad, const std::string& field) {
+    try {
+      furrow::spec::validate_dataset(bad);
+      ADD_FAILURE() << "accepted; expected a refusal naming " << field;
+    } catch (const InvalidSpec& e) {
+      EXPECT_EQ(e.field(), field) << e.what();
+    }
+  };
+  auto same_id = d;
+  same_id.mutable_rows(1)->set_row_id("tilt_study");
+  refused(same_id, "dataset.rows[1].row_id");
+  auto unnamed = d;
+  unnamed.mutable_rows(0)->clear_row_id();
+  unnamed.mutable_rows(1)->clear_row_id();
+  refused(unnamed, "dataset.rows[1].measurements[0].output");
+  auto both = d;
+  *both.mutable_rows(0)->add_mean_over() = *p;
+  *both.mutable_rows(0)->add_mean_over() = *p;
+  refused(both, "dataset.rows[0].point");
+  auto one = d;
+  one.mutable_rows(0)->clear_point();
+  *one.mutable_rows(0)->add_mean_over() = *p;
+  refused(one, "dataset.rows[0].mean_over");
+  auto far = d;
+  far.mutable_rows(0)->clear_point();
+  *far.mutable_rows(0)->add_mean_over() = *p;
+  far.mutable_rows(0)->add_mean_over()->set_depth_m(5);
+  refused(far, "dataset.rows[0].mean_over[1].depth_m");
+  auto soil = d;
+  soil.mutable_rows(0)->set_soil("loam");
+  refused(soil, "dataset.rows[0].soil");
 }
 
 }  // namespace
