@@ -3,6 +3,8 @@
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/unknown_field_set.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -10,6 +12,7 @@
 #include <set>
 #include <sstream>
 #include <tuple>
+#include <vector>
 
 #include "furrow/scenarios/effects.h"
 #include "furrow/scenarios/ranges.h"
@@ -316,6 +319,36 @@ std::int64_t estimated_particles(const furrow::v1::Soil& soil, Fidelity fidelity
   return static_cast<std::int64_t>(volume * kPacking / sphere);
 }
 
+namespace {
+
+using StlTriangle = std::array<double, 9>;  // three vertices, x y z each
+
+// A mesh must have a surface: an STL whose every triangle has zero area (all vertices equal, or
+// each triangle's on a line) parses but has nothing to push soil with, and the worker would only
+// find out after preparing the bed. Zero: below 1e-12 of the mesh's bounding box squared.
+void check_stl_surface(const std::vector<StlTriangle>& tris, const std::string& field) {
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (const auto& t : tris)
+    for (int k = 0; k < 9; ++k) {
+      lo[k % 3] = std::min(lo[k % 3], t[static_cast<std::size_t>(k)]);
+      hi[k % 3] = std::max(hi[k % 3], t[static_cast<std::size_t>(k)]);
+    }
+  const double size = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  for (const auto& t : tris) {
+    const double u[3] = {t[3] - t[0], t[4] - t[1], t[5] - t[2]};
+    const double v[3] = {t[6] - t[0], t[7] - t[1], t[8] - t[2]};
+    const double c[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                         u[0] * v[1] - u[1] * v[0]};
+    const double twice_area = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    if (size > 0 && twice_area > 1e-12 * size * size) return;
+  }
+  fail(field, "is a degenerate mesh: all " + std::to_string(tris.size()) +
+                  " triangles have zero area (bounding box " + num(size) +
+                  " across in the file's units); the tool needs a surface");
+}
+
+}  // namespace
+
 std::int64_t check_stl(const std::string& stl, const std::string& field) {
   if (stl.empty()) fail(field, "is empty; give the STL file's bytes");
   if (static_cast<std::int64_t>(stl.size()) > kMaxStlBytes) {
@@ -333,6 +366,7 @@ std::int64_t check_stl(const std::string& stl, const std::string& field) {
         fail(field, "has " + std::to_string(n) + " triangles; allowed up to " +
                         std::to_string(kMaxStlTriangles));
       }
+      std::vector<StlTriangle> tris(n);
       for (std::uint32_t t = 0; t < n; ++t) {
         float v[12];
         std::memcpy(v, stl.data() + 84 + 50ull * t, sizeof v);
@@ -341,7 +375,9 @@ std::int64_t check_stl(const std::string& stl, const std::string& field) {
             fail(field, "triangle " + std::to_string(t) + " has a non-finite coordinate");
           }
         }
+        for (int k = 0; k < 9; ++k) tris[t][static_cast<std::size_t>(k)] = v[3 + k];  // skip the normal
       }
+      check_stl_surface(tris, field);
       return n;
     }
   }
@@ -355,6 +391,8 @@ std::int64_t check_stl(const std::string& stl, const std::string& field) {
   }
   std::getline(in, word);  // solid name
   std::int64_t triangles = 0;
+  std::vector<StlTriangle> tris;
+  StlTriangle tri{};
   auto expect = [&](const char* w) {
     std::string got;
     if (!(in >> got) || got != w) {
@@ -362,7 +400,7 @@ std::int64_t check_stl(const std::string& stl, const std::string& field) {
                       ": expected '" + w + "', got '" + got + "'");
     }
   };
-  auto numbers = [&](int count) {
+  auto numbers = [&](int count, double* out) {
     for (int i = 0; i < count; ++i) {
       std::string tok;
       in >> tok;
@@ -372,26 +410,29 @@ std::int64_t check_stl(const std::string& stl, const std::string& field) {
         fail(field, "malformed ASCII STL near triangle " + std::to_string(triangles) +
                         ": bad number '" + tok + "'");
       }
+      if (out) out[i] = v;
     }
   };
   while (in >> word) {
     if (word == "endsolid") {
       if (triangles == 0) fail(field, "ASCII STL with no triangles");
+      check_stl_surface(tris, field);
       return triangles;
     }
     if (word != "facet") {
       fail(field, "malformed ASCII STL: expected 'facet' or 'endsolid', got '" + word + "'");
     }
     expect("normal");
-    numbers(3);
+    numbers(3, nullptr);
     expect("outer");
     expect("loop");
     for (int k = 0; k < 3; ++k) {
       expect("vertex");
-      numbers(3);
+      numbers(3, tri.data() + 3 * k);
     }
     expect("endloop");
     expect("endfacet");
+    tris.push_back(tri);
     if (++triangles > kMaxStlTriangles) {
       fail(field, "has more than " + std::to_string(kMaxStlTriangles) + " triangles");
     }

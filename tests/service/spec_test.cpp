@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 
@@ -192,7 +193,22 @@ TEST(Spec, MalformedStlIsRefused) {
   EXPECT_EQ(furrow::spec::check_stl(ok, "stl"), 1);
   std::string binary(84 + 50, '\0');
   binary[80] = 1;
+  // An all-zero binary STL parses but has no surface (issue 17: it used to fail on the worker).
+  try {
+    furrow::spec::check_stl(binary, "tools[0].mesh.stl");
+    ADD_FAILURE() << "an all-zero STL was accepted";
+  } catch (const InvalidSpec& e) {
+    EXPECT_EQ(e.field(), "tools[0].mesh.stl");
+    EXPECT_NE(std::string(e.what()).find("degenerate"), std::string::npos) << e.what();
+  }
+  // The same triangle as the ASCII one (vertices after the 12-byte normal).
+  const float tri[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  std::memcpy(binary.data() + 84 + 12, tri, sizeof tri);
   EXPECT_EQ(furrow::spec::check_stl(binary, "stl"), 1);
+  const std::string line =  // its three vertices on one line: zero area
+      "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 2 0 0\n"
+      "endloop\nendfacet\nendsolid t\n";
+  EXPECT_THROW(furrow::spec::check_stl(line, "stl"), InvalidSpec);
   binary.pop_back();  // truncated: neither binary nor ASCII
   EXPECT_THROW(furrow::spec::check_stl(binary, "stl"), InvalidSpec);
 }
