@@ -523,31 +523,59 @@ LeaseStatus Store::add_chunk(const std::string& token, const furrow::v1::History
   return st;
 }
 
-// A worker's summary must be what its streamed history can give: a run with no history, or a
-// mean force or torque outside the range of the attempt's own samples (every mean the runners
-// report is over a window of those samples), is a forged or broken completion. A zero mean is
-// not checked: it is also what a runner reports for a quantity it does not measure (the vane's
-// draft). Empty when the summary is consistent.
+// A worker's summary must be what its streamed history gives. Every mean the runners report
+// (draft, vertical and lateral force, torque) is the plain mean of the attempt's history samples
+// in the steady window the summary names (window_first_step .. window_last_step): the server
+// recomputes each from the stored samples, in step order, and refuses a completion whose mean
+// differs by more than rounding, one that sent no history, or one with a non-zero mean and no
+// window. A zero mean is not checked: it is what a runner reports for a quantity it does not
+// measure (the vane's draft). Empty when the summary is consistent.
 std::string Store::summary_contradicts_history(const std::string& run_id, std::int64_t attempt,
                                                const furrow::v1::RunSummary& m) {
-  Stmt q(db_,
-         "SELECT COUNT(*), MIN(draft_n), MAX(draft_n), MIN(vertical_n), MAX(vertical_n), "
-         "MIN(lateral_n), MAX(lateral_n), MIN(torque_nm), MAX(torque_nm) FROM history_samples "
-         "WHERE run_id = ? AND attempt = ?");
-  q.bind(1, run_id).bind(2, attempt);
-  if (!q.step() || q.i64(0) == 0) return "it sent no history samples";
+  Stmt count(db_, "SELECT COUNT(*) FROM history_samples WHERE run_id = ? AND attempt = ?");
+  count.bind(1, run_id).bind(2, attempt);
+  if (!count.step() || count.i64(0) == 0) return "it sent no history samples";
   const std::pair<const char*, double> means[] = {{"draft_n", m.draft_n().mean()},
                                                   {"vertical_n", m.vertical_n().mean()},
                                                   {"lateral_n", m.lateral_n().mean()},
                                                   {"torque_nm", m.torque_nm().mean()}};
+  bool any = false;
+  for (const auto& [name, mean] : means) {
+    if (!std::isfinite(mean)) return std::string("summary ") + name + " mean is not finite";
+    any = any || mean != 0;
+  }
+  if (!any) return "";
+  const std::int64_t first = m.window_first_step(), last = m.window_last_step();
+  if (last < first || (first == 0 && last == 0)) {
+    return "the summary does not name the steady window its means are over "
+           "(window_first_step .. window_last_step)";
+  }
+  Stmt q(db_,
+         "SELECT draft_n, vertical_n, lateral_n, torque_nm FROM history_samples WHERE run_id = ? "
+         "AND attempt = ? AND step BETWEEN ? AND ? ORDER BY step");
+  q.bind(1, run_id).bind(2, attempt).bind(3, first).bind(4, last);
+  double sum[4] = {0, 0, 0, 0}, scale[4] = {1, 1, 1, 1};
+  std::int64_t n = 0;
+  while (q.step()) {
+    ++n;
+    for (int k = 0; k < 4; ++k) {
+      sum[k] += q.f64(k);
+      scale[k] = std::max(scale[k], std::abs(q.f64(k)));
+    }
+  }
+  if (n == 0) {
+    return "no history samples in the summary's steady window, steps " + std::to_string(first) +
+           " .. " + std::to_string(last);
+  }
   for (int k = 0; k < 4; ++k) {
     const auto [name, mean] = means[k];
-    const double lo = q.f64(1 + 2 * k), hi = q.f64(2 + 2 * k);
-    const double tol = 1e-9 * std::max({1.0, std::abs(lo), std::abs(hi)});  // rounding of a mean
-    if (mean != 0 && (!std::isfinite(mean) || mean < lo - tol || mean > hi + tol)) {
+    const double recomputed = sum[k] / static_cast<double>(n);
+    if (mean != 0 && std::abs(mean - recomputed) > 1e-9 * scale[k]) {  // rounding of a mean
       std::ostringstream os;
-      os << "summary " << name << " mean " << mean << " lies outside its " << q.i64(0)
-         << " history samples' range [" << lo << ", " << hi << "]";
+      os.precision(10);
+      os << "summary " << name << " mean " << mean << " is not the mean of the " << n
+         << " history samples in its steady window (steps " << first << " .. " << last
+         << "): " << recomputed;
       return os.str();
     }
   }

@@ -187,6 +187,8 @@ v1::RunSummary to_summary(const scenarios::ScenarioResult& r, const scenarios::S
   copy_stat(r.vertical_n, s.mutable_vertical_n());
   copy_stat(r.lateral_n, s.mutable_lateral_n());
   copy_stat(r.torque_nm, s.mutable_torque_nm());
+  s.set_window_first_step(r.window_first_step);
+  s.set_window_last_step(r.window_last_step);
   if (r.throw_left_m) s.set_throw_left_m(*r.throw_left_m);
   if (r.throw_right_m) s.set_throw_right_m(*r.throw_right_m);
   if (r.throw_total_m) s.set_throw_total_m(*r.throw_total_m);

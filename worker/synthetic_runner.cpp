@@ -66,6 +66,7 @@ class SyntheticRunner final : public Runner {
     constexpr double kDt = 1e-5;  // nominal step, s
     std::vector<furrow::v1::HistorySample> batch;
     std::vector<double> draft, vertical, lateral;
+    std::int64_t first_steady = 0, last_steady = 0;
     const int total = std::max(o_.steps, every);
     const auto per_sample = std::chrono::duration<double>(o_.seconds * every / total);
     auto next = start;
@@ -81,6 +82,8 @@ class SyntheticRunner final : public Runner {
       h.set_vertical_n(v.vertical);
       h.set_lateral_n(v.lateral);
       if (synthetic::steady(step, total)) {
+        if (draft.empty()) first_steady = step;
+        last_steady = step;
         draft.push_back(h.draft_n());
         vertical.push_back(h.vertical_n());
         lateral.push_back(h.lateral_n());
@@ -100,6 +103,8 @@ class SyntheticRunner final : public Runner {
     *s.mutable_draft_n() = block_stat(draft);
     *s.mutable_vertical_n() = block_stat(vertical);
     *s.mutable_lateral_n() = block_stat(lateral);
+    s.set_window_first_step(first_steady);
+    s.set_window_last_step(last_steady);
     s.set_throw_total_m(level.throw_total);
     s.set_steps(total);
     s.set_timestep_s(kDt);

@@ -568,9 +568,10 @@ TEST(ServiceProtocol, HandBacksAreCappedAndTheRunFailsWithTheReason) {
 namespace {
 
 // A worker cannot complete a run with a summary its history does not give (issue 17: a lease
-// completed with draft 123456 N and no history was stored as succeeded): no history, or a mean
-// outside the range of the attempt's own samples, is refused with INVALID_ARGUMENT and nothing
-// is stored; the honest completion of the same lease then succeeds.
+// completed with draft 123456 N and no history was stored as succeeded): no history, no steady
+// window, or a mean that is not the mean of the window's stored samples (even one inside their
+// range) is refused with INVALID_ARGUMENT and nothing is stored; the honest completion of the
+// same lease then succeeds.
 TEST(ServiceProtocol, ACompletionThatItsHistoryContradictsIsRefused) {
   TempDir dir;
   Server server(dir.path(), {});
@@ -580,7 +581,7 @@ TEST(ServiceProtocol, ACompletionThatItsHistoryContradictsIsRefused) {
   ASSERT_TRUE(submit(*stub, small_sweep(1), "", &id).ok());
   const v1::LeaseResponse lease = lease_one(*workers, "forger");
   ASSERT_TRUE(lease.has_run());
-  auto complete = [&](double draft, int chunks) {
+  auto complete = [&](double draft, int chunks, bool window = true) {
     grpc::ClientContext ctx;
     with_token(ctx, "");
     v1::CompleteRequest c;
@@ -588,6 +589,10 @@ TEST(ServiceProtocol, ACompletionThatItsHistoryContradictsIsRefused) {
     c.set_chunks(chunks);
     c.mutable_summary()->mutable_draft_n()->set_mean(draft);
     c.mutable_summary()->mutable_vertical_n()->set_mean(5);
+    if (window) {  // the three samples below, steps 0 .. 20
+      c.mutable_summary()->set_window_first_step(0);
+      c.mutable_summary()->set_window_last_step(20);
+    }
     v1::Ack ack;
     return workers->Complete(&ctx, c, &ack);
   };
@@ -604,8 +609,17 @@ TEST(ServiceProtocol, ACompletionThatItsHistoryContradictsIsRefused) {
   ASSERT_TRUE(send_history_chunk(*workers, lease.lease_token(), samples).ok());
   const auto forged = complete(123456, 1);
   EXPECT_EQ(forged.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_NE(forged.error_message().find("draft_n mean 123456 lies outside"), std::string::npos)
+  EXPECT_NE(forged.error_message().find("draft_n mean 123456 is not the mean of the 3"),
+            std::string::npos)
       << forged.error_message();
+  // Inside the samples' range (10 .. 30 N) but not their mean (20 N): refused too.
+  const auto near = complete(25, 1);
+  EXPECT_EQ(near.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(near.error_message().find(": 20"), std::string::npos) << near.error_message();
+  const auto no_window = complete(20, 1, false);
+  EXPECT_EQ(no_window.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(no_window.error_message().find("window_first_step"), std::string::npos)
+      << no_window.error_message();
   grpc::ClientContext ctx;
   with_token(ctx, "");
   v1::GetResultsRequest r;

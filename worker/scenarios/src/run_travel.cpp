@@ -283,6 +283,8 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
     pending.push_back(h);
     const double y_now = y_start + h.travel_m;
     if (y_now >= w0 && y_now <= w1) {
+      if (draft.empty()) res.window_first_step = h.step;
+      res.window_last_step = h.step;
       draft.push_back(h.draft_n);
       vert.push_back(h.vertical_n);
       lat.push_back(h.lateral_n);

@@ -156,6 +156,8 @@ ScenarioResult run_vane(const ScenarioSpec& spec, ProgressSink& sink, const RunO
     if (sink.cancelled()) throw Cancelled{};
     const double a = omega * (sim.time() - t_rot0);
     const HistorySample h = sample(0.3 + 0.7 * a / angle_total, a);
+    if (torque.empty()) res.window_first_step = h.step;
+    res.window_last_step = h.step;
     torque.push_back(h.torque_nm);
     angle.push_back(a);
     const StudyReading sr = study_reading(sim, walls, v.blade_width_m, a);

@@ -194,6 +194,9 @@ struct NamedValue {
 // spin axis (vane: resisting torque, > 0).
 struct ScenarioResult {
   Stat draft_n, vertical_n, lateral_n, torque_nm;
+  // The steps of the first and last history samples the four Stats are over (the steady window;
+  // the vane's rotation): the service recomputes the means from the stored history.
+  std::int64_t window_first_step = 0, window_last_step = 0;
   std::optional<double> throw_left_m, throw_right_m, throw_total_m, throw_height_m;
   std::optional<double> disturbed_area_m2;
   std::optional<double> peak_torque_nm, residual_torque_nm;
