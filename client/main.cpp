@@ -21,6 +21,7 @@
 #include "furrow/spec/dataset.h"
 #include "furrow/spec/expand.h"
 #include "furrow/spec/spec_io.h"
+#include "furrow/spec/validate.h"
 #include "furrow/v1/dataset_service.grpc.pb.h"
 #include "furrow/v1/study_service.grpc.pb.h"
 #include "html_escape.h"
@@ -52,7 +53,11 @@ struct Conn {
       o.pem_root_certs = s.str();
       creds = grpc::SslCredentials(o);
     }
-    channel = grpc::CreateChannel(server, creds);
+    // The contract's message limit both ways (a study with its mesh out, results back).
+    grpc::ChannelArguments args;
+    args.SetMaxReceiveMessageSize(furrow::spec::kMaxMessageBytes);
+    args.SetMaxSendMessageSize(furrow::spec::kMaxMessageBytes);
+    channel = grpc::CreateCustomChannel(server, creds, args);
   }
   void setup(grpc::ClientContext& ctx, int timeout_s = 30) const {
     if (!token.empty()) ctx.AddMetadata("authorization", "Bearer " + token);
@@ -613,6 +618,7 @@ int main(int argc, char** argv) {
       v1::SubmitStudyRequest req;
       try {
         *req.mutable_spec() = furrow::spec::parse_study_file(file);
+        furrow::spec::check_message_size(req.spec(), "");
       } catch (const std::invalid_argument& e) {
         throw Failure{file + ": " + e.what()};
       }
@@ -846,8 +852,11 @@ int main(int argc, char** argv) {
         v1::AddDatasetRequest req;
         try {
           *req.mutable_dataset() = furrow::spec::read_dataset_file(file);
+          furrow::spec::check_message_size(req.dataset(), "dataset");
         } catch (const furrow::loop::DatasetError& e) {
           throw Failure{e.what()};  // names the file, line and column
+        } catch (const std::invalid_argument& e) {
+          throw Failure{file + ": " + e.what()};
         }
         if (!name.empty()) req.mutable_dataset()->set_name(name);
         req.mutable_dataset()->set_description(description);

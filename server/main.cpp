@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "furrow/spec/validate.h"
 #include "local_workers.h"
 #include "loop_orchestrator.h"
 #include "services.h"
@@ -136,6 +137,8 @@ int main(int argc, char** argv) {
     grpc::reflection::InitProtoReflectionServerBuilderPlugin();
     grpc::ServerBuilder builder;
     builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+    // Stated in docs/service.md: a study with a 64 MiB mesh fits; gRPC's default (4 MB) does not.
+    builder.SetMaxReceiveMessageSize(furrow::spec::kMaxMessageBytes);
     std::shared_ptr<grpc::ServerCredentials> creds = grpc::InsecureServerCredentials();
     if (!tls_cert.empty() || !tls_key.empty()) {
       if (tls_cert.empty() || tls_key.empty()) {

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "furrow/spec/validate.h"
 #include "lease_session.h"
 #include "runner.h"
 #include "snapshot_upload.h"
@@ -151,6 +152,8 @@ int main(int argc, char** argv) {
   grpc::ChannelArguments channel_args;
   channel_args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 100);
   channel_args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 1000);
+  // A leased run carries its mesh (up to 64 MiB): the contract's message limit, not gRPC's 4 MB.
+  channel_args.SetMaxReceiveMessageSize(furrow::spec::kMaxMessageBytes);
   auto channel = grpc::CreateCustomChannel(server, creds, channel_args);
   auto stub = v1::WorkerService::NewStub(channel);
   auto setup = [token](grpc::ClientContext& ctx) {

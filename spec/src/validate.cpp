@@ -440,6 +440,51 @@ std::int64_t check_stl(const std::string& stl, const std::string& field) {
   fail(field, "malformed ASCII STL: missing 'endsolid'");
 }
 
+namespace {
+
+// The set string or bytes field with the most bytes, anywhere in `m` (its path below `prefix`).
+void largest_field(const google::protobuf::Message& m, const std::string& prefix,
+                   std::string& path, std::size_t& bytes) {
+  const auto* refl = m.GetReflection();
+  std::vector<const google::protobuf::FieldDescriptor*> fields;
+  refl->ListFields(m, &fields);
+  using FD = google::protobuf::FieldDescriptor;
+  for (const auto* f : fields) {
+    const std::string q = prefix.empty() ? f->name() : prefix + "." + f->name();
+    const int n = f->is_repeated() ? refl->FieldSize(m, f) : 1;
+    for (int i = 0; i < n; ++i) {
+      const std::string qi = f->is_repeated() ? q + "[" + std::to_string(i) + "]" : q;
+      if (f->cpp_type() == FD::CPPTYPE_MESSAGE) {
+        largest_field(f->is_repeated() ? refl->GetRepeatedMessage(m, f, i) : refl->GetMessage(m, f),
+                      qi, path, bytes);
+      } else if (f->cpp_type() == FD::CPPTYPE_STRING) {
+        std::string scratch;
+        const std::string& v = f->is_repeated()
+                                   ? refl->GetRepeatedStringReference(m, f, i, &scratch)
+                                   : refl->GetStringReference(m, f, &scratch);
+        if (v.size() > bytes) {
+          bytes = v.size();
+          path = qi;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void check_message_size(const google::protobuf::Message& message, const std::string& what) {
+  const std::size_t size = message.ByteSizeLong();
+  if (size <= static_cast<std::size_t>(kMaxMessageBytes)) return;
+  std::string path;
+  std::size_t bytes = 0;
+  largest_field(message, what, path, bytes);
+  if (path.empty()) path = what;
+  fail(path, "is " + std::to_string(bytes) + " bytes, and the whole message " +
+                 std::to_string(size) + "; a message may be at most " +
+                 std::to_string(kMaxMessageBytes) + " bytes (80 MiB)");
+}
+
 void reject_unknown_fields(const google::protobuf::Message& message, const std::string& prefix) {
   const auto* refl = message.GetReflection();
   const auto& unknown = refl->GetUnknownFields(message);

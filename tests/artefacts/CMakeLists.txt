@@ -9,6 +9,6 @@ target_include_directories(artefacts_pictures_test PRIVATE ${CMAKE_SOURCE_DIR}/w
 # Real furrow-server, furrow-worker (synthetic runner: a labelled test double that still writes a
 # real small .vtp) and furrow CLI processes on loopback.
 furrow_test(NAME service_snapshot_test LABEL service SOURCES snapshot_test.cpp
-  LIBS furrow_proto EXPAT::EXPAT TIMEOUT 120)
+  LIBS furrow_proto furrow_spec EXPAT::EXPAT TIMEOUT 120)
 target_include_directories(service_snapshot_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/service)
 add_dependencies(service_snapshot_test furrow-server furrow-worker furrow)

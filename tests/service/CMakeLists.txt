@@ -13,7 +13,7 @@ target_include_directories(run_spec_convert_test PRIVATE ${PROJECT_SOURCE_DIR}/w
 set(FURROW_SERVICE_BINARIES furrow-server furrow-worker furrow)
 foreach(t sweep_test crash_test protocol_test)
   furrow_test(NAME service_${t} LABEL service SOURCES ${t}.cpp
-    LIBS furrow_proto SQLite::SQLite3 TIMEOUT 120)
+    LIBS furrow_proto furrow_spec SQLite::SQLite3 TIMEOUT 120)
   add_dependencies(service_${t} ${FURROW_SERVICE_BINARIES})
 endforeach()
 

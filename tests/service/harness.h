@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "furrow/spec/validate.h"
 #include "furrow/v1/dataset_service.grpc.pb.h"
 #include "furrow/v1/study_service.grpc.pb.h"
 #include "furrow/v1/worker_service.grpc.pb.h"
@@ -146,8 +147,11 @@ class Server {
   int port() const { return port_; }
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
   Process& process() { return proc_; }
+  // A client as the CLI is one: the contract's message limit, not gRPC's 4 MB default.
   std::shared_ptr<grpc::Channel> channel() const {
-    return grpc::CreateChannel(address(), grpc::InsecureChannelCredentials());
+    grpc::ChannelArguments args;
+    args.SetMaxReceiveMessageSize(furrow::spec::kMaxMessageBytes);
+    return grpc::CreateCustomChannel(address(), grpc::InsecureChannelCredentials(), args);
   }
   std::filesystem::path db() const { return dir_ / "furrow.db"; }
 

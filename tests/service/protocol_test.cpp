@@ -5,6 +5,8 @@
 #include <sqlite3.h>
 
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <limits>
 #include <tuple>
 
@@ -688,6 +690,55 @@ TEST(ServiceProtocol, ResultsOfATenThousandRunStudyComeInPages) {
   EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_NE(st.error_message().find("state: unknown study state 42"), std::string::npos)
       << st.error_message();
+}
+
+}  // namespace
+
+namespace {
+
+// A binary STL of n copies of one small triangle (1 mm legs): valid, with a surface.
+std::string binary_stl(std::uint32_t n) {
+  std::string stl(84 + 50ull * n, '\0');
+  std::memcpy(stl.data() + 80, &n, 4);
+  const float tri[12] = {0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0};  // normal, then three vertices
+  for (std::uint32_t t = 0; t < n; ++t) std::memcpy(stl.data() + 84 + 50ull * t, tri, sizeof tri);
+  return stl;
+}
+
+// The message limit is the contract's (furrow::spec::kMaxMessageBytes, 80 MiB), not gRPC's 4 MB
+// default (issue 17: messages over 4 MB were refused without naming the field, so an allowed
+// 64 MiB mesh could not be sent): a study with a 5 MB mesh is accepted and a worker leases and
+// completes its run; over the limit the CLI refuses before sending, naming the field.
+TEST(ServiceProtocol, MessagesUpToTheStatedLimitPassAndTheCliNamesTheFieldBeyond) {
+  TempDir dir;
+  Server server(dir.path(), {});
+  auto stub = v1::StudyService::NewStub(server.channel());
+  v1::StudySpec spec = small_sweep(1);
+  spec.clear_tools();
+  auto* mesh = spec.add_tools()->mutable_mesh();
+  mesh->set_name("plate");
+  mesh->set_unit_m(0.001);
+  mesh->set_stl(binary_stl(100'000));  // 5,000,084 bytes
+  std::string id;
+  const auto st = submit(*stub, spec, "", &id);
+  ASSERT_TRUE(st.ok()) << st.error_message();
+  Process w(synthetic_worker(server.address(), "big", 0.2), dir.path() / "w.log");
+  EXPECT_EQ(wait_study(*stub, id, 20).state(), v1::STUDY_STATE_SUCCEEDED) << w.log();
+
+  // Over the limit: the CLI names the mesh's bytes and the limit, and sends nothing.
+  {
+    std::ofstream(dir.path() / "huge.stl", std::ios::binary) << binary_stl(1'700'000);  // 85 MB
+    std::ofstream(dir.path() / "huge.yaml")
+        << "spec_version: 1\nname: huge\nkind: sweep\nsoil: {preset: sandy_loam}\n"
+           "tools: [{mesh: {name: huge, unit_m: 0.001, stl_file: huge.stl}}]\n"
+           "grid: {base: {depth_m: 0.0375, speed_m_s: 2.22}}\nfidelity: test\nseed: 1\n";
+  }
+  const std::string cli =
+      (build_dir() / "client" / "furrow").string() + " --server=" + server.address();
+  const auto [rc, out] = run_command(cli + " submit " + (dir.path() / "huge.yaml").string());
+  EXPECT_NE(rc, 0);
+  EXPECT_NE(out.find("tools[0].mesh.stl: is 85000084 bytes"), std::string::npos) << out;
+  EXPECT_NE(out.find("at most 83886080 bytes"), std::string::npos) << out;
 }
 
 }  // namespace

@@ -28,6 +28,9 @@ inline constexpr int kMaxRunsPerStudy = 10'000;
 inline constexpr int kMaxAxisValues = 1'000;
 inline constexpr std::int64_t kMaxStlBytes = 64LL << 20;
 inline constexpr std::int64_t kMaxStlTriangles = 200'000;
+// The largest gRPC message the server, the CLI and the workers exchange (gRPC's default is 4 MB,
+// less than one allowed mesh): a 64 MiB STL in a study or a leased run, and the rest.
+inline constexpr int kMaxMessageBytes = 80 << 20;
 
 // A whole study. Dataset existence (validation/loop) is checked by the server, not here.
 void validate_study(const furrow::v1::StudySpec& spec);
@@ -38,6 +41,11 @@ void validate_dataset(const furrow::v1::Dataset& dataset);
 // Throws InvalidSpec when the message (or any sub-message) carries fields this build does not
 // know: a client built against a newer or wrong contract must not have fields silently dropped.
 void reject_unknown_fields(const google::protobuf::Message& message, const std::string& prefix);
+
+// Throws InvalidSpec when `message` serialises to more than kMaxMessageBytes, naming its largest
+// field (`what` + its path, e.g. "spec.tools[0].mesh.stl") and the limit: gRPC's own refusal
+// ("Received message larger than max") names none. The CLI checks before it sends.
+void check_message_size(const google::protobuf::Message& message, const std::string& what);
 
 // Rough particle count of a bed: bin volume x packing fraction / sphere volume.
 std::int64_t estimated_particles(const furrow::v1::Soil& soil, furrow::v1::Fidelity fidelity,
