@@ -4,6 +4,7 @@
 #include <google/protobuf/unknown_field_set.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -739,6 +740,176 @@ TEST(ServiceProtocol, MessagesUpToTheStatedLimitPassAndTheCliNamesTheFieldBeyond
   EXPECT_NE(rc, 0);
   EXPECT_NE(out.find("tools[0].mesh.stl: is 85000084 bytes"), std::string::npos) << out;
   EXPECT_NE(out.find("at most 83886080 bytes"), std::string::npos) << out;
+}
+
+}  // namespace
+
+namespace {
+
+// Sets a numeric field of `m` by name (double or int32), through reflection, so a case table
+// can name fields as the error messages do.
+void set_number(google::protobuf::Message& m, const std::string& name, double v) {
+  const auto* f = m.GetDescriptor()->FindFieldByName(name);
+  ASSERT_NE(f, nullptr) << name;
+  const auto* refl = m.GetReflection();
+  if (f->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_INT32) {
+    refl->SetInt32(&m, f, static_cast<std::int32_t>(std::clamp(v, -1e9, 1e9)));
+  } else {
+    refl->SetDouble(&m, f, v);
+  }
+}
+
+// The bad-input suite of issue 17 item 8: every range check of a study spec, each value out of
+// range on both sides (and not a number), every kind of bad text, a bad mesh, a bad grid axis,
+// an unknown enum or effect: each is INVALID_ARGUMENT whose message starts with the field's path,
+// and nothing is stored. The ranges are the validator's (spec/src/validate.cpp, furrow/scenarios/
+// ranges.h); -1e6 and 1e12 lie outside every one of them (1e9 for integers), so no case depends
+// on a bound's value.
+TEST(ServiceProtocol, ABadInputSuiteOfOverAHundredCasesIsRefusedByField) {
+  TempDir dir;
+  Server server(dir.path(), {});
+  auto stub = v1::StudyService::NewStub(server.channel());
+  struct Case {
+    std::string what, field;
+    std::function<void(v1::StudySpec&)> spoil;
+  };
+  std::vector<Case> cases;
+  const double kNaN = std::numeric_limits<double>::quiet_NaN();
+  auto numeric = [&](const std::string& path, const std::string& name,
+                     std::function<google::protobuf::Message&(v1::StudySpec&)> target,
+                     std::vector<double> values) {
+    for (double v : values)
+      cases.push_back({path + name + " = " + std::to_string(v), path + name,
+                       [=](v1::StudySpec& s) { set_number(target(s), name, v); }});
+  };
+  const std::vector<double> both = {-1e6, 1e12}, all = {-1e6, 1e12, kNaN};
+  for (const char* f :
+       {"particle_diameter_m", "particle_density_kg_m3", "effective_modulus_pa", "stiffness_ratio",
+        "friction", "bond_effective_modulus_pa", "bond_stiffness_ratio", "bond_radius_multiplier",
+        "bond_tensile_strength_pa", "bond_cohesion_pa", "bond_friction_angle_deg",
+        "bond_moment_factor", "normal_damping_ratio", "shear_damping_ratio", "local_damping",
+        "wall_effective_modulus_pa", "wall_friction", "bed_depth_m", "bin_length_m", "bin_width_m",
+        "bin_height_m"})
+    numeric("soil.", f, [](v1::StudySpec& s) -> google::protobuf::Message& {
+      return *s.mutable_soil();
+    }, std::string(f) == "friction" ? all : both);
+  for (const char* f : {"diameter_m", "back_diameter_m", "thickness_m", "imposed_spin_rad_s",
+                        "bearing_friction_torque_nm", "moment_of_inertia_kg_m2",
+                        "lateral_offset_m"})
+    numeric("tools[0].disc.", f, [](v1::StudySpec& s) -> google::protobuf::Message& {
+      return *s.mutable_tools(0)->mutable_disc();
+    }, both);
+  for (const char* f : {"point_width_m", "rake_deg", "point_height_m", "wing_width_left_m",
+                        "wing_width_right_m", "wing_sweep_deg", "wing_tilt_deg"})
+    numeric("tools[0].hoe.", f, [](v1::StudySpec& s) -> google::protobuf::Message& {
+      auto* h = s.mutable_tools(0)->mutable_hoe();  // a custom hoe with a valid point
+      if (h->point_width_m() == 0) h->set_point_width_m(0.025);
+      return *h;
+    }, both);
+  for (const char* f : {"width_m", "rake_deg", "thickness_m"})
+    numeric("tools[0].blade.", f, [](v1::StudySpec& s) -> google::protobuf::Message& {
+      auto* b = s.mutable_tools(0)->mutable_blade();
+      if (b->width_m() == 0) b->set_width_m(0.06);
+      return *b;
+    }, both);
+  for (const char* f : {"blade_count", "blade_width_m", "blade_height_m", "blade_thickness_m",
+                        "insertion_speed_m_s", "rotation_rpm", "rotation_deg", "can_radius_m"})
+    numeric("tools[0].vane.", f, [](v1::StudySpec& s) -> google::protobuf::Message& {
+      return *s.mutable_tools(0)->mutable_vane();
+    }, both);
+  for (const char* f : {"gang_angle_deg", "tilt_angle_deg", "depth_m", "speed_m_s"})
+    numeric("grid.base.", f, [](v1::StudySpec& s) -> google::protobuf::Message& {
+      return *s.mutable_grid()->mutable_base();
+    }, all);
+  numeric("model.", "timestep_safety_factor", [](v1::StudySpec& s) -> google::protobuf::Message& {
+    return *s.mutable_model();
+  }, all);
+  numeric("measure.", "history_every_n_steps", [](v1::StudySpec& s) -> google::protobuf::Message& {
+    return *s.mutable_measure();
+  }, {-5, 1e6});
+  numeric("measure.", "disturbed_threshold_m", [](v1::StudySpec& s) -> google::protobuf::Message& {
+    return *s.mutable_measure();
+  }, both);
+  numeric("", "priority", [](v1::StudySpec& s) -> google::protobuf::Message& { return s; },
+          {-1e6, 1e6});
+  // The grid's axes: out of range, repeated, on each axis (small_sweep(3): gang 0, 5, 10).
+  cases.push_back({"gang axis 400", "grid.gang_angle_deg[3]",
+                   [](auto& s) { s.mutable_grid()->add_gang_angle_deg(400); }});
+  cases.push_back({"gang axis repeated", "grid.gang_angle_deg[3]",
+                   [](auto& s) { s.mutable_grid()->add_gang_angle_deg(5); }});
+  cases.push_back({"tilt axis 100", "grid.tilt_angle_deg[0]",
+                   [](auto& s) { s.mutable_grid()->add_tilt_angle_deg(100); }});
+  cases.push_back({"depth axis -1", "grid.depth_m[0]",
+                   [](auto& s) { s.mutable_grid()->add_depth_m(-1); }});
+  cases.push_back({"depth axis NaN", "grid.depth_m[0]",
+                   [=](auto& s) { s.mutable_grid()->add_depth_m(kNaN); }});
+  cases.push_back({"speed axis 100", "grid.speed_m_s[0]",
+                   [](auto& s) { s.mutable_grid()->add_speed_m_s(100); }});
+  // Names: plain text, bounded (broken UTF-8 is spec_test's: a C++ client cannot even send it).
+  for (const auto& [what, name] : std::vector<std::pair<std::string, std::string>>{
+           {"NUL in the name", std::string("a\0b", 3)},
+           {"ESC in the name", "a\x1b[31mred"},
+           {"OSC in the name", "a\x1b]0;title\x07"},
+           {"bidi override in the name", "a\u202eb"},
+           {"a 1 MiB name", std::string(1 << 20, 'a')}})
+    cases.push_back({what, "name", [n = name](auto& s) { s.set_name(n); }});
+  // Enums, versions, effects.
+  cases.push_back({"fidelity 42", "fidelity",
+                   [](auto& s) { s.set_fidelity(static_cast<v1::Fidelity>(42)); }});
+  cases.push_back({"kind 42", "kind", [](auto& s) { s.set_kind(static_cast<v1::StudyKind>(42)); }});
+  cases.push_back({"spec_version 99", "spec_version", [](auto& s) { s.set_spec_version(99); }});
+  cases.push_back({"unknown effect", "model.effects[0].effect", [](auto& s) {
+                     s.mutable_model()->add_effects()->set_effect(static_cast<v1::Effect>(999));
+                   }});
+  cases.push_back({"effect value NaN", "model.effects[0].value", [=](auto& s) {
+                     auto* e = s.mutable_model()->add_effects();
+                     e->set_effect(v1::EFFECT_ROLLING_RESISTANCE);
+                     e->set_value(kNaN);
+                   }});
+  cases.push_back({"effect value 1e6", "model.effects[0].value", [](auto& s) {
+                     auto* e = s.mutable_model()->add_effects();
+                     e->set_effect(v1::EFFECT_ROLLING_RESISTANCE);
+                     e->set_value(1e6);
+                   }});
+  cases.push_back({"unknown hoe preset", "tools[0].hoe.preset",
+                   [](auto& s) { s.mutable_tools(0)->mutable_hoe()->set_preset("spaceship"); }});
+  cases.push_back({"unknown soil preset", "soil.preset",
+                   [](auto& s) { s.mutable_soil()->set_preset("loam"); }});
+  cases.push_back({"no tool kind", "tools[0]", [](auto& s) { s.mutable_tools(0)->Clear(); }});
+  // Meshes: unit, name, bytes.
+  auto mesh = [](v1::StudySpec& s) {
+    auto* m = s.mutable_tools(0)->mutable_mesh();
+    m->set_name("m");
+    m->set_unit_m(0.001);
+    m->set_stl(binary_stl(1));
+    return m;
+  };
+  cases.push_back({"mesh unit 0", "tools[0].mesh.unit_m", [=](auto& s) { mesh(s)->set_unit_m(0); }});
+  cases.push_back({"mesh unit 2", "tools[0].mesh.unit_m", [=](auto& s) { mesh(s)->set_unit_m(2); }});
+  cases.push_back({"mesh name with ESC", "tools[0].mesh.name",
+                   [=](auto& s) { mesh(s)->set_name("m\x1b[2J"); }});
+  cases.push_back({"mesh without bytes", "tools[0].mesh.stl", [=](auto& s) { mesh(s)->clear_stl(); }});
+  cases.push_back({"all-zero mesh", "tools[0].mesh.stl", [=](auto& s) {
+                     std::string z(84 + 50, '\0');
+                     z[80] = 1;
+                     mesh(s)->set_stl(z);
+                   }});
+  cases.push_back({"truncated binary mesh", "tools[0].mesh.stl", [=](auto& s) {
+                     std::string b = binary_stl(2);
+                     b.pop_back();
+                     mesh(s)->set_stl(b);
+                   }});
+  ASSERT_GE(cases.size(), 100u);
+  for (const auto& c : cases) {
+    v1::StudySpec spec = small_sweep(3);
+    c.spoil(spec);
+    const auto st = submit(*stub, spec);
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << c.what;
+    EXPECT_EQ(st.error_message().rfind(c.field + ":", 0), 0u) << c.what << ": " << st.error_message();
+    EXPECT_LE(st.error_message().size(), 600u) << c.what;  // a bad value is never echoed whole
+  }
+  EXPECT_EQ(studies(*stub), 0);
+  std::printf("bad-input suite: %zu cases\n", cases.size());
 }
 
 }  // namespace
