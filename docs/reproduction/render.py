@@ -870,20 +870,24 @@ def section_paper_service(out):
     if not rows:
         return
     pfc = read_csv("disc_pfc_model.csv")
-    out.append("The gang study's points at the paper fidelity (5 mm grains, the study's bin and bed; "
+    out.append("The disc's points at the paper fidelity (5 mm grains, the study's bin and bed; "
                "through the service, one run per point; `furrow results STUDY --format csv` "
                "committed as `docs/reproduction/direct/paper-service.csv`; studies in "
-               "`docs/reproduction/studies/`). The shared point is the grain-size table's:\n")
+               "`docs/reproduction/studies/`). The shared point is the grain-size table's; each row "
+               "is compared with the PFC table its point belongs to (a tilt other than 0: the tilt "
+               "study's; a depth other than 37.5 mm: the depth study's; else the gang study's):\n")
     out.append("| study | gang (deg) | tilt (deg) | depth (mm) | draft (N) | PFC | vs PFC | vertical (N) | "
                "PFC | vs PFC | lateral (N) | PFC | throw (mm) | fidelity | seed | model |")
     out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         g, depth_mm = float(r["gang_angle_deg"]), 1000 * float(r["depth_m"])
-        point = dict(gang_deg=g, depth_mm=round(depth_mm, 1))
-        p = {q: pfc_value(pfc, "gang", q, **point)
+        tilt = float(r["tilt_angle_deg"])
+        point = dict(gang_deg=g, tilt_deg=tilt, depth_mm=round(depth_mm, 1))
+        table = "tilt" if tilt != 0 else "depth" if abs(depth_mm - 37.5) > 1e-6 else "gang"
+        p = {q: pfc_value(pfc, table, q, **point)
              for q in ("draft_force", "vertical_force", "lateral_force")}
         d, v, lat = fnum(r, "draft_n"), abs(fnum(r, "vertical_n")), fnum(r, "lateral_n")
-        out.append(f"| `{r['study']}` | {g:g} | {float(r['tilt_angle_deg']):g} | {depth_mm:g} | "
+        out.append(f"| `{r['study']}` | {g:g} | {tilt:g} | {depth_mm:g} | "
                    f"{num(d)} ± {num(fnum(r, 'draft_n_se'))} | {num(p['draft_force'])} | "
                    f"{rel(d, p['draft_force'])} | {num(v)} | {num(p['vertical_force'])} | "
                    f"{rel(v, p['vertical_force'])} | {num(lat)} | {num(p['lateral_force'])} | "
