@@ -87,14 +87,7 @@ loop::LoopOptions loop_options(const v1::StudySpec& spec) {
 v1::RunSpec run_spec_for(const v1::StudySpec& s, const v1::Dataset& d, const loop::SimRequest& r) {
   v1::RunSpec run;
   run.set_spec_version(furrow::spec::kSpecVersion);
-  // The study's soil, else the row's (the point carries it: furrow/spec/dataset.h), else the
-  // dataset's.
-  if (s.has_soil()) {
-    *run.mutable_soil() = s.soil();
-  } else {
-    *run.mutable_soil() = d.soil();
-    if (!r.point.soil.empty()) run.mutable_soil()->set_preset(r.point.soil);
-  }
+  *run.mutable_soil() = furrow::spec::run_soil(s, d, r.point.soil);  // the point carries the row's
   run.set_fidelity(s.fidelity());
   run.set_seed(r.seed);
   *run.mutable_model() = s.model();

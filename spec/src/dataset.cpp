@@ -24,6 +24,14 @@ std::vector<RowPoint> dataset_runs(const v1::Dataset& dataset) {
   return runs;
 }
 
+v1::Soil run_soil(const v1::StudySpec& study, const v1::Dataset& dataset,
+                  const std::string& row_soil) {
+  if (study.has_soil()) return study.soil();
+  v1::Soil soil = dataset.soil();
+  if (!row_soil.empty()) soil.set_preset(row_soil);
+  return soil;
+}
+
 std::string loop_tool_name(const std::string& t) {
   if (t == "disc" || t == "blade" || t == "vane" || t.rfind("hoe/", 0) == 0) return t;
   if (t.rfind("hoe:", 0) == 0) return "hoe/" + t.substr(4);

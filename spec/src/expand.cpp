@@ -176,11 +176,7 @@ std::vector<RunSpec> expand(const StudySpec& s, const furrow::v1::Dataset* datas
         const bool mean = row.mean_over_size() > 0;
         for (int rep = 0; rep < replicates; ++rep) {
           RunSpec r = base_run(s);
-          // The study's soil, else the row's, else the dataset's.
-          if (!s.has_soil()) {
-            *r.mutable_soil() = dataset->soil();
-            if (!row.soil().empty()) r.mutable_soil()->set_preset(row.soil());
-          }
+          *r.mutable_soil() = run_soil(s, *dataset, row.soil());
           *r.mutable_tool() = tool_for_row(s, row.tool());
           *r.mutable_point() = mean ? row.mean_over(k) : row.point();
           r.set_seed(s.seed() + static_cast<std::uint64_t>(rep));

@@ -8,6 +8,7 @@
 
 #include "furrow/loop/dataset.h"
 #include "furrow/v1/dataset_service.pb.h"
+#include "furrow/v1/spec.pb.h"
 
 namespace furrow::spec {
 
@@ -32,6 +33,11 @@ furrow::v1::Dataset to_proto(const furrow::loop::Dataset& dataset);
 // are called rowN, a zero sd, standard_error or count is "not given" (proto3). Throws InvalidSpec (dataset.rows[i].measurements[j].output) for an output
 // the loop does not know.
 furrow::loop::Dataset to_loop(const furrow::v1::Dataset& dataset);
+
+// The soil a run of a dataset row gets: the study's when it names one, else the dataset's with
+// the row's preset (row_soil, "" = none) in place of the dataset's.
+furrow::v1::Soil run_soil(const furrow::v1::StudySpec& study, const furrow::v1::Dataset& dataset,
+                          const std::string& row_soil);
 
 // The loop's tool names ("hoe/<preset>") and the contract's (the preset name alone).
 std::string loop_tool_name(const std::string& contract_tool);
