@@ -38,14 +38,16 @@ int studies(v1::StudyService::Stub& stub, const std::string& token = "") {
   return resp.studies_size();
 }
 
+// A bad-input case: what it is, the field its refusal must name, how it spoils a good spec.
+struct Case {
+  std::string what, field;
+  std::function<void(v1::StudySpec&)> spoil;
+};
+
 TEST(ServiceProtocol, InvalidSpecsNameTheFieldAndStoreNothing) {
   TempDir dir;
   Server server(dir.path(), {});
   auto stub = v1::StudyService::NewStub(server.channel());
-  struct Case {
-    std::string what, field;
-    std::function<void(v1::StudySpec&)> spoil;
-  };
   const std::vector<Case> cases = {
       {"NaN", "soil.friction",
        [](auto& s) { s.mutable_soil()->set_friction(std::numeric_limits<double>::quiet_NaN()); }},
@@ -769,10 +771,6 @@ TEST(ServiceProtocol, ABadInputSuiteOfOverAHundredCasesIsRefusedByField) {
   TempDir dir;
   Server server(dir.path(), {});
   auto stub = v1::StudyService::NewStub(server.channel());
-  struct Case {
-    std::string what, field;
-    std::function<void(v1::StudySpec&)> spoil;
-  };
   std::vector<Case> cases;
   const double kNaN = std::numeric_limits<double>::quiet_NaN();
   auto numeric = [&](const std::string& path, const std::string& name,
