@@ -1,7 +1,6 @@
 #pragma once
-// The one place where the public contract (proto RunSpec / RunSummary) meets the scenarios'
-// plain C++ specs. Presets are expanded here, then explicit overrides applied, so a run's
-// physics is fully determined by its RunSpec.
+// The scenarios' results back into the public contract (RunSummary). The way in, RunSpec to
+// ScenarioSpec, is furrow::spec::to_scenario (spec/include/furrow/spec/run_to_scenario.h).
 #include <string>
 
 #include "furrow/scenarios/scenario.h"
@@ -9,9 +8,6 @@
 #include "furrow/v1/spec.pb.h"
 
 namespace furrow::worker {
-
-// Throws std::invalid_argument naming the field for anything the scenarios cannot run.
-scenarios::ScenarioSpec to_scenario(const v1::RunSpec& run);
 
 v1::RunSummary to_summary(const scenarios::ScenarioResult& result,
                           const scenarios::ScenarioSpec& spec, std::uint64_t seed);

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "furrow/scenarios/scenario.h"
+#include "furrow/spec/run_to_scenario.h"
 #include "run_spec_convert.h"
 #include "runner.h"
 
@@ -39,7 +40,7 @@ class ScenarioRunner final : public Runner {
  public:
   explicit ScenarioRunner(ScenarioOptions o) : o_(std::move(o)) {}
   furrow::v1::RunSummary run(const furrow::v1::RunSpec& spec, RunSink& sink) override {
-    const furrow::scenarios::ScenarioSpec scenario = to_scenario(spec);
+    const furrow::scenarios::ScenarioSpec scenario = furrow::spec::to_scenario(spec);
     Adapter adapter(sink);
     furrow::scenarios::RunOptions options;
     options.bed_cache_dir = o_.bed_cache_dir;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <thread>
 
+#include "furrow/spec/run_to_scenario.h"
 #include "run_spec_convert.h"
 #include "runner.h"
 #include "synthetic_pictures.h"
@@ -60,7 +61,7 @@ class SyntheticRunner final : public Runner {
     in.depth_m = p.depth_m();
     in.speed_m_s = p.speed_m_s();
     in.seed = spec.seed();
-    if (spec.model().effects_size() > 0) in.effects = to_scenario(spec).effects;
+    if (spec.model().effects_size() > 0) in.effects = furrow::spec::to_scenario(spec).effects;
     const synthetic::Levels level = synthetic::levels(in);
     const double speed = level.speed;
     constexpr double kDt = 1e-5;  // nominal step, s

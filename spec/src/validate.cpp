@@ -8,16 +8,21 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cctype>
 #include <cstring>
+#include <functional>
 #include <set>
 #include <sstream>
 #include <tuple>
 #include <vector>
 
+#include "furrow/dem/mesh_io.h"
 #include "furrow/scenarios/effects.h"
+#include "furrow/scenarios/placement.h"
 #include "furrow/scenarios/ranges.h"
 #include "furrow/spec/text.h"
 #include "furrow/spec/expand.h"
+#include "furrow/spec/run_to_scenario.h"
 #include "furrow/spec/spec_version.h"
 
 namespace furrow::spec {
@@ -253,15 +258,74 @@ void check_fidelity(Fidelity f, const std::string& p) {
   }
 }
 
-void check_particles(const furrow::v1::Soil& soil, Fidelity f, bool vane, const std::string& p) {
-  const std::int64_t n = estimated_particles(soil, f, vane);
+void check_particles(const furrow::scenarios::Bed& bed, const std::string& fidelity,
+                     const std::string& p) {
+  const std::int64_t n = estimated_particles(bed);
   if (n > kMaxParticles) {
     std::ostringstream s;
-    s << "= " << soil.particle_diameter_m() << " with bed_depth_m "
-      << (soil.has_bed_depth_m() ? soil.bed_depth_m() : 0.1) << " at fidelity " << fidelity_name(f)
-      << " gives about " << static_cast<double>(n) << " particles; allowed up to " << kMaxParticles
-      << " (use larger particles or a coarser fidelity)";
+    s << "= " << bed.soil.particle_diameter_m << " with bed_depth_m " << bed.bed_depth_m
+      << " in a " << bed.bin_width_m << " x " << bed.bin_length_m << " m bin at fidelity "
+      << fidelity << " gives about " << static_cast<double>(n) << " particles; allowed up to "
+      << kMaxParticles << " (use larger particles or a coarser fidelity)";
     fail(p + ".particle_diameter_m", s.str());
+  }
+}
+
+// The bed the tool was placed in, for a message about the fit (the server adds the grid point).
+std::string in_bed(const furrow::scenarios::ScenarioSpec& s) {
+  std::ostringstream m;
+  m << "at fidelity " << s.fidelity << " (bin " << s.bed.bin_width_m << " x " << s.bed.bin_length_m
+    << " m, bed " << s.bed.bed_depth_m << " m deep): ";
+  return m.str();
+}
+
+// The field path a scenario's message starts with ("point.depth_m = ...", "tool.hoe.rake_deg must
+// ...", "tool.disc: ..."), under the run's prefix; the tool as a whole when it names none.
+std::string scenario_field(const std::string& message, const std::string& p) {
+  std::size_t n = 0;
+  while (n < message.size() && (std::islower(static_cast<unsigned char>(message[n])) ||
+                                message[n] == '_' || message[n] == '.'))
+    ++n;
+  const std::string head = message.substr(0, n);
+  if (head.rfind("point.", 0) == 0 || head.rfind("tool.", 0) == 0) return p + "." + head;
+  return p + ".tool";
+}
+
+// The tool placed in its bin by the worker's own rules (furrow/scenarios/placement.h): a tool
+// deeper than its bed, wider than its bin or too long for a steady window is refused here, not
+// after the worker has made the bed.
+void check_tool_fits(const furrow::v1::RunSpec& run, const furrow::scenarios::ScenarioSpec& s,
+                     const std::string& p) {
+  if (run.tool().has_vane()) return;
+  // The last mesh parsed on this thread: a study's expanded runs share their tool's STL, which
+  // may be 64 MiB, so the server parses it once per study rather than once per grid point.
+  // Kept by the STL's hash and size, not a copy of it (the worker places the mesh again anyway).
+  struct ParsedMesh {
+    std::size_t hash = 0, bytes = 0;
+    double unit_m = 0;
+    std::vector<furrow::dem::Triangle> triangles;
+  };
+  thread_local ParsedMesh last;
+  const std::vector<furrow::dem::Triangle>* parsed = nullptr;
+  try {
+    if (s.tool.kind == furrow::scenarios::ToolKind::kMesh) {
+      const std::size_t hash = std::hash<std::string>{}(s.tool.mesh.stl);
+      if (last.hash != hash || last.bytes != s.tool.mesh.stl.size() ||
+          last.unit_m != s.tool.mesh.unit_m || last.triangles.empty()) {
+        last = ParsedMesh{};
+        last.triangles = furrow::dem::parse_stl(s.tool.mesh.stl, s.tool.mesh.unit_m, "tool.mesh");
+        last.hash = hash;
+        last.bytes = s.tool.mesh.stl.size();
+        last.unit_m = s.tool.mesh.unit_m;
+      }
+      parsed = &last.triangles;
+    }
+    furrow::scenarios::PlacedTool placed = furrow::scenarios::place_tool(s, parsed);
+    furrow::scenarios::plan_travel(s.bed, placed.place);
+  } catch (const furrow::scenarios::ToolDoesNotFit& e) {
+    fail(p + ".soil." + e.bin_field(), in_bed(s) + e.what());
+  } catch (const std::invalid_argument& e) {
+    fail(scenario_field(e.what(), p), in_bed(s) + e.what());
   }
 }
 
@@ -285,35 +349,10 @@ void check_axis(const google::protobuf::RepeatedField<double>& values, const std
 
 }  // namespace
 
-std::int64_t estimated_particles(const furrow::v1::Soil& soil, Fidelity fidelity, bool vane) {
-  // Bin and default particle size per fidelity, as DESIGN.md "Fidelity" names them. An explicit
-  // particle diameter overrides the fidelity's.
-  double d = 0.010, width = 0.4, length = 0.6;
-  switch (fidelity) {
-    case furrow::v1::FIDELITY_MINI:
-      d = 0.020;
-      width = 0.24;
-      length = 0.3;
-      break;
-    case furrow::v1::FIDELITY_TEST:
-      width = 0.2;
-      length = 0.3;
-      break;
-    case furrow::v1::FIDELITY_MEDIUM:
-      d = 0.0075;
-      break;
-    case furrow::v1::FIDELITY_PAPER:
-      d = 0.005;
-      break;
-    default:
-      break;
-  }
-  if (soil.has_particle_diameter_m()) d = soil.particle_diameter_m();
-  if (soil.has_bin_width_m()) width = soil.bin_width_m();
-  if (soil.has_bin_length_m()) length = soil.bin_length_m();
-  const double depth = soil.has_bed_depth_m() ? soil.bed_depth_m() : 0.1;
-  double volume = width * length * depth;
-  if (vane) volume = M_PI * 0.075 * 0.075 * depth;
+std::int64_t estimated_particles(const furrow::scenarios::Bed& bed) {
+  const double depth = bed.bed_depth_m, d = bed.soil.particle_diameter_m;
+  const double volume = bed.cylinder ? M_PI * bed.bin_width_m * bed.bin_width_m / 4 * depth
+                                     : bed.bin_width_m * bed.bin_length_m * depth;
   constexpr double kPacking = 0.6;  // random close packing of near-monodisperse spheres
   const double sphere = M_PI / 6 * d * d * d;
   return static_cast<std::int64_t>(volume * kPacking / sphere);
@@ -521,18 +560,21 @@ void validate_run(const furrow::v1::RunSpec& run, const std::string& p) {
   check_fidelity(run.fidelity(), p + ".fidelity");
   check_model(run.model(), p + ".model");
   check_measure(run.measure(), p + ".measure");
-  check_particles(run.soil(), run.fidelity(), vane, p + ".soil");
   if (vane && (run.soil().has_bin_length_m() || run.soil().has_bin_width_m() ||
                run.soil().has_bin_height_m())) {
     fail(p + ".soil.bin_length_m",
          "bin_length_m, bin_width_m and bin_height_m set the bin of a travelling tool; the vane "
          "runs in the study's fixed can (150 mm across)");
   }
-  const double bed = run.soil().has_bed_depth_m() ? run.soil().bed_depth_m() : 0.1;
-  if (!vane && run.point().depth_m() >= bed) {
-    fail(p + ".point.depth_m", "= " + num(run.point().depth_m()) +
-                                   " m must be less than the bed depth " + num(bed) + " m");
+  // The run as the worker will build it (the one builder): its bed and the tool in it.
+  furrow::scenarios::ScenarioSpec scenario;
+  try {
+    scenario = to_scenario(run);
+  } catch (const std::invalid_argument& e) {
+    fail(scenario_field(e.what(), p), e.what());
   }
+  check_particles(scenario.bed, fidelity_name(run.fidelity()), p + ".soil");
+  check_tool_fits(run, scenario, p);
 }
 
 void validate_study(const furrow::v1::StudySpec& s) {

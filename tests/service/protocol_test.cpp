@@ -650,9 +650,11 @@ TEST(ServiceProtocol, ResultsOfATenThousandRunStudyComeInPages) {
   auto stub = v1::StudyService::NewStub(server.channel());
   v1::StudySpec spec = small_sweep(0);
   spec.mutable_grid()->clear_gang_angle_deg();
+  // 100 x 100 points the disc can run in the test fidelity's 0.24 x 0.30 m bin (gang 0 .. 9.9
+  // deg, depth 10 .. 49.6 mm): a point that does not fit is refused at submit.
   for (int k = 0; k < 100; ++k) {
-    spec.mutable_grid()->add_gang_angle_deg(-45 + 0.9 * k);
-    spec.mutable_grid()->add_depth_m(0.01 + 0.0005 * k);
+    spec.mutable_grid()->add_gang_angle_deg(0.1 * k);
+    spec.mutable_grid()->add_depth_m(0.01 + 0.0004 * k);
   }
   std::string id;
   ASSERT_TRUE(submit(*stub, spec, "", &id).ok());
@@ -843,6 +845,18 @@ TEST(ServiceProtocol, ABadInputSuiteOfOverAHundredCasesIsRefusedByField) {
                    [=](auto& s) { s.mutable_grid()->add_depth_m(kNaN); }});
   cases.push_back({"speed axis 100", "grid.speed_m_s[0]",
                    [](auto& s) { s.mutable_grid()->add_speed_m_s(100); }});
+  // The tool in the test fidelity's bin (0.24 x 0.30 m, bed 0.07 m) at every grid point, by the
+  // worker's own placement (issue 17): a point deeper than the bed, a disc at 45 deg wider than
+  // the bin, a bin too short for the disc's chord; the server names the study's field.
+  cases.push_back({"depth below the test bed", "grid.depth_m",
+                   [](auto& s) { s.mutable_grid()->add_depth_m(0.075); }});
+  cases.push_back({"disc wider than the bin", "soil.bin_width_m", [](auto& s) {
+                     s.mutable_grid()->clear_gang_angle_deg();
+                     s.mutable_grid()->add_gang_angle_deg(45);
+                     s.mutable_grid()->mutable_base()->set_depth_m(0.065);
+                   }});
+  cases.push_back({"bin shorter than the disc's chord", "soil.bin_length_m",
+                   [](auto& s) { s.mutable_soil()->set_bin_length_m(0.15); }});
   // Names: plain text, bounded (broken UTF-8 is spec_test's: a C++ client cannot even send it).
   for (const auto& [what, name] : std::vector<std::pair<std::string, std::string>>{
            {"NUL in the name", std::string("a\0b", 3)},

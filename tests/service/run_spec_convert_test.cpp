@@ -2,6 +2,7 @@
 // that opener's geometry (hoe.cpp hoe_preset, from the study's geometry.md), not only its name.
 // Until 2026-12-16 only the name was copied, and the service ran all four presets as the same
 // default opener (docs/reproduction/notes.md). Exact comparisons: the conversion copies numbers.
+#include "furrow/spec/run_to_scenario.h"
 #include "run_spec_convert.h"
 
 #include <gtest/gtest.h>
@@ -27,7 +28,7 @@ TEST(RunSpecConvert, HoePresetBringsItsGeometry) {
   for (const std::string& name : furrow::scenarios::hoe_preset_names()) {
     SCOPED_TRACE(name);
     const furrow::scenarios::HoeTool want = furrow::scenarios::hoe_preset(name);
-    const furrow::scenarios::HoeTool got = furrow::worker::to_scenario(hoe_run(name)).tool.hoe;
+    const furrow::scenarios::HoeTool got = furrow::spec::to_scenario(hoe_run(name)).tool.hoe;
     EXPECT_EQ(got.preset, name);
     EXPECT_EQ(got.point_width_m, want.point_width_m);
     EXPECT_EQ(got.rake_deg, want.rake_deg);
@@ -42,8 +43,8 @@ TEST(RunSpecConvert, HoePresetBringsItsGeometry) {
 
 TEST(RunSpecConvert, HoePresetsDiffer) {
   // The side band opener has one wing (on +x), the spread opener two.
-  const auto side = furrow::worker::to_scenario(hoe_run("double_shoot_side_band")).tool.hoe;
-  const auto spread = furrow::worker::to_scenario(hoe_run("single_shoot_spread")).tool.hoe;
+  const auto side = furrow::spec::to_scenario(hoe_run("double_shoot_side_band")).tool.hoe;
+  const auto spread = furrow::spec::to_scenario(hoe_run("single_shoot_spread")).tool.hoe;
   EXPECT_EQ(side.wing_left_m, 0.0);
   EXPECT_GT(side.wing_right_m, 0.0);
   EXPECT_GT(spread.wing_left_m, 0.0);
@@ -52,17 +53,17 @@ TEST(RunSpecConvert, HoePresetsDiffer) {
 TEST(RunSpecConvert, FieldsOverrideAPreset) {
   furrow::v1::RunSpec run = hoe_run("double_shoot_side_band");
   run.mutable_tool()->mutable_hoe()->set_point_width_m(0.03);
-  const auto h = furrow::worker::to_scenario(run).tool.hoe;
+  const auto h = furrow::spec::to_scenario(run).tool.hoe;
   EXPECT_EQ(h.point_width_m, 0.03);
   EXPECT_EQ(h.wing_left_m, 0.0);  // the preset's other dimensions stay
 }
 
 TEST(RunSpecConvert, BinSizeOverridesTheFidelitysBin) {
   furrow::v1::RunSpec run = hoe_run("single_shoot_spread");
-  const auto before = furrow::worker::to_scenario(run).bed;
+  const auto before = furrow::spec::to_scenario(run).bed;
   run.mutable_soil()->set_bin_length_m(0.45);
   run.mutable_soil()->set_bin_height_m(0.25);
-  const auto after = furrow::worker::to_scenario(run).bed;
+  const auto after = furrow::spec::to_scenario(run).bed;
   EXPECT_EQ(after.bin_length_m, 0.45);
   EXPECT_EQ(after.bin_height_m, 0.25);
   EXPECT_EQ(after.bin_width_m, before.bin_width_m);  // not given: the fidelity's
@@ -73,12 +74,12 @@ TEST(RunSpecConvert, BinSizeOverridesTheFidelitysBin) {
 // asked, docs/models.md "Sleeping soil").
 TEST(RunSpecConvert, ModelOptionsReachTheScenario) {
   furrow::v1::RunSpec run = hoe_run("single_shoot_spread");
-  EXPECT_FALSE(furrow::worker::to_scenario(run).sleeping_soil);
-  EXPECT_FALSE(furrow::worker::to_scenario(run).undamped_tool_run);
+  EXPECT_FALSE(furrow::spec::to_scenario(run).sleeping_soil);
+  EXPECT_FALSE(furrow::spec::to_scenario(run).undamped_tool_run);
   run.mutable_model()->set_sleeping_soil(true);
   run.mutable_model()->set_undamped_tool_run(true);
   run.mutable_model()->set_timestep_safety_factor(0.4);
-  const auto s = furrow::worker::to_scenario(run);
+  const auto s = furrow::spec::to_scenario(run);
   EXPECT_TRUE(s.sleeping_soil);
   EXPECT_TRUE(s.undamped_tool_run);
   EXPECT_EQ(s.timestep_safety, 0.4);
@@ -86,7 +87,7 @@ TEST(RunSpecConvert, ModelOptionsReachTheScenario) {
 
 TEST(RunSpecConvert, UnknownHoePresetIsRefusedByName) {
   try {
-    furrow::worker::to_scenario(hoe_run("no_such_opener"));
+    furrow::spec::to_scenario(hoe_run("no_such_opener"));
     FAIL() << "an unknown preset was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("no_such_opener"), std::string::npos);
@@ -99,7 +100,7 @@ TEST(RunSpecConvert, SummaryCarriesTheScenariosMetrics) {
   furrow::scenarios::ScenarioResult r;
   r.metrics = {{"throw_total_m_k2_r2.5d", 0.125}, {"surcharge_rise_m_0", 0.0295}};
   const furrow::v1::RunSpec run = hoe_run("single_shoot_spread");
-  const auto s = furrow::worker::to_summary(r, furrow::worker::to_scenario(run), 1);
+  const auto s = furrow::worker::to_summary(r, furrow::spec::to_scenario(run), 1);
   ASSERT_EQ(s.metrics_size(), 2);
   EXPECT_EQ(s.metrics(0).name(), "throw_total_m_k2_r2.5d");
   EXPECT_EQ(s.metrics(0).value(), 0.125);

@@ -3,9 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <cstring>
 #include <limits>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 #include "furrow/spec/dataset.h"
 #include "furrow/spec/expand.h"
@@ -415,5 +419,86 @@ TEST(Spec, BadStringsAndRepeatsAreRefusedByField) {
     FAIL() << "a bidi override in a dataset name was accepted";
   } catch (const InvalidSpec& e) {
     EXPECT_EQ(e.field(), "dataset.name");
+  }
+}
+
+// The tool fits its bin at every grid point, checked at submit by the worker's own placement
+// (furrow/scenarios/placement.h, issue 17): the test fidelity's bed is 0.07 m deep and its bin
+// 0.24 x 0.30 m; the coarse fidelity's the study's 0.4 x 0.6 m and 0.1 m.
+TEST(Spec, TheToolMustFitItsBinAtEveryGridPoint) {
+  furrow::v1::RunSpec run;
+  run.set_fidelity(furrow::v1::FIDELITY_TEST);
+  run.mutable_soil()->set_preset("sandy_loam");
+  run.mutable_tool()->mutable_disc();
+  run.mutable_point()->set_gang_angle_deg(10);
+  run.mutable_point()->set_depth_m(0.0375);
+  run.mutable_point()->set_speed_m_s(2.22);
+  EXPECT_NO_THROW(furrow::spec::validate_run(run));
+  auto refused = [](const furrow::v1::RunSpec& r) -> std::pair<std::string, std::string> {
+    try {
+      furrow::spec::validate_run(r);
+    } catch (const InvalidSpec& e) {
+      return {e.field(), e.what()};
+    }
+    return {"", "accepted"};
+  };
+  // 75 mm: deeper than the test bed (the study's depth sweep's end), not the coarse one.
+  auto deep = run;
+  deep.mutable_point()->set_depth_m(0.075);
+  auto [field, what] = refused(deep);
+  EXPECT_EQ(field, "run.point.depth_m") << what;
+  EXPECT_NE(what.find("(0, 0.07) m"), std::string::npos) << what;
+  EXPECT_NE(what.find("at fidelity test (bin 0.24 x 0.3 m, bed 0.07 m deep)"), std::string::npos)
+      << what;
+  deep.set_fidelity(furrow::v1::FIDELITY_COARSE);
+  EXPECT_NO_THROW(furrow::spec::validate_run(deep));
+  // A disc at 45 deg and 65 mm spans 0.18 m across travel off the bin's centre line: wider than
+  // the 0.24 m bin allows; a 0.4 m bin holds it.
+  auto wide = run;
+  wide.mutable_point()->set_gang_angle_deg(45);
+  wide.mutable_point()->set_depth_m(0.065);
+  std::tie(field, what) = refused(wide);
+  EXPECT_EQ(field, "run.soil.bin_width_m") << what;
+  EXPECT_NE(what.find("outside the bin"), std::string::npos) << what;
+  wide.mutable_soil()->set_bin_width_m(0.4);
+  EXPECT_NO_THROW(furrow::spec::validate_run(wide));
+  // The disc's 0.2 m chord at 37.5 mm leaves no steady window in a 0.15 m bin.
+  auto shorter = run;
+  shorter.mutable_soil()->set_bin_length_m(0.15);
+  std::tie(field, what) = refused(shorter);
+  EXPECT_EQ(field, "run.soil.bin_length_m") << what;
+  EXPECT_NE(what.find("too short"), std::string::npos) << what;
+  // A hoe opener and a blade are placed too; a blade deeper than the test bed is refused.
+  auto hoe = run;
+  hoe.mutable_tool()->mutable_hoe()->set_preset("single_shoot_spread");
+  EXPECT_NO_THROW(furrow::spec::validate_run(hoe));
+  auto blade = run;
+  blade.mutable_tool()->mutable_blade()->set_width_m(0.06);
+  blade.mutable_point()->set_depth_m(0.08);
+  EXPECT_EQ(refused(blade).first, "run.point.depth_m");
+}
+
+// Every study the project ships (the demo, the reproduction's studies) is accepted at submit at
+// every grid point: a shipped study that the bin check refuses would fail for its users.
+TEST(Spec, EveryShippedStudyFitsItsBins) {
+  const char* root = std::getenv("FURROW_SOURCE_DIR");
+  ASSERT_NE(root, nullptr) << "FURROW_SOURCE_DIR is set by ctest";
+  std::vector<std::filesystem::path> files = {std::filesystem::path(root) / "deploy/local/demo-study.yaml"};
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::filesystem::path(root) / "docs/reproduction/studies"))
+    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  ASSERT_GT(files.size(), 10u);
+  for (const auto& f : files) {
+    const auto study = furrow::spec::parse_study_file(f.string());
+    if (study.kind() == furrow::v1::STUDY_KIND_VALIDATION || study.kind() == furrow::v1::STUDY_KIND_LOOP)
+      continue;  // their points come from a dataset
+    const auto runs = furrow::spec::expand(study);
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      try {
+        furrow::spec::validate_run(runs[i], "runs[" + std::to_string(i) + "]");
+      } catch (const InvalidSpec& e) {
+        ADD_FAILURE() << f.filename() << ": " << e.what();
+      }
+    }
   }
 }

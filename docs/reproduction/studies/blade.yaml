@@ -3,7 +3,10 @@
 spec_version: 1
 name: repro-blade
 kind: STUDY_KIND_COMPARISON
-soil: {preset: sandy_loam}
+# The 100 mm cut needs a bed deeper than the coarse fidelity's 0.1 m (a tool must stay inside its
+# bed: refused at submit otherwise): the direct runner's 0.15 m bed in a 0.45 m bin, 0.25 m high
+# (docs/reproduction/direct/README.md, the blade's depth rows).
+soil: {preset: sandy_loam, bed_depth_m: 0.15, bin_length_m: 0.45, bin_height_m: 0.25}
 tools:
   - blade: {width_m: 0.1, rake_deg: 30}
   - blade: {width_m: 0.1, rake_deg: 45}

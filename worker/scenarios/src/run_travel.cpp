@@ -9,11 +9,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "furrow/dem/mesh_io.h"
 #include "furrow/scenarios/bed.h"
-#include "furrow/scenarios/hoe.h"
 #include "furrow/scenarios/measure.h"
 #include "furrow/scenarios/pictures.h"
+#include "furrow/scenarios/placement.h"
 #include "furrow/scenarios/run_common.h"
 #include "furrow/scenarios/sections.h"
 #include "furrow/scenarios/stats.h"
@@ -37,12 +36,15 @@ struct ToolSetup {
   std::string name;
 };
 
-ToolSetup setup_tool(const ScenarioSpec& spec, double zs, double dp, std::ostringstream& notes) {
+// The tool's wall and picture outline over its placement (placement.h): the placement and its
+// checks are the set-up's, shared with the run spec's validation at submit.
+ToolSetup setup_tool(const ScenarioSpec& spec, std::ostringstream& notes) {
+  PlacedTool placed = place_tool(spec);
   ToolSetup t;
+  t.place = placed.place;
   const Tool& tool = spec.tool;
   switch (tool.kind) {
     case ToolKind::kDisc: {
-      t.place = place_disc(tool.disc, spec.point, zs, -tool.disc.lateral_offset_m, 0.0, dp);
       const DiscTool& d = tool.disc;
       // the body's z = 0 face is the cutting face; with the bevel on the cutting side it is the
       // smaller one (the placement's lowest point, at the full radius, is then the back rim)
@@ -65,80 +67,29 @@ ToolSetup setup_tool(const ScenarioSpec& spec, double zs, double dp, std::ostrin
       notes << "disc: flat cutting face normal n = (cos g cos t, sin g cos t, -sin t), throw side "
                "+x, furrow line x = "
             << -tool.disc.lateral_offset_m << " m (off the bin centre line)\n";
-      break;
+      return t;
     }
-    case ToolKind::kBlade: {
-      BladeMesh b = sharp_blade(tool.blade, spec.point, zs, 0.0, 0.0, dp);
-      t.place = b.place;
-      t.outline = b.triangles;
-      t.wall = dem::make_mesh(std::move(b.triangles));
+    case ToolKind::kBlade:
       t.station_spacing_m = 0.025;
       t.name = "blade";
       notes << "blade: sharp prism (horizontal bottom from the tip, zero clearance), rake "
             << tool.blade.rake_deg << " deg, width " << tool.blade.width_m << " m, thickness "
             << tool.blade.thickness_m << " m\n";
       break;
-    }
-    case ToolKind::kHoe: {
-      OpenerGeometry g = build_opener(tool.hoe);
-      for (const auto& a : g.assumptions) notes << "hoe: " << a << "\n";
-      t.wall = dem::make_mesh(g.triangles);
-      t.outline = g.triangles;
+    case ToolKind::kHoe:
+      for (const auto& a : placed.assumptions) notes << "hoe: " << a << "\n";
       t.station_spacing_m = 0.025;  // the study: slices every 25 mm
       t.name = "hoe";
-      // Body origin at the tip: place the tip at depth on the centre line.
-      t.place.pose.origin = {0, 0, zs - spec.point.depth_m};
-      t.place.spin_axis = {0, 0, 1};
-      t.place.furrow_point = t.place.pose.origin;
-      double lo = 0, hi = 0, xl = 0, xh = 0;
-      for (const auto& tri : g.triangles)
-        for (const Vec3& v : {tri.a, tri.b, tri.c}) {
-          if (v.z + t.place.pose.origin.z > zs + dp) continue;
-          lo = std::min(lo, v.y);
-          hi = std::max(hi, v.y);
-          xl = std::min(xl, v.x);
-          xh = std::max(xh, v.x);
-        }
-      t.place.behind_m = -lo;
-      t.place.ahead_m = hi;
-      t.place.x_lo_m = xl;
-      t.place.x_hi_m = xh;
       break;
-    }
-    case ToolKind::kMesh: {
-      std::vector<dem::Triangle> tris =
-          dem::parse_stl(tool.mesh.stl, tool.mesh.unit_m, tool.mesh.name);
-      t.wall = dem::make_mesh(tris);
-      t.outline = tris;
+    case ToolKind::kMesh:
       t.station_spacing_m = 0.025;
       t.name = "mesh";
-      // The lowest vertex is the tip; it goes to depth on the centre line.
-      Vec3 tip{0, 0, INFINITY};
-      for (const auto& tri : tris)
-        for (const Vec3& v : {tri.a, tri.b, tri.c})
-          if (v.z < tip.z) tip = v;
-      t.place.pose.origin = Vec3{0, 0, zs - spec.point.depth_m} - tip;
-      t.place.spin_axis = {0, 0, 1};
-      t.place.furrow_point = {0, 0, zs - spec.point.depth_m};
-      double lo = 0, hi = 0, xl = 0, xh = 0;
-      for (const auto& tri : tris)
-        for (const Vec3& v0 : {tri.a, tri.b, tri.c}) {
-          const Vec3 v = v0 + t.place.pose.origin;
-          if (v.z > zs + dp) continue;
-          lo = std::min(lo, v.y);
-          hi = std::max(hi, v.y);
-          xl = std::min(xl, v.x);
-          xh = std::max(xh, v.x);
-        }
-      t.place.behind_m = -lo;
-      t.place.ahead_m = hi;
-      t.place.x_lo_m = xl;
-      t.place.x_hi_m = xh;
       break;
-    }
     case ToolKind::kVane:
-      throw std::logic_error("vane is not a travelling tool");
+      break;  // place_tool refused it
   }
+  t.outline = placed.triangles;
+  t.wall = dem::make_mesh(std::move(placed.triangles));
   return t;
 }
 
@@ -171,41 +122,14 @@ ScenarioResult run_travel(const ScenarioSpec& spec, ProgressSink& sink, const Ru
   if (!(spec.history_every >= 1)) throw std::invalid_argument("history_every must be >= 1");
 
   const Bed& bed = spec.bed;
-  // The surface is the trim height; the tool is set up (and validated) before the bed is made.
   const double zs = bed.bed_depth_m, dp = bed.soil.particle_diameter_m, L = bed.bin_length_m;
-  if (!(spec.point.depth_m > 0 && spec.point.depth_m < zs))
-    throw std::invalid_argument("point.depth_m must be in (0, bed.bed_depth_m)");
-  ToolSetup tool = setup_tool(spec, zs, dp, notes);
-
-  Placement& pl = tool.place;
-  // Start: engaged front one particle diameter before the start wall (outside the soil).
-  const double shift = -pl.ahead_m - dp - pl.furrow_point.y;
-  pl.pose.origin.y += shift;
-  pl.furrow_point.y += shift;
-  const double y_start = pl.furrow_point.y;
-  const double y_end = L - dp - pl.ahead_m;  // engaged front one diameter before the far wall
   const double half_w = bed.bin_width_m / 2;
-  if (pl.x_lo_m < -half_w + dp || pl.x_hi_m > half_w - dp) {
-    std::ostringstream e;
-    e << "tool: engaged part spans x = [" << pl.x_lo_m << ", " << pl.x_hi_m
-      << "] m, outside the bin (|x| < " << half_w - dp << " m of the " << bed.bin_width_m
-      << " m bin); widen the bin (a run spec's soil.bin_width_m, else the fidelity's) or choose "
-      << "a finer fidelity, a smaller gang angle or depth";
-    throw std::invalid_argument(e.str());
-  }
-  // Steady window of the reference point (the tool's lowest point).
-  double w0 = std::max(L / 3, pl.behind_m + 2 * dp),
-         w1 = std::min(2 * L / 3, L - pl.ahead_m - 2 * dp);
-  if (w1 <= w0) {
-    w0 = pl.behind_m + 2 * dp;
-    w1 = L - pl.ahead_m - 2 * dp;
-  }
-  if (w1 <= w0) {
-    std::ostringstream e;
-    e << "bed.bin_length_m = " << L << " m too short for this tool: the engaged part spans "
-      << pl.behind_m + pl.ahead_m << " m along travel";
-    throw std::invalid_argument(e.str());
-  }
+  // The tool is placed and its travel planned (and both checked) before the bed is made.
+  ToolSetup tool = setup_tool(spec, notes);
+  Placement& pl = tool.place;
+  const TravelPlan plan = plan_travel(bed, pl);
+  const double y_start = plan.y_start_m, y_end = plan.y_end_m;
+  const double w0 = plan.window_start_m, w1 = plan.window_end_m;
   res.metrics.push_back({"window_start_y_m", w0});
   res.metrics.push_back({"window_end_y_m", w1});
 

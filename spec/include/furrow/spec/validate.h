@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "furrow/scenarios/scenario.h"
 #include "furrow/v1/dataset_service.pb.h"
 #include "furrow/v1/spec.pb.h"
 
@@ -47,9 +48,9 @@ void reject_unknown_fields(const google::protobuf::Message& message, const std::
 // ("Received message larger than max") names none. The CLI checks before it sends.
 void check_message_size(const google::protobuf::Message& message, const std::string& what);
 
-// Rough particle count of a bed: bin volume x packing fraction / sphere volume.
-std::int64_t estimated_particles(const furrow::v1::Soil& soil, furrow::v1::Fidelity fidelity,
-                                 bool vane);
+// Rough particle count of a bed: bin (or can) volume x packing fraction / sphere volume. The bed
+// is the one the worker builds (to_scenario: the fidelity's bin and grain, then the overrides).
+std::int64_t estimated_particles(const furrow::scenarios::Bed& bed);
 
 // Checks that `stl` is a well-formed ASCII or binary STL; returns the triangle count.
 std::int64_t check_stl(const std::string& stl, const std::string& field);

@@ -19,6 +19,11 @@ struct Placement {
   double x_lo_m = 0, x_hi_m = 0;  // lateral extent of the engaged part (world x)
 };
 
+// Sets p's engaged extents (behind_m, ahead_m, x_lo_m, x_hi_m) from the world points `pts` of the
+// tool that lie at or below z_limit (the surface plus one particle diameter: soil heaps that high),
+// relative to p.furrow_point; the extents start at the furrow point itself.
+void engaged_extents(Placement& p, const std::vector<dem::Vec3>& pts, double z_limit);
+
 // Outward unit normal of the disc's flat cutting face (the working face that meets the soil
 // being thrown): n = (cos g cos t, sin g cos t, -sin t). Positive gang turns the face forward
 // towards +x; positive tilt makes the face look down (top of the disc leaning to +x).

@@ -11,6 +11,7 @@
 namespace furrow::scenarios {
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
+}  // namespace
 using dem::Vec3;
 
 void engaged_extents(Placement& p, const std::vector<Vec3>& pts, double z_limit) {
@@ -26,7 +27,6 @@ void engaged_extents(Placement& p, const std::vector<Vec3>& pts, double z_limit)
     p.x_hi_m = std::max(p.x_hi_m, q.x);
   }
 }
-}  // namespace
 
 Vec3 disc_face_normal(double gang_deg, double tilt_deg) {
   const double g = gang_deg * kDeg, t = tilt_deg * kDeg;
