@@ -203,10 +203,16 @@ int main(int argc, char** argv) {
       if (!tls_cert.empty()) args.push_back("--tls-ca=" + tls_cert);
       if (!bed_cache.empty()) args.push_back("--bed-cache=" + bed_cache);
       // Share the cores between the local workers: N workers with the OpenMP default of one
-      // thread per core each would oversubscribe the machine N times.
+      // thread per core each would oversubscribe the machine N times. A --worker-arg --threads
+      // of the user's replaces the share (given twice, the worker would refuse to start).
+      const bool threads_given = std::any_of(worker_args.begin(), worker_args.end(),
+                                             [](const std::string& a) {
+                                               return a == "--threads" || a.rfind("--threads=", 0) == 0;
+                                             });
       const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-      args.push_back("--threads=" +
-                     std::to_string(std::max(1u, cores / static_cast<unsigned>(workers))));
+      if (!threads_given)
+        args.push_back("--threads=" +
+                       std::to_string(std::max(1u, cores / static_cast<unsigned>(workers))));
       args.insert(args.end(), worker_args.begin(), worker_args.end());
       local =
           std::make_unique<furrow::server::LocalWorkers>(worker_binary, args, auth.worker_token());
