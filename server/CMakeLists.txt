@@ -2,6 +2,7 @@
 # with posix_spawn, and a forked OpenMP runtime would hang.
 add_library(furrow_server_core STATIC
   db.cpp
+  sql_states.cpp
   schema.cpp
   store.cpp
   analysis.cpp

@@ -1,5 +1,7 @@
 #include "db.h"
 
+#include "sql_states.h"
+
 #include <sqlite3.h>
 
 namespace furrow::server {
@@ -16,22 +18,24 @@ Db::Db(const std::string& path) {
 
 Db::~Db() { sqlite3_close(db_); }
 
-void Db::exec(std::string_view sql) {
+void Db::exec(std::string_view text) {
+  const std::string sql = with_state_numbers(text);
   char* err = nullptr;
-  if (sqlite3_exec(db_, std::string(sql).c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
     const std::string msg = err ? err : "unknown error";
     sqlite3_free(err);
-    throw DbError(msg + " in: " + std::string(sql.substr(0, 200)));
+    throw DbError(msg + " in: " + sql.substr(0, 200));
   }
 }
 
 std::int64_t Db::changes() const { return sqlite3_changes(db_); }
 std::string Db::error() const { return sqlite3_errmsg(db_); }
 
-Stmt::Stmt(Db& db, std::string_view sql) : db_(db) {
+Stmt::Stmt(Db& db, std::string_view text) : db_(db) {
+  const std::string sql = with_state_numbers(text);
   if (sqlite3_prepare_v2(db.raw(), sql.data(), static_cast<int>(sql.size()), &stmt_, nullptr) !=
       SQLITE_OK) {
-    throw DbError(db.error() + " in: " + std::string(sql.substr(0, 200)));
+    throw DbError(db.error() + " in: " + sql.substr(0, 200));
   }
 }
 

@@ -118,8 +118,9 @@ CREATE VIEW run_results AS
 SELECT r.run_id, r.study_id, s.name AS study_name, s.kind AS study_kind, r.idx AS run_index,
        r.label, r.tool, r.tool_kind, r.gang_angle_deg, r.tilt_angle_deg, r.depth_m, r.speed_m_s,
        r.fidelity, r.seed,
-       CASE r.state WHEN 1 THEN 'queued' WHEN 2 THEN 'leased' WHEN 3 THEN 'succeeded'
-                    WHEN 4 THEN 'failed' WHEN 5 THEN 'cancelled' ELSE 'unknown' END AS state,
+       CASE r.state WHEN RUN_STATE_QUEUED THEN 'queued' WHEN RUN_STATE_LEASED THEN 'leased'
+                    WHEN RUN_STATE_SUCCEEDED THEN 'succeeded' WHEN RUN_STATE_FAILED THEN 'failed'
+                    WHEN RUN_STATE_CANCELLED THEN 'cancelled' ELSE 'unknown' END AS state,
        r.attempts, r.error,
        m.model_version, m.draft_n, m.draft_n_se, m.vertical_n, m.vertical_n_se,
        m.lateral_n, m.lateral_n_se, m.torque_nm, m.throw_left_m, m.throw_right_m,
@@ -131,12 +132,13 @@ LEFT JOIN summaries m ON m.run_id = r.run_id;
 
 CREATE VIEW study_overview AS
 SELECT s.study_id, s.name, s.kind, s.fidelity, s.seed, s.priority,
-       CASE s.state WHEN 1 THEN 'queued' WHEN 2 THEN 'running' WHEN 3 THEN 'succeeded'
-                    WHEN 4 THEN 'failed' WHEN 5 THEN 'cancelled' ELSE 'unknown' END AS state,
+       CASE s.state WHEN STUDY_STATE_QUEUED THEN 'queued' WHEN STUDY_STATE_RUNNING THEN 'running'
+                    WHEN STUDY_STATE_SUCCEEDED THEN 'succeeded' WHEN STUDY_STATE_FAILED THEN 'failed'
+                    WHEN STUDY_STATE_CANCELLED THEN 'cancelled' ELSE 'unknown' END AS state,
        s.runs_total,
-       (SELECT COUNT(*) FROM runs r WHERE r.study_id = s.study_id AND r.state = 3) AS runs_succeeded,
-       (SELECT COUNT(*) FROM runs r WHERE r.study_id = s.study_id AND r.state = 4) AS runs_failed,
-       (SELECT COUNT(*) FROM runs r WHERE r.study_id = s.study_id AND r.state IN (1, 2)) AS runs_pending,
+       (SELECT COUNT(*) FROM runs r WHERE r.study_id = s.study_id AND r.state = RUN_STATE_SUCCEEDED) AS runs_succeeded,
+       (SELECT COUNT(*) FROM runs r WHERE r.study_id = s.study_id AND r.state = RUN_STATE_FAILED) AS runs_failed,
+       (SELECT COUNT(*) FROM runs r WHERE r.study_id = s.study_id AND r.state IN (RUN_STATE_QUEUED, RUN_STATE_LEASED)) AS runs_pending,
        (SELECT AVG(m.draft_n) FROM summaries m JOIN runs r ON r.run_id = m.run_id
          WHERE r.study_id = s.study_id) AS mean_draft_n,
        s.created_unix_ms, s.finished_unix_ms, s.analysis_json
@@ -186,12 +188,13 @@ CREATE TABLE audit (
 DROP VIEW study_overview;
 CREATE VIEW study_overview AS
 SELECT s.study_id, s.name, s.kind, s.owner, s.fidelity, s.seed, s.priority,
-       CASE s.state WHEN 1 THEN 'queued' WHEN 2 THEN 'running' WHEN 3 THEN 'succeeded'
-                    WHEN 4 THEN 'failed' WHEN 5 THEN 'cancelled' ELSE 'unknown' END AS state,
+       CASE s.state WHEN STUDY_STATE_QUEUED THEN 'queued' WHEN STUDY_STATE_RUNNING THEN 'running'
+                    WHEN STUDY_STATE_SUCCEEDED THEN 'succeeded' WHEN STUDY_STATE_FAILED THEN 'failed'
+                    WHEN STUDY_STATE_CANCELLED THEN 'cancelled' ELSE 'unknown' END AS state,
        s.runs_total,
-       (SELECT COUNT(*) FROM runs r WHERE r.study_id = s.study_id AND r.state = 3) AS runs_succeeded,
-       (SELECT COUNT(*) FROM runs r WHERE r.study_id = s.study_id AND r.state = 4) AS runs_failed,
-       (SELECT COUNT(*) FROM runs r WHERE r.study_id = s.study_id AND r.state IN (1, 2)) AS runs_pending,
+       (SELECT COUNT(*) FROM runs r WHERE r.study_id = s.study_id AND r.state = RUN_STATE_SUCCEEDED) AS runs_succeeded,
+       (SELECT COUNT(*) FROM runs r WHERE r.study_id = s.study_id AND r.state = RUN_STATE_FAILED) AS runs_failed,
+       (SELECT COUNT(*) FROM runs r WHERE r.study_id = s.study_id AND r.state IN (RUN_STATE_QUEUED, RUN_STATE_LEASED)) AS runs_pending,
        (SELECT AVG(m.draft_n) FROM summaries m JOIN runs r ON r.run_id = m.run_id
          WHERE r.study_id = s.study_id) AS mean_draft_n,
        s.created_unix_ms, s.finished_unix_ms, s.analysis_json

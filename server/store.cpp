@@ -145,7 +145,8 @@ void Store::set_loop_hook(LoopHook hook) {
 
 std::vector<std::string> Store::active_loop_studies() {
   std::lock_guard lock(mu_);
-  Stmt s(db_, "SELECT study_id FROM studies WHERE kind = 'loop' AND state IN (1, 2) ORDER BY seq");
+  Stmt s(db_, "SELECT study_id FROM studies WHERE kind = 'loop' AND state IN (STUDY_STATE_QUEUED, "
+         "STUDY_STATE_RUNNING) ORDER BY seq");
   std::vector<std::string> ids;
   while (s.step()) ids.push_back(s.text(0));
   return ids;
@@ -171,8 +172,9 @@ Study Store::study_locked(const std::string& id, bool* found) {
   Stmt s(
       db_,
       "SELECT study_id, spec, state, created_unix_ms, runs_total, analysis_json, loop_stage, "
-      "(SELECT COUNT(*) FROM runs r WHERE r.study_id = studies.study_id AND r.state IN (3, 4, 5)), "
-      "(SELECT COUNT(*) FROM runs r WHERE r.study_id = studies.study_id AND r.state = 4), owner "
+      "(SELECT COUNT(*) FROM runs r WHERE r.study_id = studies.study_id AND r.state IN (RUN_STATE_SUCCEEDED, "
+      "RUN_STATE_FAILED, RUN_STATE_CANCELLED)), "
+      "(SELECT COUNT(*) FROM runs r WHERE r.study_id = studies.study_id AND r.state = RUN_STATE_FAILED), owner "
       "FROM studies WHERE study_id = ?");
   s.bind(1, id);
   *found = s.step();
@@ -270,15 +272,16 @@ int Store::cancel(const std::string& study_id, const std::string& actor) {
   std::lock_guard lock(mu_);
   Transaction tx(db_);
   Stmt s(db_,
-         "UPDATE runs SET state = 5, error = 'cancelled by the user', updated_unix_ms = ? "
-         "WHERE study_id = ? AND state IN (1, 2)");
+         "UPDATE runs SET state = RUN_STATE_CANCELLED, error = 'cancelled by the user', "
+         "updated_unix_ms = ? WHERE study_id = ? AND state IN (RUN_STATE_QUEUED, RUN_STATE_LEASED)");
   s.bind(1, now_ms()).bind(2, study_id);
   s.run();
   const int n = static_cast<int>(db_.changes());
   // Leases of cancelled runs stay until the worker's next report, which is then told to stop.
   Stmt st(
       db_,
-      "UPDATE studies SET state = 5, finished_unix_ms = ? WHERE study_id = ? AND state IN (1, 2)");
+      "UPDATE studies SET state = STUDY_STATE_CANCELLED, finished_unix_ms = ? WHERE study_id = ? AND "
+      "state IN (STUDY_STATE_QUEUED, STUDY_STATE_RUNNING)");
   st.bind(1, now_ms()).bind(2, study_id);
   st.run();
   audit(actor, "cancel", study_id, std::to_string(n) + " runs cancelled");
@@ -363,7 +366,7 @@ std::optional<LeaseGrant> Store::lease(const std::string& worker,
   Transaction tx(db_);
   // Capabilities filter by tool kind (WorkerService.Lease refuses an empty list; the store's own
   // callers may pass none for "anything").
-  std::string sql = "SELECT run_id, study_id, spec, attempts FROM runs WHERE state = 1";
+  std::string sql = "SELECT run_id, study_id, spec, attempts FROM runs WHERE state = RUN_STATE_QUEUED";
   if (!caps.empty()) {
     sql += " AND tool_kind IN (";
     for (size_t i = 0; i < caps.size(); ++i) sql += i ? ",?" : "?";
@@ -382,7 +385,7 @@ std::optional<LeaseGrant> Store::lease(const std::string& worker,
   const std::int64_t now = now_ms();
   g.deadline_ms = now + options_.lease_ms;
   Stmt u(db_,
-         "UPDATE runs SET state = 2, attempts = ?, worker = ?, progress = 0, error = '', "
+         "UPDATE runs SET state = RUN_STATE_LEASED, attempts = ?, worker = ?, progress = 0, error = '', "
          "updated_unix_ms = ? WHERE run_id = ?");
   u.bind(1, g.attempt).bind(2, worker).bind(3, now).bind(4, g.run_id);
   u.run();
@@ -401,7 +404,8 @@ std::optional<LeaseGrant> Store::lease(const std::string& worker,
 }
 
 void Store::touch_study_running(const std::string& study_id) {
-  Stmt s(db_, "UPDATE studies SET state = 2 WHERE study_id = ? AND state = 1");
+  Stmt s(db_, "UPDATE studies SET state = STUDY_STATE_RUNNING WHERE study_id = ? AND "
+              "state = STUDY_STATE_QUEUED");
   s.bind(1, study_id);
   s.run();
 }
@@ -631,7 +635,7 @@ LeaseStatus Store::complete(const std::string& token, const furrow::v1::RunSumma
   ins.run();
   Stmt r(
       db_,
-      "UPDATE runs SET state = 3, progress = 1, error = '', updated_unix_ms = ? WHERE run_id = ?");
+      "UPDATE runs SET state = RUN_STATE_SUCCEEDED, progress = 1, error = '', updated_unix_ms = ? WHERE run_id = ?");
   r.bind(1, now).bind(2, st.run_id);
   r.run();
   Stmt a(db_,
@@ -666,7 +670,8 @@ LeaseStatus Store::fail(const std::string& token, const std::string& error, bool
   if (retryable) {
     requeue_or_fail(st.run_id, error, true);
   } else {
-    Stmt r(db_, "UPDATE runs SET state = 4, error = ?, updated_unix_ms = ? WHERE run_id = ?");
+    Stmt r(db_, "UPDATE runs SET state = RUN_STATE_FAILED, error = ?, updated_unix_ms = ? WHERE "
+                "run_id = ?");
     r.bind(1, error).bind(2, now_ms()).bind(3, st.run_id);
     r.run();
   }
@@ -690,7 +695,8 @@ void Store::requeue_or_fail(const std::string& run_id, const std::string& reason
   const bool too_many_lost = lost >= options_.max_attempts;
   const bool too_many_handbacks = handbacks >= options_.max_handbacks;
   if (too_many_lost || too_many_handbacks) {
-    Stmt r(db_, "UPDATE runs SET state = 4, error = ?, updated_unix_ms = ? WHERE run_id = ?");
+    Stmt r(db_, "UPDATE runs SET state = RUN_STATE_FAILED, error = ?, updated_unix_ms = ? WHERE "
+                "run_id = ?");
     r.bind(1, reason + "; gave up after " +
                   (too_many_lost ? std::to_string(lost) + " lost attempts"
                                  : std::to_string(handbacks) +
@@ -699,7 +705,7 @@ void Store::requeue_or_fail(const std::string& run_id, const std::string& reason
     r.run();
   } else {
     Stmt r(db_,
-           "UPDATE runs SET state = 1, progress = 0, worker = '', error = ?, updated_unix_ms = ? "
+           "UPDATE runs SET state = RUN_STATE_QUEUED, progress = 0, worker = '', error = ?, updated_unix_ms = ? "
            "WHERE run_id = ?");
     r.bind(1, "requeued: " + reason).bind(2, now_ms()).bind(3, run_id);
     r.run();
@@ -758,8 +764,9 @@ bool Store::finish_study_if_done(const std::string& study_id) {
     if (k.step() && k.text(0) == "loop") return advance_loop(study_id);
   }
   Stmt s(db_,
-         "SELECT state, (SELECT COUNT(*) FROM runs WHERE study_id = ? AND state IN (1, 2)), "
-         "(SELECT COUNT(*) FROM runs WHERE study_id = ? AND state = 4) "
+         "SELECT state, (SELECT COUNT(*) FROM runs WHERE study_id = ? AND state IN (RUN_STATE_QUEUED, "
+         "RUN_STATE_LEASED)), (SELECT COUNT(*) FROM runs WHERE study_id = ? AND "
+         "state = RUN_STATE_FAILED) "
          "FROM studies WHERE study_id = ?");
   s.bind(1, study_id).bind(2, study_id).bind(3, study_id);
   if (!s.step()) return false;
@@ -806,8 +813,9 @@ bool Store::finish_study_if_done(const std::string& study_id) {
 // report, or the failure, all written in the caller's transaction.
 bool Store::advance_loop(const std::string& study_id) {
   Stmt s(db_,
-         "SELECT state, (SELECT COUNT(*) FROM runs WHERE study_id = ? AND state IN (1, 2)), "
-         "(SELECT COUNT(*) FROM runs WHERE study_id = ? AND state = 4), seq, priority "
+         "SELECT state, (SELECT COUNT(*) FROM runs WHERE study_id = ? AND state IN (RUN_STATE_QUEUED, "
+         "RUN_STATE_LEASED)), (SELECT COUNT(*) FROM runs WHERE study_id = ? AND "
+         "state = RUN_STATE_FAILED), seq, priority "
          "FROM studies WHERE study_id = ?");
   s.bind(1, study_id).bind(2, study_id).bind(3, study_id);
   if (!s.step()) return false;
@@ -862,8 +870,8 @@ void Store::end_loop(const std::string& study_id, bool failed, const std::string
   // A failed loop cannot go on: whatever is still queued or leased is cancelled (workers on a
   // leased run learn it on their next report).
   Stmt c(db_,
-         "UPDATE runs SET state = 5, error = 'the loop study failed', updated_unix_ms = ? "
-         "WHERE study_id = ? AND state IN (1, 2)");
+         "UPDATE runs SET state = RUN_STATE_CANCELLED, error = 'the loop study failed', "
+         "updated_unix_ms = ? WHERE study_id = ? AND state IN (RUN_STATE_QUEUED, RUN_STATE_LEASED)");
   c.bind(1, now).bind(2, study_id);
   c.run();
   bool found = false;

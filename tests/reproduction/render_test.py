@@ -13,6 +13,11 @@ import tempfile
 src = sys.argv[1]
 render = os.path.join(src, "docs", "reproduction", "render.py")
 schema = open(os.path.join(src, "server", "schema.cpp")).read()
+# The schema's SQL names run and study states by their contract names (server/sql_states.h); the
+# server puts in the enums' numbers, and so does this test, from the same .proto.
+states = dict(re.findall(r"\b((?:RUN|STUDY)_STATE_[A-Z]+) = (\d+);",
+                         open(os.path.join(src, "proto", "furrow", "v1", "study_service.proto")).read()))
+schema = re.sub(r"\b(?:RUN|STUDY)_STATE_[A-Z]+\b", lambda m: states[m.group(0)], schema)
 failures = []
 
 

@@ -138,8 +138,9 @@ TEST(ServiceCrash, ServerKilledMidStudyRestartsAndNothingIsLostOrDuplicated) {
   Process w2(synthetic_worker(server.address(), "w2", 1.0), dir.path() / "w2.log");
   ASSERT_TRUE(wait_for(
       [&] {
-        return count(server.db(), "SELECT COUNT(*) FROM runs WHERE state = 3") >= 1 &&
-               count(server.db(), "SELECT COUNT(*) FROM runs WHERE state = 2") >= 1;
+        const std::string runs_in = "SELECT COUNT(*) FROM runs WHERE state = ";
+        return count(server.db(), runs_in + std::to_string(v1::RUN_STATE_SUCCEEDED)) >= 1 &&
+               count(server.db(), runs_in + std::to_string(v1::RUN_STATE_LEASED)) >= 1;
       },
       15));
   const int port = server.port();
