@@ -6,6 +6,7 @@
 
 #include "furrow/spec/spec_io.h"
 #include "furrow/v1/study_service.grpc.pb.h"
+#include "history_csv.h"
 #include "pictures.h"
 
 namespace furrow::client {
@@ -22,11 +23,6 @@ void ok_or_throw(const grpc::Status& st, const std::string& what) {
   throw std::runtime_error(std::string(kind) + ": " + what + ": " + st.error_message());
 }
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
 
 void write_file(const std::filesystem::path& p, const std::string& text,
                 std::vector<std::filesystem::path>& written) {
@@ -95,14 +91,10 @@ std::vector<std::filesystem::path> export_run(const std::shared_ptr<grpc::Channe
     v1::GetHistoryRequest req;
     req.set_run_id(run_id);
     auto reader = stub->GetHistory(&ctx, req);
-    std::string csv =
-        "step,time_s,tool_travel_m,draft_n,vertical_n,lateral_n,torque_nm,spin_rad_s\n";
+    std::string csv = history_csv_header();
     v1::HistoryChunk chunk;
     while (reader->Read(&chunk))
-      for (const auto& h : chunk.samples())
-        csv += std::to_string(h.step()) + "," + num(h.time_s()) + "," + num(h.tool_travel_m()) +
-               "," + num(h.draft_n()) + "," + num(h.vertical_n()) + "," + num(h.lateral_n()) + "," +
-               num(h.torque_nm()) + "," + num(h.spin_rad_s()) + "\n";
+      for (const auto& h : chunk.samples()) csv += history_csv_line(h);
     ok_or_throw(reader->Finish(), "history of " + run_id);
     write_file(dir / "history.csv", csv, written);
   }

@@ -24,6 +24,7 @@
 #include "furrow/spec/validate.h"
 #include "furrow/v1/dataset_service.grpc.pb.h"
 #include "furrow/v1/study_service.grpc.pb.h"
+#include "history_csv.h"
 #include "html_escape.h"
 #include "loop_report.h"
 #include "pictures.h"
@@ -92,11 +93,7 @@ void check(const grpc::Status& st, const Conn& c) {
   throw Failure{msg};
 }
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
+std::string num(double v) { return furrow::client::number_text(v); }
 
 std::string state_name(v1::RunState s) {
   switch (s) {
@@ -771,12 +768,8 @@ int main(int argc, char** argv) {
     }
     if (*history) {
       const auto samples_v = fetch_history(c, run_id);
-      std::cout << "step,time_s,tool_travel_m,draft_n,vertical_n,lateral_n,torque_nm,spin_rad_s\n";
-      for (const auto& h : samples_v) {
-        std::cout << h.step() << "," << num(h.time_s()) << "," << num(h.tool_travel_m()) << ","
-                  << num(h.draft_n()) << "," << num(h.vertical_n()) << "," << num(h.lateral_n())
-                  << "," << num(h.torque_nm()) << "," << num(h.spin_rad_s()) << "\n";
-      }
+      std::cout << furrow::client::history_csv_header();
+      for (const auto& h : samples_v) std::cout << furrow::client::history_csv_line(h);
       return 0;
     }
     if (*exp) {
