@@ -1,7 +1,7 @@
 // furrow_bench_engine: particle-steps per second on the BENCH.md problem (unbonded linear
 // spring-dashpot bed with friction, static and with a moving vertical plate), 1 and 2 threads,
 // and on the same packing as the study's bonded sandy loam (soil `sandy_loam`).
-//   furrow_bench_engine [small|big] [static|plate] [timed_steps] [settle_steps] [threads: 1|2|12]
+//   furrow_bench_engine [small|big|huge] [static|plate] [timed_steps] [settle_steps] [threads: 1|2|12]
 //                       [warmup_steps, default 200] [soil: bench|sandy_loam, default bench]
 //                       [sleep: awake|sleep, default awake]
 // sandy_loam: Table 1 of the study with the choices of worker/scenarios/src/presets.cpp (the bench
@@ -11,7 +11,7 @@
 // The bed is a jittered simple-cubic lattice (pitch 5.5 mm) settled under gravity with the bench
 // contact model until the mean kinetic energy per particle < 1e-4 m g d or settle_steps,
 // whichever comes first. The settled bed is cached in furrow_bench_bed_<size>.txt (working
-// directory) and reused by later runs.
+// directory) and reused by later runs. `huge` is the big bed tiled 2 x 2 (~910,000 particles).
 #include <omp.h>
 #include <sys/resource.h>
 
@@ -104,10 +104,18 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const std::string size = argc > 1 ? argv[1] : "small";
   const std::string kase = argc > 2 ? argv[2] : "plate";
-  const bool big = size == "big";
+  if (size != "small" && size != "big" && size != "huge") {
+    std::fprintf(stderr, "size (argument 1) must be small, big or huge, got '%s'\n", size.c_str());
+    return 2;
+  }
+  // huge: the big bed settled once, then tiled 2 x 2 (1.2 x 0.8 m, ~910,000 particles): the cost
+  // growth from 35k to ~1M particles without settling a million (the seams relax in the warm-up).
+  const bool huge = size == "huge", big = size == "big" || huge;
+  const int tiles = huge ? 2 : 1;
   const std::size_t steps = argc > 3 ? std::strtoul(argv[3], nullptr, 10) : (big ? 1000 : 3000);
   const std::size_t settle_max = argc > 4 ? std::strtoul(argv[4], nullptr, 10) : 20000;
-  const double lx = big ? 0.6 : 0.25, ly = big ? 0.4 : 0.15, pitch = 0.0055;
+  const double lx0 = big ? 0.6 : 0.25, ly0 = big ? 0.4 : 0.15, pitch = 0.0055;
+  const double lx = lx0 * tiles, ly = ly0 * tiles;
   // 29 lattice layers in both bins (BENCH.md): the study's bed, about 0.11 m deep once settled;
   // N = 109 x 72 x 29 = 227,592 in the big bin (0.6 x 0.4 m), as the peers' decks build it.
   const int nz = 29;
@@ -124,7 +132,7 @@ int main(int argc, char** argv) {
 
   // --- settle once ---
   std::vector<Vec3> bed;
-  const std::string cache = "furrow_bench_bed_" + size + ".txt";
+  const std::string cache = std::string("furrow_bench_bed_") + (big ? "big" : "small") + ".txt";
   if (std::ifstream in(cache); in) {
     Vec3 x;
     while (in >> x.x >> x.y >> x.z) bed.push_back(x);
@@ -135,15 +143,15 @@ int main(int argc, char** argv) {
     Simulation s(ps);
     std::mt19937 gen(1);
     std::uniform_real_distribution<double> j(-0.0002, 0.0002);
-    const int nx = static_cast<int>((lx - pitch) / pitch) + 1,
-              ny = static_cast<int>((ly - pitch) / pitch) + 1;
+    const int nx = static_cast<int>((lx0 - pitch) / pitch) + 1,
+              ny = static_cast<int>((ly0 - pitch) / pitch) + 1;
     for (int k = 0; k < nz; ++k)
       for (int b = 0; b < ny; ++b)
         for (int a = 0; a < nx; ++a)
           s.add_particle(
               {pitch * (a + 0.5) + j(gen), pitch * (b + 0.5) + j(gen), pitch * (k + 0.5) + j(gen)},
               kR, kRho);
-    add_bin(s, lx, ly, ps);
+    add_bin(s, lx0, ly0, ps);
     const double m = s.mass(0), crit = 1e-4 * m * 9.81 * 2 * kR;
     std::size_t done = 0;
     const auto t0 = std::chrono::steady_clock::now();
@@ -164,6 +172,14 @@ int main(int argc, char** argv) {
     std::printf(
         "settled N=%zu in %zu steps (%.1f s), KE/particle=%.3g (criterion %.3g), top z=%.4f m\n",
         s.size(), done, ts, s.mean_mechanical_energy(), crit, ztop);
+  }
+  if (tiles > 1) {
+    const std::size_t n = bed.size();
+    for (int a = 0; a < tiles; ++a)
+      for (int b = 0; b < tiles; ++b)
+        if (a || b)
+          for (std::size_t i = 0; i < n; ++i) bed.push_back(bed[i] + Vec3{a * lx0, b * ly0, 0});
+    std::printf("bed tiled %d x %d: N=%zu in %.2f x %.2f m\n", tiles, tiles, bed.size(), lx, ly);
   }
   double surface = 0;
   {
