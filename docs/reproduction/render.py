@@ -863,6 +863,20 @@ LOOP_PFC_RUNS = (
 )
 
 
+def study_model_options(study):
+    """The `model:` line of the committed study file named `study` (docs/reproduction/studies/),
+    e.g. "sleeping_soil: true"; "preset" when the study sets none. Flow-style one-liners only, the
+    form those files use."""
+    folder = os.path.join(HERE, "studies")
+    for name in sorted(os.listdir(folder)):
+        with open(os.path.join(folder, name)) as f:
+            text = f.read()
+        if re.search(r"^name:\s*" + re.escape(study) + r"\s*$", text, re.M):
+            m = re.search(r"^model:\s*\{(.*)\}\s*$", text, re.M)
+            return m.group(1).strip() if m else "preset"
+    return "?"
+
+
 def section_paper_service(out):
     """Service runs at the paper fidelity whose store is not this session's (direct/
     paper-service.csv: `furrow results STUDY --format csv` of each, the study named per row)."""
@@ -877,8 +891,8 @@ def section_paper_service(out):
                "is compared with the PFC table its point belongs to (a tilt other than 0: the tilt "
                "study's; a depth other than 37.5 mm: the depth study's; else the gang study's):\n")
     out.append("| study | gang (deg) | tilt (deg) | depth (mm) | draft (N) | PFC | vs PFC | vertical (N) | "
-               "PFC | vs PFC | lateral (N) | PFC | throw (mm) | fidelity | seed | model |")
-    out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+               "PFC | vs PFC | lateral (N) | PFC | throw (mm) | fidelity | seed | model | options |")
+    out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         g, depth_mm = float(r["gang_angle_deg"]), 1000 * float(r["depth_m"])
         tilt = float(r["tilt_angle_deg"])
@@ -892,8 +906,10 @@ def section_paper_service(out):
                    f"{rel(d, p['draft_force'])} | {num(v)} | {num(p['vertical_force'])} | "
                    f"{rel(v, p['vertical_force'])} | {num(lat)} | {num(p['lateral_force'])} | "
                    f"{1000 * fnum(r, 'throw_total_m'):.0f} | {r['fidelity']} | {r['seed']} | "
-                   f"{r['model_version']} |")
+                   f"{r['model_version']} | {study_model_options(r['study'])} |")
     out.append("")
+    out.append("Options: the study's `model:` settings (docs/models.md); `preset` = awake soil and "
+               "the step's safety factor 0.5.\n")
 
 
 def section_loop_pfc(out):
