@@ -45,6 +45,147 @@ Simulated simulated(const v1::RunSummary& s, const std::string& output) {
   return {};
 }
 
+// The standard uncertainty of a measurement (the file header's order of sources) and its source.
+struct Uncertainty {
+  double u = 0;
+  std::string source;
+};
+
+Uncertainty measurement_uncertainty(const v1::Measurement& m, double default_rel) {
+  if (m.standard_error() > 0) return {m.standard_error(), "standard_error"};
+  if (m.sd() > 0 && m.count() > 0) {
+    return {m.sd() / std::sqrt(static_cast<double>(m.count())), "sd/sqrt(count)"};
+  }
+  if (m.sd() > 0) return {m.sd(), "sd"};
+  return {default_rel * std::abs(m.value()), "default_relative"};
+}
+
+// A row's simulated value (`ok`: all its runs succeeded). A mean row's: the mean of its points'
+// runs, se = sqrt(sum se^2) / n.
+Simulated row_simulated(const std::vector<const v1::Run*>& row_runs, const std::string& output,
+                        bool ok) {
+  Simulated sim{ok, 0, 0};
+  for (const v1::Run* run : row_runs) {
+    if (!sim.ok) break;
+    const Simulated one = simulated(run->summary(), output);
+    sim.ok = one.ok;
+    sim.mean += one.mean / static_cast<double>(row_runs.size());
+    sim.se += one.se * one.se;
+  }
+  sim.se = std::sqrt(sim.se) / static_cast<double>(std::max<std::size_t>(1, row_runs.size()));
+  return sim;
+}
+
+// One output's errors over the rows, summed as the entries come.
+struct OutputErrors {
+  int n = 0, n_rel = 0;
+  double ss = 0, sum_rel = 0, chi2 = 0;
+
+  void add(double measured, double residual, double sigma) {
+    ++n;
+    ss += residual * residual;
+    if (measured != 0) {
+      ++n_rel;
+      sum_rel += std::abs(residual) / std::abs(measured);
+    }
+    if (sigma > 0) chi2 += (residual / sigma) * (residual / sigma);
+  }
+};
+
+// The runs that simulated each row of the dataset, by row index.
+std::map<int, std::vector<const v1::Run*>> runs_by_row(const v1::Dataset& dataset,
+                                                       const std::vector<v1::Run>& runs) {
+  // expand() gives one run per point of every row, in the order of spec::dataset_runs (a mean
+  // row's points one after another; replicate seeds only for loops).
+  const auto run_rows = furrow::spec::dataset_runs(dataset);
+  std::map<int, std::vector<const v1::Run*>> runs_of_row;
+  for (const auto& r : runs) {
+    if (r.index() >= 0 && r.index() < static_cast<int>(run_rows.size()))
+      runs_of_row[run_rows[static_cast<std::size_t>(r.index())].row].push_back(&r);
+  }
+  return runs_of_row;
+}
+
+// A measurement's entry before the comparison: what was measured where, and the runs of it.
+json measurement_entry(int i, const v1::DatasetRow& row, const v1::Measurement& m,
+                       const std::vector<v1::OperatingPoint>& points,
+                       const std::vector<const v1::Run*>& row_runs, const json& run_ids) {
+  json e = {{"row", i}, {"row_id", row.row_id()}, {"tool", row.tool()},
+            {"output", m.output()}, {"measured", m.value()}};
+  if (row.mean_over_size() == 0) {
+    e["gang_angle_deg"] = row.point().gang_angle_deg();
+    e["tilt_angle_deg"] = row.point().tilt_angle_deg();
+    e["depth_m"] = row.point().depth_m();
+    e["speed_m_s"] = row.point().speed_m_s();
+    e["run_id"] = row_runs.empty() ? "" : row_runs.front()->run_id();
+  } else {  // the measurement is the mean over these points: so is the simulated value
+    json over = json::array();
+    for (const auto& p : points)
+      over.push_back({{"gang_angle_deg", p.gang_angle_deg()},
+                      {"tilt_angle_deg", p.tilt_angle_deg()},
+                      {"depth_m", p.depth_m()},
+                      {"speed_m_s", p.speed_m_s()}});
+    e["mean_over"] = over;
+    e["run_ids"] = run_ids;
+  }
+  return e;
+}
+
+// The entries of one row's measurements, appended to `rows`; their errors go to `errors`, and
+// the model versions of the row's runs (when all succeeded) to `models`.
+void validate_row(int i, const v1::DatasetRow& row, const std::vector<const v1::Run*>& row_runs,
+                  double default_rel, json& rows, std::map<std::string, OutputErrors>& errors,
+                  std::set<std::string>& models) {
+  const auto points = furrow::spec::row_points(row);
+  bool ok = row_runs.size() == points.size();
+  json run_ids = json::array();
+  for (const v1::Run* run : row_runs) {
+    ok = ok && run->state() == v1::RUN_STATE_SUCCEEDED;
+    run_ids.push_back(run->run_id());
+  }
+  if (ok)
+    for (const v1::Run* run : row_runs) models.insert(run->summary().model_version());
+  for (const auto& m : row.measurements()) {
+    json e = measurement_entry(i, row, m, points, row_runs, run_ids);
+    const Uncertainty unc = measurement_uncertainty(m, default_rel);
+    const double u = unc.u;
+    e["uncertainty"] = u;
+    e["uncertainty_source"] = unc.source;
+    const Simulated sim = row_simulated(row_runs, m.output(), ok);
+    if (!sim.ok) {
+      e["simulated"] = nullptr;
+      e["note"] = ok ? "the runs do not produce this output" : "the row's runs did not all succeed";
+      rows.push_back(e);
+      continue;
+    }
+    const double residual = m.value() - sim.mean;
+    const double sigma = std::sqrt(u * u + sim.se * sim.se);
+    e["simulated"] = sim.mean;
+    e["simulated_se"] = sim.se;
+    e["residual"] = residual;
+    e["sigma"] = sigma;
+    e["normalised_residual"] = sigma > 0 ? json(residual / sigma) : json(nullptr);
+    e["relative_error"] =
+        m.value() != 0 ? json((sim.mean - m.value()) / std::abs(m.value())) : json(nullptr);
+    rows.push_back(e);
+    errors[m.output()].add(m.value(), residual, sigma);
+  }
+}
+
+json output_errors(const std::map<std::string, OutputErrors>& errors) {
+  json outputs = json::array();
+  for (const auto& [name, a] : errors) {
+    outputs.push_back({{"output", name},
+                       {"n", a.n},
+                       {"rmse", std::sqrt(a.ss / a.n)},
+                       {"mare", a.n_rel > 0 ? json(a.sum_rel / a.n_rel) : json(nullptr)},
+                       {"chi2", a.chi2},
+                       {"dof", a.n},
+                       {"chi2_per_dof", a.chi2 / a.n}});
+  }
+  return outputs;
+}
+
 }  // namespace
 
 json validation_section(const v1::StudySpec& spec, const std::vector<v1::Run>& runs,
@@ -63,118 +204,16 @@ json validation_section(const v1::StudySpec& spec, const std::vector<v1::Run>& r
   }
   out["dataset"] = dataset->name();
   std::set<std::string> models;
-  // expand() gives one run per point of every row, in the order of spec::dataset_runs (a mean
-  // row's points one after another; replicate seeds only for loops).
-  const auto run_rows = furrow::spec::dataset_runs(*dataset);
-  std::map<int, std::vector<const v1::Run*>> runs_of_row;
-  for (const auto& r : runs) {
-    if (r.index() >= 0 && r.index() < static_cast<int>(run_rows.size()))
-      runs_of_row[run_rows[static_cast<std::size_t>(r.index())].row].push_back(&r);
-  }
+  auto runs_of_row = runs_by_row(*dataset, runs);
   json rows = json::array();
-  struct Acc {
-    int n = 0, n_rel = 0;
-    double ss = 0, sum_rel = 0, chi2 = 0;
-  };
-  std::map<std::string, Acc> acc;
+  std::map<std::string, OutputErrors> errors;
   for (int i = 0; i < dataset->rows_size(); ++i) {
-    const auto& row = dataset->rows(i);
-    const auto points = furrow::spec::row_points(row);
-    const auto& row_runs = runs_of_row[i];
-    bool ok = row_runs.size() == points.size();
-    json run_ids = json::array();
-    for (const v1::Run* run : row_runs) {
-      ok = ok && run->state() == v1::RUN_STATE_SUCCEEDED;
-      run_ids.push_back(run->run_id());
-    }
-    if (ok)
-      for (const v1::Run* run : row_runs) models.insert(run->summary().model_version());
-    for (const auto& m : row.measurements()) {
-      json e = {{"row", i}, {"row_id", row.row_id()}, {"tool", row.tool()},
-                {"output", m.output()}, {"measured", m.value()}};
-      if (row.mean_over_size() == 0) {
-        e["gang_angle_deg"] = row.point().gang_angle_deg();
-        e["tilt_angle_deg"] = row.point().tilt_angle_deg();
-        e["depth_m"] = row.point().depth_m();
-        e["speed_m_s"] = row.point().speed_m_s();
-        e["run_id"] = row_runs.empty() ? "" : row_runs.front()->run_id();
-      } else {  // the measurement is the mean over these points: so is the simulated value
-        json over = json::array();
-        for (const auto& p : points)
-          over.push_back({{"gang_angle_deg", p.gang_angle_deg()},
-                          {"tilt_angle_deg", p.tilt_angle_deg()},
-                          {"depth_m", p.depth_m()},
-                          {"speed_m_s", p.speed_m_s()}});
-        e["mean_over"] = over;
-        e["run_ids"] = run_ids;
-      }
-      double u = 0;
-      std::string source;
-      if (m.standard_error() > 0) {
-        u = m.standard_error();
-        source = "standard_error";
-      } else if (m.sd() > 0 && m.count() > 0) {
-        u = m.sd() / std::sqrt(static_cast<double>(m.count()));
-        source = "sd/sqrt(count)";
-      } else if (m.sd() > 0) {
-        u = m.sd();
-        source = "sd";
-      } else {
-        u = default_rel * std::abs(m.value());
-        source = "default_relative";
-      }
-      e["uncertainty"] = u;
-      e["uncertainty_source"] = source;
-      // A mean row's simulated value: the mean of its points' runs, se = sqrt(sum se^2) / n.
-      Simulated sim{ok, 0, 0};
-      for (const v1::Run* run : row_runs) {
-        if (!sim.ok) break;
-        const Simulated one = simulated(run->summary(), m.output());
-        sim.ok = one.ok;
-        sim.mean += one.mean / static_cast<double>(row_runs.size());
-        sim.se += one.se * one.se;
-      }
-      sim.se = std::sqrt(sim.se) / static_cast<double>(std::max<std::size_t>(1, row_runs.size()));
-      if (!sim.ok) {
-        e["simulated"] = nullptr;
-        e["note"] = ok ? "the runs do not produce this output" : "the row's runs did not all succeed";
-        rows.push_back(e);
-        continue;
-      }
-      const double residual = m.value() - sim.mean;
-      const double sigma = std::sqrt(u * u + sim.se * sim.se);
-      e["simulated"] = sim.mean;
-      e["simulated_se"] = sim.se;
-      e["residual"] = residual;
-      e["sigma"] = sigma;
-      e["normalised_residual"] = sigma > 0 ? json(residual / sigma) : json(nullptr);
-      e["relative_error"] =
-          m.value() != 0 ? json((sim.mean - m.value()) / std::abs(m.value())) : json(nullptr);
-      rows.push_back(e);
-      Acc& a = acc[m.output()];
-      ++a.n;
-      a.ss += residual * residual;
-      if (m.value() != 0) {
-        ++a.n_rel;
-        a.sum_rel += std::abs(residual) / std::abs(m.value());
-      }
-      if (sigma > 0) a.chi2 += (residual / sigma) * (residual / sigma);
-    }
-  }
-  json outputs = json::array();
-  for (const auto& [name, a] : acc) {
-    outputs.push_back({{"output", name},
-                       {"n", a.n},
-                       {"rmse", std::sqrt(a.ss / a.n)},
-                       {"mare", a.n_rel > 0 ? json(a.sum_rel / a.n_rel) : json(nullptr)},
-                       {"chi2", a.chi2},
-                       {"dof", a.n},
-                       {"chi2_per_dof", a.chi2 / a.n}});
+    validate_row(i, dataset->rows(i), runs_of_row[i], default_rel, rows, errors, models);
   }
   out["status"] = "done";
   out["model_versions"] = models;
   out["rows"] = rows;
-  out["outputs"] = outputs;
+  out["outputs"] = output_errors(errors);
   return out;
 }
 

@@ -110,6 +110,12 @@ TEST(ServiceProtocol, ShortTokensAndRemotePlaintextStopTheServer) {
   EXPECT_NE(rc, 0) << out;
   EXPECT_NE(out.find("refusing plaintext on non-loopback address 0.0.0.0"), std::string::npos)
       << out;
+  // Local workers with no worker token to give them: a clear error and exit 1 (it used to abort
+  // with std::terminate, the message unprinted, once the lease reaper had started).
+  std::tie(rc, out) =
+      run_command(start + " --workers=1 --tokens=" + (dir.path() / "tokens").string());
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_NE(out.find("--workers needs a worker or admin token"), std::string::npos) << out;
 }
 
 TEST(ServiceProtocol, TokensAndRoles) {
