@@ -5,6 +5,7 @@ add_library(furrow_server_core STATIC
   sql_states.cpp
   schema.cpp
   store.cpp
+  scheduler.cpp
   analysis.cpp
   analysis_validation.cpp
   loop_convert.cpp

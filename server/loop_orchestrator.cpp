@@ -44,12 +44,13 @@ std::string failure(const std::string& reason) {
 
 }  // namespace
 
-LoopOrchestrator::LoopOrchestrator(Store& store) : store_(store) {
-  store_.set_loop_hook(
+LoopOrchestrator::LoopOrchestrator(Store& store, Scheduler& scheduler)
+    : store_(store), scheduler_(scheduler) {
+  scheduler_.set_loop_hook(
       [this](const v1::Study& st, const std::vector<v1::Run>& runs) { return advance(st, runs); });
 }
 
-LoopOrchestrator::~LoopOrchestrator() { store_.set_loop_hook({}); }
+LoopOrchestrator::~LoopOrchestrator() { scheduler_.set_loop_hook({}); }
 
 Store::Submitted LoopOrchestrator::submit(const v1::StudySpec& spec, const v1::Dataset& dataset,
                                           const std::string& key, const std::string& owner) {
@@ -77,7 +78,7 @@ Store::Submitted LoopOrchestrator::submit(const v1::StudySpec& spec, const v1::D
     active_[done.study_id] = std::move(active);
   }
   // A fast worker may have finished the whole first batch before the planner was registered.
-  store_.poke(done.study_id);
+  scheduler_.poke(done.study_id);
   return done;
 }
 
@@ -159,7 +160,7 @@ int LoopOrchestrator::recover() {
     const auto& spec = study->spec();
     auto fail = [&](const std::string& reason) {
       spdlog::error("loop study {}: replay after restart failed, study failed: {}", id, reason);
-      store_.fail_loop_study(id, failure("replay after restart: " + reason));
+      scheduler_.fail_loop_study(id, failure("replay after restart: " + reason));
     };
     const auto dataset = store_.dataset(spec.loop().dataset_id());
     if (!dataset) {
@@ -223,7 +224,7 @@ int LoopOrchestrator::recover() {
       }
       ++rebuilt;
       spdlog::info("loop study {}: planner rebuilt by replaying {} batches", id, max_batch);
-      store_.poke(id);
+      scheduler_.poke(id);
     } catch (const std::exception& e) {
       fail(e.what());
     }

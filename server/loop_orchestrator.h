@@ -1,7 +1,7 @@
 #pragma once
 // The loop studies' planners (docs/service.md "Loop studies"): one loop::LoopPlanner per active
-// loop study, fed batch by batch through the Store's loop hook. The planner is deterministic, so
-// after a restart each active planner is rebuilt by replaying the stored results batch by batch
+// loop study, fed batch by batch through the Scheduler's loop hook. The planner is deterministic,
+// so after a restart each active planner is rebuilt by replaying the stored results batch by batch
 // (a mismatch in request ids or run specs fails the study loudly rather than guessing).
 #include <map>
 #include <memory>
@@ -10,14 +10,15 @@
 #include <vector>
 
 #include "furrow/loop/planner.h"
+#include "scheduler.h"
 #include "store.h"
 
 namespace furrow::server {
 
 class LoopOrchestrator {
  public:
-  // Registers itself as the store's loop hook.
-  explicit LoopOrchestrator(Store& store);
+  // Registers itself as the scheduler's loop hook.
+  LoopOrchestrator(Store& store, Scheduler& scheduler);
   ~LoopOrchestrator();
   LoopOrchestrator(const LoopOrchestrator&) = delete;
   LoopOrchestrator& operator=(const LoopOrchestrator&) = delete;
@@ -34,12 +35,13 @@ class LoopOrchestrator {
   // Drops a cancelled study's planner (nothing more will be submitted to it).
   void forget(const std::string& study_id);
 
-  // The hook (public for tests): see LoopHook in store.h.
+  // The hook (public for tests): see LoopHook in scheduler.h.
   LoopAdvance advance(const furrow::v1::Study& study, const std::vector<furrow::v1::Run>& runs);
 
  private:
   struct Active;
   Store& store_;
+  Scheduler& scheduler_;
   std::mutex mu_;
   std::map<std::string, std::unique_ptr<Active>> active_;
 };

@@ -181,15 +181,15 @@ std::unique_ptr<grpc::Server> start_server(const Options& o, const Auth& auth,
 
 // The reaper: expired leases go back to the queue (or fail after max_attempts). Runs until
 // shared.stopping.
-std::thread start_reaper(furrow::server::Store& store, furrow::server::Shared& shared,
+std::thread start_reaper(furrow::server::Scheduler& scheduler, furrow::server::Shared& shared,
                          double lease_s) {
-  return std::thread([&store, &shared, lease_s] {
+  return std::thread([&scheduler, &shared, lease_s] {
     const auto period = std::chrono::milliseconds(
         std::clamp<std::int64_t>(static_cast<std::int64_t>(lease_s * 1000 / 10), 50, 1000));
     while (!shared.stopping) {
       std::this_thread::sleep_for(period);
       try {
-        const auto ids = store.expire_leases();
+        const auto ids = scheduler.expire_leases();
         for (const auto& id : ids) {
           spdlog::warn("lease of run {} expired", id);
           shared.publish_run(id, true);
@@ -273,10 +273,11 @@ int serve(const Options& o) {
   if (!parent.empty()) std::filesystem::create_directories(parent);
   furrow::server::Store store(
       o.db_path, {static_cast<std::int64_t>(o.lease_s * 1000), o.max_attempts, o.max_handbacks});
-  store.grace_leases();  // workers of a previous server process get time to reconnect
+  furrow::server::Scheduler scheduler(store);
+  scheduler.grace_leases();  // workers of a previous server process get time to reconnect
   furrow::server::Hub hub(o.watch_buffer);
-  furrow::server::Shared shared(store, hub, auth);
-  furrow::server::LoopOrchestrator loops(store);
+  furrow::server::Shared shared(store, scheduler, hub, auth);
+  furrow::server::LoopOrchestrator loops(store, scheduler);
   shared.loops = &loops;
   if (const int n = loops.recover(); n > 0) {
     spdlog::info("{} loop studies carried on after the restart", n);
@@ -288,7 +289,7 @@ int serve(const Options& o) {
   int bound = 0;
   const std::unique_ptr<grpc::Server> server =
       start_server(o, auth, {&study, &datasets, &worker}, bound);
-  std::thread reaper = start_reaper(store, shared, o.lease_s);
+  std::thread reaper = start_reaper(scheduler, shared, o.lease_s);
   // After the port is bound: the workers are told it.
   const std::unique_ptr<furrow::server::LocalWorkers> local = start_local_workers(o, auth, bound);
   shut_down_on_signal(sigs, local.get(), shared, hub, *server, reaper);

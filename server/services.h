@@ -1,5 +1,5 @@
 #pragma once
-// The three gRPC services over one Store and one Hub.
+// The three gRPC services over one Store, its Scheduler and one Hub.
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
@@ -9,16 +9,18 @@
 #include "furrow/v1/study_service.grpc.pb.h"
 #include "furrow/v1/worker_service.grpc.pb.h"
 #include "hub.h"
+#include "scheduler.h"
 #include "store.h"
 
 namespace furrow::server {
 
-// What the services share: the store, the watchers, auth, and a signal that wakes long-polling
-// Lease calls when work may have appeared.
+// What the services share: the store, the scheduler, the watchers, auth, and a signal that wakes
+// long-polling Lease calls when work may have appeared.
 class LoopOrchestrator;
 
 struct Shared {
   Store& store;
+  Scheduler& scheduler;  // leases, completions, failures (server/scheduler.h)
   LoopOrchestrator* loops = nullptr;  // loop studies (server/loop_orchestrator.h); null: refused
   Hub& hub;
   const Auth& auth;
@@ -26,7 +28,8 @@ struct Shared {
   std::condition_variable work_cv;
   std::atomic<bool> stopping{false};
 
-  Shared(Store& s, Hub& h, const Auth& a) : store(s), hub(h), auth(a) {}
+  Shared(Store& s, Scheduler& sc, Hub& h, const Auth& a)
+      : store(s), scheduler(sc), hub(h), auth(a) {}
   void work_changed() { work_cv.notify_all(); }
   // Publishes the run's current state (and its study's, when that changed) to watchers.
   void publish_run(const std::string& run_id, bool study_changed);

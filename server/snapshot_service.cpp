@@ -35,7 +35,7 @@ Status WorkerServiceImpl::UploadSnapshot(grpc::ServerContext* ctx,
       if (total < 0 || total > kMaxSnapshotBytes)
         return {StatusCode::INVALID_ARGUMENT, "total_bytes: allowed 0 .. 1073741824"};
       // Refuse a stale lease before taking megabytes from it.
-      if (const LeaseStatus st = s_.store.check(token); st.code != LeaseStatus::kOk)
+      if (const LeaseStatus st = s_.scheduler.check(token); st.code != LeaseStatus::kOk)
         return to_status(st);
       data.reserve(static_cast<std::size_t>(total));
     } else if (!c.lease_token().empty() && c.lease_token() != token) {
@@ -52,7 +52,7 @@ Status WorkerServiceImpl::UploadSnapshot(grpc::ServerContext* ctx,
   if (static_cast<std::int64_t>(data.size()) != total)
     return {StatusCode::OUT_OF_RANGE, "data: " + std::to_string(data.size()) + " bytes of " +
                                           std::to_string(total) + " arrived"};
-  const LeaseStatus st = s_.store.put_snapshot(token, format, data);
+  const LeaseStatus st = s_.scheduler.put_snapshot(token, format, data);
   if (st.code != LeaseStatus::kOk) return to_status(st);
   spdlog::info("run {} attempt {}: snapshot stored ({} bytes)", st.run_id, st.attempt, data.size());
   resp->set_ok(true);

@@ -1,10 +1,12 @@
-// Store: VTK snapshots of run attempts (schema migration kV3Artefacts).
+// VTK snapshots of run attempts (schema migration kV3Artefacts): stored on a lease by the
+// Scheduler, served by the Store.
+#include "scheduler.h"
 #include "store.h"
 
 namespace furrow::server {
 
-LeaseStatus Store::put_snapshot(const std::string& token, const std::string& format,
-                                const std::string& data) {
+LeaseStatus Scheduler::put_snapshot(const std::string& token, const std::string& format,
+                                    const std::string& data) {
   std::lock_guard lock(mu_);
   Transaction tx(db_);
   LeaseStatus st = lookup(token);

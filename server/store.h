@@ -2,8 +2,10 @@
 // The durable queue and result store: every state change is one SQLite transaction, so the file
 // is consistent after kill -9 at any instant and a restarted server carries on from it.
 // Thread-safe: one connection behind one mutex (SQLite serialises writers anyway).
+// Storage only (studies, runs, datasets, history, snapshots, audit): leases, expiry and the
+// advancement of studies are the Scheduler's (server/scheduler.h), which works on this Store's
+// connection under this Store's mutex.
 #include <cstdint>
-#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -29,21 +31,6 @@ struct StoreOptions {
   int max_handbacks = 20;
 };
 
-struct LeaseGrant {
-  std::string run_id, study_id, token;
-  std::int64_t attempt = 0, deadline_ms = 0;
-  furrow::v1::RunSpec spec;
-};
-
-// The answer to anything a worker sends on a lease.
-struct LeaseStatus {
-  enum Code { kOk, kStale, kCancelled, kBadChunk, kBadSummary } code = kOk;
-  std::string message;  // why, for the worker's log
-  std::string run_id, study_id;
-  std::int64_t attempt = 0, deadline_ms = 0, next_sequence = 0;
-  bool study_finished = false;  // this call finished the study (its analysis is stored)
-};
-
 // One run of a loop study: the planner's request it answers (docs/service.md "Loop studies").
 struct LoopRun {
   furrow::v1::RunSpec spec;
@@ -52,20 +39,7 @@ struct LoopRun {
   int batch = 0;
 };
 
-// What the loop orchestration says when every run of a loop study's current batch has finished
-// (or one has failed): queue the next batch, finish the study with the report, fail it, or wait
-// (no planner registered yet: the submit or the restart replay is still setting it up).
-struct LoopAdvance {
-  enum Kind { kRuns, kDone, kFail, kWait } kind = kWait;
-  std::vector<LoopRun> runs;  // kRuns: the next batch
-  std::string stage;          // the planner's stage after this step
-  std::string section_json;   // kDone / kFail: the analysis "loop" section
-  std::string markdown;       // kDone: the report as Markdown
-};
-// Called with the store's lock held, inside the transaction that completed (or failed) the run,
-// so the next batch is inserted in that same transaction. Must not call back into the Store.
-using LoopHook = std::function<LoopAdvance(const furrow::v1::Study& study,
-                                           const std::vector<furrow::v1::Run>& runs)>;
+class Scheduler;
 
 class Store {
  public:
@@ -86,14 +60,8 @@ class Store {
   Submitted submit_loop(const furrow::v1::StudySpec& spec, const std::vector<LoopRun>& runs,
                         const std::string& idempotency_key, const std::string& stage,
                         const std::string& owner);
-  void set_loop_hook(LoopHook hook);
   // Loop studies still queued or running (for the restart replay).
   std::vector<std::string> active_loop_studies();
-  // Fails a loop study now (replay mismatch): cancels its pending runs, stores the reason.
-  void fail_loop_study(const std::string& study_id, const std::string& section_json);
-  // Re-checks a study (after its planner was registered): advances or finishes it if its current
-  // batch is complete. Returns true when the study finished.
-  bool poke(const std::string& study_id);
   std::optional<furrow::v1::Study> study(const std::string& study_id);
   // The studies `caller` may see (its own, or all), newest first.
   furrow::v1::ListStudiesResponse list(const furrow::v1::ListStudiesRequest& request,
@@ -111,36 +79,19 @@ class Store {
   std::vector<furrow::v1::Dataset> datasets(const Caller& caller);
   std::optional<furrow::v1::Dataset> dataset(const std::string& dataset_id);
 
-  // Worker protocol. `lease` takes the next queued run the worker can run: highest priority,
-  // then first submitted.
-  std::optional<LeaseGrant> lease(const std::string& worker,
-                                  const std::vector<std::string>& capabilities);
-  LeaseStatus check(const std::string& token);
-  LeaseStatus renew(const std::string& token, std::optional<double> progress);
-  LeaseStatus add_chunk(const std::string& token, const furrow::v1::HistoryChunk& chunk);
-  LeaseStatus complete(const std::string& token, const furrow::v1::RunSummary& summary,
-                       std::int64_t chunks);
-  LeaseStatus fail(const std::string& token, const std::string& error, bool retryable);
-  // Snapshots (server/snapshot_store.cpp): stored for the lease's attempt (replacing an earlier
-  // upload of the same attempt); served for the run's succeeded attempt only.
-  LeaseStatus put_snapshot(const std::string& token, const std::string& format,
-                           const std::string& data);
+  // Snapshots (server/snapshot_store.cpp): stored for the lease's attempt by
+  // Scheduler::put_snapshot; served for the run's succeeded attempt only.
   struct StoredSnapshot {
     std::string format, data;
     std::int64_t attempt = 0;
   };
   std::optional<StoredSnapshot> snapshot(const std::string& run_id);
 
-  // Requeues (or fails, after max_attempts) every run whose lease deadline has passed; returns
-  // the affected run ids.
-  std::vector<std::string> expire_leases();
-  // After a restart, workers need a moment to reconnect: push every deadline to now + lease.
-  void grace_leases();
-
  private:
-  // Why a completion's summary cannot be what its stored history gives ("" = consistent).
-  std::string summary_contradicts_history(const std::string& run_id, std::int64_t attempt,
-                                          const furrow::v1::RunSummary& summary);
+  // The Scheduler works on db_ under mu_ and uses study_locked, runs_locked and insert_runs
+  // (server/scheduler.h explains the design).
+  friend class Scheduler;
+
   // With mu_ held, inside a transaction: one row of the audit table.
   void audit(const std::string& actor, const std::string& action, const std::string& object_id,
              const std::string& detail);
@@ -151,22 +102,14 @@ class Store {
                          const std::string& owner,
                          const std::string& stage);
   // All with mu_ held and inside a transaction.
-  LeaseStatus lookup(const std::string& token);
-  // Removes a lease row (the run is finished, failed, handed back or cancelled).
-  void delete_lease(const std::string& token);
-  void expire_one(const std::string& run_id, std::int64_t attempt, const std::string& reason);
-  void requeue_or_fail(const std::string& run_id, const std::string& reason, bool handback);
-  bool finish_study_if_done(const std::string& study_id);
-  bool advance_loop(const std::string& study_id);
   void insert_runs(const std::string& study_id, std::int64_t seq, int priority, int first_index,
                    const std::vector<furrow::v1::RunSpec>& runs, const std::vector<LoopRun>* loop);
-  void end_loop(const std::string& study_id, bool failed, const std::string& section_json,
-                const std::string& markdown);
-  void touch_study_running(const std::string& study_id);
+  // With mu_ held.
   furrow::v1::Study study_locked(const std::string& study_id, bool* found);
+  std::vector<furrow::v1::Run> runs_locked(const std::string& study_id, bool with_spec);
 
   StoreOptions options_;
-  LoopHook loop_hook_;
+  Scheduler* scheduler_ = nullptr;  // set by the Scheduler (guarded by mu_)
   std::mutex mu_;
   Db db_;
 };

@@ -52,7 +52,7 @@ Status WorkerServiceImpl::Lease(grpc::ServerContext* ctx, const v1::LeaseRequest
     // A caller that went away (worker stopped mid long-poll) must not be handed a run: that
     // lease would only expire and cost the run an attempt.
     if (ctx->IsCancelled()) return {StatusCode::CANCELLED, "caller went away"};
-    if (auto g = s_.store.lease(worker, caps)) {
+    if (auto g = s_.scheduler.lease(worker, caps)) {
       resp->set_has_run(true);
       resp->set_run_id(g->run_id);
       resp->set_attempt(g->attempt);
@@ -82,7 +82,7 @@ Status WorkerServiceImpl::Report(
   const std::string token = msg.lease_token();
   if (token.empty())
     return {StatusCode::INVALID_ARGUMENT, "lease_token: required on the first report"};
-  LeaseStatus st = s_.store.check(token);
+  LeaseStatus st = s_.scheduler.check(token);
   if (st.code != LeaseStatus::kOk) {
     if (st.code == LeaseStatus::kCancelled) {
       v1::ServerDirective d;
@@ -108,7 +108,7 @@ Status WorkerServiceImpl::Report(
     bool answer = true;
     switch (msg.report_case()) {
       case v1::WorkerReport::kChunk: {
-        st = s_.store.add_chunk(token, msg.chunk());
+        st = s_.scheduler.add_chunk(token, msg.chunk());
         answer = false;  // chunks are not answered one by one; heartbeats are
         if (st.code == LeaseStatus::kOk) {
           v1::StudyEvent e;
@@ -120,11 +120,11 @@ Status WorkerServiceImpl::Report(
         break;
       }
       case v1::WorkerReport::kProgress:
-        st = s_.store.renew(token, msg.progress());
+        st = s_.scheduler.renew(token, msg.progress());
         if (st.code == LeaseStatus::kOk) s_.publish_run(st.run_id, false);
         break;
       default:
-        st = s_.store.renew(token, std::nullopt);
+        st = s_.scheduler.renew(token, std::nullopt);
         break;
     }
     if (st.code == LeaseStatus::kCancelled) {
@@ -151,7 +151,7 @@ Status WorkerServiceImpl::Report(
 Status WorkerServiceImpl::Complete(grpc::ServerContext* ctx, const v1::CompleteRequest* req,
                                    v1::Ack* resp) {
   if (auto a = s_.auth.check(ctx, Role::kWorker, "WorkerService.Complete"); !a.ok()) return a;
-  const LeaseStatus st = s_.store.complete(req->lease_token(), req->summary(), req->chunks());
+  const LeaseStatus st = s_.scheduler.complete(req->lease_token(), req->summary(), req->chunks());
   if (st.code != LeaseStatus::kOk) {
     spdlog::warn("completion refused: {}", st.message);
     return to_status(st);
@@ -167,7 +167,7 @@ Status WorkerServiceImpl::Complete(grpc::ServerContext* ctx, const v1::CompleteR
 Status WorkerServiceImpl::Fail(grpc::ServerContext* ctx, const v1::FailRequest* req,
                                v1::Ack* resp) {
   if (auto a = s_.auth.check(ctx, Role::kWorker, "WorkerService.Fail"); !a.ok()) return a;
-  const LeaseStatus st = s_.store.fail(req->lease_token(), req->error(), req->retryable());
+  const LeaseStatus st = s_.scheduler.fail(req->lease_token(), req->error(), req->retryable());
   if (st.code != LeaseStatus::kOk) return to_status(st);
   spdlog::info("run {} attempt {} {}: {}", st.run_id, st.attempt,
                req->retryable() ? "handed back" : "failed", req->error());
