@@ -151,6 +151,11 @@ furrow::scenarios::ScenarioSpec to_scenario(const furrow::v1::RunSpec& run) {
   if (soil.has_bin_length_m()) spec.bed.bin_length_m = soil.bin_length_m();
   if (soil.has_bin_width_m()) spec.bed.bin_width_m = soil.bin_width_m();
   if (soil.has_bin_height_m()) spec.bed.bin_height_m = soil.bin_height_m();
+  if (soil.has_pour_friction()) {  // poured with this friction, then the soil's model assigned
+    dem::ModelParams pour = spec.bed.soil.model;
+    pour.ball_ball.friction = pour.ball_wall.friction = soil.pour_friction();
+    spec.bed.pour_model = pour;
+  }
   spec.bed.seed = run.seed();
 
   spec.point.gang_angle_deg = run.point().gang_angle_deg();

@@ -144,6 +144,7 @@ void check_soil(const furrow::v1::Soil& s, const std::string& p) {
   FURROW_SOIL(bin_length_m, 0.1, 10, "m");
   FURROW_SOIL(bin_width_m, 0.05, 5, "m");
   FURROW_SOIL(bin_height_m, 0.05, 2, "m");
+  FURROW_SOIL(pour_friction, 0, 2, "");
 #undef FURROW_SOIL
 }
 

@@ -795,7 +795,7 @@ TEST(ServiceProtocol, ABadInputSuiteOfOverAHundredCasesIsRefusedByField) {
         "bond_tensile_strength_pa", "bond_cohesion_pa", "bond_friction_angle_deg",
         "bond_moment_factor", "normal_damping_ratio", "shear_damping_ratio", "local_damping",
         "wall_effective_modulus_pa", "wall_friction", "bed_depth_m", "bin_length_m", "bin_width_m",
-        "bin_height_m"})
+        "bin_height_m", "pour_friction"})
     numeric("soil.", f, [](v1::StudySpec& s) -> google::protobuf::Message& {
       return *s.mutable_soil();
     }, std::string(f) == "friction" ? all : both);

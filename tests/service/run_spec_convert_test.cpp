@@ -109,3 +109,18 @@ TEST(RunSpecConvert, SummaryCarriesTheScenariosMetrics) {
 }
 
 }  // namespace
+
+// soil.pour_friction: the bed is poured with that friction and loaded under the soil's own model
+// (Bed::pour_model): the run's microproperties are unchanged, only the pour's friction differs.
+TEST(RunSpecConvert, PourFrictionPoursWithItAndRunsWithTheSoilsModel) {
+  furrow::v1::RunSpec run = hoe_run("single_shoot_spread");
+  EXPECT_FALSE(furrow::spec::to_scenario(run).bed.pour_model.has_value());
+  run.mutable_soil()->set_pour_friction(0);
+  const auto s = furrow::spec::to_scenario(run);
+  ASSERT_TRUE(s.bed.pour_model.has_value());
+  EXPECT_EQ(s.bed.pour_model->ball_ball.friction, 0.0);
+  EXPECT_EQ(s.bed.pour_model->ball_wall.friction, 0.0);
+  EXPECT_EQ(s.bed.pour_model->ball_ball.effective_modulus_pa,
+            s.bed.soil.model.ball_ball.effective_modulus_pa);
+  EXPECT_EQ(s.bed.soil.model.ball_ball.friction, 0.5);  // the run keeps the clay's 0.5
+}
