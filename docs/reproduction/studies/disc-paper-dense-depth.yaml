@@ -1,0 +1,19 @@
+# Issue 15's leading reading at the study's own grain size: the study's dense bed (poured
+# frictionless, solid fraction ~0.62, 229,000 balls of 5 mm in its bin; soil.pour_friction 0,
+# docs/scenarios.md "Soil beds"), the preset's microproperties assigned after the settling, as the
+# study did. The depth study's ends (gang 10 deg); with disc-paper-dense-gang.yaml the
+# depth exponent (PFC: draft ~ d^2.15; furrow's loose bonded bed d^1.64 .. 1.71). Sleeping soil and
+# safety 0.8: ~11 min a point on two threads plus the bed. Not run yet (2026-12-24).
+spec_version: 1
+name: repro-disc-paper-dense-depth
+kind: STUDY_KIND_SWEEP
+soil: {preset: sandy_loam, pour_friction: 0}
+tools: [{disc: {}}]
+model: {sleeping_soil: true, timestep_safety_factor: 0.8}
+grid:
+  base: {gang_angle_deg: 10, tilt_angle_deg: 0, speed_m_s: 2.22}
+  depth_m: [0.0125, 0.075]
+fidelity: FIDELITY_PAPER
+seed: 1
+measure:
+  history_every_n_steps: 10
