@@ -1,5 +1,5 @@
 # Issue 15's leading reading, its limit: the dense bed WITHOUT bonds (bond modulus 0). Poured
-# frictionless, solid fraction ~0.62, 229,000 balls of 5 mm in its bin; soil.pour_friction 0,
+# frictionless (solid fraction ~0.62, 229,000 balls of 5 mm in its bin; soil.pour_friction 0,
 # docs/scenarios.md "Soil beds"), the preset's microproperties assigned after the settling, as the
 # study did. The gang study's ends and the shared point; with disc-paper-dense-depth.yaml the
 # depth exponent (PFC: draft ~ d^2.15; furrow's loose bonded bed d^1.64 .. 1.71). Sleeping soil and
