@@ -8,7 +8,7 @@
 
 #include "furrow/loop/dataset.h"
 #include "furrow/loop/outputs.h"
-#include "furrow/scenarios/scenario.h"
+#include "furrow/scenarios/effects.h"
 
 namespace furrow::loop {
 
