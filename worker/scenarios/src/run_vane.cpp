@@ -49,12 +49,9 @@ StudyReading study_reading(const dem::Simulation& sim, const std::vector<std::si
   }
   return r;
 }
-}  // namespace
 
-ScenarioResult run_vane(const ScenarioSpec& spec, ProgressSink& sink, const RunOptions& options) {
-  ScenarioResult res;
-  std::ostringstream notes;
-  begin_result(spec, res, notes);
+// The vane's sizes and speeds, checked before the bed is made.
+void check_vane(const ScenarioSpec& spec) {
   const VaneTool& v = spec.tool.vane;
   if (v.blades != 4 && v.blades != 2)
     throw std::invalid_argument(
@@ -70,7 +67,171 @@ ScenarioResult run_vane(const ScenarioSpec& spec, ProgressSink& sink, const RunO
   if (!spec.bed.cylinder) throw std::invalid_argument("bed.cylinder must be true for the vane");
   if (v.blade_width_m >= spec.bed.bin_width_m / 2)
     throw std::invalid_argument("tool.vane.blade_width_m must be < the can radius");
+}
 
+// The blades as crossed blocks through the axis, their bottoms one particle diameter above the
+// highest particle top, moving down at the insertion speed. Returns the walls.
+std::vector<std::size_t> add_vanes(dem::Simulation& sim, const ScenarioSpec& spec, double z_start) {
+  const VaneTool& v = spec.tool.vane;
+  const dem::Vec3 half{v.blade_width_m, v.blade_thickness_m / 2, v.blade_height_m / 2};
+  const dem::LinearContactParams mat = tool_material(spec);
+  std::vector<std::size_t> walls;
+  dem::WallMotion insert;
+  insert.velocity = {0, 0, -v.insertion_speed_m_s};
+  for (int k = 0; k < v.blades / 2; ++k) {
+    const double a = k * std::numbers::pi / 2;
+    dem::WallPose pose;
+    pose.origin = {0, 0, z_start};
+    pose.axis_x = {std::cos(a), std::sin(a), 0};
+    pose.axis_y = {-std::sin(a), std::cos(a), 0};
+    walls.push_back(sim.add_wall(dem::make_block(half), pose, insert, mat));
+  }
+  return walls;
+}
+
+// The history: one sample of the vanes' summed load after each batch of steps, flushed to the
+// sink every kFlushEvery samples with the run's progress.
+class VaneHistory {
+ public:
+  VaneHistory(const dem::Simulation& sim, const std::vector<std::size_t>& walls, ProgressSink& sink)
+      : sim_(sim), walls_(walls), sink_(sink) {}
+  HistorySample sample(double progress_fraction, double angle) {
+    dem::WallLoad load;
+    for (std::size_t w : walls_) {
+      const dem::WallLoad l = sim_.wall_load(w, sim_.wall_origin(w));
+      load.force += l.force;
+      load.axial_torque += l.axial_torque;
+      load.spin_rate = l.spin_rate;
+      load.contacts += l.contacts;
+    }
+    HistorySample h;
+    h.step = static_cast<std::int64_t>(sim_.stats().steps);
+    h.time_s = sim_.time();
+    h.travel_m = angle;  // vane: rotation angle in rad (insertion: 0)
+    h.vertical_n = load.force.z;
+    h.torque_nm = -load.axial_torque;
+    h.spin_rad_s = load.spin_rate;
+    pending_.push_back(h);
+    if (static_cast<int>(pending_.size()) >= kFlushEvery) {
+      sink_.samples(pending_);
+      pending_.clear();
+      sink_.progress(0.1 + 0.85 * progress_fraction);
+    }
+    return h;
+  }
+  void flush() {
+    if (!pending_.empty()) sink_.samples(pending_);
+  }
+
+ private:
+  const dem::Simulation& sim_;
+  const std::vector<std::size_t>& walls_;
+  ProgressSink& sink_;
+  std::vector<HistorySample> pending_;
+};
+
+// Down at the insertion speed from z_start until the vane tops are flush with the surface
+// (z_flush: the blocks' centre height then), without overshooting by more than one step.
+void insert_vanes(dem::Simulation& sim, const ScenarioSpec& spec,
+                  const std::vector<std::size_t>& walls, double z_start, double z_flush,
+                  VaneHistory& history, ProgressSink& sink) {
+  const VaneTool& v = spec.tool.vane;
+  const double insert_len = z_start - z_flush;
+  while (sim.wall_origin(walls[0]).z > z_flush) {
+    const double remaining = sim.wall_origin(walls[0]).z - z_flush;
+    const auto n = static_cast<std::size_t>(spec.history_every);
+    // Do not overshoot by more than one step: finish with single steps.
+    sim.step(remaining > v.insertion_speed_m_s * sim.timestep() * static_cast<double>(n) ? n : 1);
+    if (sink.cancelled()) throw Cancelled{};
+    history.sample(0.3 * (1 - remaining / insert_len), 0);
+  }
+}
+
+// The rotation's torque history and the study's reading at its peak.
+struct Rotation {
+  std::vector<double> torque, angle;
+  StudyReading study_peak;
+};
+
+// About +z through the axis (each block's origin is on the axis) at rotation_rpm through
+// rotation_deg; the torque samples form the result's window.
+Rotation rotate_vanes(dem::Simulation& sim, const ScenarioSpec& spec,
+                      const std::vector<std::size_t>& walls, VaneHistory& history,
+                      ProgressSink& sink, ScenarioResult& res) {
+  const VaneTool& v = spec.tool.vane;
+  const double omega = v.rotation_rpm * 2 * std::numbers::pi / 60;
+  const double angle_total = v.rotation_deg * std::numbers::pi / 180;
+  dem::WallMotion rot;
+  rot.spin_axis = {0, 0, 1};
+  rot.spin_rate = omega;
+  for (std::size_t w : walls) sim.set_wall_motion(w, rot);
+  const double t_rot0 = sim.time();
+  Rotation r;
+  while (omega * (sim.time() - t_rot0) < angle_total) {
+    sim.step(static_cast<std::size_t>(spec.history_every));
+    if (sink.cancelled()) throw Cancelled{};
+    const double a = omega * (sim.time() - t_rot0);
+    const HistorySample h = history.sample(0.3 + 0.7 * a / angle_total, a);
+    if (r.torque.empty()) res.window_first_step = h.step;
+    res.window_last_step = h.step;
+    r.torque.push_back(h.torque_nm);
+    r.angle.push_back(a);
+    const StudyReading sr = study_reading(sim, walls, v.blade_width_m, a);
+    r.study_peak.magnitude_nm = std::max(r.study_peak.magnitude_nm, sr.magnitude_nm);
+    r.study_peak.normal_nm = std::max(r.study_peak.normal_nm, sr.normal_nm);
+  }
+  return r;
+}
+
+// Peak and residual torque, the torque's statistics, the shear strength, the study's readings and
+// the run's notes.
+void write_vane_result(const ScenarioSpec& spec, const dem::Simulation& sim, const Rotation& r,
+                       const StudyReading& at_insertion_end, std::ostringstream& notes,
+                       ScenarioResult& res) {
+  const VaneTool& v = spec.tool.vane;
+  res.steps = static_cast<std::int64_t>(sim.stats().steps);
+  res.timestep_s = sim.timestep();
+  if (!r.torque.empty()) {
+    res.peak_torque_nm = *std::max_element(r.torque.begin(), r.torque.end());
+    const auto first =
+        static_cast<std::size_t>(static_cast<double>(r.torque.size()) * (1 - kResidualFraction));
+    double s = 0;
+    for (std::size_t i = first; i < r.torque.size(); ++i) s += r.torque[i];
+    res.residual_torque_nm = s / static_cast<double>(r.torque.size() - first);
+    res.torque_nm = block_stat(r.torque, 10);
+  }
+  const dem::BondCounts bc = sim.bonds();
+  res.bonds_broken_tension = static_cast<std::int64_t>(bc.broken_tension);
+  res.bonds_broken_shear = static_cast<std::int64_t>(bc.broken_shear);
+  // Shear strength from the torque for a cylinder of diameter D, height H, side plus the bottom
+  // end (top flush): T = pi D^2 (H/2 + D/12) tau (PHYSICS.md section 8).
+  const double D = 2 * v.blade_width_m, H = v.blade_height_m;
+  const double k = std::numbers::pi * D * D * (H / 2 + D / 12);
+  if (res.peak_torque_nm)
+    res.metrics.push_back({"peak_shear_strength_pa", *res.peak_torque_nm / k});
+  res.metrics.push_back({"study_reading_peak_nm", r.study_peak.magnitude_nm});
+  res.metrics.push_back({"study_reading_normal_peak_nm", r.study_peak.normal_nm});
+  res.metrics.push_back({"study_reading_insertion_end_nm", at_insertion_end.magnitude_nm});
+  notes << "vane: " << v.blades << " blades as " << v.blades / 2 << " crossed blocks "
+        << 2 * v.blade_width_m << " x " << v.blade_thickness_m << " x " << v.blade_height_m
+        << " m; insertion " << v.insertion_speed_m_s << " m/s to flush; rotation " << v.rotation_rpm
+        << " rpm through " << v.rotation_deg
+        << " deg; torque = -sum axial torque about +z; residual = mean of the last "
+        << kResidualFraction * 100 << "% of the rotation; torque Stat over the whole rotation; "
+        << "study_reading_*: per blade |resultant| (or its normal part) x half the blade width, "
+        << "summed over the blades (the study's reading), peak over the rotation and at the end "
+           "of the insertion\n";
+  res.notes += notes.str();
+}
+
+}  // namespace
+
+ScenarioResult run_vane(const ScenarioSpec& spec, ProgressSink& sink, const RunOptions& options) {
+  ScenarioResult res;
+  std::ostringstream notes;
+  begin_result(spec, res, notes);
+  check_vane(spec);
+  const VaneTool& v = spec.tool.vane;
   const BedState st = prepare_bed_for(spec, sink, options, res);
   const double zs = st.surface_z_m, dp = spec.bed.soil.particle_diameter_m;
   if (v.blade_height_m >= zs)
@@ -87,118 +248,15 @@ ScenarioResult run_vane(const ScenarioSpec& spec, ProgressSink& sink, const RunO
     top = std::max(top, sim.position(i).z + sim.radius(i));
   const double z_start = top + dp + v.blade_height_m / 2;
   const double z_flush = zs - v.blade_height_m / 2;  // tops flush with the original surface
-  const dem::Vec3 half{v.blade_width_m, v.blade_thickness_m / 2, v.blade_height_m / 2};
-  const dem::LinearContactParams mat = tool_material(spec);
-  std::vector<std::size_t> walls;
-  dem::WallMotion insert;
-  insert.velocity = {0, 0, -v.insertion_speed_m_s};
-  for (int k = 0; k < v.blades / 2; ++k) {
-    const double a = k * std::numbers::pi / 2;
-    dem::WallPose pose;
-    pose.origin = {0, 0, z_start};
-    pose.axis_x = {std::cos(a), std::sin(a), 0};
-    pose.axis_y = {-std::sin(a), std::cos(a), 0};
-    walls.push_back(sim.add_wall(dem::make_block(half), pose, insert, mat));
-  }
-  auto total = [&](dem::WallLoad& sum) {
-    sum = dem::WallLoad{};
-    for (std::size_t w : walls) {
-      const dem::WallLoad l = sim.wall_load(w, sim.wall_origin(w));
-      sum.force += l.force;
-      sum.axial_torque += l.axial_torque;
-      sum.spin_rate = l.spin_rate;
-      sum.contacts += l.contacts;
-    }
-  };
-  std::vector<HistorySample> pending;
+  const std::vector<std::size_t> walls = add_vanes(sim, spec, z_start);
+  VaneHistory history(sim, walls, sink);
   const auto t0 = std::chrono::steady_clock::now();
-  const double omega = v.rotation_rpm * 2 * std::numbers::pi / 60;
-  const double angle_total = v.rotation_deg * std::numbers::pi / 180;
-  const double insert_len = z_start - z_flush;
-  auto sample = [&](double progress_fraction, double angle) {
-    dem::WallLoad load;
-    total(load);
-    HistorySample h;
-    h.step = static_cast<std::int64_t>(sim.stats().steps);
-    h.time_s = sim.time();
-    h.travel_m = angle;  // vane: rotation angle in rad (insertion: 0)
-    h.vertical_n = load.force.z;
-    h.torque_nm = -load.axial_torque;
-    h.spin_rad_s = load.spin_rate;
-    pending.push_back(h);
-    if (static_cast<int>(pending.size()) >= kFlushEvery) {
-      sink.samples(pending);
-      pending.clear();
-      sink.progress(0.1 + 0.85 * progress_fraction);
-    }
-    return h;
-  };
-  StudyReading at_insertion_end, study_peak;
-  // Insertion.
-  while (sim.wall_origin(walls[0]).z > z_flush) {
-    const double remaining = sim.wall_origin(walls[0]).z - z_flush;
-    const auto n = static_cast<std::size_t>(spec.history_every);
-    // Do not overshoot by more than one step: finish with single steps.
-    sim.step(remaining > v.insertion_speed_m_s * sim.timestep() * static_cast<double>(n) ? n : 1);
-    if (sink.cancelled()) throw Cancelled{};
-    sample(0.3 * (1 - remaining / insert_len), 0);
-  }
-  at_insertion_end = study_reading(sim, walls, v.blade_width_m, 0);
-  // Rotation about +z through the axis (each block's origin is on the axis).
-  dem::WallMotion rot;
-  rot.spin_axis = {0, 0, 1};
-  rot.spin_rate = omega;
-  for (std::size_t w : walls) sim.set_wall_motion(w, rot);
-  const double t_rot0 = sim.time();
-  std::vector<double> torque, angle;
-  while (omega * (sim.time() - t_rot0) < angle_total) {
-    sim.step(static_cast<std::size_t>(spec.history_every));
-    if (sink.cancelled()) throw Cancelled{};
-    const double a = omega * (sim.time() - t_rot0);
-    const HistorySample h = sample(0.3 + 0.7 * a / angle_total, a);
-    if (torque.empty()) res.window_first_step = h.step;
-    res.window_last_step = h.step;
-    torque.push_back(h.torque_nm);
-    angle.push_back(a);
-    const StudyReading sr = study_reading(sim, walls, v.blade_width_m, a);
-    study_peak.magnitude_nm = std::max(study_peak.magnitude_nm, sr.magnitude_nm);
-    study_peak.normal_nm = std::max(study_peak.normal_nm, sr.normal_nm);
-  }
-  if (!pending.empty()) sink.samples(pending);
+  insert_vanes(sim, spec, walls, z_start, z_flush, history, sink);
+  const StudyReading at_insertion_end = study_reading(sim, walls, v.blade_width_m, 0);
+  const Rotation rotation = rotate_vanes(sim, spec, walls, history, sink, res);
+  history.flush();
   res.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  res.steps = static_cast<std::int64_t>(sim.stats().steps);
-  res.timestep_s = sim.timestep();
-  if (!torque.empty()) {
-    res.peak_torque_nm = *std::max_element(torque.begin(), torque.end());
-    const auto first =
-        static_cast<std::size_t>(static_cast<double>(torque.size()) * (1 - kResidualFraction));
-    double s = 0;
-    for (std::size_t i = first; i < torque.size(); ++i) s += torque[i];
-    res.residual_torque_nm = s / static_cast<double>(torque.size() - first);
-    res.torque_nm = block_stat(torque, 10);
-  }
-  const dem::BondCounts bc = sim.bonds();
-  res.bonds_broken_tension = static_cast<std::int64_t>(bc.broken_tension);
-  res.bonds_broken_shear = static_cast<std::int64_t>(bc.broken_shear);
-  // Shear strength from the torque for a cylinder of diameter D, height H, side plus the bottom
-  // end (top flush): T = pi D^2 (H/2 + D/12) tau (PHYSICS.md section 8).
-  const double D = 2 * v.blade_width_m, H = v.blade_height_m;
-  const double k = std::numbers::pi * D * D * (H / 2 + D / 12);
-  if (res.peak_torque_nm)
-    res.metrics.push_back({"peak_shear_strength_pa", *res.peak_torque_nm / k});
-  res.metrics.push_back({"study_reading_peak_nm", study_peak.magnitude_nm});
-  res.metrics.push_back({"study_reading_normal_peak_nm", study_peak.normal_nm});
-  res.metrics.push_back({"study_reading_insertion_end_nm", at_insertion_end.magnitude_nm});
-  notes << "vane: " << v.blades << " blades as " << v.blades / 2 << " crossed blocks "
-        << 2 * v.blade_width_m << " x " << v.blade_thickness_m << " x " << v.blade_height_m
-        << " m; insertion " << v.insertion_speed_m_s << " m/s to flush; rotation " << v.rotation_rpm
-        << " rpm through " << v.rotation_deg
-        << " deg; torque = -sum axial torque about +z; residual = mean of the last "
-        << kResidualFraction * 100 << "% of the rotation; torque Stat over the whole rotation; "
-        << "study_reading_*: per blade |resultant| (or its normal part) x half the blade width, "
-        << "summed over the blades (the study's reading), peak over the rotation and at the end "
-           "of the insertion\n";
-  res.notes += notes.str();
+  write_vane_result(spec, sim, rotation, at_insertion_end, notes, res);
   if (spec.snapshot) {
     const Snapshot after = snapshot(sim);
     res.snapshot_vtp = snapshot_vtp(
