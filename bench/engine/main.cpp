@@ -4,7 +4,7 @@
 //   furrow_bench_engine [small|big|huge] [static|plate] [timed_steps] [settle_steps] [threads: 1|2|12]
 //                       [warmup_steps, default 200] [soil: bench|sandy_loam, default bench]
 //                       [sleep: awake|sleep, default awake]
-// sandy_loam: Table 1 of the study with the choices of worker/scenarios/src/presets.cpp (the bench
+// sandy_loam: Table 1 of the study with the choices of worker/scenarios/setup/presets.cpp (the bench
 // links the engine only, so they are restated in sandy_loam_params below): the settled bench
 // packing, parallel bonds installed at every touching pair, the timestep from the engine's
 // estimate (the bonds are the stiffest springs), the same skin.

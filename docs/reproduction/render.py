@@ -143,7 +143,7 @@ def section_disc(db, out):
     section_disc_grain_size(db, out, pfc, m_draft, m_vert)
 
 
-# Particle diameter per fidelity (worker/scenarios/src/fidelity.cpp).
+# Particle diameter per fidelity (worker/scenarios/setup/fidelity.cpp).
 FIDELITY_DIAMETER_MM = {"mini": 20, "test": 10, "coarse": 10, "medium": 7.5, "paper": 5}
 
 
@@ -191,7 +191,7 @@ def section_disc_grain_size(db, out, pfc, m_draft, m_vert):
                "threads, the others on one).\n")
 
 
-# The bed depth each fidelity gives a travelling tool (worker/scenarios/src/fidelity.cpp), for
+# The bed depth each fidelity gives a travelling tool (worker/scenarios/setup/fidelity.cpp), for
 # the table's bed column when the study does not set soil.bed_depth_m.
 FIDELITY_BED_MM = {"mini": 100, "test": 70, "coarse": 100, "medium": 100, "paper": 100}
 
