@@ -165,93 +165,134 @@ std::size_t add_bin(dem::Simulation& sim, const Bed& b, const dem::LinearContact
 
 namespace {
 
+// The pour's geometry: how many particles a batch holds and the band it is inserted into.
+struct PourPlan {
+  double r0 = 0, rmax = 0;  // mean and largest radius (m)
+  double area = 0;          // the bin's floor area (m^2)
+  double gap = 0;           // clearance from the walls and between particles (m)
+  double band = 0;          // height of the band a batch is inserted into (m)
+  std::size_t per_batch = 0;
+};
+
+PourPlan plan_pour(const Bed& b) {
+  PourPlan p;
+  p.r0 = b.soil.particle_diameter_m / 2;
+  p.rmax = p.r0 * (1 + b.soil.size_spread);
+  p.area = b.cylinder ? std::numbers::pi * b.bin_width_m * b.bin_width_m / 4
+                      : b.bin_width_m * b.bin_length_m;
+  const double vp = 4.0 / 3.0 * std::numbers::pi * p.r0 * p.r0 * p.r0 *
+                    (1 + b.soil.size_spread * b.soil.size_spread);
+  const auto target =
+      static_cast<std::size_t>(kFillFactor * b.bed_depth_m * p.area * kSettledFraction / vp);
+  p.per_batch = (target + kBatches - 1) / kBatches;
+  p.band = static_cast<double>(p.per_batch) * vp / (p.area * kPourFraction);
+  p.gap = 0.02 * p.rmax;
+  return p;
+}
+
+// Random sequential insertion of one batch into the band [z0, z1]: up to plan.per_batch
+// particles from the seed's stream, each clear of the walls and of the others by plan.gap (a
+// hash grid of 2 rmax cells finds the neighbours).
+void insert_batch(const Bed& b, const PourPlan& plan, double z0, double z1, std::mt19937_64& rng,
+                  std::vector<dem::Vec3>& placed, std::vector<double>& placed_r) {
+  const double gap = plan.gap;
+  const double cell = 2 * plan.rmax + gap;
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
+  auto key = [cell](double x, double y, double z) {
+    const auto i = static_cast<std::int64_t>(std::floor(x / cell)) + 4096;
+    const auto j = static_cast<std::int64_t>(std::floor(y / cell)) + 4096;
+    const auto k = static_cast<std::int64_t>(std::floor(z / cell)) + 4096;
+    return (i * 8192 + j) * 8192 + k;
+  };
+  std::size_t misses = 0;
+  while (placed.size() < plan.per_batch && misses < 200 * plan.per_batch) {
+    const double r = plan.r0 * (1 + b.soil.size_spread * (2 * uniform(rng) - 1));
+    const double m = r + gap;
+    dem::Vec3 c;
+    if (b.cylinder) {
+      const double R = b.bin_width_m / 2 - m;
+      c = {R * (2 * uniform(rng) - 1), R * (2 * uniform(rng) - 1), 0};
+      if (std::hypot(c.x, c.y) > R) {
+        ++misses;
+        continue;
+      }
+    } else {
+      c = {-b.bin_width_m / 2 + m + (b.bin_width_m - 2 * m) * uniform(rng),
+           m + (b.bin_length_m - 2 * m) * uniform(rng), 0};
+    }
+    c.z = z0 + m + (z1 - z0 - 2 * m) * uniform(rng);
+    bool ok = true;
+    const double fx = std::floor(c.x / cell), fy = std::floor(c.y / cell),
+                 fz = std::floor(c.z / cell);
+    for (int di = -1; di <= 1 && ok; ++di)
+      for (int dj = -1; dj <= 1 && ok; ++dj)
+        for (int dk = -1; dk <= 1 && ok; ++dk) {
+          auto it = grid.find(
+              key((fx + di + 0.5) * cell, (fy + dj + 0.5) * cell, (fz + dk + 0.5) * cell));
+          if (it == grid.end()) continue;
+          for (std::size_t q : it->second) {
+            const dem::Vec3 e = placed[q] - c;
+            const double s2 = r + placed_r[q] + gap;
+            if (dot(e, e) < s2 * s2) {
+              ok = false;
+              break;
+            }
+          }
+        }
+    if (!ok) {
+      ++misses;
+      continue;
+    }
+    grid[key(c.x, c.y, c.z)].push_back(placed.size());
+    placed.push_back(c);
+    placed_r.push_back(r);
+  }
+}
+
+// The settled, trimmed packing in stable id order (independent of the engine's sorting) and its
+// solid fraction below the surface h (spherical caps clipped at h).
+void record_packing(const dem::Simulation& sim, double h, double area, BedState& st) {
+  st.surface_z_m = h;
+  double vs = 0;
+  st.positions.reserve(sim.size());
+  st.radii.reserve(sim.size());
+  for (std::size_t k = 0; k < sim.size(); ++k) {
+    const std::size_t i = sim.index_of(k);
+    st.positions.push_back(sim.position(i));
+    st.radii.push_back(sim.radius(i));
+    const double r = sim.radius(i), z = sim.position(i).z;
+    const double a = std::clamp(h - (z - r), 0.0, 2 * r);
+    vs += std::numbers::pi * a * a * (3 * r - a) / 3;
+  }
+  st.solid_fraction = vs / (area * h);
+}
+
 // Pours, settles, trims and relaxes the bed (the expensive part of prepare_bed).
 BedState build_bed(const Bed& b, const std::function<bool()>& cancelled,
                    const std::function<void(double)>& progress) {
   BedState st;
   st.hash = bed_hash(b);
   const auto t0 = std::chrono::steady_clock::now();
-  const double r0 = b.soil.particle_diameter_m / 2;
-  const double rmax = r0 * (1 + b.soil.size_spread);
-  const double rho = b.soil.particle_density_kg_m3;
   // Random sequential insertion: each batch fills a band above the settled top at a solid
   // fraction of kPourFraction (non-overlapping, from the seed), then falls and settles.
-  const double area = b.cylinder ? std::numbers::pi * b.bin_width_m * b.bin_width_m / 4
-                                 : b.bin_width_m * b.bin_length_m;
-  const double vp =
-      4.0 / 3.0 * std::numbers::pi * r0 * r0 * r0 * (1 + b.soil.size_spread * b.soil.size_spread);
-  const auto target =
-      static_cast<std::size_t>(kFillFactor * b.bed_depth_m * area * kSettledFraction / vp);
-  const std::size_t per_batch = (target + kBatches - 1) / kBatches;
-  const double band = static_cast<double>(per_batch) * vp / (area * kPourFraction);
-  const double gap = 0.02 * rmax;  // clearance from the walls and between particles
-
+  const PourPlan plan = plan_pour(b);
   std::mt19937_64 rng(b.seed);
   const dem::ModelParams pour = settle_params(b);
   dem::Simulation sim(pour);
   add_bin(sim, b, pour.ball_wall);
   const double threshold = settle_threshold_per_particle_j(b);
+  const double rho = b.soil.particle_density_kg_m3;
   double top = 0;  // highest particle top so far
   for (int batch = 0; batch < kBatches; ++batch) {
-    const double z0 = top + gap, z1 = z0 + std::max(band, 2 * rmax + 2 * gap);
+    const double z0 = top + plan.gap;
+    const double z1 = z0 + std::max(plan.band, 2 * plan.rmax + 2 * plan.gap);
     if (z1 > b.bin_height_m) {
       throw std::invalid_argument("bed: bin_height_m too low for the pour (needs " +
                                   std::to_string(z1) + " m)");
     }
-    // Hash grid of this batch's particles (cells of 2 rmax).
-    const double cell = 2 * rmax + gap;
-    std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
     std::vector<dem::Vec3> placed;
     std::vector<double> placed_r;
-    auto key = [cell](double x, double y, double z) {
-      const auto i = static_cast<std::int64_t>(std::floor(x / cell)) + 4096;
-      const auto j = static_cast<std::int64_t>(std::floor(y / cell)) + 4096;
-      const auto k = static_cast<std::int64_t>(std::floor(z / cell)) + 4096;
-      return (i * 8192 + j) * 8192 + k;
-    };
-    std::size_t misses = 0;
-    while (placed.size() < per_batch && misses < 200 * per_batch) {
-      const double r = r0 * (1 + b.soil.size_spread * (2 * uniform(rng) - 1));
-      const double m = r + gap;
-      dem::Vec3 c;
-      if (b.cylinder) {
-        const double R = b.bin_width_m / 2 - m;
-        c = {R * (2 * uniform(rng) - 1), R * (2 * uniform(rng) - 1), 0};
-        if (std::hypot(c.x, c.y) > R) {
-          ++misses;
-          continue;
-        }
-      } else {
-        c = {-b.bin_width_m / 2 + m + (b.bin_width_m - 2 * m) * uniform(rng),
-             m + (b.bin_length_m - 2 * m) * uniform(rng), 0};
-      }
-      c.z = z0 + m + (z1 - z0 - 2 * m) * uniform(rng);
-      bool ok = true;
-      const double fx = std::floor(c.x / cell), fy = std::floor(c.y / cell),
-                   fz = std::floor(c.z / cell);
-      for (int di = -1; di <= 1 && ok; ++di)
-        for (int dj = -1; dj <= 1 && ok; ++dj)
-          for (int dk = -1; dk <= 1 && ok; ++dk) {
-            auto it = grid.find(
-                key((fx + di + 0.5) * cell, (fy + dj + 0.5) * cell, (fz + dk + 0.5) * cell));
-            if (it == grid.end()) continue;
-            for (std::size_t q : it->second) {
-              const dem::Vec3 e = placed[q] - c;
-              const double s2 = r + placed_r[q] + gap;
-              if (dot(e, e) < s2 * s2) {
-                ok = false;
-                break;
-              }
-            }
-          }
-      if (!ok) {
-        ++misses;
-        continue;
-      }
-      grid[key(c.x, c.y, c.z)].push_back(placed.size());
-      placed.push_back(c);
-      placed_r.push_back(r);
-    }
+    insert_batch(b, plan, z0, z1, rng, placed, placed_r);
     for (std::size_t q = 0; q < placed.size(); ++q) sim.add_particle(placed[q], placed_r[q], rho);
     // Settle the batch: at least the free-fall time over its height, then to the energy
     // criterion (step cap kMaxSettleSteps).
@@ -275,21 +316,7 @@ BedState build_bed(const Bed& b, const std::function<bool()>& cancelled,
   st.settled = st.settled && met;
   sim.zero_velocities();
   if (progress) progress(1.0);
-
-  st.surface_z_m = h;
-  double vs = 0;
-  st.positions.reserve(sim.size());
-  st.radii.reserve(sim.size());
-  for (std::size_t k = 0; k < sim.size(); ++k) {
-    const std::size_t i = sim.index_of(k);  // stored in stable id order: independent of sorting
-    st.positions.push_back(sim.position(i));
-    st.radii.push_back(sim.radius(i));
-    const double r = sim.radius(i), z = sim.position(i).z;
-    // Volume below the surface (spherical cap clipping).
-    const double a = std::clamp(h - (z - r), 0.0, 2 * r);
-    vs += std::numbers::pi * a * a * (3 * r - a) / 3;
-  }
-  st.solid_fraction = vs / (area * h);
+  record_packing(sim, h, plan.area, st);
   st.prepare_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return st;
 }
