@@ -17,26 +17,35 @@
 #include "furrow/scenarios/presets.h"
 #include "furrow/scenarios/scenario.h"
 using namespace furrow::scenarios;
+namespace {
+
 struct Sink : ProgressSink {
   std::vector<HistorySample> h;
   void progress(double) override {}
   void samples(std::span<const HistorySample> s) override { h.insert(h.end(), s.begin(), s.end()); }
   bool cancelled() override { return false; }
 };
-int main(int argc, char** argv) {
+
+// The probe's arguments: `key value` pairs, read as numbers (g) or text (gs) with defaults.
+struct Args {
   std::map<std::string, std::string> a;
-  for (int i = 1; i + 1 < argc; i += 2) a[argv[i]] = argv[i + 1];
-  auto g = [&](const char* k, double def) { return a.count(k) ? std::atof(a[k].c_str()) : def; };
-  auto gs = [&](const char* k, std::string def) { return a.count(k) ? a[k] : def; };
-  ScenarioSpec s;
-  s.fidelity = gs("fid", "test");
-  std::string tool = gs("tool", "blade");
-  ToolKind k = tool == "vane"   ? ToolKind::kVane
-               : tool == "hoe"  ? ToolKind::kHoe
-               : tool == "disc" ? ToolKind::kDisc
-                                : ToolKind::kBlade;
-  apply_fidelity(s.fidelity, k, s.bed);
-  double dp = g("dp", s.bed.soil.particle_diameter_m);
+  bool count(const char* k) const { return a.count(k) != 0; }
+  double g(const char* k, double def) const { return count(k) ? std::atof(a.at(k).c_str()) : def; }
+  std::string gs(const char* k, std::string def) const { return count(k) ? a.at(k) : def; }
+};
+
+ToolKind tool_kind(const std::string& tool) {
+  return tool == "vane"   ? ToolKind::kVane
+         : tool == "hoe"  ? ToolKind::kHoe
+         : tool == "disc" ? ToolKind::kDisc
+                          : ToolKind::kBlade;
+}
+
+// The soil and its model: the preset, the classic keys (E, mu, beta, alpha), the study's unstated
+// inputs (the screen) and the bed's size. dp: the particle diameter.
+void apply_soil_keys(const Args& a, ToolKind k, double dp, ScenarioSpec& s) {
+  auto g = [&](const char* key, double def) { return a.g(key, def); };
+  auto gs = [&](const char* key, std::string def) { return a.gs(key, def); };
   std::string soil = gs("soil", "sandy_loam");
   s.bed.soil = soil == "clay" ? clay(dp, g("E", 5.692e7)) : sandy_loam(dp);
   if (a.count("E") && soil != "clay") {
@@ -76,6 +85,7 @@ int main(int argc, char** argv) {
   set("brmul", [&](double v) { m.bond.radius_multiplier = v; });
   set("bmcf", [&](double v) { m.bond.moment_factor = v; });
   set("bdash", [&](double v) { m.bond.dashpots_while_apart = v != 0; });
+  set("Eb", [&](double v) { m.bond.effective_modulus_pa = v; });  // the bonds' E-bar* (Pa)
   set("muw_only", [&](double v) { m.ball_wall.friction = v; });
   set("mubb", [&](double v) { m.ball_ball.friction = v; });
   set("Ew", [&](double v) { m.ball_wall.effective_modulus_pa = v; });
@@ -96,6 +106,18 @@ int main(int argc, char** argv) {
   if (a.count("binl")) s.bed.bin_length_m = g("binl", 0);
   if (a.count("bedd")) s.bed.bed_depth_m = g("bedd", 0);
   if (a.count("binh")) s.bed.bin_height_m = g("binh", 0);
+}
+
+// The scenario the keys describe (keys: docs/reproduction/direct/README.md).
+ScenarioSpec build_scenario(const Args& a) {
+  auto g = [&](const char* key, double def) { return a.g(key, def); };
+  auto gs = [&](const char* key, std::string def) { return a.gs(key, def); };
+  ScenarioSpec s;
+  s.fidelity = gs("fid", "test");
+  const ToolKind k = tool_kind(gs("tool", "blade"));
+  apply_fidelity(s.fidelity, k, s.bed);
+  double dp = g("dp", s.bed.soil.particle_diameter_m);
+  apply_soil_keys(a, k, dp, s);
   s.bed.seed = (std::uint64_t)g("seed", 1);
   if (a.count("settleE")) s.bed.settle_modulus_pa = g("settleE", 0);
   s.bed.relax_after_assign = g("norelax", 0) == 0;  // norelax 1: the tool starts at once
@@ -115,6 +137,7 @@ int main(int argc, char** argv) {
   s.tool.vane.insertion_speed_m_s = g("vins", 0.25);
   s.tool.vane.rotation_rpm = g("rpm", 60);
   s.tool.vane.rotation_deg = g("rot", 30);
+  s.tool.vane.insertion_modulus_pa = g("vinsE", 0);  // > 0: inserted soft, the moduli after
   s.timestep_safety = g("safety", 0.8);
   s.undamped_tool_run = g("undamped", 0) != 0;
   s.sleeping_soil = g("sleep", 0) != 0;
@@ -127,28 +150,28 @@ int main(int argc, char** argv) {
   if (a.count("sleepw")) s.bed.soil.model.sleep.wake_force_fraction = g("sleepw", 0);  // 0 = derived
   if (a.count("sleepwake")) s.bed.soil.model.sleep.wake_on_force = g("sleepwake", 1) != 0;
   s.history_every = (int)g("every", 10);
-  Sink sink;
-  RunOptions o;
-  o.bed_cache_dir = gs("cache", "/tmp/sp/beds");
-  o.threads = (int)g("threads", 1);
-  ScenarioResult r = run(s, sink, o);
+  return s;
+}
+
+// histfile: every history sample; HIST: the tool's draft (vane: torque) in eight travel bins.
+void print_history(const Args& a, ToolKind k, const std::vector<HistorySample>& h) {
   if (a.count("histfile")) {  // every history sample: step, time, travel (vane: angle, rad)
-    if (std::FILE* f = std::fopen(a["histfile"].c_str(), "w")) {
+    if (std::FILE* f = std::fopen(a.a.at("histfile").c_str(), "w")) {
       std::fprintf(f, "step,time_s,travel,draft_n,vertical_n,torque_nm\n");
-      for (const auto& x : sink.h)
+      for (const auto& x : h)
         std::fprintf(f, "%lld,%.6g,%.6g,%.6g,%.6g,%.6g\n", (long long)x.step, x.time_s, x.travel_m,
                      x.draft_n, x.vertical_n, x.torque_nm);
       std::fclose(f);
     }
   }
-  if (!sink.h.empty()) {
+  if (!h.empty()) {
     int nb = 8;
-    double tmax = sink.h.back().travel_m;
+    double tmax = h.back().travel_m;
     std::printf("HIST");
     for (int b = 0; b < nb; ++b) {
       double sd = 0, st = 0;
       int n = 0;
-      for (auto& x : sink.h) {
+      for (auto& x : h) {
         double f = x.travel_m / tmax;
         if (f >= b / (double)nb && f < (b + 1) / (double)nb) {
           sd += (k == ToolKind::kVane ? x.torque_nm : x.draft_n);
@@ -160,9 +183,11 @@ int main(int argc, char** argv) {
     }
     std::printf("\n");
   }
-  double sf = 0;
-  for (auto& m : r.metrics)
-    if (m.name == "bed_solid_fraction") sf = m.value;
+}
+
+// THROW and STATS, and the disc's load by part (PARTS) or the vane's readings (VANE).
+void print_run_lines(const ScenarioSpec& s, ToolKind k, const ScenarioResult& r,
+                     const std::vector<HistorySample>& h) {
   std::printf(
       "THROW total %.4f height %.4f left %.4f right %.4f lat %.3f bonds %lld broken %lld/%lld\n",
       r.throw_total_m.value_or(-1), r.throw_height_m.value_or(-1), r.throw_left_m.value_or(-1),
@@ -178,7 +203,7 @@ int main(int argc, char** argv) {
       "STATS gang %g tilt %g vert_se %.3f lat_se %.3f spin %.3f asleep %.3f rebuilds %.0f "
       "wall_refreshes %.0f\n",
       s.point.gang_angle_deg, s.point.tilt_angle_deg, r.vertical_n.standard_error,
-      r.lateral_n.standard_error, sink.h.empty() ? 0.0 : sink.h.back().spin_rad_s, asleep,
+      r.lateral_n.standard_error, h.empty() ? 0.0 : h.back().spin_rad_s, asleep,
       rebuilds, refreshes);
   if (k == ToolKind::kDisc) {  // the load by part of the disc (run_travel.cpp)
     std::printf("PARTS");
@@ -192,46 +217,64 @@ int main(int argc, char** argv) {
       if (m.name.rfind("study_reading_", 0) == 0) std::printf(" %s %.5f", m.name.c_str(), m.value);
     std::printf("\n");
   }
-  if (k == ToolKind::kBlade) {
-    const double gz = 9.81 * g("G", 1.0);
-    const double deg = 180 / 3.141592653589793,
-                 mu_w = std::atan(s.bed.soil.model.ball_wall.friction) * deg;
-    std::vector<double> rise;  // the run's surface-rise profile ahead of the blade
-    for (std::size_t k = 0;; ++k) {
-      const std::string name = "surcharge_rise_m_" + std::to_string(k);
-      const auto it = std::find_if(r.metrics.begin(), r.metrics.end(),
-                                   [&name](const auto& m) { return m.name == name; });
-      if (it == r.metrics.end()) break;
-      rise.push_back(it->value);
-    }
-    std::printf("SURFACE_RISE_MM");
-    for (double h : rise) std::printf(" %.1f", 1000 * h);
-    std::printf("\n");
-    std::vector<WedgeForces> heaped;
-    std::printf("WEDGE");
-    for (const auto& [phi, del] :
-         {std::pair{21.0, mu_w / 2}, std::pair{28.0, mu_w}, std::pair{35.0, mu_w}}) {
-      WedgeSoil ws;
-      ws.unit_weight_n_m3 = s.bed.soil.particle_density_kg_m3 * sf * gz;
-      ws.gravity_m_s2 = gz;
-      ws.friction_angle_deg = phi;
-      ws.tool_friction_angle_deg = del;
-      WedgeTool wt;
-      wt.rake_deg = s.tool.blade.rake_deg;
-      wt.depth_m = s.point.depth_m;
-      wt.width_m = s.tool.blade.width_m;
-      wt.speed_m_s = s.point.speed_m_s;
-      wt.narrow_tine = true;
-      const WedgeForces wf = wedge_forces(ws, wt);
-      std::printf(" phi%g_delta%.1f %.3f %.3f", phi, del, wf.draft_n, wf.vertical_n);
-      heaped.push_back(wedge_forces_with_heap(ws, wt, rise, dp));
-    }
-    std::printf("\nWEDGE_WITH_HEAP");  // the same three, under the measured surcharge
-    for (const WedgeForces& wf : heaped)
-      std::printf(" %.3f %.3f (q %.1f Pa, beta %.1f)", wf.draft_n, wf.vertical_n, wf.surcharge_pa,
-                  wf.factors.beta_deg);
-    std::printf("\n");
+}
+
+// The blade against the planar wedge at the literature's phi range, with and without the
+// surcharge of the run's measured surface rise (SURFACE_RISE_MM, WEDGE, WEDGE_WITH_HEAP).
+void print_blade_wedges(const Args& a, const ScenarioSpec& s, const ScenarioResult& r, double sf) {
+  auto g = [&](const char* key, double def) { return a.g(key, def); };
+  const double dp = s.bed.soil.particle_diameter_m;
+  const double gz = 9.81 * g("G", 1.0);
+  const double deg = 180 / 3.141592653589793,
+               mu_w = std::atan(s.bed.soil.model.ball_wall.friction) * deg;
+  std::vector<double> rise;  // the run's surface-rise profile ahead of the blade
+  for (std::size_t k = 0;; ++k) {
+    const std::string name = "surcharge_rise_m_" + std::to_string(k);
+    const auto it = std::find_if(r.metrics.begin(), r.metrics.end(),
+                                 [&name](const auto& m) { return m.name == name; });
+    if (it == r.metrics.end()) break;
+    rise.push_back(it->value);
   }
+  std::printf("SURFACE_RISE_MM");
+  for (double h : rise) std::printf(" %.1f", 1000 * h);
+  std::printf("\n");
+  std::vector<WedgeForces> heaped;
+  std::printf("WEDGE");
+  for (const auto& [phi, del] :
+       {std::pair{21.0, mu_w / 2}, std::pair{28.0, mu_w}, std::pair{35.0, mu_w}}) {
+    WedgeSoil ws;
+    ws.unit_weight_n_m3 = s.bed.soil.particle_density_kg_m3 * sf * gz;
+    ws.gravity_m_s2 = gz;
+    ws.friction_angle_deg = phi;
+    ws.tool_friction_angle_deg = del;
+    WedgeTool wt;
+    wt.rake_deg = s.tool.blade.rake_deg;
+    wt.depth_m = s.point.depth_m;
+    wt.width_m = s.tool.blade.width_m;
+    wt.speed_m_s = s.point.speed_m_s;
+    wt.narrow_tine = true;
+    const WedgeForces wf = wedge_forces(ws, wt);
+    std::printf(" phi%g_delta%.1f %.3f %.3f", phi, del, wf.draft_n, wf.vertical_n);
+    heaped.push_back(wedge_forces_with_heap(ws, wt, rise, dp));
+  }
+  std::printf("\nWEDGE_WITH_HEAP");  // the same three, under the measured surcharge
+  for (const WedgeForces& wf : heaped)
+    std::printf(" %.3f %.3f (q %.1f Pa, beta %.1f)", wf.draft_n, wf.vertical_n, wf.surcharge_pa,
+                wf.factors.beta_deg);
+  std::printf("\n");
+}
+
+double metric(const ScenarioResult& r, const char* name, double def) {
+  for (const auto& m : r.metrics)
+    if (m.name == name) return m.value;
+  return def;
+}
+
+// RESULT: the one line the direct-runner tables were made from.
+void print_result(const Args& a, const ScenarioSpec& s, const ScenarioResult& r, double sf) {
+  auto g = [&](const char* key, double def) { return a.g(key, def); };
+  const std::string tool = a.gs("tool", "blade");
+  const double dp = s.bed.soil.particle_diameter_m;
   std::printf(
       "RESULT tool=%s dp=%g d=%g v=%g rake=%g mu=%g beta=%g alpha=%g | draft %.3f se %.3f vert "
       "%.3f | torque %.5f se %.5f peak %.5f residual %.5f | sf %.4f n %lld steps %lld dt %.3g bed "
@@ -241,4 +284,23 @@ int main(int argc, char** argv) {
       r.torque_nm.mean, r.torque_nm.standard_error, r.peak_torque_nm.value_or(0),
       r.residual_torque_nm.value_or(0), sf, (long long)r.particles, (long long)r.steps,
       r.timestep_s, r.bed_seconds, r.run_seconds, r.bed_hash.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i + 1 < argc; i += 2) a.a[argv[i]] = argv[i + 1];
+  const ScenarioSpec s = build_scenario(a);
+  const ToolKind k = s.tool.kind;
+  Sink sink;
+  RunOptions o;
+  o.bed_cache_dir = a.gs("cache", "/tmp/sp/beds");
+  o.threads = (int)a.g("threads", 1);
+  ScenarioResult r = run(s, sink, o);
+  print_history(a, k, sink.h);
+  const double sf = metric(r, "bed_solid_fraction", 0);
+  print_run_lines(s, k, r, sink.h);
+  if (k == ToolKind::kBlade) print_blade_wedges(a, s, r, sf);
+  print_result(a, s, r, sf);
 }
