@@ -113,6 +113,7 @@ void convert_tool(const furrow::v1::Tool& in, furrow::scenarios::Tool& out) {
       set_if_positive(v.insertion_speed_m_s(), out.vane.insertion_speed_m_s);
       set_if_positive(v.rotation_rpm(), out.vane.rotation_rpm);
       set_if_positive(v.rotation_deg(), out.vane.rotation_deg);
+      set_if_positive(v.insertion_modulus_pa(), out.vane.insertion_modulus_pa);
       break;
     }
     case furrow::scenarios::ToolKind::kMesh:
@@ -156,6 +157,10 @@ furrow::scenarios::ScenarioSpec to_scenario(const furrow::v1::RunSpec& run) {
     pour.ball_ball.friction = pour.ball_wall.friction = soil.pour_friction();
     spec.bed.pour_model = pour;
   }
+  // The study's order for the vane: the packing settled at the insertion modulus (one packing
+  // for every modulus of a calibration: the settling modulus, not the run's, enters the bed hash).
+  if (spec.tool.kind == furrow::scenarios::ToolKind::kVane && spec.tool.vane.insertion_modulus_pa > 0)
+    spec.bed.settle_modulus_pa = spec.tool.vane.insertion_modulus_pa;
   spec.bed.seed = run.seed();
 
   spec.point.gang_angle_deg = run.point().gang_angle_deg();

@@ -19,6 +19,7 @@
 #include "furrow/dem/mesh_io.h"
 #include "furrow/scenarios/effects.h"
 #include "furrow/scenarios/placement.h"
+#include "furrow/scenarios/presets.h"
 #include "furrow/scenarios/ranges.h"
 #include "furrow/spec/text.h"
 #include "furrow/spec/expand.h"
@@ -112,11 +113,12 @@ void range(const std::string& field, double v, const furrow::scenarios::ranges::
 // Soil parameters are `optional`: absent keeps the preset's value, present is range-checked
 // as given (an explicit 0 is a real value, e.g. frictionless).
 void check_soil_preset(const std::string& field, const std::string& preset) {
-  if (!preset.empty() && preset != "sandy_loam" && preset != "clay" &&
-      preset != "clay_vane_calibrated") {
-    fail(field, "unknown preset " + quoted(preset) +
-                    "; allowed: sandy_loam, clay, clay_vane_calibrated");
-  }
+  if (preset.empty()) return;
+  const std::vector<std::string> names = furrow::scenarios::soil_preset_names();
+  if (std::find(names.begin(), names.end(), preset) != names.end()) return;
+  std::string allowed;
+  for (const std::string& n : names) allowed += (allowed.empty() ? "" : ", ") + n;
+  fail(field, "unknown preset " + quoted(preset) + "; allowed: " + allowed);
 }
 
 void check_soil(const furrow::v1::Soil& s, const std::string& p) {
@@ -207,6 +209,7 @@ void check_tool(const furrow::v1::Tool& t, const std::string& p) {
       range(q + ".rotation_rpm", v.rotation_rpm(), 0.01, 100, "rpm", true);
       range(q + ".rotation_deg", v.rotation_deg(), 1, 360, "deg", true);
       range(q + ".can_radius_m", v.can_radius_m(), 0.01, 0.5, "m", true);
+      range(q + ".insertion_modulus_pa", v.insertion_modulus_pa(), 1e3, 1e10, "Pa", true);
       return;
     }
     case furrow::v1::Tool::kMesh: {

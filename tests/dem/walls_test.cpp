@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "furrow/dem/simulation.h"
 #include "furrow/dem/wall.h"
@@ -207,4 +208,34 @@ TEST(WallLoadSplit, ParticleForcesSumToTheWallLoad) {
   EXPECT_NEAR(sum.y, total.y, 1e-12 * scale);
   EXPECT_NEAR(sum.z, total.z, 1e-12 * scale);
   EXPECT_THROW(s.wall_particle_forces(7), std::out_of_range);
+}
+
+// Simulation::set_wall_material: the linear force is absolute (kn = pi R E* for a ball on a
+// wall, times the overlap), so a ball resting in the same overlap pushes with the new modulus
+// from the next step on: ten times the modulus, ten times the normal force (no damping, no
+// gravity; the ball moves by round-off in the two steps).
+TEST(WallMaterial, NewModulusActsOnTheOverlapAtOnce) {
+  ModelParams p;
+  p.track_energy = false;
+  p.fixed_timestep_s = 1e-9;
+  p.gravity = {0, 0, 0};
+  p.local_damping = 0;
+  p.ball_wall.normal_damping_ratio = 0;
+  Simulation s(p);
+  const double r = 0.0025, overlap = 1e-5;
+  s.add_particle({0, 0, r - overlap}, r, 2650, {});
+  const std::size_t w = s.add_wall(make_plane({0, 0, 1}), {}, {}, p.ball_wall);
+  s.step(1);
+  const double f0 = s.wall_load(w, {}).force.z;
+  const double kn = std::numbers::pi * r * p.ball_wall.effective_modulus_pa;
+  EXPECT_NEAR(-f0, kn * overlap, 1e-6 * kn * overlap);
+  LinearContactParams stiff = p.ball_wall;
+  stiff.effective_modulus_pa *= 10;
+  s.set_wall_material(w, stiff);
+  EXPECT_EQ(s.wall_material(w).effective_modulus_pa, stiff.effective_modulus_pa);
+  s.step(1);
+  EXPECT_NEAR(s.wall_load(w, {}).force.z / f0, 10, 1e-3);
+  stiff.effective_modulus_pa = -1;
+  EXPECT_THROW(s.set_wall_material(w, stiff), std::invalid_argument);
+  EXPECT_THROW(s.set_wall_material(7, p.ball_wall), std::out_of_range);
 }

@@ -9,3 +9,4 @@ furrow_test(NAME scenarios_disc_test LABEL physics slow SOURCES disc_test.cpp LI
 furrow_test(NAME scenarios_blade_test LABEL physics slow SOURCES blade_test.cpp LIBS furrow_scenarios TIMEOUT 1500)
 furrow_test(NAME scenarios_vane_test LABEL physics slow SOURCES vane_test.cpp LIBS furrow_scenarios TIMEOUT 1500)
 furrow_test(NAME scenarios_vane_clay_test LABEL physics slow SOURCES vane_clay_test.cpp LIBS furrow_scenarios TIMEOUT 900)
+furrow_test(NAME scenarios_vane_study_order_test LABEL physics slow SOURCES vane_study_order_test.cpp LIBS furrow_scenarios TIMEOUT 900)

@@ -819,7 +819,8 @@ TEST(ServiceProtocol, ABadInputSuiteOfOverAHundredCasesIsRefusedByField) {
       return *b;
     }, both);
   for (const char* f : {"blade_count", "blade_width_m", "blade_height_m", "blade_thickness_m",
-                        "insertion_speed_m_s", "rotation_rpm", "rotation_deg", "can_radius_m"})
+                        "insertion_speed_m_s", "rotation_rpm", "rotation_deg", "can_radius_m",
+                        "insertion_modulus_pa"})
     numeric("tools[0].vane.", f, [](v1::StudySpec& s) -> google::protobuf::Message& {
       return *s.mutable_tools(0)->mutable_vane();
     }, both);

@@ -67,6 +67,9 @@ void check_vane(const ScenarioSpec& spec) {
   if (!spec.bed.cylinder) throw std::invalid_argument("bed.cylinder must be true for the vane");
   if (v.blade_width_m >= spec.bed.bin_width_m / 2)
     throw std::invalid_argument("tool.vane.blade_width_m must be < the can radius");
+  if (!(v.insertion_modulus_pa >= 0 && v.insertion_modulus_pa <= 1e10))
+    throw std::invalid_argument(
+        "tool.vane.insertion_modulus_pa must be 0 (the soil's) or in (0, 1e10] Pa");
 }
 
 // The blades as crossed blocks through the axis, their bottoms one particle diameter above the
@@ -87,6 +90,22 @@ std::vector<std::size_t> add_vanes(dem::Simulation& sim, const ScenarioSpec& spe
     walls.push_back(sim.add_wall(dem::make_block(half), pose, insert, mat));
   }
   return walls;
+}
+
+// The study's order (VaneTool::insertion_modulus_pa): after the insertion, the particles' modulus
+// assigned to every contact, ball-ball and ball-wall (the vanes' and the can's; PFC's contact
+// method deformability over all contacts). The linear force is absolute (k times the overlap),
+// so the overlaps the soft insertion left push with the assigned stiffness from the next step on.
+void assign_soil_modulus(dem::Simulation& sim, const ScenarioSpec& spec) {
+  const double modulus = spec.bed.soil.model.ball_ball.effective_modulus_pa;
+  dem::ModelParams p = run_params(spec);
+  p.ball_wall.effective_modulus_pa = modulus;
+  sim.set_params(p);
+  for (std::size_t w = 0; w < sim.wall_count(); ++w) {
+    dem::LinearContactParams m = sim.wall_material(w);
+    m.effective_modulus_pa = modulus;
+    sim.set_wall_material(w, m);
+  }
 }
 
 // The history: one sample of the vanes' summed load after each batch of steps, flushed to the
@@ -236,7 +255,11 @@ ScenarioResult run_vane(const ScenarioSpec& spec, ProgressSink& sink, const RunO
   const double zs = st.surface_z_m, dp = spec.bed.soil.particle_diameter_m;
   if (v.blade_height_m >= zs)
     throw std::invalid_argument("tool.vane.blade_height_m must be < bed depth");
-  dem::Simulation sim(run_params(spec));
+  // With an insertion modulus, the ball-ball contacts are soft until the insertion ends (the
+  // walls keep their own law until then).
+  dem::ModelParams inserting = run_params(spec);
+  if (v.insertion_modulus_pa > 0) inserting.ball_ball.effective_modulus_pa = v.insertion_modulus_pa;
+  dem::Simulation sim(inserting);
   load_bed(sim, spec.bed, st, spec.effects.strength_depth_gradient_per_m);
   const Snapshot before = snapshot(sim);  // for the optional VTK snapshot at the end
   res.bonds_installed = static_cast<std::int64_t>(sim.bonds().installed);
@@ -253,6 +276,7 @@ ScenarioResult run_vane(const ScenarioSpec& spec, ProgressSink& sink, const RunO
   const auto t0 = std::chrono::steady_clock::now();
   insert_vanes(sim, spec, walls, z_start, z_flush, history, sink);
   const StudyReading at_insertion_end = study_reading(sim, walls, v.blade_width_m, 0);
+  if (v.insertion_modulus_pa > 0) assign_soil_modulus(sim, spec);
   const Rotation rotation = rotate_vanes(sim, spec, walls, history, sink, res);
   history.flush();
   res.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

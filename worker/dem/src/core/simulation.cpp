@@ -227,6 +227,19 @@ std::size_t Simulation::add_wall(std::unique_ptr<Wall> wall, const WallPose& pos
   return impl_->walls.size() - 1;
 }
 
+void Simulation::set_wall_material(std::size_t wall, const LinearContactParams& material) {
+  ModelParams check = impl_->params;
+  check.ball_wall = material;
+  validate(check);
+  impl_->walls.at(wall).material = material;
+  impl_->need_rebuild = true;  // the timestep follows the stiffest spring
+  impl_->wake_all();
+}
+
+const LinearContactParams& Simulation::wall_material(std::size_t wall) const {
+  return impl_->walls.at(wall).material;
+}
+
 void Simulation::set_wall_motion(std::size_t wall, const WallMotion& motion) {
   detail::WallState& w = impl_->walls.at(wall);
   const Vec3 axis = unit(motion.spin_axis, "WallMotion.spin_axis");

@@ -61,6 +61,10 @@ class Simulation {
   std::size_t add_wall(std::unique_ptr<Wall> wall, const WallPose& pose, const WallMotion& motion,
                        const LinearContactParams& material);
   void set_wall_motion(std::size_t wall, const WallMotion& motion);
+  // A wall's contact law from now on. The linear force is absolute (k times the overlap, PFC's
+  // linear model), so the overlaps its contacts have push with the new stiffness at once.
+  void set_wall_material(std::size_t wall, const LinearContactParams& material);
+  const LinearContactParams& wall_material(std::size_t wall) const;
   // Bonds every ball-ball pair with gap <= max_gap (PFC "contact method bond gap").
   // strength_scale(midpoint) multiplies tensile strength and cohesion of each new bond
   // (1 everywhere by default; the loop's "strength rising with depth" effect).

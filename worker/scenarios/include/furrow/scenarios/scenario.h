@@ -108,6 +108,12 @@ struct VaneTool {
   double insertion_speed_m_s = 0.25;
   double rotation_rpm = 1;
   double rotation_deg = 30;
+  // > 0: the study's order (docs/scenarios.md "Vane"): the vane is inserted into soil whose
+  // ball-ball contacts have this modulus (Pa; the walls keep their own law), and the particles'
+  // modulus is then assigned to every contact, ball-ball and ball-wall, just before the
+  // rotation. PFC's linear force is absolute, so the insertion's overlaps then push with the
+  // assigned stiffness. 0: the soil's own contacts throughout.
+  double insertion_modulus_pa = 0;
 };
 struct MeshTool {
   std::string stl;  // file contents
