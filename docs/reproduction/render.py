@@ -554,6 +554,73 @@ def section_vane_direct(out, cal):
         section_vane_bond_strength(out, bond_rows, target)
 
 
+def section_vane_study_order(out, cal):
+    """The vane in the study's order (direct/vane-order.csv): inserted soft, then the modulus assigned."""
+    rows = read_direct("vane-order.csv")
+    if not rows:
+        return
+    slope_s, icpt_s = cal["emod_per_torque_slope"], cal["emod_intercept"]
+    target = cal["field_torque_mean"]
+    versions = sorted({r["model_version"] for r in rows})
+    e_ins = sci(float(rows[0]["insertion_modulus_pa"]))
+    out.append(f"### The study's order: the vane inserted, then the modulus assigned\n")
+    out.append(f"*Scenario runner run directly (`docs/reproduction/direct/vane-order.csv`, probe key "
+               f"`vinsE`); furrow {', '.join(versions)}. The clay's packing settled and the vane inserted "
+               f"(0.25 m/s, to flush) with soft contacts, Table 2's kn = 1e4 N/m read at 5 mm (ball-ball "
+               f"E* = {e_ins} Pa, the walls the preset's 1.27e6 Pa), then the calibration's modulus assigned "
+               f"to every contact, ball-ball and ball-wall, and the vane turned at once (6 rpm through "
+               f"5 deg; the study: 1 rpm, its forces peaked \"at the very beginning\"). One packing per "
+               f"fidelity and seed for every modulus. Torque: the study's reading (per blade the size of "
+               f"the resultant times half the blade width, summed over the four), its peak over the "
+               f"rotation; beside it the exact r x F peak. PFC's linear force is absolute, so the overlaps "
+               f"the soft insertion left push with the assigned stiffness (docs/scenarios.md, \"Vane\").*\n")
+    groups = {}
+    for r in rows:
+        groups.setdefault((r["fidelity"], r["seed"]), []).append(r)
+    out.append("| fidelity | seed | particle modulus E* (Pa) | study's reading, peak (N m) | on the study's line (N m) | furrow / study | r x F peak (N m) | bonds broken (of installed) | wall (s) |")
+    out.append("|---|---|---|---|---|---|---|---|---|")
+    for (fid, seed), g in sorted(groups.items()):
+        for r in sorted(g, key=lambda r: float(r["modulus_pa"])):
+            e, t = float(r["modulus_pa"]), float(r["study_reading_peak_nm"])
+            line = (e - icpt_s) / slope_s
+            broken = int(r["bonds_broken_tension"]) + int(r["bonds_broken_shear"])
+            out.append(f"| `{fid}` | {seed} | {sci(e)} | {t:.4f} | {line:.3f} | {t / line:.2f} | "
+                       f"{float(r['peak_torque_nm']):.4f} | {broken} ({100.0 * broken / int(r['bonds']):.0f} %) "
+                       f"of {r['bonds']} | {float(r['run_s']):.0f} |")
+    out.append("")
+    fits = []
+    for (fid, seed), g in sorted(groups.items()):
+        if len(g) < 3:
+            continue
+        ts = [float(r["study_reading_peak_nm"]) for r in g]
+        es = [float(r["modulus_pa"]) for r in g]
+        b, a, r2, s_res, mt, stt = linear_fit(ts, es)
+        inside = min(ts) <= target <= max(ts)
+        e_t = b * target + a
+        se = s_res * math.sqrt(1 / len(ts) + (target - mt) ** 2 / stt) if stt > 0 else float("nan")
+        kp = linear_fit([math.log(e) for e in es], [math.log(t) for t in ts])[0]
+        fits.append((fid, seed, len(g), b, a, r2, kp, e_t, se, inside, min(ts), max(ts)))
+    for fid, seed, n, b, a, r2, kp, e_t, se, inside, tmin, tmax in fits:
+        txt = (f"`{fid}`, seed {seed}, {n} moduli, in the study's form (modulus against torque): "
+               f"E* = {b:,.0f} T {a:+,.0f} Pa, R^2 = {r2:.4f} (power law exponent of T on E* {kp:.3f}); "
+               f"slope {b / slope_s:.2f} times the study's {slope_s:,.0f} Pa/(N m). ")
+        if inside:
+            txt += (f"**Calibrated at the field torque {target} N m: E* = {sci(e_t)} ± {sci(se)} Pa** "
+                    f"(1 sigma of the regression's prediction; the study: {sci(cal['calibrated_emod'])} Pa).")
+        else:
+            txt += (f"The field torque {target} N m is outside this sweep's readings "
+                    f"({tmin:.3f} - {tmax:.3f} N m); the line there gives {sci(e_t)} Pa (an extrapolation).")
+        out.append(txt + "\n")
+    done = [f for f in fits if f[9]]
+    if len(done) >= 2:
+        es = [f[7] for f in done]
+        m = sum(es) / len(es)
+        sd = math.sqrt(sum((e - m) ** 2 for e in es) / (len(es) - 1))
+        out.append(f"Over the {len(done)} calibrations above (seeds and fidelities): E* = {sci(m)} Pa, "
+                   f"standard deviation {sci(sd)} Pa ({100 * sd / m:.0f} %): the preset "
+                   f"`clay_study_calibrated` (docs/scenarios.md, \"Soils\").\n")
+
+
 def section_vane_bond_strength(out, rows, target):
     """The bond-strength sweep at the preset's modulus: what does calibrate furrow's vane torque."""
     rows = sorted(rows, key=lambda r: float(r["bond_strength_factor"]))
@@ -600,7 +667,12 @@ def section_vane(db, out):
     study, runs = (None, []) if db is None else latest_runs(db, "repro-vane-calibration")
     if not runs:
         section_vane_direct(out, cal)
-        return
+    else:
+        section_vane_store(out, cal, study, runs)
+    section_vane_study_order(out, cal)
+
+
+def section_vane_store(out, cal, study, runs):
     out.append(provenance(study, runs))
     out.append("| particle modulus E* (Pa) | peak torque furrow (N m) | torque from the study's line (N m) |")
     out.append("|---|---|---|")

@@ -44,6 +44,19 @@ TEST(Presets, VaneCalibratedClayIsTheClayWithStrongerBonds) {
   EXPECT_NE(soil_notes(v).find("x 9.2"), std::string::npos);
 }
 
+// The study's calibration made with the vane in the study's order (docs/reproduction.md): the
+// clay's Table 2 values at the calibrated modulus, which every contact takes, the walls' too.
+TEST(Presets, StudyCalibratedClayIsTheClayAtTheCalibratedModulusOnEveryContact) {
+  const Soil c = clay(), s = soil_preset("clay_study_calibrated");
+  EXPECT_EQ(s.name, "clay_study_calibrated");
+  EXPECT_EQ(s.model.ball_ball.effective_modulus_pa, 1.6e7);
+  EXPECT_EQ(s.model.ball_wall.effective_modulus_pa, 1.6e7);
+  EXPECT_EQ(s.model.bond.effective_modulus_pa, c.model.bond.effective_modulus_pa);
+  EXPECT_EQ(s.model.bond.tensile_strength_pa, c.model.bond.tensile_strength_pa);
+  EXPECT_EQ(s.model.ball_ball.friction, c.model.ball_ball.friction);
+  EXPECT_NE(soil_notes(s).find("study's order"), std::string::npos);
+}
+
 TEST(Presets, ByNameAndErrors) {
   EXPECT_EQ(soil_preset("clay").name, "clay");
   EXPECT_EQ(soil_preset("sandy_loam", 0.01).particle_diameter_m, 0.01);
@@ -51,7 +64,8 @@ TEST(Presets, ByNameAndErrors) {
     soil_preset("loam");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("sandy_loam, clay, clay_vane_calibrated"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "sandy_loam, clay, clay_vane_calibrated, clay_study_calibrated"),
               std::string::npos);
   }
   EXPECT_THROW(sandy_loam(0.5), std::invalid_argument);

@@ -24,6 +24,13 @@ constexpr double kLocalDamping = 0.5;          // Tables 1 and 2
 // preset's modulus reaches the field torque 2.14 N m with the bonds 9.2 times Table 1's 2e4 Pa
 // (log-log interpolation between the sweep's factors 5 and 10; docs/reproduction/notes.md).
 constexpr double kClayVaneBondFactor = 9.2;
+// The study's own calibration done furrow's way (the vane in the study's order: the packing made
+// and the vane inserted at Table 2's kn = 1e4 N/m, then the modulus assigned to every contact):
+// the field torque 2.14 N m at E* = 1.6e7 Pa, the mean of three calibrations (test seeds 1 and 2,
+// medium seed 1: 1.76e7, 1.28e7, 1.75e7 Pa; spread 17 %; docs/reproduction.md, "The study's
+// order"). The study's own line gives 5.692e7 Pa: furrow's reading is 3.1 - 4.3x the study's
+// per pascal.
+constexpr double kClayStudyCalibratedModulus = 1.6e7;
 constexpr double kViscousDamping = 1.0;        // Tables 1 and 2: dp_nratio
 constexpr int kDashpotMode = 0;                // PFC default (study silent)
 
@@ -104,16 +111,26 @@ Soil clay_vane_calibrated(double particle_diameter_m) {
   return s;
 }
 
+Soil clay_study_calibrated(double particle_diameter_m) {
+  Soil s = clay(particle_diameter_m, kClayStudyCalibratedModulus);
+  s.name = "clay_study_calibrated";
+  // The calibration assigns the modulus to every contact, the walls' too.
+  s.model.ball_wall.effective_modulus_pa = kClayStudyCalibratedModulus;
+  return s;
+}
+
 std::vector<std::string> soil_preset_names() {
-  return {"sandy_loam", "clay", "clay_vane_calibrated"};
+  return {"sandy_loam", "clay", "clay_vane_calibrated", "clay_study_calibrated"};
 }
 
 Soil soil_preset(const std::string& name, double particle_diameter_m) {
   if (name == "sandy_loam") return sandy_loam(particle_diameter_m);
   if (name == "clay") return clay(particle_diameter_m);
   if (name == "clay_vane_calibrated") return clay_vane_calibrated(particle_diameter_m);
-  throw std::invalid_argument("soil preset '" + name +
-                              "' unknown; valid names: sandy_loam, clay, clay_vane_calibrated");
+  if (name == "clay_study_calibrated") return clay_study_calibrated(particle_diameter_m);
+  std::string valid;
+  for (const std::string& n : soil_preset_names()) valid += (valid.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("soil preset '" + name + "' unknown; valid names: " + valid);
 }
 
 std::string soil_notes(const Soil& s) {
@@ -148,6 +165,12 @@ std::string soil_notes(const Soil& s) {
     o << "clay_vane_calibrated: the clay with pb_ten and pb_coh x " << kClayVaneBondFactor
       << ", the factor at which furrow's vane gives the field torque 2.14 N m (test fidelity, "
          "seed 1, +-15 %; docs/reproduction/notes.md, bond-strength sweep)\n";
+  }
+  if (s.name == "clay_study_calibrated") {
+    o << "clay_study_calibrated: the clay at E* = " << kClayStudyCalibratedModulus
+      << " Pa on every contact (walls too), Table 1's bond strength 2e4 Pa: the field torque "
+         "2.14 N m with the vane in the study's order (inserted at Table 2's kn = 1e4 N/m, then the "
+         "modulus assigned; mean of three calibrations, spread 17 %; docs/reproduction.md)\n";
   }
   if (s.name == "sandy_loam") {
     o << "sandy_loam: Table 1 'bond normal and shear strength 2e4 Pa' read as pb_ten = pb_coh, "

@@ -19,7 +19,10 @@ Soil clay(double particle_diameter_m = 0.005, double effective_modulus_pa = 5.69
 // study calibrated the modulus with its bond strength fixed; in furrow the vane torque is set by
 // the bonds, so furrow calibrates them at the study's modulus.
 Soil clay_vane_calibrated(double particle_diameter_m = 0.005);
-// By name: "sandy_loam", "clay", "clay_vane_calibrated". Throws std::invalid_argument listing the valid names.
+// The clay calibrated by the study's method with the vane in the study's order
+// (VaneTool::insertion_modulus_pa): E* = 1.6e7 Pa on every contact, Table 1's bonds.
+Soil clay_study_calibrated(double particle_diameter_m = 0.005);
+// By name: "sandy_loam", "clay", "clay_vane_calibrated", "clay_study_calibrated". Throws std::invalid_argument listing the valid names.
 Soil soil_preset(const std::string& name, double particle_diameter_m = 0.005);
 std::vector<std::string> soil_preset_names();
 
