@@ -1,0 +1,78 @@
+'use strict';
+// Shared by every page: fetching the dashboard's JSON API, the navigation bar, number and state
+// formatting, and the provenance caption every number carries.
+
+async function api(path) {
+  const r = await fetch(path, { headers: { Accept: 'application/json' } });
+  let body = null;
+  try { body = await r.json(); } catch { body = { error: `${r.status} ${r.statusText}` }; }
+  if (!r.ok) {
+    if (r.status === 401) { location.href = '/login'; }
+    const e = new Error(body.error || r.statusText);
+    e.code = body.code || String(r.status);
+    throw e;
+  }
+  return body;
+}
+
+// A refusal as the page says it: the server's code and message (a token without rights gets
+// NOT_FOUND for another owner's study, as for a missing one: docs/service.md).
+function showError(el, err) {
+  el.replaceChildren(h('p', { class: 'error', 'data-error-code': err.code || '' },
+    `${err.code || 'error'}: ${err.message}`));
+}
+
+function h(tag, attrs = {}, ...children) {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (v === undefined || v === null || v === false) continue;
+    if (k.startsWith('on')) e.addEventListener(k.slice(2), v); else e.setAttribute(k, v === true ? '' : v);
+  }
+  for (const c of children.flat()) if (c !== null && c !== undefined) e.append(c instanceof Node ? c : String(c));
+  return e;
+}
+
+function nav(active) {
+  const links = [['/', 'Studies'], ['/compare', 'Compare'], ['/queue', 'Queue & workers']];
+  const bar = h('nav', {},
+    h('span', { class: 'brand' }, 'furrow'),
+    links.map(([href, label]) => h('a', { href, class: href === active ? 'active' : '' }, label)),
+    h('form', { method: 'post', action: '/logout', class: 'logout' }, h('button', { type: 'submit' }, 'log out')));
+  document.body.prepend(bar);
+}
+
+// Four significant digits for reading; the CSV download has full precision.
+function fmt(v, digits = 4) {
+  if (v === null || v === undefined || v === '') return '';
+  const n = Number(v);
+  if (!Number.isFinite(n)) return String(v);
+  if (n === 0) return '0';
+  const a = Math.abs(n);
+  if (a >= 1e5 || a < 1e-3) return n.toExponential(digits - 1);
+  return String(Number(n.toPrecision(digits)));
+}
+
+// Enum names without their prefix: RUN_STATE_LEASED -> running (the CLI's word for it).
+function enumText(v) {
+  if (!v) return '';
+  const t = v.replace(/^(RUN_STATE|STUDY_STATE|STUDY_KIND|FIDELITY)_/, '').toLowerCase();
+  return t === 'leased' ? 'running' : t;
+}
+
+function when(ms) { return ms ? new Date(Number(ms)).toISOString().replace('T', ' ').slice(0, 19) + ' UTC' : ''; }
+
+function label(name, unit) { return unit ? `${name} (${unit})` : name; }
+
+// "fidelity mini · seed 1 · model furrow-0.3.0" from the summaries that produced the numbers.
+function provenance(summaries) {
+  const set = (k) => [...new Set(summaries.filter(Boolean).map((s) => String(s[k])))].join(', ');
+  if (!summaries.filter(Boolean).length) return 'no succeeded run yet';
+  return `fidelity ${set('fidelity')} · seed ${set('seed')} · model ${set('model_version')}`;
+}
+
+function table(head, rows, attrs = {}) {
+  return h('table', attrs, h('thead', {}, h('tr', {}, head.map((c) => h('th', {}, c)))),
+    h('tbody', {}, rows.map((r) => h('tr', {}, r.map((c) => h('td', {}, c))))));
+}
+
+function param(name) { return new URLSearchParams(location.search).get(name) || ''; }

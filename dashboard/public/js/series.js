@@ -1,0 +1,53 @@
+'use strict';
+// From a study's runs to plot series: which axis the runs vary (the x), how the other varying
+// axes split them into series, and each output's means and standard errors. Shared by the study
+// and compare pages.
+
+function axisValue(run, axis) {
+  const v = run.spec[axis.path[0]] ? run.spec[axis.path[0]][axis.path[1]] : null;
+  return v === null || v === undefined ? null : Number(v);
+}
+
+// The axes whose value differs between the runs, in the contract's order.
+function varyingAxes(schema, runs) {
+  return schema.axes.filter((a) => new Set(runs.map((r) => axisValue(r, a))).size > 1);
+}
+
+function outputValue(run, output) {
+  if (run.state !== 'RUN_STATE_SUCCEEDED' || !run.summary) return null;
+  const v = run.summary[output.name];
+  if (v === null || v === undefined) return null;
+  return output.stat ? { y: v.mean, se: v.standard_error } : { y: v, se: null };
+}
+
+// An output is plotted when some run measured it: proto3 leaves an unmeasured double at 0 (the
+// disc's vane torques), so all-zero means "not measured".
+function measured(runs, output) {
+  return runs.some((r) => { const v = outputValue(r, output); return v && v.y !== 0; });
+}
+
+function toolText(tool) {
+  if (!tool || !tool.kind) return '?';
+  return tool.kind === 'hoe' ? `hoe:${tool.hoe.preset || 'custom'}` : tool.kind === 'mesh' ? `mesh:${tool.mesh.name}` : tool.kind;
+}
+
+// -> { xAxis (null: categorical by run), xValues (labels when categorical), x: [...],
+//      groups: [{ key, runs: [run per x index or null] }] }
+function layout(schema, runs, xAxisName) {
+  const vary = varyingAxes(schema, runs);
+  const xAxis = vary.find((a) => a.name === xAxisName) || vary[0] || null;
+  if (!xAxis) {
+    // Nothing varies (a comparison of tools at one point): one x slot per run.
+    return { xAxis: null, xValues: runs.map((r) => `${r.index}: ${r.spec.label || toolText(r.spec.tool)}`),
+             x: runs.map((_, i) => i), groups: [{ key: '', runs }] };
+  }
+  const others = vary.filter((a) => a !== xAxis);
+  const xs = [...new Set(runs.map((r) => axisValue(r, xAxis)))].sort((a, b) => a - b);
+  const groups = new Map();
+  for (const r of runs) {
+    const key = others.map((a) => `${a.name}=${fmt(axisValue(r, a))}${a.unit ? ' ' + a.unit : ''}`).join(', ');
+    if (!groups.has(key)) groups.set(key, xs.map(() => null));
+    groups.get(key)[xs.indexOf(axisValue(r, xAxis))] = r;
+  }
+  return { xAxis, xValues: null, x: xs, groups: [...groups].map(([key, rs]) => ({ key, runs: rs })) };
+}

@@ -1,0 +1,177 @@
+'use strict';
+// The JSON API the pages call: each handler is one or a few gRPC calls made with the visitor's
+// token, reshaped for plotting. What a page shows is what the server answered to that token; the
+// one thing kept between requests is a finished study's analysis (it never changes), and it is
+// only looked up for a study the token's own listing returned.
+const { httpError } = require('./furrow_client');
+const { referencesFor, toolName } = require('./references');
+
+// The summary's picture arrays are big (particle sections: a point per particle); the study page
+// does not draw them, the run page does.
+const PICTURE_FIELDS = ['top_view', 'running_section', 'after_section', 'furrow_profile_x_m',
+  'furrow_profile_z_m', 'furrow_profile_before_z_m', 'furrow_profile_after_z_m', 'notes'];
+
+const FINISHED = new Set(['STUDY_STATE_SUCCEEDED', 'STUDY_STATE_FAILED', 'STUDY_STATE_CANCELLED']);
+
+function analysisOf(study) {
+  try { return study.analysis_json ? JSON.parse(study.analysis_json) : {}; } catch { return {}; }
+}
+
+// A study as the list shows it: the spec's request and the server's analysis provenance.
+function studyRow(s) {
+  const a = analysisOf(s);
+  return {
+    study_id: s.study_id, name: s.spec.name, kind: s.spec.kind, owner: s.owner, state: s.state,
+    runs_total: s.runs_total, runs_done: s.runs_done, runs_failed: s.runs_failed,
+    fidelity: s.spec.fidelity, seed: s.spec.seed, priority: s.spec.priority,
+    model_versions: a.model_versions || [], created_unix_ms: Number(s.created_unix_ms),
+    loop_stage: s.loop_stage,
+  };
+}
+
+function stripPictures(run) {
+  if (!run.summary) return run;
+  const summary = { ...run.summary };
+  for (const f of PICTURE_FIELDS) delete summary[f];
+  return { ...run, summary };
+}
+
+// bytes fields arrive as Buffers; the pages want arrays of 0/1.
+function plainBytes(run) {
+  const s = run.summary;
+  if (!s) return run;
+  for (const k of ['running_section', 'after_section']) {
+    if (s[k] && Buffer.isBuffer(s[k].disturbed)) s[k].disturbed = Array.from(s[k].disturbed);
+  }
+  if (s.top_view && Buffer.isBuffer(s.top_view.top_disturbed)) {
+    s.top_view.top_disturbed = Array.from(s.top_view.top_disturbed);
+  }
+  return run;
+}
+
+// A run id names its study: "<study_id>-r<index>" (server/store.cpp). The pages pass the study
+// too, so this is only the fallback for a hand-typed address.
+function studyOfRun(runId, given) {
+  if (given) return given;
+  const m = /^(.*)-r\d+$/.exec(runId);
+  return m ? m[1] : '';
+}
+
+function csvCell(v) {
+  const s = v === null || v === undefined ? '' : String(v);
+  return /[",\n]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
+}
+
+// The study's results as CSV: columns from the contract (schema), numbers at full precision.
+function resultsCsv(schema, runs) {
+  const pointAxes = schema.axes.filter((a) => a.path[0] === 'point');
+  const head = ['run_id', 'label', 'tool', 'state', 'attempts', 'worker',
+    ...pointAxes.map((a) => a.name)];
+  for (const o of schema.outputs) head.push(o.name, ...(o.stat ? [`${o.name}_se`] : []));
+  head.push('fidelity', 'seed', 'model_version');
+  const lines = [head.join(',')];
+  for (const r of runs) {
+    const ok = r.state === 'RUN_STATE_SUCCEEDED' && r.summary;
+    const row = [r.run_id, r.spec.label, toolName(r.spec.tool), r.state, r.attempts, r.worker,
+      ...pointAxes.map((a) => r.spec.point[a.path[1]])];
+    for (const o of schema.outputs) {
+      const v = ok ? r.summary[o.name] : null;
+      if (o.stat) row.push(v ? v.mean : '', v ? v.standard_error : '');
+      else row.push(ok ? v : '');
+    }
+    row.push(ok ? r.summary.fidelity : '', ok ? r.summary.seed : '', ok ? r.summary.model_version : '');
+    lines.push(row.map(csvCell).join(','));
+  }
+  return lines.join('\n') + '\n';
+}
+
+function makeApi({ client, schema }) {
+  const pointAxes = schema.axes.filter((a) => a.path[0] === 'point').map((a) => a.path[1]);
+  const analysisCache = new Map();
+  return {
+    schema: async () => schema,
+
+    // ListStudies leaves out analysis_json (it can be large); the list's model versions come from
+    // GetStudy of each finished study, once.
+    studies: async (token, q) => {
+      const list = await client.listStudies(token, { name_contains: q.get('name') || '' });
+      const rows = [];
+      for (const s of list) {
+        const row = studyRow(s);
+        if (FINISHED.has(s.state)) {
+          const key = `${s.study_id}/${s.state}`;
+          if (!analysisCache.has(key)) {
+            analysisCache.set(key, analysisOf(await client.unary('studies', 'GetStudy', { study_id: s.study_id }, token)));
+          }
+          row.model_versions = analysisCache.get(key).model_versions || [];
+        }
+        rows.push(row);
+      }
+      return { server: client.address, studies: rows };
+    },
+
+    study: async (token, q, id) => {
+      const { study, runs } = await client.results(id, token);
+      const references = await referencesFor(client, token, study, runs, pointAxes);
+      return { study: { ...studyRow(study), spec: study.spec, analysis: analysisOf(study) },
+               runs: runs.map(stripPictures), references };
+    },
+
+    studyCsv: async (token, q, id) => {
+      const { runs } = await client.results(id, token);
+      return { csv: resultsCsv(schema, runs), filename: `${id}.csv` };
+    },
+
+    run: async (token, q, runId) => {
+      const { study, runs } = await client.results(studyOfRun(runId, q.get('study')), token);
+      const run = runs.find((r) => r.run_id === runId);
+      if (!run) return { status: 404, body: { error: `run ${runId}: not found`, code: 'NOT_FOUND' } };
+      return { study: studyRow(study), run: plainBytes(run) };
+    },
+
+    history: async (token, q, runId) => {
+      const chunks = await client.collect('GetHistory', { run_id: runId }, token);
+      const cols = { step: [] };
+      for (const f of schema.sampleFields) cols[f.name] = [];
+      for (const c of chunks) {
+        for (const s of c.samples) {
+          cols.step.push(Number(s.step));
+          for (const f of schema.sampleFields) cols[f.name].push(s[f.name]);
+        }
+      }
+      return { run_id: runId, attempt: chunks.length ? chunks[0].attempt : null, samples: cols };
+    },
+
+    snapshot: async (token, q, runId) => {
+      const chunks = await client.collect('GetSnapshot', { run_id: runId }, token);
+      const data = Buffer.concat(chunks.map((c) => c.data));
+      const format = chunks.length ? chunks[0].format : 'vtp';
+      return { bytes: data, filename: `${runId}.${format}` };
+    },
+
+    // Queued and running runs of the studies this token may see, and each worker's current run.
+    queue: async (token) => {
+      const studies = (await client.listStudies(token)).filter((s) => !FINISHED.has(s.state));
+      const runs = [];
+      for (const s of studies) {
+        const r = await client.results(s.study_id, token);
+        for (const run of r.runs) {
+          if (run.state !== 'RUN_STATE_QUEUED' && run.state !== 'RUN_STATE_LEASED') continue;
+          runs.push({ run_id: run.run_id, study_id: s.study_id, study: s.spec.name, index: run.index,
+                      label: run.spec.label, state: run.state, attempts: run.attempts,
+                      progress: run.progress, worker: run.worker, error: run.error,
+                      fidelity: run.spec.fidelity, seed: run.spec.seed,
+                      priority: s.spec.priority });
+        }
+      }
+      const workers = {};
+      for (const r of runs) if (r.state === 'RUN_STATE_LEASED') (workers[r.worker] ||= []).push(r);
+      return { at_unix_ms: Date.now(), studies: studies.map(studyRow), runs, workers };
+    },
+
+    // The token is good when the server answers a listing with it (open mode: also without one).
+    check: async (token) => { await client.unary('studies', 'ListStudies', { page_size: 1 }, token); },
+  };
+}
+
+module.exports = { makeApi, httpError, studyRow, FINISHED };
