@@ -37,7 +37,8 @@ function errorBarsPlugin(errorBars) {
 }
 
 // spec: { id, title, xLabel, yLabel, caption, x: [...], series: [{ label, y, se, line, dash }] ,
-//         xValues: optional tick labels for a categorical x }
+//         xValues: optional tick labels for a categorical x, dense: a long series (no x margin,
+//         no point markers), plugins: more uPlot plugins }
 function plot(container, spec) {
   const fig = h('figure', { class: 'plot', 'data-plot-id': spec.id });
   const holder = h('div', {});
@@ -49,7 +50,7 @@ function plot(container, spec) {
     const color = s.color || PALETTE[i % PALETTE.length];
     series.push({ label: s.label, stroke: color, width: s.line === false ? 0 : 1.5,
                   dash: s.dash, spanGaps: true, value: (u, v) => fmt(v),
-                  points: { show: true, size: s.line === false ? 9 : 6, fill: color, stroke: color } });
+                  points: { show: !spec.dense, size: s.line === false ? 9 : 6, fill: color, stroke: color } });
     if (s.se) errorBars[i + 1] = s.se;
   });
   // Pad the y range so that the error bars fit inside the plot.
@@ -64,10 +65,14 @@ function plot(container, spec) {
     const pad = (hi - lo) * 0.08 || Math.abs(hi) * 0.1 || 1;
     return uPlot.rangeNum(lo - pad, hi + pad, 0, true);
   };
-  const xs = spec.x;
+  // uPlot asks for the x range with the data's extremes (null before it has data); points plots
+  // get a margin so that the first and last error bars are not on the frame.
+  const finite = spec.x.filter((v) => Number.isFinite(v));
+  const xLo = Math.min(...finite), xHi = Math.max(...finite);
   const xRange = (u, min, max) => {
-    if (xs.length === 1 || min === max) return [min - 1, max + 1];
-    const pad = (max - min) * 0.05;
+    if (min === null || max === null) { min = xLo; max = xHi; }
+    if (min === max) return [min - 1, max + 1];
+    const pad = spec.dense ? 0 : (max - min) * 0.05;
     return [min - pad, max + pad];
   };
   const opts = {
@@ -80,9 +85,9 @@ function plot(container, spec) {
     ],
     series,
     cursor: { drag: { x: true, y: true, uni: 20 } },
-    plugins: [errorBarsPlugin(errorBars)],
+    plugins: [errorBarsPlugin(errorBars), ...(spec.plugins || [])],
   };
-  const u = new uPlot(opts, [xs, ...spec.series.map((s) => s.y)], holder);
+  const u = new uPlot(opts, [spec.x, ...spec.series.map((s) => s.y)], holder);
   window.furrowPlots.push({ id: spec.id, title: spec.title, caption: spec.caption, uplot: u,
                             series: spec.series.map((s) => ({ label: s.label, se: s.se || null, kind: s.kind || 'furrow' })) });
   return u;
