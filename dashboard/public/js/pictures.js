@@ -8,7 +8,7 @@ const MM = 1000;
 
 function frame(title, caption, width, height) {
   const c = h('canvas', { class: 'picture', width, height });
-  const fig = h('figure', { class: 'plot' }, h('h3', {}, title), c, h('figcaption', {}, caption));
+  const fig = h('figure', { class: 'plot' }, h('h3', {}, title), c, h('figcaption', { style: `max-width:${width}px` }, caption));
   return { fig, ctx: c.getContext('2d') };
 }
 
