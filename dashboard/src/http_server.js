@@ -62,6 +62,7 @@ function relayWatch(req, res, client, token, studyId) {
 function makeHandler({ api, sessions, client }) {
   const routes = [
     [/^\/api\/schema$/, (t, q) => api.schema()],
+    [/^\/api\/session$/, () => ({ login: sessions.loginNeeded })],
     [/^\/api\/studies$/, (t, q) => api.studies(t, q)],
     [/^\/api\/studies\/([\w.-]+)$/, (t, q, id) => api.study(t, q, id)],
     [/^\/api\/runs\/([\w.-]+)$/, (t, q, id) => api.run(t, q, id)],

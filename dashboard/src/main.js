@@ -19,6 +19,8 @@ Usage: node dashboard/src/main.js [OPTIONS]
   --tls-ca FILE        PEM CA or server certificate: talk TLS to the server
   --token-file FILE    every visitor uses this token (no login page); else each visitor logs in
                        with a token (a reader token is meant for this)
+  --no-login           every visitor calls the server without a token: for a server in open mode
+                       (no --tokens; loopback only), as deploy/local/start and demo run it
   --listen HOST        address to serve the pages on (default 127.0.0.1, loopback only)
   --port P             0 .. 65535; 0 picks a free one (default 0; printed as 'dashboard on URL')
   --tls-cert FILE --tls-key FILE   serve HTTPS (PEM)
@@ -39,6 +41,7 @@ function options() {
       listen: { type: 'string', default: '127.0.0.1' }, port: { type: 'string', default: '0' },
       'tls-cert': { type: 'string' }, 'tls-key': { type: 'string' },
       'insecure-plaintext-remote': { type: 'boolean', default: false },
+      'no-login': { type: 'boolean', default: false },
       help: { type: 'boolean', short: 'h', default: false } } }));
   } catch (err) { fail(`${err.message} (see --help)`); }
   if (v.help) { console.log(USAGE); process.exit(0); }
@@ -54,6 +57,8 @@ function options() {
     fail(`--listen ${v.listen}: not a loopback address; tokens would cross the network in the clear: ` +
          'give --tls-cert/--tls-key, or --insecure-plaintext-remote');
   }
+  if (v['no-login'] && v['token-file'] !== undefined) fail('--no-login and --token-file: give one');
+  if (v['no-login']) v.token = '';
   if (v['token-file'] !== undefined) {
     try { v.token = fs.readFileSync(v['token-file'], 'utf8').trim(); } catch (err) {
       fail(`--token-file ${v['token-file']}: ${err.message}`);
@@ -78,7 +83,7 @@ function main() {
     const host = a.family === 'IPv6' ? `[${a.address}]` : a.address;
     // The first line is the contract scripts read (deploy/local/start, the tests).
     console.log(`dashboard on ${o.tls ? 'https' : 'http'}://${host}:${a.port}/`);
-    console.log(`reading furrow-server ${o.server} (${sessions.loginNeeded ? 'visitors log in with a token' : 'token from --token-file'})`);
+    console.log(`reading furrow-server ${o.server} (${sessions.loginNeeded ? 'visitors log in with a token' : o.token ? 'token from --token-file' : 'no token: an open-mode server'})`);
   });
   const stop = () => { server.close(); process.exit(0); };
   process.on('SIGTERM', stop);

@@ -39,6 +39,8 @@ function nav(active) {
     links.map(([href, label]) => h('a', { href, class: href === active ? 'active' : '' }, label)),
     h('form', { method: 'post', action: '/logout', class: 'logout' }, h('button', { type: 'submit' }, 'log out')));
   document.body.prepend(bar);
+  // No logging out of a dashboard started with one token for everyone (--token-file, --no-login).
+  api('/api/session').then((s) => { if (!s.login) bar.querySelector('.logout').remove(); }, () => {});
 }
 
 // Four significant digits for reading; the CSV download has full precision.
