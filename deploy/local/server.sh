@@ -1,10 +1,17 @@
 # Sourced by deploy/local/demo and docs/reproduction/run: start a local furrow-server with
-# workers on an SQLite file, export FURROW_SERVER, and stop it on exit (also Ctrl-C or failure).
-# Needs: $build (build dir), $data (data dir), $workers.
+# workers on an SQLite file, export FURROW_SERVER, and stop it on exit (also Ctrl-C or failure);
+# furrow_start_dashboard adds the web dashboard over it (docs/dashboards.md), stopped with it.
+# Needs: $build (build dir), $data (data dir), $workers; run from the repository root.
 
 furrow_server_pid=""
+furrow_dashboard_pid=""
 
 furrow_stop_server() {
+  if [ -n "$furrow_dashboard_pid" ] && kill -0 "$furrow_dashboard_pid" 2>/dev/null; then
+    echo "stopping furrow-dashboard (pid $furrow_dashboard_pid)"
+    kill -TERM "$furrow_dashboard_pid" 2>/dev/null || true
+  fi
+  furrow_dashboard_pid=""
   if [ -n "$furrow_server_pid" ] && kill -0 "$furrow_server_pid" 2>/dev/null; then
     echo "stopping furrow-server (pid $furrow_server_pid) and its workers"
     kill -TERM "$furrow_server_pid" 2>/dev/null || true
@@ -35,4 +42,28 @@ furrow_start_server() {
   [ -n "$port" ] || { cat "$log"; echo "furrow-server did not report its port"; exit 1; }
   export FURROW_SERVER=127.0.0.1:$port
   echo "furrow-server on $FURROW_SERVER with $workers worker(s); store $data/furrow.db; log $log"
+}
+
+# The dashboard on a free loopback port, reading $FURROW_SERVER without a token (the server above
+# is in open mode). Exports FURROW_DASHBOARD_URL.
+furrow_start_dashboard() {
+  local log="$data/dashboard.log"
+  if ! command -v node >/dev/null || [ ! -d dashboard/node_modules ]; then
+    echo "the dashboard needs Node.js and dashboard/node_modules: run deploy/install-deps" >&2
+    exit 1
+  fi
+  node dashboard/src/main.js --server "$FURROW_SERVER" --no-login --port 0 >"$log" 2>&1 &
+  furrow_dashboard_pid=$!
+  FURROW_DASHBOARD_URL=""
+  for _ in $(seq 100); do
+    FURROW_DASHBOARD_URL=$(sed -n 's/^dashboard on \(http[^ ]*\)$/\1/p' "$log" | head -n 1)
+    [ -n "$FURROW_DASHBOARD_URL" ] && break
+    if ! kill -0 "$furrow_dashboard_pid" 2>/dev/null; then
+      cat "$log"; echo "furrow-dashboard exited"; exit 1
+    fi
+    sleep 0.1
+  done
+  [ -n "$FURROW_DASHBOARD_URL" ] || { cat "$log"; echo "furrow-dashboard did not report its URL"; exit 1; }
+  export FURROW_DASHBOARD_URL
+  echo "dashboard on $FURROW_DASHBOARD_URL (log $log)"
 }

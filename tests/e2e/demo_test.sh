@@ -2,7 +2,8 @@
 # e2e: deploy/local/demo end to end on the built tree (no install, no rebuild): a two-point
 # gang-angle sweep (0 and 30 deg) on two local workers. Asserts: exit 0; the results table has one
 # succeeded row per gang angle; the CSV and the HTML report (with the disturbance pictures) are
-# written; and the lateral force at 30 deg exceeds that at 0 deg by more than twice the combined
+# written; the dashboard's URL is printed (and the dashboard stopped with the demo, which is not on
+# a terminal here); and the lateral force at 30 deg exceeds that at 0 deg by more than twice the combined
 # standard error -- the study's trend (PFC: -6.43 N at 0 deg, 101.64 N at 30 deg), a check of
 # direction, not a fit to its numbers.
 # Usage: demo_test.sh SOURCE_DIR BUILD_DIR   (env FURROW_DEMO_FIDELITY, default test)
@@ -31,6 +32,12 @@ study=$(sed -n 's/^study \(st-[0-9a-f]*\)$/\1/p' "$tmp/demo.out" | head -n 1)
 rows=$(grep -cE "^$study-r[0-9]+ +gang=(0|30)deg .* succeeded .* $fidelity " "$tmp/demo.out" || true)
 [ "$rows" = 2 ] || fail "results table: expected 2 succeeded rows (0 and 30 deg), found $rows"
 grep -qE '^run_id +label +tool +gang_angle_deg' "$tmp/demo.out" || fail "no results table header"
+
+url=$(sed -n 's|^dashboard      : \(http://127\.0\.0\.1:[0-9]*/\) .*|\1|p' "$tmp/demo.out")
+[ -n "$url" ] || fail "no dashboard URL printed"
+grep -q "^dashboard on $url" "$tmp/dashboard.log" || fail "the dashboard did not serve $url (see $tmp/dashboard.log)"
+port=${url##*:}; port=${port%/}
+! (exec 3<>"/dev/tcp/127.0.0.1/$port") 2>/dev/null || fail "the dashboard at $url is still up after the demo ended"
 
 csv="$tmp/$study.csv"
 html="$tmp/$study.html"
