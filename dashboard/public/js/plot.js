@@ -76,7 +76,7 @@ function plot(container, spec) {
     return [min - pad, max + pad];
   };
   const opts = {
-    width: 540, height: 280,
+    width: 480, height: 280,
     scales: { x: { time: false, range: xRange }, y: { range: yRange } },
     axes: [
       { label: spec.xLabel, values: spec.xValues ? (u, vals) => vals.map((v) => spec.xValues[v] ?? '') : undefined,
