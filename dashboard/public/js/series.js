@@ -26,6 +26,11 @@ function measured(runs, output) {
   return runs.some((r) => { const v = outputValue(r, output); return v && v.y !== 0; });
 }
 
+function effectsText(model) {
+  const e = (model && model.effects) || [];
+  return e.length ? e.map((x) => `${x.effect.replace(/^EFFECT_/, '').toLowerCase()}=${fmt(x.value)}`).join(' ') : 'baseline model';
+}
+
 function toolText(tool) {
   if (!tool || !tool.kind) return '?';
   return tool.kind === 'hoe' ? `hoe:${tool.hoe.preset || 'custom'}` : tool.kind === 'mesh' ? `mesh:${tool.mesh.name}` : tool.kind;
@@ -42,12 +47,23 @@ function layout(schema, runs, xAxisName) {
              x: runs.map((_, i) => i), groups: [{ key: '', runs }] };
   }
   const others = vary.filter((a) => a !== xAxis);
+  // Runs at one point that differ otherwise (a loop's replicate seeds, its effect settings and
+  // purposes) are separate series; among those, only what differs between runs names them.
+  const extras = [['seed', (r) => `seed ${r.spec.seed}`],
+    ['effects', (r) => effectsText(r.spec.model)], ['purpose', (r) => r.loop_purpose || '']]
+    .filter(([, f]) => new Set(runs.map(f)).size > 1);
   const xs = [...new Set(runs.map((r) => axisValue(r, xAxis)))].sort((a, b) => a - b);
   const groups = new Map();
   for (const r of runs) {
-    const key = others.map((a) => `${a.name}=${fmt(axisValue(r, a))}${a.unit ? ' ' + a.unit : ''}`).join(', ');
+    const parts = others.map((a) => `${a.name}=${fmt(axisValue(r, a))}${a.unit ? ' ' + a.unit : ''}`)
+      .concat(extras.map(([, f]) => f(r)).filter(Boolean));
+    const base = parts.join(', ');
+    const xi = xs.indexOf(axisValue(r, xAxis));
+    // Equal in every respect (a validation dataset's two rows at one point): a second series.
+    let key = base;
+    for (let n = 2; groups.has(key) && groups.get(key)[xi]; n++) key = `${base}${base ? ' ' : ''}#${n}`;
     if (!groups.has(key)) groups.set(key, xs.map(() => null));
-    groups.get(key)[xs.indexOf(axisValue(r, xAxis))] = r;
+    groups.get(key)[xi] = r;
   }
   return { xAxis, xValues: null, x: xs, groups: [...groups].map(([key, rs]) => ({ key, runs: rs })) };
 }

@@ -4,11 +4,20 @@
 // WatchStudy); the server's analysis (trends, validation, loop); the CSV download; the spec.
 let schema = null;
 let data = null;
+const MAX_SERIES = 8;  // more series than this on one plot are unreadable
 
 function plots(container, xAxisName) {
   const { study, runs, references } = data;
   container.replaceChildren();
+  if (study.kind === 'STUDY_KIND_LOOP') {
+    container.append(h('p', { class: 'muted' }, 'A loop study\'s runs are the loop\'s evidence (baseline, replicate beds, sensitivity probes, fits): its report is below, each run in the table.'));
+    return;
+  }
   const L = layout(schema, runs, xAxisName);
+  if (L.groups.length > MAX_SERIES) {
+    container.append(h('p', { class: 'muted' }, `Against ${L.xAxis.name} the runs fall into ${L.groups.length} series (the other axes they vary): too many for one plot; choose another x axis.`));
+    return;
+  }
   const succeeded = runs.filter((r) => r.state === 'RUN_STATE_SUCCEEDED').map((r) => r.summary);
   for (const o of schema.outputs) {
     const refs = references.filter((f) => f.output === o.name);
@@ -18,18 +27,20 @@ function plots(container, xAxisName) {
       return { label: `furrow${g.key ? ' ' + g.key : ''}`, y: vals.map((v) => (v ? v.y : null)),
                se: o.stat ? vals.map((v) => (v ? v.se : null)) : null, kind: 'furrow' };
     });
-    // One reference series per dataset (and per group), at the x of the run it matches.
+    // One reference series per dataset (and per series of runs), at the x of the run each row
+    // matches (several runs may match one row: it is drawn once per series). A dataset may give two numbers at one point (the
+    // study's two vertical forces at gang 10): the second goes to a second series of it.
     const byDataset = new Map();
+    const seen = new Set();
     for (const f of refs) {
       const gi = L.groups.findIndex((g) => g.runs.some((r) => r && r.run_id === f.run_id));
       const xi = L.groups[gi].runs.findIndex((r) => r && r.run_id === f.run_id);
-      // A dataset may give two numbers at one point (the study's two vertical forces at gang 10):
-      // the second goes to a second series of that dataset.
-      let key = null;
-      for (let k = 1; ; k++) {
-        key = `${f.dataset}${k > 1 ? ` (${k})` : ''}${L.groups[gi].key ? ' ' + L.groups[gi].key : ''}`;
-        if (!byDataset.has(key) || byDataset.get(key).y[xi] === null) break;
-      }
+      const id = `${f.dataset_id}|${f.row_id}|${gi}|${xi}|${f.value}`;
+      if (seen.has(id)) continue;
+      seen.add(id);
+      const base = `${f.dataset}${L.groups[gi].key ? ' ' + L.groups[gi].key : ''}`;
+      let key = base;
+      for (let k = 2; byDataset.has(key) && byDataset.get(key).y[xi] !== null; k++) key = `${base} (${k})`;
       if (!byDataset.has(key)) byDataset.set(key, { y: L.x.map(() => null), se: L.x.map(() => null) });
       byDataset.get(key).y[xi] = f.value;
       byDataset.get(key).se[xi] = f.se;
@@ -70,6 +81,25 @@ function runsTable(study, runs) {
   return t;
 }
 
+// Validation: simulated against measured per output, the line where they agree.
+function parityPlots(v) {
+  const box = h('div', { class: 'plots', id: 'validation-plots' });
+  for (const output of [...new Set(v.rows.map((r) => r.output))]) {
+    const o = schema.outputs.find((x) => x.name === output) || { name: output, unit: '' };
+    const rows = v.rows.filter((r) => r.output === output).sort((a, b) => a.measured - b.measured);
+    const x = rows.map((r) => r.measured);
+    plot(box, {
+      id: `validation:${output}`, title: `${output}: simulated against measured`,
+      xLabel: `measured ${label(output, o.unit)}`, yLabel: `simulated ${label(output, o.unit)}`, x,
+      series: [{ label: 'furrow', y: rows.map((r) => r.simulated), se: rows.map((r) => r.simulated_se), line: false },
+               { label: 'simulated = measured', y: x, color: '#999', dash: [4, 4] }],
+      caption: `${v.dataset || v.dataset_id}: fidelity ${v.fidelity} · seed ${v.seed} · model ${(v.model_versions || []).join(', ')}. ` +
+        'Error bars: ±1 standard error of the simulated value; a mean row is the mean of its points\' runs.',
+    });
+  }
+  return box;
+}
+
 function analysisSections(a) {
   const out = [];
   if (a.trends && a.trends.length) {
@@ -82,6 +112,7 @@ function analysisSections(a) {
     const v = a.validation;
     out.push(h('h2', {}, `Validation against ${v.dataset || v.dataset_id || ''}`),
       h('p', { class: 'muted' }, `status ${v.status}; fidelity ${v.fidelity} · seed ${v.seed} · model ${(v.model_versions || []).join(', ')}; residual = measured - simulated`));
+    if (v.rows && v.rows.length) out.push(parityPlots(v));
     if (v.outputs) out.push(table(['output', 'n', 'rmse', 'mean abs. rel. error', 'χ²/dof'],
       v.outputs.map((o) => [o.output, o.n, fmt(o.rmse), fmt(o.mare, 3), fmt(o.chi2_per_dof, 3)])));
     if (v.rows) out.push(table(['row', 'tool', 'output', 'measured', 'uncertainty (source)', 'simulated ± se', 'residual', 'normalised', 'run'],
@@ -115,7 +146,7 @@ function render(main) {
     h('p', {}, `requested: fidelity ${enumText(study.fidelity)} · seed ${study.seed} · priority ${study.priority}. `,
       h('a', { href: `/download/studies/${study.study_id}.csv`, id: 'csv' }, 'results CSV'), ' · ',
       h('a', { href: `/compare?ids=${study.study_id}` }, 'compare with…')),
-    vary.length > 1 ? h('p', {}, 'x axis: ', axisSel) : '',
+    vary.length > 1 && study.kind !== 'STUDY_KIND_LOOP' ? h('p', {}, 'x axis: ', axisSel) : '',
     plotBox,
     h('h2', {}, 'Runs'), runsTable(study, runs),
     ...analysisSections(study.analysis),
