@@ -174,4 +174,4 @@ function makeApi({ client, schema }) {
   };
 }
 
-module.exports = { makeApi, httpError, studyRow, FINISHED };
+module.exports = { makeApi, httpError, studyRow, resultsCsv, FINISHED };

@@ -23,7 +23,7 @@ function playwright() {
 async function launch() {
   if (!fs.existsSync(CHROMIUM)) {
     throw new Error(`no Chromium at ${CHROMIUM}: install it with deploy/install-deps --browser ` +
-                    '(Debian packages chromium and chromium-driver), or set FURROW_CHROMIUM');
+                    '(Debian package chromium), or set FURROW_CHROMIUM');
   }
   const { chromium } = playwright();
   // launch() starts Chromium on a fresh empty profile of its own (its --user-data-dir), removed

@@ -119,6 +119,12 @@ async function login(browser, base, token) {
 }
 
 async function main() {
+  // The browser first: without one the test fails at once, saying how to install it.
+  const browser = await launch();
+  try { await run(browser); } finally { await browser.close(); }
+}
+
+async function run(browser) {
   const tokens = path.join(TMP, 'tokens');
   fs.writeFileSync(tokens, [`${TOKENS.alice} client alice`, `${TOKENS.worker} worker w`,
     `${TOKENS.aliceReader} reader alice`, `${TOKENS.bobReader} reader bob`, ''].join('\n'));
@@ -140,130 +146,125 @@ async function main() {
   const base = await start(process.execPath, [path.join(DASHBOARD, 'src', 'main.js'), '--server', server,
     '--port', '0'], /^dashboard on (http:\/\/\S+?)\/?$/, 'dashboard');
   log(`dashboard on ${base}`);
-  const browser = await launch();
-  try {
-    // ---- alice's reader token: the studies page, B's progress moving.
-    const alice = await login(browser, base, TOKENS.aliceReader);
-    const page = alice.page;
-    await page.waitForSelector(`tr[data-study-id="${B}"]`, { timeout: 20000 });
-    assert.ok(await page.$(`tr[data-study-id="${A}"]`), `studies page: alice's reader does not see ${A}`);
-    const done = async () => Number(await page.getAttribute(`tr[data-study-id="${B}"] td.progress`, 'data-done'));
-    const total = Number(await page.getAttribute(`tr[data-study-id="${B}"] td.progress`, 'data-total'));
-    const first = await done();
-    assert.ok(first < total, `B finished (${first}/${total}) before the page could watch its progress`);
-    log(`studies page: ${B} at ${first}/${total}; waiting for the page to show it move`);
-    await page.waitForFunction(([id, n]) => Number(document.querySelector(`tr[data-study-id="${id}"] td.progress`).dataset.done) > n,
-      [B, first], { timeout: 120000 });
-    log(`studies page: ${B} moved to ${await done()}/${total} without a reload`);
-    await shot(page, 'studies');
+  // ---- alice's reader token: the studies page, B's progress moving.
+  const alice = await login(browser, base, TOKENS.aliceReader);
+  const page = alice.page;
+  await page.waitForSelector(`tr[data-study-id="${B}"]`, { timeout: 20000 });
+  assert.ok(await page.$(`tr[data-study-id="${A}"]`), `studies page: alice's reader does not see ${A}`);
+  const done = async () => Number(await page.getAttribute(`tr[data-study-id="${B}"] td.progress`, 'data-done'));
+  const total = Number(await page.getAttribute(`tr[data-study-id="${B}"] td.progress`, 'data-total'));
+  const first = await done();
+  assert.ok(first < total, `B finished (${first}/${total}) before the page could watch its progress`);
+  log(`studies page: ${B} at ${first}/${total}; waiting for the page to show it move`);
+  await page.waitForFunction(([id, n]) => Number(document.querySelector(`tr[data-study-id="${id}"] td.progress`).dataset.done) > n,
+    [B, first], { timeout: 120000 });
+  log(`studies page: ${B} moved to ${await done()}/${total} without a reload`);
+  await shot(page, 'studies');
 
-    // ---- queue and workers (B still running).
-    await loaded(page, `${base}/queue`);
-    await page.waitForFunction(() => document.querySelector('#workers') && document.body.innerText.includes('dash-test-B'), null, { timeout: 20000 });
-    await page.waitForTimeout(2500);  // a second refresh gives the rate column
-    await shot(page, 'queue');
+  // ---- queue and workers (B still running).
+  await loaded(page, `${base}/queue`);
+  await page.waitForFunction(() => document.querySelector('#workers') && document.body.innerText.includes('dash-test-B'), null, { timeout: 20000 });
+  await page.waitForTimeout(2500);  // a second refresh gives the rate column
+  await shot(page, 'queue');
 
-    // ---- B's study page follows its runs live.
-    await loaded(page, `${base}/study?id=${B}`);
-    const states = () => page.$$eval('#runs td.state', (tds) => tds.map((t) => t.textContent).join(','));
-    const before = await states();
-    await page.waitForFunction(([id, s]) => [...document.querySelectorAll('#runs td.state')].map((t) => t.textContent).join(',') !== s,
-      [B, before], { timeout: 60000 });
-    log(`study page of ${B}: run states went from [${before}] to [${await states()}] over WatchStudy`);
+  // ---- B's study page follows its runs live.
+  await loaded(page, `${base}/study?id=${B}`);
+  const states = () => page.$$eval('#runs td.state', (tds) => tds.map((t) => t.textContent).join(','));
+  const before = await states();
+  await page.waitForFunction(([id, s]) => [...document.querySelectorAll('#runs td.state')].map((t) => t.textContent).join(',') !== s,
+    [B, before], { timeout: 60000 });
+  log(`study page of ${B}: run states went from [${before}] to [${await states()}] over WatchStudy`);
 
-    // ---- A: every plotted point against the CLI's numbers.
-    cli(server, TOKENS.alice, 'watch', A);
-    const stored = parseCsv(cli(server, TOKENS.aliceReader, 'results', A, '--format', 'csv'))
-      .sort((a, b) => a.gang_angle_deg - b.gang_angle_deg);
-    assert.equal(stored.length, 2); stored.forEach((r) => assert.equal(r.state, 'succeeded', `${r.run_id}: ${r.state}`));
-    await loaded(page, `${base}/study?id=${A}`);
-    const plots = await page.evaluate(() => window.furrowPlots.map((p) => ({ id: p.id, caption: p.caption,
-      data: p.uplot.data, series: p.series, labels: p.uplot.series.map((s) => s.label), axes: p.uplot.axes.map((a) => a.label) })));
-    const byOutput = Object.fromEntries(plots.map((p) => [p.id.split(':')[1], p]));
-    const dataset = parseCsv(fs.readFileSync(datasetFile, 'utf8'));
-    let refPoints = 0;
-    for (const [out, unit] of [['draft_n', 'N'], ['vertical_n', 'N'], ['lateral_n', 'N'], ['throw_total_m', 'm']]) {
-      const p = byOutput[out];
-      assert.ok(p, `study page: no plot of ${out} (plots: ${Object.keys(byOutput).join(', ')})`);
-      assert.deepEqual(p.data[0], stored.map((r) => Number(r.gang_angle_deg)), `${out}: x values`);
-      assert.equal(p.axes[0], 'gang_angle_deg (°)'); assert.equal(p.axes[1], `${out} (${unit})`, `${out}: y label and unit`);
-      stored.forEach((r, i) => near(p.data[1][i], r[out], `${out} at gang ${r.gang_angle_deg} deg`));
-      if (r0se(stored, out)) stored.forEach((r, i) => near(p.series[0].se[i], r[`${out}_se`], `${out} error bar at gang ${r.gang_angle_deg} deg`));
-      const m = stored[0];
-      for (const w of [`fidelity ${m.fidelity}`, `seed ${m.seed}`, `model ${m.model_version}`]) {
-        assert.ok(p.caption.includes(w), `${out}: caption "${p.caption}" lacks "${w}"`);
-      }
-      // Reference points: the dataset file's numbers at the study's points (tilt 0, 37.5 mm, 2.22 m/s).
-      const want = dataset.filter((d) => d.output === out && Number(d.tilt_deg) === 0 && Number(d.depth_m) === 0.0375 &&
-        Number(d.speed_m_s) === 2.22 && stored.some((r) => Number(r.gang_angle_deg) === Number(d.gang_deg)))
-        .map((d) => `${Number(d.gang_deg)}:${Number(d.value)}`).sort();
-      const got = [];
-      p.series.forEach((s, si) => { if (s.kind === 'reference') p.data[si + 1].forEach((y, i) => { if (y !== null) got.push(`${p.data[0][i]}:${y}`); }); });
-      assert.deepEqual(got.sort(), want, `${out}: reference points`);
-      refPoints += got.length;
+  // ---- A: every plotted point against the CLI's numbers.
+  cli(server, TOKENS.alice, 'watch', A);
+  const stored = parseCsv(cli(server, TOKENS.aliceReader, 'results', A, '--format', 'csv'))
+    .sort((a, b) => a.gang_angle_deg - b.gang_angle_deg);
+  assert.equal(stored.length, 2); stored.forEach((r) => assert.equal(r.state, 'succeeded', `${r.run_id}: ${r.state}`));
+  await loaded(page, `${base}/study?id=${A}`);
+  const plots = await page.evaluate(() => window.furrowPlots.map((p) => ({ id: p.id, caption: p.caption,
+    data: p.uplot.data, series: p.series, labels: p.uplot.series.map((s) => s.label), axes: p.uplot.axes.map((a) => a.label) })));
+  const byOutput = Object.fromEntries(plots.map((p) => [p.id.split(':')[1], p]));
+  const dataset = parseCsv(fs.readFileSync(datasetFile, 'utf8'));
+  let refPoints = 0;
+  for (const [out, unit] of [['draft_n', 'N'], ['vertical_n', 'N'], ['lateral_n', 'N'], ['throw_total_m', 'm']]) {
+    const p = byOutput[out];
+    assert.ok(p, `study page: no plot of ${out} (plots: ${Object.keys(byOutput).join(', ')})`);
+    assert.deepEqual(p.data[0], stored.map((r) => Number(r.gang_angle_deg)), `${out}: x values`);
+    assert.equal(p.axes[0], 'gang_angle_deg (°)'); assert.equal(p.axes[1], `${out} (${unit})`, `${out}: y label and unit`);
+    stored.forEach((r, i) => near(p.data[1][i], r[out], `${out} at gang ${r.gang_angle_deg} deg`));
+    if (r0se(stored, out)) stored.forEach((r, i) => near(p.series[0].se[i], r[`${out}_se`], `${out} error bar at gang ${r.gang_angle_deg} deg`));
+    const m = stored[0];
+    for (const w of [`fidelity ${m.fidelity}`, `seed ${m.seed}`, `model ${m.model_version}`]) {
+      assert.ok(p.caption.includes(w), `${out}: caption "${p.caption}" lacks "${w}"`);
     }
-    assert.ok(refPoints >= 4, `only ${refPoints} reference points plotted`);
-    log(`study page of ${A}: ${Object.keys(byOutput).length} plots; points, error bars and ${refPoints} reference points equal the store`);
-    await shot(page, 'study');
-
-    // The CSV download agrees with the CLI.
-    const csv = await page.request.get(`${base}/download/studies/${A}.csv`);
-    assert.equal(csv.status(), 200);
-    const dl = parseCsv(await csv.text()).sort((a, b) => a.gang_angle_deg - b.gang_angle_deg);
-    stored.forEach((r, i) => { for (const k of ['draft_n', 'draft_n_se', 'vertical_n', 'lateral_n_se', 'throw_total_m']) near(dl[i][k], r[k], `CSV ${k} of ${r.run_id}`); });
-
-    // ---- A's first run: history, pictures, VTK.
-    const run = stored[0].run_id;
-    await loaded(page, `${base}/run?id=${run}&study=${A}`);
-    const hist = parseCsv(cli(server, TOKENS.aliceReader, 'history', run));
-    const forces = await page.evaluate((id) => window.furrowPlots.find((p) => p.id === `${id}:history:draft_n`).uplot.data, run);
-    assert.equal(forces[0].length, hist.length, 'history: sample count');
-    for (const i of [0, Math.floor(hist.length / 2), hist.length - 1]) {
-      near(forces[0][i], hist[i].time_s, `history time_s[${i}]`);
-      near(forces[1][i], hist[i].draft_n, `history draft_n[${i}]`);
-    }
-    const pictures = await page.$$eval('#pictures figure', (f) => f.length);
-    assert.ok(pictures >= 3, `run page: ${pictures} pictures (profile, top view, sections expected)`);
-    const vtk = await page.request.get(`${base}/download/runs/${run}.vtp`);
-    assert.equal(vtk.status(), 200);
-    assert.match((await vtk.text()).slice(0, 200), /<VTKFile type="PolyData"/, 'VTK download');
-    log(`run page of ${run}: ${hist.length} history samples equal furrow history; ${pictures} pictures; VTK ${(await vtk.body()).length} bytes`);
-    await shot(page, 'run');
-
-    // ---- compare A and B.
-    await loaded(page, `${base}/compare?ids=${A},${B}&output=lateral_n`);
-    const cmp = await page.evaluate(() => window.furrowPlots.map((p) => ({ data: p.uplot.data, labels: p.series.map((s) => s.label) })));
-    assert.equal(cmp.length, 1); assert.equal(cmp[0].labels.length, 2, 'compare: one series per study');
-    const ai = cmp[0].labels.findIndex((l) => l.includes(A));
-    stored.forEach((r) => near(cmp[0].data[ai + 1][cmp[0].data[0].indexOf(Number(r.gang_angle_deg))], r.lateral_n, `compare: lateral_n of ${r.run_id}`));
-    await shot(page, 'compare');
-    assert.deepEqual(alice.errors, [], 'script errors in the pages');
-
-    // ---- bob's reader token: nothing of alice's.
-    const bob = await login(browser, base, TOKENS.bobReader);
-    await loaded(bob.page, `${base}/`);
-    assert.equal(await bob.page.$$eval('#studies tbody tr', (r) => r.length), 0, 'bob sees studies on the studies page');
-    await loaded(bob.page, `${base}/queue`).catch(() => {});
-    assert.ok(!(await bob.page.innerText('body')).includes('dash-test'), 'bob sees alice\'s runs on the queue page');
-    for (const url of [`/study?id=${A}`, `/run?id=${run}&study=${A}`, `/compare?ids=${A}`]) {
-      await bob.page.goto(`${base}${url}`);
-      await bob.page.waitForSelector('[data-error-code]', { timeout: 20000 });
-      assert.equal(await bob.page.getAttribute('[data-error-code]', 'data-error-code'), 'NOT_FOUND', `bob on ${url}`);
-      if (url.startsWith('/study')) await shot(bob.page, 'no-rights');
-    }
-    for (const url of [`/api/studies/${A}`, `/download/studies/${A}.csv`, `/download/runs/${run}.vtp`, `/api/runs/${run}/history`]) {
-      assert.equal((await bob.page.request.get(`${base}${url}`)).status(), 404, `bob on ${url}`);
-    }
-    log('bob\'s reader token: no studies listed, NOT_FOUND on every page and download of alice\'s');
-
-    // ---- a token the server does not know cannot log in; no token, no API.
-    const stranger = await login(browser, base, 'not-a-token-0123456789abcdef');
-    assert.match(stranger.page.url(), /\/login\?error=UNAUTHENTICATED/, 'an unknown token logged in');
-    assert.equal((await stranger.page.request.get(`${base}/api/studies`)).status(), 401);
-    log('an unknown token is refused at login (UNAUTHENTICATED)');
-  } finally {
-    await browser.close();
+    // Reference points: the dataset file's numbers at the study's points (tilt 0, 37.5 mm, 2.22 m/s).
+    const want = dataset.filter((d) => d.output === out && Number(d.tilt_deg) === 0 && Number(d.depth_m) === 0.0375 &&
+      Number(d.speed_m_s) === 2.22 && stored.some((r) => Number(r.gang_angle_deg) === Number(d.gang_deg)))
+      .map((d) => `${Number(d.gang_deg)}:${Number(d.value)}`).sort();
+    const got = [];
+    p.series.forEach((s, si) => { if (s.kind === 'reference') p.data[si + 1].forEach((y, i) => { if (y !== null) got.push(`${p.data[0][i]}:${y}`); }); });
+    assert.deepEqual(got.sort(), want, `${out}: reference points`);
+    refPoints += got.length;
   }
+  assert.ok(refPoints >= 4, `only ${refPoints} reference points plotted`);
+  log(`study page of ${A}: ${Object.keys(byOutput).length} plots; points, error bars and ${refPoints} reference points equal the store`);
+  await shot(page, 'study');
+
+  // The CSV download agrees with the CLI.
+  const csv = await page.request.get(`${base}/download/studies/${A}.csv`);
+  assert.equal(csv.status(), 200);
+  const dl = parseCsv(await csv.text()).sort((a, b) => a.gang_angle_deg - b.gang_angle_deg);
+  stored.forEach((r, i) => { for (const k of ['draft_n', 'draft_n_se', 'vertical_n', 'lateral_n_se', 'throw_total_m']) near(dl[i][k], r[k], `CSV ${k} of ${r.run_id}`); });
+
+  // ---- A's first run: history, pictures, VTK.
+  const run = stored[0].run_id;
+  await loaded(page, `${base}/run?id=${run}&study=${A}`);
+  const hist = parseCsv(cli(server, TOKENS.aliceReader, 'history', run));
+  const forces = await page.evaluate((id) => window.furrowPlots.find((p) => p.id === `${id}:history:draft_n`).uplot.data, run);
+  assert.equal(forces[0].length, hist.length, 'history: sample count');
+  for (const i of [0, Math.floor(hist.length / 2), hist.length - 1]) {
+    near(forces[0][i], hist[i].time_s, `history time_s[${i}]`);
+    near(forces[1][i], hist[i].draft_n, `history draft_n[${i}]`);
+  }
+  const pictures = await page.$$eval('#pictures figure', (f) => f.length);
+  assert.ok(pictures >= 3, `run page: ${pictures} pictures (profile, top view, sections expected)`);
+  const vtk = await page.request.get(`${base}/download/runs/${run}.vtp`);
+  assert.equal(vtk.status(), 200);
+  assert.match((await vtk.text()).slice(0, 200), /<VTKFile type="PolyData"/, 'VTK download');
+  log(`run page of ${run}: ${hist.length} history samples equal furrow history; ${pictures} pictures; VTK ${(await vtk.body()).length} bytes`);
+  await shot(page, 'run');
+
+  // ---- compare A and B.
+  await loaded(page, `${base}/compare?ids=${A},${B}&output=lateral_n`);
+  const cmp = await page.evaluate(() => window.furrowPlots.map((p) => ({ data: p.uplot.data, labels: p.series.map((s) => s.label) })));
+  assert.equal(cmp.length, 1); assert.equal(cmp[0].labels.length, 2, 'compare: one series per study');
+  const ai = cmp[0].labels.findIndex((l) => l.includes(A));
+  stored.forEach((r) => near(cmp[0].data[ai + 1][cmp[0].data[0].indexOf(Number(r.gang_angle_deg))], r.lateral_n, `compare: lateral_n of ${r.run_id}`));
+  await shot(page, 'compare');
+  assert.deepEqual(alice.errors, [], 'script errors in the pages');
+
+  // ---- bob's reader token: nothing of alice's.
+  const bob = await login(browser, base, TOKENS.bobReader);
+  await loaded(bob.page, `${base}/`);
+  assert.equal(await bob.page.$$eval('#studies tbody tr', (r) => r.length), 0, 'bob sees studies on the studies page');
+  await loaded(bob.page, `${base}/queue`).catch(() => {});
+  assert.ok(!(await bob.page.innerText('body')).includes('dash-test'), 'bob sees alice\'s runs on the queue page');
+  for (const url of [`/study?id=${A}`, `/run?id=${run}&study=${A}`, `/compare?ids=${A}`]) {
+    await bob.page.goto(`${base}${url}`);
+    await bob.page.waitForSelector('[data-error-code]', { timeout: 20000 });
+    assert.equal(await bob.page.getAttribute('[data-error-code]', 'data-error-code'), 'NOT_FOUND', `bob on ${url}`);
+    if (url.startsWith('/study')) await shot(bob.page, 'no-rights');
+  }
+  for (const url of [`/api/studies/${A}`, `/download/studies/${A}.csv`, `/download/runs/${run}.vtp`, `/api/runs/${run}/history`]) {
+    assert.equal((await bob.page.request.get(`${base}${url}`)).status(), 404, `bob on ${url}`);
+  }
+  log('bob\'s reader token: no studies listed, NOT_FOUND on every page and download of alice\'s');
+
+  // ---- a token the server does not know cannot log in; no token, no API.
+  const stranger = await login(browser, base, 'not-a-token-0123456789abcdef');
+  assert.match(stranger.page.url(), /\/login\?error=UNAUTHENTICATED/, 'an unknown token logged in');
+  assert.equal((await stranger.page.request.get(`${base}/api/studies`)).status(), 401);
+  log('an unknown token is refused at login (UNAUTHENTICATED)');
 }
 
 function r0se(rows, out) { return rows[0][`${out}_se`] !== undefined; }
