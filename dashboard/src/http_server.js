@@ -4,6 +4,7 @@
 const fs = require('node:fs');
 const path = require('node:path');
 const { httpError, studyRow } = require('./api');
+const { studyReport } = require('./report');
 
 const PUBLIC = path.resolve(__dirname, '..', 'public');
 const UPLOT = path.dirname(require.resolve('uplot/dist/uPlot.iife.min.js'));
@@ -106,6 +107,12 @@ function makeHandler({ api, sessions, client }) {
         const r = await api.studyCsv(token, url.searchParams, m[1]);
         return send(res, 200, r.csv, 'text/csv; charset=utf-8',
                     { 'Content-Disposition': `attachment; filename="${r.filename}"` });
+      }
+      if ((m = /^\/download\/studies\/([\w.-]+)\.html$/.exec(p))) {
+        const html = studyReport({ schema: await api.schema(), study: await api.study(token, url.searchParams, m[1]),
+                                   server: client.address });
+        return send(res, 200, html, 'text/html; charset=utf-8',
+                    { 'Content-Disposition': `attachment; filename="${m[1]}.html"` });
       }
       if ((m = /^\/download\/runs\/([\w.-]+)\.vtp$/.exec(p))) {
         const r = await api.snapshot(token, url.searchParams, m[1]);

@@ -181,33 +181,8 @@ async function run(browser) {
     .sort((a, b) => a.gang_angle_deg - b.gang_angle_deg);
   assert.equal(stored.length, 2); stored.forEach((r) => assert.equal(r.state, 'succeeded', `${r.run_id}: ${r.state}`));
   await loaded(page, `${base}/study?id=${A}`);
-  const plots = await page.evaluate(() => window.furrowPlots.map((p) => ({ id: p.id, caption: p.caption,
-    data: p.uplot.data, series: p.series, labels: p.uplot.series.map((s) => s.label), axes: p.uplot.axes.map((a) => a.label) })));
-  const byOutput = Object.fromEntries(plots.map((p) => [p.id.split(':')[1], p]));
-  const dataset = parseCsv(fs.readFileSync(datasetFile, 'utf8'));
-  let refPoints = 0;
-  for (const [out, unit] of [['draft_n', 'N'], ['vertical_n', 'N'], ['lateral_n', 'N'], ['throw_total_m', 'm']]) {
-    const p = byOutput[out];
-    assert.ok(p, `study page: no plot of ${out} (plots: ${Object.keys(byOutput).join(', ')})`);
-    assert.deepEqual(p.data[0], stored.map((r) => Number(r.gang_angle_deg)), `${out}: x values`);
-    assert.equal(p.axes[0], 'gang_angle_deg (°)'); assert.equal(p.axes[1], `${out} (${unit})`, `${out}: y label and unit`);
-    stored.forEach((r, i) => near(p.data[1][i], r[out], `${out} at gang ${r.gang_angle_deg} deg`));
-    if (r0se(stored, out)) stored.forEach((r, i) => near(p.series[0].se[i], r[`${out}_se`], `${out} error bar at gang ${r.gang_angle_deg} deg`));
-    const m = stored[0];
-    for (const w of [`fidelity ${m.fidelity}`, `seed ${m.seed}`, `model ${m.model_version}`]) {
-      assert.ok(p.caption.includes(w), `${out}: caption "${p.caption}" lacks "${w}"`);
-    }
-    // Reference points: the dataset file's numbers at the study's points (tilt 0, 37.5 mm, 2.22 m/s).
-    const want = dataset.filter((d) => d.output === out && Number(d.tilt_deg) === 0 && Number(d.depth_m) === 0.0375 &&
-      Number(d.speed_m_s) === 2.22 && stored.some((r) => Number(r.gang_angle_deg) === Number(d.gang_deg)))
-      .map((d) => `${Number(d.gang_deg)}:${Number(d.value)}`).sort();
-    const got = [];
-    p.series.forEach((s, si) => { if (s.kind === 'reference') p.data[si + 1].forEach((y, i) => { if (y !== null) got.push(`${p.data[0][i]}:${y}`); }); });
-    assert.deepEqual(got.sort(), want, `${out}: reference points`);
-    refPoints += got.length;
-  }
-  assert.ok(refPoints >= 4, `only ${refPoints} reference points plotted`);
-  log(`study page of ${A}: ${Object.keys(byOutput).length} plots; points, error bars and ${refPoints} reference points equal the store`);
+  const { plots: nPlots, refPoints } = await checkStudyPlots(page, stored, datasetFile);
+  log(`study page of ${A}: ${nPlots} plots; points, error bars and ${refPoints} reference points equal the store`);
   await shot(page, 'study');
 
   // The CSV download agrees with the CLI.
@@ -215,6 +190,19 @@ async function run(browser) {
   assert.equal(csv.status(), 200);
   const dl = parseCsv(await csv.text()).sort((a, b) => a.gang_angle_deg - b.gang_angle_deg);
   stored.forEach((r, i) => { for (const k of ['draft_n', 'draft_n_se', 'vertical_n', 'lateral_n_se', 'throw_total_m']) near(dl[i][k], r[k], `CSV ${k} of ${r.run_id}`); });
+
+  // The standalone report draws the same points offline (from a file, no server).
+  const report = await page.request.get(`${base}/download/studies/${A}.html`);
+  assert.equal(report.status(), 200);
+  const reportFile = path.join(TMP, `${A}.html`);
+  fs.writeFileSync(reportFile, await report.body());
+  const offline = await browser.newContext({ offline: true });
+  const rpage = await offline.newPage();
+  await rpage.goto(`file://${reportFile}`);
+  await rpage.waitForFunction(() => document.body.dataset.loaded, null, { timeout: 20000 });
+  const inReport = await checkStudyPlots(rpage, stored, datasetFile);
+  await offline.close();
+  log(`standalone report of ${A} (${(await report.body()).length} bytes), opened offline: ${inReport.plots} plots equal the store`);
 
   // ---- A's first run: history, pictures, VTK.
   const run = stored[0].run_id;
@@ -255,7 +243,7 @@ async function run(browser) {
     assert.equal(await bob.page.getAttribute('[data-error-code]', 'data-error-code'), 'NOT_FOUND', `bob on ${url}`);
     if (url.startsWith('/study')) await shot(bob.page, 'no-rights');
   }
-  for (const url of [`/api/studies/${A}`, `/download/studies/${A}.csv`, `/download/runs/${run}.vtp`, `/api/runs/${run}/history`]) {
+  for (const url of [`/api/studies/${A}`, `/download/studies/${A}.csv`, `/download/studies/${A}.html`, `/download/runs/${run}.vtp`, `/api/runs/${run}/history`]) {
     assert.equal((await bob.page.request.get(`${base}${url}`)).status(), 404, `bob on ${url}`);
   }
   log('bob\'s reader token: no studies listed, NOT_FOUND on every page and download of alice\'s');
@@ -265,6 +253,38 @@ async function run(browser) {
   assert.match(stranger.page.url(), /\/login\?error=UNAUTHENTICATED/, 'an unknown token logged in');
   assert.equal((await stranger.page.request.get(`${base}/api/studies`)).status(), 401);
   log('an unknown token is refused at login (UNAUTHENTICATED)');
+}
+
+// Every plotted point and error bar of a sweep's study page (or its standalone report) against
+// the CLI's numbers, every reference point against the dataset file, every caption's provenance.
+async function checkStudyPlots(page, stored, datasetFile) {
+  const plots = await page.evaluate(() => window.furrowPlots.map((p) => ({ id: p.id, caption: p.caption,
+    data: p.uplot.data, series: p.series, labels: p.uplot.series.map((s) => s.label), axes: p.uplot.axes.map((a) => a.label) })));
+  const byOutput = Object.fromEntries(plots.map((p) => [p.id.split(':')[1], p]));
+  const dataset = parseCsv(fs.readFileSync(datasetFile, 'utf8'));
+  let refPoints = 0;
+  for (const [out, unit] of [['draft_n', 'N'], ['vertical_n', 'N'], ['lateral_n', 'N'], ['throw_total_m', 'm']]) {
+    const p = byOutput[out];
+    assert.ok(p, `study page: no plot of ${out} (plots: ${Object.keys(byOutput).join(', ')})`);
+    assert.deepEqual(p.data[0], stored.map((r) => Number(r.gang_angle_deg)), `${out}: x values`);
+    assert.equal(p.axes[0], 'gang_angle_deg (°)'); assert.equal(p.axes[1], `${out} (${unit})`, `${out}: y label and unit`);
+    stored.forEach((r, i) => near(p.data[1][i], r[out], `${out} at gang ${r.gang_angle_deg} deg`));
+    if (r0se(stored, out)) stored.forEach((r, i) => near(p.series[0].se[i], r[`${out}_se`], `${out} error bar at gang ${r.gang_angle_deg} deg`));
+    const m = stored[0];
+    for (const w of [`fidelity ${m.fidelity}`, `seed ${m.seed}`, `model ${m.model_version}`]) {
+      assert.ok(p.caption.includes(w), `${out}: caption "${p.caption}" lacks "${w}"`);
+    }
+    // Reference points: the dataset file's numbers at the study's points (tilt 0, 37.5 mm, 2.22 m/s).
+    const want = dataset.filter((d) => d.output === out && Number(d.tilt_deg) === 0 && Number(d.depth_m) === 0.0375 &&
+      Number(d.speed_m_s) === 2.22 && stored.some((r) => Number(r.gang_angle_deg) === Number(d.gang_deg)))
+      .map((d) => `${Number(d.gang_deg)}:${Number(d.value)}`).sort();
+    const got = [];
+    p.series.forEach((s, si) => { if (s.kind === 'reference') p.data[si + 1].forEach((y, i) => { if (y !== null) got.push(`${p.data[0][i]}:${y}`); }); });
+    assert.deepEqual(got.sort(), want, `${out}: reference points`);
+    refPoints += got.length;
+  }
+  assert.ok(refPoints >= 4, `only ${refPoints} reference points plotted`);
+  return { plots: Object.keys(byOutput).length, refPoints };
 }
 
 function r0se(rows, out) { return rows[0][`${out}_se`] !== undefined; }

@@ -2,7 +2,14 @@
 // Shared by every page: fetching the dashboard's JSON API, the navigation bar, number and state
 // formatting, and the provenance caption every number carries.
 
+// A standalone report (/download/studies/ST.html) carries its answers in window.FURROW_EMBED.
 async function api(path) {
+  if (window.FURROW_EMBED) {
+    if (path in window.FURROW_EMBED.answers) return window.FURROW_EMBED.answers[path];
+    const e = new Error(`${path}: not in this standalone report`);
+    e.code = 'NOT_IN_REPORT';
+    throw e;
+  }
   const r = await fetch(path, { headers: { Accept: 'application/json' } });
   let body = null;
   try { body = await r.json(); } catch { body = { error: `${r.status} ${r.statusText}` }; }
@@ -33,6 +40,12 @@ function h(tag, attrs = {}, ...children) {
 }
 
 function nav(active) {
+  if (window.FURROW_EMBED) {
+    const e = window.FURROW_EMBED;
+    document.body.prepend(h('nav', {}, h('span', { class: 'brand' }, 'furrow'),
+      h('span', {}, `standalone report made by the dashboard at ${when(e.made_unix_ms)} from furrow-server ${e.server}`)));
+    return;
+  }
   const links = [['/', 'Studies'], ['/compare', 'Compare'], ['/queue', 'Queue & workers']];
   const bar = h('nav', {},
     h('span', { class: 'brand' }, 'furrow'),
@@ -77,4 +90,7 @@ function table(head, rows, attrs = {}) {
     h('tbody', {}, rows.map((r) => h('tr', {}, r.map((c) => h('td', {}, c))))));
 }
 
-function param(name) { return new URLSearchParams(location.search).get(name) || ''; }
+function param(name) {
+  if (window.FURROW_EMBED) return window.FURROW_EMBED.params[name] || '';
+  return new URLSearchParams(location.search).get(name) || '';
+}

@@ -144,8 +144,9 @@ function render(main) {
       ' · ', h('span', { id: 'study-progress' }, `${study.runs_done}/${study.runs_total} runs done`),
       study.runs_failed ? `, ${study.runs_failed} failed` : ''),
     h('p', {}, `requested: fidelity ${enumText(study.fidelity)} · seed ${study.seed} · priority ${study.priority}. `,
-      h('a', { href: `/download/studies/${study.study_id}.csv`, id: 'csv' }, 'results CSV'), ' · ',
-      h('a', { href: `/compare?ids=${study.study_id}` }, 'compare with…')),
+      window.FURROW_EMBED ? '' : [h('a', { href: `/download/studies/${study.study_id}.csv`, id: 'csv' }, 'results CSV'), ' · ',
+        h('a', { href: `/download/studies/${study.study_id}.html`, id: 'report' }, 'standalone HTML report'), ' · ',
+        h('a', { href: `/compare?ids=${study.study_id}` }, 'compare with…')]),
     vary.length > 1 && study.kind !== 'STUDY_KIND_LOOP' ? h('p', {}, 'x axis: ', axisSel) : '',
     plotBox,
     h('h2', {}, 'Runs'), runsTable(study, runs),
@@ -155,6 +156,7 @@ function render(main) {
 }
 
 function live(main, id) {
+  if (window.FURROW_EMBED) return;  // a standalone report is a picture of one moment
   const es = new EventSource(`/api/studies/${id}/events`);
   es.addEventListener('run', (ev) => {
     const r = JSON.parse(ev.data);
