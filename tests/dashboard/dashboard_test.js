@@ -8,9 +8,10 @@
 //    as its runs finish, and B's study page follows its runs live (WatchStudy);
 //  - A's plots: every plotted point and error bar equals `furrow results A --format csv` (the
 //    CLI, not the dashboard), every reference point equals the dataset file's number at that
-//    point, and every caption names the fidelity, seed and model version; the CSV download agrees
-//    with the CLI; the run page's history equals `furrow history`, the VTK download is the
-//    snapshot; compare and queue pages load;
+//    point, and every caption names the fidelity, seed and model version; the same holds in the
+//    standalone report opened from a file offline; the CSV download agrees with the CLI; the run
+//    page's history equals `furrow history`, the VTK download is the snapshot; compare and queue
+//    pages load;
 //  - bob's reader token sees none of alice's studies (NOT_FOUND on each page and download), and a
 //    token the server does not know cannot log in.
 // Writes a PNG of each page to --screenshots DIR (docs/dashboards/ holds the committed ones).
