@@ -4,8 +4,8 @@
 # succeeded row per gang angle; the CSV and the HTML report (with the disturbance pictures) are
 # written, and the dashboard's standalone plots report; the dashboard's URL is printed (and the
 # dashboard stopped with the demo, which is not on a terminal here); and the lateral force at
-# 30 deg exceeds that at 0 deg by more than twice the combined standard error -- the study's trend (PFC: -6.43 N at 0 deg, 101.64 N at 30 deg), a check of
-# direction, not a fit to its numbers.
+# 30 deg exceeds that at 0 deg by more than twice the combined standard error -- the study's
+# trend (PFC: -6.43 N at 0 deg, 101.64 N at 30 deg), a check of direction, not a fit to its numbers.
 # Usage: demo_test.sh SOURCE_DIR BUILD_DIR   (env FURROW_DEMO_FIDELITY, default test)
 set -euo pipefail
 src=$1
