@@ -17,7 +17,7 @@ const MAX_FORM_BYTES = 4096;
 function send(res, status, body, type = 'application/json; charset=utf-8', extra = {}) {
   const data = typeof body === 'string' || Buffer.isBuffer(body) ? body : JSON.stringify(body);
   res.writeHead(status, { 'Content-Type': type, 'Cache-Control': 'no-store',
-                          'X-Content-Type-Options': 'nosniff', ...extra });
+                          'X-Content-Type-Options': 'nosniff', 'X-Frame-Options': 'DENY', ...extra });
   res.end(data);
 }
 

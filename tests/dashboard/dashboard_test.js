@@ -97,8 +97,9 @@ function studyYaml(name, gangs, seed, priority) {
 async function shot(page, name) {
   if (!opt.screenshots) return;
   fs.mkdirSync(opt.screenshots, { recursive: true });
-  // Long pages are cut at 1400 px: the docs show their top, and the files stay small.
-  const height = await page.evaluate(() => document.documentElement.scrollHeight);
+  // Down to the end of the page's content, cut at 1400 px: the docs show the top of long pages,
+  // and the files stay small.
+  const height = await page.evaluate(() => Math.max(240, Math.ceil(document.getElementById('main').getBoundingClientRect().bottom) + 16));
   await page.screenshot({ path: path.join(opt.screenshots, `${name}.png`),
                           clip: { x: 0, y: 0, width: 1100, height: Math.min(height, 1400) } });
 }

@@ -26,7 +26,8 @@ async function api(path) {
 // NOT_FOUND for another owner's study, as for a missing one: docs/service.md).
 function showError(el, err) {
   el.replaceChildren(h('p', { class: 'error', 'data-error-code': err.code || '' },
-    `${err.code || 'error'}: ${err.message}`));
+    `${err.code || 'error'}: ${err.message}`),
+    err.code === 'NOT_FOUND' ? h('p', { class: 'muted' }, 'A token sees only its NAME\'s studies, runs and datasets; another owner\'s answer NOT_FOUND, as a missing one does (docs/service.md, "Tokens, roles and ownership").') : '');
 }
 
 function h(tag, attrs = {}, ...children) {

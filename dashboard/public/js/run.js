@@ -21,7 +21,7 @@ function provenanceTable(study, r) {
     ['study created', when(study.created_unix_ms)],
   ];
   if (r.loop_purpose) rows.push(['loop', `${r.loop_purpose}, batch ${r.loop_batch}, request ${r.loop_request_id}`]);
-  return table(['', ''], rows, { id: 'provenance' });
+  return table(['provenance', ''], rows, { id: 'provenance' });
 }
 
 // Shades the steady window (the steps the summary's means are over) on a history plot.
@@ -41,14 +41,16 @@ function histories(container, hist, r, caption) {
   const stepAt = (step) => { const i = cols.step.indexOf(Number(step)); return i < 0 ? null : cols.time_s[i]; };
   const w0 = stepAt(s.window_first_step), w1 = stepAt(s.window_last_step);
   const unit = (n) => (schema.sampleFields.find((f) => f.name === n) || {}).unit;
-  const groups = [['Forces on the tool', ['draft_n', 'vertical_n', 'lateral_n']], ['Torque and spin', ['torque_nm', 'spin_rad_s']]];
+  // One unit per plot: the forces together, torque and spin apart.
+  const groups = [['Forces on the tool', ['draft_n', 'vertical_n', 'lateral_n']], ['Torque on the tool', ['torque_nm']],
+                  ['Tool spin', ['spin_rad_s']]];
   for (const [title, names] of groups) {
     const present = names.filter((n) => cols[n] && cols[n].some((v) => v !== 0));
     if (!present.length) continue;
     plot(container, {
       id: `${r.run_id}:history:${names[0]}`, title: `${title} against time (attempt ${hist.attempt})`,
       xLabel: label('time_s', unit('time_s')), dense: true, plugins: [windowPlugin(w0, w1)],
-      yLabel: present.map((n) => label(n, unit(n))).join(', '),
+      yLabel: label(present.join(', '), unit(present[0])),
       x: cols.time_s, series: present.map((n) => ({ label: label(n, unit(n)), y: cols[n] })),
       caption: `${caption}. ${cols.step.length} samples; shaded: the steady window the summary's means are over` +
         (w0 === null ? ' (not among the samples)' : ` (${fmt(w0)} .. ${fmt(w1)} s)`) + '. Drag to zoom, double-click to reset.',
