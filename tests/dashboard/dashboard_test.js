@@ -291,6 +291,11 @@ async function checkStudyPlots(page, stored, datasetFile) {
 
 function r0se(rows, out) { return rows[0][`${out}_se`] !== undefined; }
 
+// Interrupted (Ctrl-C, a test runner's stop): take the server, its workers and the dashboard along.
+for (const sig of ['SIGINT', 'SIGTERM']) {
+  process.on(sig, () => { for (const p of children) if (p.exitCode === null) p.kill('SIGTERM'); process.exit(130); });
+}
+
 main().then(() => { log('PASS'); }, (err) => {
   console.error(`FAIL: ${err.message}`);
   console.error(`(logs kept in ${TMP})`);
