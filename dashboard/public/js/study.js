@@ -104,6 +104,7 @@ function analysisSections(a) {
   const out = [];
   if (a.trends && a.trends.length) {
     out.push(h('h2', {}, 'Trends (the server\'s least-squares fits)'),
+      h('p', { class: 'muted' }, `Fitted to the succeeded runs above: fidelity ${a.fidelity} · seed ${a.seed} · model ${(a.model_versions || []).join(', ')}.`),
       table(['output', 'axis', 'at', 'slope (output unit per axis unit)', 'r²', 'n'],
         a.trends.map((t) => [t.output, t.axis, JSON.stringify(t.at), t.linear ? fmt(t.linear.coefficients[1]) : '',
                              t.linear ? fmt(t.linear.r2, 3) : '', t.linear ? t.linear.n : ''])));
