@@ -2,9 +2,10 @@
 # e2e: deploy/local/demo end to end on the built tree (no install, no rebuild): a two-point
 # gang-angle sweep (0 and 30 deg) on two local workers. Asserts: exit 0; the results table has one
 # succeeded row per gang angle; the CSV and the HTML report (with the disturbance pictures) are
-# written; and the lateral force at 30 deg exceeds that at 0 deg by more than twice the combined
-# standard error -- the study's trend (PFC: -6.43 N at 0 deg, 101.64 N at 30 deg), a check of
-# direction, not a fit to its numbers.
+# written, and the dashboard's standalone plots report; the dashboard's URL is printed (and the
+# dashboard stopped with the demo, which is not on a terminal here); and the lateral force at
+# 30 deg exceeds that at 0 deg by more than twice the combined standard error -- the study's
+# trend (PFC: -6.43 N at 0 deg, 101.64 N at 30 deg), a check of direction, not a fit to its numbers.
 # Usage: demo_test.sh SOURCE_DIR BUILD_DIR   (env FURROW_DEMO_FIDELITY, default test)
 set -euo pipefail
 src=$1
@@ -32,6 +33,12 @@ rows=$(grep -cE "^$study-r[0-9]+ +gang=(0|30)deg .* succeeded .* $fidelity " "$t
 [ "$rows" = 2 ] || fail "results table: expected 2 succeeded rows (0 and 30 deg), found $rows"
 grep -qE '^run_id +label +tool +gang_angle_deg' "$tmp/demo.out" || fail "no results table header"
 
+url=$(sed -n 's|^dashboard      : \(http://127\.0\.0\.1:[0-9]*/\) .*|\1|p' "$tmp/demo.out")
+[ -n "$url" ] || fail "no dashboard URL printed"
+grep -q "^dashboard on $url" "$tmp/dashboard.log" || fail "the dashboard did not serve $url (see $tmp/dashboard.log)"
+port=${url##*:}; port=${port%/}
+! (exec 3<>"/dev/tcp/127.0.0.1/$port") 2>/dev/null || fail "the dashboard at $url is still up after the demo ended"
+
 csv="$tmp/$study.csv"
 html="$tmp/$study.html"
 [ -s "$csv" ] || fail "no CSV at $csv"
@@ -43,6 +50,10 @@ views=$(grep -o 'Top view: soil displaced' "$html" | wc -l)
 sections=$(grep -o 'Furrow cross-section: surface before' "$html" | wc -l)
 [ "$sections" = 2 ] || fail "report: expected a cross-section per run (2), found $sections"
 [ "$(wc -l <"$csv")" = 3 ] || fail "CSV: expected a header and 2 rows"
+plots="$tmp/$study-plots.html"
+[ -s "$plots" ] || fail "no plots report at $plots"
+grep -q 'window.FURROW_EMBED' "$plots" || fail "plots report: no embedded results"
+grep -q 'uPlot' "$plots" || fail "plots report: no uPlot"
 
 # Lateral force by gang angle from the CSV (columns found by name).
 read -r lat0 se0 lat30 se30 < <(awk -F, '
