@@ -178,25 +178,38 @@ json rankings(const std::vector<furrow::v1::Run>& runs) {
   return out;
 }
 
-// Vane calibration: a line of peak torque against the particle modulus and the modulus at which
-// it meets the target torque (interpolated, or extrapolated and flagged).
-json calibration(const furrow::v1::StudySpec& spec, const std::vector<furrow::v1::Run>& runs) {
-  std::vector<double> e, t;
-  for (const auto& r : runs) {
-    if (r.state() != furrow::v1::RUN_STATE_SUCCEEDED) continue;
-    e.push_back(r.spec().soil().effective_modulus_pa());
-    t.push_back(r.summary().peak_torque_nm());
-  }
-  json out = {{"x", e}, {"y", t}, {"target_torque_nm", spec.calibration().target_torque_nm()}};
+// One calibration line: torque against the particle modulus, and the modulus at which it meets
+// the target torque (interpolated, or extrapolated and flagged).
+json calibration_line(const std::vector<double>& e, const std::vector<double>& t, double target) {
+  json out = {{"x", e}, {"y", t}};
   const PolyFit line = fit_polynomial(e, t, 1);
   out["line"] = fit_json(line);
   if (!line.coefficients.empty() && line.coefficients[1] != 0) {
-    const double m =
-        (spec.calibration().target_torque_nm() - line.coefficients[0]) / line.coefficients[1];
+    const double m = (target - line.coefficients[0]) / line.coefficients[1];
     out["modulus_at_target_pa"] = m;
     out["extrapolated"] = e.empty() || m < *std::min_element(e.begin(), e.end()) ||
                           m > *std::max_element(e.begin(), e.end());
   }
+  return out;
+}
+
+// Vane calibration: the line of the peak r x F torque, and, when every run stores it, the line of
+// the study's own reading (the metric study_reading_peak_nm: per blade |resultant| x half its
+// width; the reading the study calibrated on, docs/scenarios.md "Vane").
+json calibration(const furrow::v1::StudySpec& spec, const std::vector<furrow::v1::Run>& runs) {
+  std::vector<double> e, t, reading;
+  for (const auto& r : runs) {
+    if (r.state() != furrow::v1::RUN_STATE_SUCCEEDED) continue;
+    e.push_back(r.spec().soil().effective_modulus_pa());
+    t.push_back(r.summary().peak_torque_nm());
+    for (const auto& m : r.summary().metrics())
+      if (m.name() == "study_reading_peak_nm") reading.push_back(m.value());
+  }
+  const double target = spec.calibration().target_torque_nm();
+  json out = calibration_line(e, t, target);
+  out["target_torque_nm"] = target;
+  if (!e.empty() && reading.size() == e.size())
+    out["study_reading"] = calibration_line(e, reading, target);
   return out;
 }
 

@@ -66,4 +66,34 @@ TEST(Analysis, SweepTrendsAndComparisonRankings) {
   EXPECT_EQ(b["rankings"][0]["ranking"][1]["rank"], 2);
 }
 
+// The vane calibration inverts each line at the target torque: exact lines (to round-off) give
+// the exact modulus. The study's reading (metric study_reading_peak_nm) gets a line of its own
+// when every run stores it.
+TEST(Analysis, CalibrationInvertsTheTorqueLineAndTheStudysReading) {
+  v1::StudySpec cal;
+  cal.set_kind(v1::STUDY_KIND_CALIBRATION);
+  cal.mutable_calibration()->set_target_torque_nm(2.14);
+  std::vector<v1::Run> runs;
+  for (double e : {2e5, 1e6, 1e7, 1e8}) {
+    v1::Run r;
+    r.set_state(v1::RUN_STATE_SUCCEEDED);
+    r.mutable_spec()->mutable_soil()->set_effective_modulus_pa(e);
+    r.mutable_summary()->set_peak_torque_nm(0.1 + 1e-8 * e);  // 2.14 N m at 2.04e8 Pa: outside
+    auto* m = r.mutable_summary()->add_metrics();
+    m->set_name("study_reading_peak_nm");
+    m->set_value(0.025 + 1.2e-7 * e);  // 2.14 N m at 1.7625e7 Pa: inside
+    runs.push_back(r);
+  }
+  const auto a = nlohmann::json::parse(furrow::server::analyse(cal, runs, nullptr));
+  const auto& c = a["calibration"];
+  EXPECT_NEAR(c["modulus_at_target_pa"].get<double>(), 2.04e8, 1e-6 * 2.04e8);
+  EXPECT_TRUE(c["extrapolated"].get<bool>());
+  ASSERT_TRUE(c.contains("study_reading"));
+  EXPECT_NEAR(c["study_reading"]["modulus_at_target_pa"].get<double>(), 1.7625e7, 1e-6 * 1.7625e7);
+  EXPECT_FALSE(c["study_reading"]["extrapolated"].get<bool>());
+  runs.back().mutable_summary()->clear_metrics();  // one run without the reading: no second line
+  const auto b = nlohmann::json::parse(furrow::server::analyse(cal, runs, nullptr));
+  EXPECT_FALSE(b["calibration"].contains("study_reading"));
+}
+
 }  // namespace
