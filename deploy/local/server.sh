@@ -21,6 +21,23 @@ furrow_stop_server() {
   furrow_server_pid=""
 }
 
+# Waits (TRIES x 0.1 s) for process PID to write a line to LOG that the sed expression SED_EXPR
+# prints from, and prints that; on the process's exit or the time running out it prints the log
+# and why (NAME, WHAT) and fails.
+# Usage: furrow_wait_for_line PID LOG SED_EXPR TRIES NAME WHAT
+furrow_wait_for_line() {
+  local pid=$1 log=$2 expr=$3 tries=$4 name=$5 what=$6 found=""
+  for _ in $(seq "$tries"); do
+    found=$(sed -n "$expr" "$log" | head -n 1)
+    [ -n "$found" ] && { echo "$found"; return 0; }
+    if ! kill -0 "$pid" 2>/dev/null; then
+      cat "$log" >&2; echo "$name exited" >&2; return 1
+    fi
+    sleep 0.1
+  done
+  cat "$log" >&2; echo "$name did not report $what" >&2; return 1
+}
+
 furrow_start_server() {
   mkdir -p "$data/beds"
   local log="$data/server.log"
@@ -30,16 +47,9 @@ furrow_start_server() {
     --workers "$workers" --worker-binary "$build/worker/furrow-worker" \
     --bed-cache "$data/beds" >"$log" 2>&1 &
   furrow_server_pid=$!
-  local port=""
-  for _ in $(seq 200); do
-    port=$(sed -n 's/.*listening on 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$log" | head -n 1)
-    [ -n "$port" ] && break
-    if ! kill -0 "$furrow_server_pid" 2>/dev/null; then
-      cat "$log"; echo "furrow-server exited"; exit 1
-    fi
-    sleep 0.1
-  done
-  [ -n "$port" ] || { cat "$log"; echo "furrow-server did not report its port"; exit 1; }
+  local port
+  port=$(furrow_wait_for_line "$furrow_server_pid" "$log" \
+    's/.*listening on 127\.0\.0\.1:\([0-9]*\).*/\1/p' 200 furrow-server "its port") || exit 1
   export FURROW_SERVER=127.0.0.1:$port
   echo "furrow-server on $FURROW_SERVER with $workers worker(s); store $data/furrow.db; log $log"
 }
@@ -54,16 +64,8 @@ furrow_start_dashboard() {
   fi
   node dashboard/src/main.js --server "$FURROW_SERVER" --no-login --port 0 >"$log" 2>&1 &
   furrow_dashboard_pid=$!
-  FURROW_DASHBOARD_URL=""
-  for _ in $(seq 100); do
-    FURROW_DASHBOARD_URL=$(sed -n 's/^dashboard on \(http[^ ]*\)$/\1/p' "$log" | head -n 1)
-    [ -n "$FURROW_DASHBOARD_URL" ] && break
-    if ! kill -0 "$furrow_dashboard_pid" 2>/dev/null; then
-      cat "$log"; echo "furrow-dashboard exited"; exit 1
-    fi
-    sleep 0.1
-  done
-  [ -n "$FURROW_DASHBOARD_URL" ] || { cat "$log"; echo "furrow-dashboard did not report its URL"; exit 1; }
+  FURROW_DASHBOARD_URL=$(furrow_wait_for_line "$furrow_dashboard_pid" "$log" \
+    's/^dashboard on \(http[^ ]*\)$/\1/p' 100 furrow-dashboard "its URL") || exit 1
   export FURROW_DASHBOARD_URL
   echo "dashboard on $FURROW_DASHBOARD_URL (log $log)"
 }

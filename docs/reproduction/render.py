@@ -468,6 +468,12 @@ def sci(v):
     return f"{v:.3g}".replace("e+0", "e").replace("e+", "e").replace("e-0", "e-")
 
 
+def bonds_broken(r):
+    """A vane row's broken bonds (tension and shear) with their share of those installed."""
+    broken = int(r["bonds_broken_tension"]) + int(r["bonds_broken_shear"])
+    return f"{broken} ({100.0 * broken / int(r['bonds']):.0f} %) of {r['bonds']}"
+
+
 def section_vane_direct(out, cal):
     """The calibration run with the scenario runner directly (docs/reproduction/direct/vane.csv)."""
     rows = read_direct("vane.csv")
@@ -500,10 +506,9 @@ def section_vane_direct(out, cal):
     for r in sorted(cal_rows, key=lambda r: float(r["modulus_pa"])):
         e, t = float(r["modulus_pa"]), float(r["peak_torque_nm"])
         line = (e - icpt_s) / slope_s
-        broken = int(r["bonds_broken_tension"]) + int(r["bonds_broken_shear"])
         out.append(f"| {sci(e)} | {t:.4f} | {num(fnum(r, 'residual_torque_nm'), '{:.4f}')} | "
                    f"{float(r['mean_torque_nm']):.4f} ± {float(r['mean_torque_se_nm']):.4f} | {line:.3f} | "
-                   f"{t / line:.2f} | {broken} ({100.0 * broken / int(r['bonds']):.0f} %) of {r['bonds']} | "
+                   f"{t / line:.2f} | {bonds_broken(r)} | "
                    f"{r['particles']} | {r['steps']} | {float(r['run_s']):.0f} |")
         pts.append((e, t))
     out.append("")
@@ -583,10 +588,8 @@ def section_vane_study_order(out, cal):
         for r in sorted(g, key=lambda r: float(r["modulus_pa"])):
             e, t = float(r["modulus_pa"]), float(r["study_reading_peak_nm"])
             line = (e - icpt_s) / slope_s
-            broken = int(r["bonds_broken_tension"]) + int(r["bonds_broken_shear"])
             out.append(f"| `{fid}` | {seed} | {sci(e)} | {t:.4f} | {line:.3f} | {t / line:.2f} | "
-                       f"{float(r['peak_torque_nm']):.4f} | {broken} ({100.0 * broken / int(r['bonds']):.0f} %) "
-                       f"of {r['bonds']} | {float(r['run_s']):.0f} |")
+                       f"{float(r['peak_torque_nm']):.4f} | {bonds_broken(r)} | {float(r['run_s']):.0f} |")
     out.append("")
     fits = []
     for (fid, seed), g in sorted(groups.items()):
@@ -634,11 +637,10 @@ def section_vane_bond_strength(out, rows, target):
     pts = []
     for r in rows:
         x = float(r["bond_strength_factor"])
-        broken = int(r["bonds_broken_tension"]) + int(r["bonds_broken_shear"])
         t = float(r["peak_torque_nm"])
         out.append(f"| {x:g} | {sci(2e4 * x)} | {t:.4f} | {num(fnum(r, 'residual_torque_nm'), '{:.4f}')} | "
                    f"{float(r['mean_torque_nm']):.4f} ± {float(r['mean_torque_se_nm']):.4f} | "
-                   f"{broken} ({100.0 * broken / int(r['bonds']):.0f} %) of {r['bonds']} | {float(r['run_s']):.0f} |")
+                   f"{bonds_broken(r)} | {float(r['run_s']):.0f} |")
         pts.append((x, t))
     out.append("")
     xs, ts = [p[0] for p in pts], [p[1] for p in pts]
