@@ -116,9 +116,8 @@ void check_soil_preset(const std::string& field, const std::string& preset) {
   if (preset.empty()) return;
   const std::vector<std::string> names = furrow::scenarios::soil_preset_names();
   if (std::find(names.begin(), names.end(), preset) != names.end()) return;
-  std::string allowed;
-  for (const std::string& n : names) allowed += (allowed.empty() ? "" : ", ") + n;
-  fail(field, "unknown preset " + quoted(preset) + "; allowed: " + allowed);
+  fail(field, "unknown preset " + quoted(preset) + "; allowed: " +
+                  furrow::scenarios::soil_preset_names_text());
 }
 
 void check_soil(const furrow::v1::Soil& s, const std::string& p) {

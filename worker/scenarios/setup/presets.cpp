@@ -123,14 +123,19 @@ std::vector<std::string> soil_preset_names() {
   return {"sandy_loam", "clay", "clay_vane_calibrated", "clay_study_calibrated"};
 }
 
+std::string soil_preset_names_text() {
+  std::string text;
+  for (const std::string& n : soil_preset_names()) text += (text.empty() ? "" : ", ") + n;
+  return text;
+}
+
 Soil soil_preset(const std::string& name, double particle_diameter_m) {
   if (name == "sandy_loam") return sandy_loam(particle_diameter_m);
   if (name == "clay") return clay(particle_diameter_m);
   if (name == "clay_vane_calibrated") return clay_vane_calibrated(particle_diameter_m);
   if (name == "clay_study_calibrated") return clay_study_calibrated(particle_diameter_m);
-  std::string valid;
-  for (const std::string& n : soil_preset_names()) valid += (valid.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("soil preset '" + name + "' unknown; valid names: " + valid);
+  throw std::invalid_argument("soil preset '" + name +
+                              "' unknown; valid names: " + soil_preset_names_text());
 }
 
 std::string soil_notes(const Soil& s) {

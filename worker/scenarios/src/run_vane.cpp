@@ -240,6 +240,10 @@ void write_vane_result(const ScenarioSpec& spec, const dem::Simulation& sim, con
         << "study_reading_*: per blade |resultant| (or its normal part) x half the blade width, "
         << "summed over the blades (the study's reading), peak over the rotation and at the end "
            "of the insertion\n";
+  if (v.insertion_modulus_pa > 0)
+    notes << "vane in the study's order: the packing settled and the vane inserted with ball-ball E* "
+          << v.insertion_modulus_pa << " Pa, then E* " << spec.bed.soil.model.ball_ball.effective_modulus_pa
+          << " Pa assigned to every contact (walls too) before the rotation\n";
   res.notes += notes.str();
 }
 

@@ -25,6 +25,8 @@ Soil clay_study_calibrated(double particle_diameter_m = 0.005);
 // By name: "sandy_loam", "clay", "clay_vane_calibrated", "clay_study_calibrated". Throws std::invalid_argument listing the valid names.
 Soil soil_preset(const std::string& name, double particle_diameter_m = 0.005);
 std::vector<std::string> soil_preset_names();
+// The same as one text for messages: "sandy_loam, clay, ...".
+std::string soil_preset_names_text();
 
 // The modelling choices behind a preset, one line each ("choice: value (why)").
 std::string soil_notes(const Soil& soil);
