@@ -939,15 +939,20 @@ LOOP_PFC_RUNS = (
 
 def study_model_options(study):
     """The `model:` line of the committed study file named `study` (docs/reproduction/studies/),
-    e.g. "sleeping_soil: true"; "preset" when the study sets none. Flow-style one-liners only, the
-    form those files use."""
+    e.g. "sleeping_soil: true", and its soil's settings beyond the preset (e.g. "soil
+    pour_friction: 0"); "preset" when the study sets neither. Flow-style one-liners only, the form
+    those files use."""
     folder = os.path.join(HERE, "studies")
     for name in sorted(os.listdir(folder)):
         with open(os.path.join(folder, name)) as f:
             text = f.read()
         if re.search(r"^name:\s*" + re.escape(study) + r"\s*$", text, re.M):
             m = re.search(r"^model:\s*\{(.*)\}\s*$", text, re.M)
-            return m.group(1).strip() if m else "preset"
+            soil = re.search(r"^soil:\s*\{(.*)\}\s*$", text, re.M)
+            extra = [kv.strip() for kv in soil.group(1).split(",")] if soil else []
+            extra = [kv for kv in extra if kv and not kv.startswith("preset:")]
+            parts = ([m.group(1).strip()] if m else []) + (["soil " + ", ".join(extra)] if extra else [])
+            return "; ".join(parts) if parts else "preset"
     return "?"
 
 
