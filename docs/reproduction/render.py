@@ -4,6 +4,9 @@
     docs/reproduction/render.py --db furrow-data/furrow.db > docs/reproduction.md
     docs/reproduction/render.py --db STORE --keep-from docs/reproduction.md > new.md
         (sections this store has no study for keep their earlier text, marked as carried over)
+    docs/reproduction/render.py --store docs/reproduction/store.json --keep-from docs/reproduction.md
+        (the same from the committed compact export of the stores, store_export.py: what CI
+        re-renders byte for byte)
     docs/reproduction/render.py --direct-into docs/reproduction.md > new.md  (direct runs only)
 
 Reads the dashboard view `run_results` (docs/dashboards.md) for the latest succeeded study of
@@ -23,6 +26,24 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(HERE, "study-data")
+
+
+def open_store_export(path):
+    """The compact export of store_export.py as an in-memory store with the two dashboard views
+    render.py reads (`study_overview`, `run_results`) and the runs' bed times (`summaries`), so
+    every section renders from it exactly as from the store it was taken from."""
+    import store_export
+    with open(path) as f:
+        data = json.load(f)
+    db = sqlite3.connect(":memory:")
+    db.row_factory = sqlite3.Row
+    for table, columns, rows in (("study_overview", store_export.STUDY_COLUMNS, data["studies"]),
+                                 ("run_results", store_export.RUN_COLUMNS, data["runs"])):
+        db.execute("CREATE TABLE %s (%s)" % (table, ", ".join(columns)))
+        db.executemany("INSERT INTO %s VALUES (%s)" % (table, ", ".join("?" * len(columns))),
+                       [tuple(r[c] for c in columns) for r in rows])
+    db.execute("CREATE TABLE summaries AS SELECT run_id, bed_seconds FROM run_results")
+    return db
 
 
 def read_csv(name):
@@ -1128,6 +1149,80 @@ def section_paper_tilt_centre(out):
     out.append("")
 
 
+# The soils read at the paper fidelity, each over every disc point of the study's PFC tables it
+# ran: (soil, its studies in direct/paper-service.csv, a probe run for the shared point or None).
+# The tilt-centre studies ran with model 0.3.0 as the equivalent placement (their tilt stored as
+# -t, section_paper_tilt_centre); their PFC point is 0.4.0's tilt t at 37.5 mm.
+PAPER_SOILS = (
+    ("the preset: poured with friction (solid fraction 0.53), bonded",
+     ("repro-disc-paper-gang-fast", "repro-disc-paper-depth") + TILT_CENTRE_STUDIES,
+     TILT_UPRIGHT_PROBE),
+    ("the study's dense packing (poured frictionless, 0.62), bonded",
+     ("repro-disc-paper-dense-gang",), None),
+    ("the study's dense packing without bonds",
+     ("repro-disc-paper-dense-unbonded", "repro-disc-paper-dense-unbonded-tilt",
+      "repro-disc-paper-dense-unbonded-depth"), None),
+)
+PFC_FORCES = (("draft_force", "draft_n", "draft"), ("vertical_force", "vertical_n", "vertical"),
+              ("lateral_force", "lateral_n", "lateral"))
+
+
+def paper_soil_points(studies, probe):
+    """{(gang, tilt, depth_mm): row} of one soil's paper rows, at the PFC point each ran."""
+    points = {}
+    for r in read_direct("paper-service.csv"):
+        if r["study"] not in studies:
+            continue
+        g, t, d = float(r["gang_angle_deg"]), float(r["tilt_angle_deg"]), 1000 * float(r["depth_m"])
+        if r["study"] in TILT_CENTRE_STUDIES:
+            t, d = -t, 37.5
+        points[(g, t, round(d, 1))] = r
+    if probe is not None and probe_result(probe) is not None:
+        points[(10.0, 0.0, 37.5)] = probe_result(probe)
+    return points
+
+
+def section_paper_soils(out):
+    """Each soil reading against every number of the study's PFC disc tables it has a paper row
+    for: the mean absolute relative error per table and quantity, and the trends' signs."""
+    pfc = [r for r in read_csv("disc_pfc_model.csv")
+           if r["quantity"] in {q for q, _, _ in PFC_FORCES} and ";" not in r["tilt_deg"]]
+    tables = ("tilt", "gang", "depth")
+    out.append("Every force of the study's PFC disc tables (tilt, gang and depth studies; "
+               f"`docs/reproduction/study-data/disc_pfc_model.csv`, {len(pfc)} numbers, the tilt "
+               "study's vertical forces at 10 and 20 deg derived) against each soil read at the "
+               "paper fidelity (the rows above; 5 mm grains, the study's bin and bed, seed 1, one run "
+               "a point; the shared point is in both the tilt and the gang table). Mean absolute "
+               "relative error over the numbers a soil has a row for, n of N:\n")
+    columns = [(t, q, key, lab) for t in tables for q, key, lab in PFC_FORCES
+               if any(r["study"] == t and r["quantity"] == q for r in pfc)]
+    head = ["soil"] + [f"{t} study, {lab}" for t, _, _, lab in columns] + ["all"]
+    out.append("| " + " | ".join(head) + " |")
+    out.append("|" + "---|" * len(head))
+    for soil, studies, probe in PAPER_SOILS:
+        points = paper_soil_points(studies, probe)
+        if not points:
+            continue
+        cells, every = [], []
+        for t, q, key, _ in columns:
+            refs = [r for r in pfc if r["study"] == t and r["quantity"] == q]
+            errs = []
+            for r in refs:
+                row = points.get((float(r["gang_deg"]), float(r["tilt_deg"]),
+                                  round(float(r["depth_mm"]), 1)))
+                if row is None:
+                    continue
+                v = float(row[key])
+                v = abs(v) if q == "vertical_force" else v
+                errs.append(abs(v - float(r["value"])) / abs(float(r["value"])))
+            every += errs
+            cells.append(f"{100 * sum(errs) / len(errs):.0f} % ({len(errs)}/{len(refs)})"
+                         if errs else f"- (0/{len(refs)})")
+        cells.append(f"{100 * sum(every) / len(every):.0f} % ({len(every)}/{len(pfc)})")
+        out.append(f"| {soil} | " + " | ".join(cells) + " |")
+    out.append("")
+
+
 def section_loop_pfc(out):
     """The loop fitted against the study's own PFC tables (direct/loop-pfc*/: the report JSON of
     furrow_loop_run; the shared run cache names the model version of every run)."""
@@ -1235,6 +1330,7 @@ def section_direct(out):
     section_screen(out)
     section_paper_service(out)
     section_paper_tilt_centre(out)
+    section_paper_soils(out)
     section_loop_pfc(out)
     hoe = read_direct("hoe.csv")
     out.append("## Hoe openers (scenario runner, direct)\n")
@@ -1278,6 +1374,8 @@ def section_direct(out):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--db", help="furrow SQLite store")
+    ap.add_argument("--store", metavar="JSON",
+                    help="instead of --db: the stores' compact export (store_export.py)")
     ap.add_argument("--direct-into", metavar="MD",
                     help="without a store: replace the direct-runner sections of an already "
                          "rendered reproduction.md (from its first direct section on) and print it")
@@ -1301,13 +1399,18 @@ def main():
         section_direct(out)
         print("\n".join(out))
         return 0
-    if not args.db:
-        ap.error("--db is required (or --direct-into)")
-    db = sqlite3.connect(f"file:{args.db}?mode=ro", uri=True)
-    db.row_factory = sqlite3.Row
+    if bool(args.db) == bool(args.store):
+        ap.error("give one of --db and --store (or --direct-into)")
+    if args.db:
+        db = sqlite3.connect(f"file:{args.db}?mode=ro", uri=True)
+        db.row_factory = sqlite3.Row
+    else:
+        db = open_store_export(args.store)
     out = ["# The study reproduced\n",
-           "Generated by `docs/reproduction/render.py --db <store>` from stored furrow results "
-           "(studies in `docs/reproduction/studies/`, run by `docs/reproduction/run`) and the study's "
+           "Generated by `docs/reproduction/render.py --store docs/reproduction/store.json` from "
+           "stored furrow results (studies in `docs/reproduction/studies/`, run by "
+           "`docs/reproduction/run`; the stores' summaries and metrics committed in compact form by "
+           "`docs/reproduction/store_export.py`) and the study's "
            "numbers (`docs/reproduction/study-data/`, transcribed from the study). Each table says which "
            "fidelity, seed and model version produced furrow's numbers. Differences from the study are "
            "discussed in `docs/reproduction/notes.md`.\n"]
