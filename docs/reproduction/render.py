@@ -1199,6 +1199,7 @@ def section_paper_soils(out):
     head = ["soil"] + [f"{t} study, {lab}" for t, _, _, lab in columns] + ["all"]
     out.append("| " + " | ".join(head) + " |")
     out.append("|" + "---|" * len(head))
+    trends = []
     for soil, studies, probe in PAPER_SOILS:
         points = paper_soil_points(studies, probe)
         if not points:
@@ -1220,7 +1221,38 @@ def section_paper_soils(out):
                          if errs else f"- (0/{len(refs)})")
         cells.append(f"{100 * sum(every) / len(every):.0f} % ({len(every)}/{len(pfc)})")
         out.append(f"| {soil} | " + " | ".join(cells) + " |")
+        trends.append(f"- {soil}: " + "; ".join(paper_soil_trends(points)) + ".")
     out.append("")
+    out.append("The trends the study's PFC model shows, per soil (PFC: draft and vertical force "
+               "falling with the tilt and the throw rising; the lateral force changing sign between "
+               "gang 0 and 5 deg; the draft growing from 12.5 to 75 mm as d^2.15):\n")
+    out.extend(trends + [""])
+
+
+def paper_soil_trends(points):
+    """The signs of one soil's tilt, gang and depth trends, from the points it ran."""
+    said = []
+    tilts = [points.get((10.0, t, 37.5)) for t in (0.0, 10.0, 20.0)]
+    if all(tilts):
+        def trend(key, what, magnitude=False, scale=1.0):
+            v = [scale * (abs(float(r[key])) if magnitude else float(r[key])) for r in tilts]
+            word = ("falls" if v[0] > v[1] > v[2] else "rises" if v[0] < v[1] < v[2]
+                    else "is not monotonic")
+            return f"{what} {word} with the tilt ({' / '.join(f'{x:.3g}' for x in v)})"
+        said += [trend("draft_n", "draft (N)"), trend("vertical_n", "vertical force (N)", True),
+                 trend("throw_total_m", "the thrown band's whole width (mm, both sides of the "
+                       "furrow; the study read the thrown side's edge)", scale=1000)]
+    gangs = sorted(g for g, t, d in points if t == 0 and d == 37.5)
+    if len(gangs) >= 2 and gangs[0] == 0:
+        lat = [float(points[(g, 0.0, 37.5)]["lateral_n"]) for g in gangs[:2]]
+        changes = (lat[0] < 0) != (lat[1] < 0)
+        said.append(f"the lateral force {'changes' if changes else 'keeps its'} sign between gang "
+                    f"{gangs[0]:g} and {gangs[1]:g} deg ({lat[0]:.3g} / {lat[1]:.3g} N)")
+    shallow, deep = points.get((10.0, 0.0, 12.5)), points.get((10.0, 0.0, 75.0))
+    if shallow and deep:
+        k = math.log(float(deep["draft_n"]) / float(shallow["draft_n"])) / math.log(6)
+        said.append(f"the draft grows from 12.5 to 75 mm as d^{k:.2f}")
+    return said or ["no trend run"]
 
 
 def section_loop_pfc(out):
