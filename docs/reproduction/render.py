@@ -1154,12 +1154,12 @@ def section_paper_tilt_centre(out):
 # The tilt-centre studies ran with model 0.3.0 as the equivalent placement (their tilt stored as
 # -t, section_paper_tilt_centre); their PFC point is 0.4.0's tilt t at 37.5 mm.
 PAPER_SOILS = (
-    ("the preset: poured with friction (solid fraction 0.53), bonded",
+    ("the preset: poured with friction (solid fraction 0.56 at 5 mm), bonded",
      ("repro-disc-paper-gang-fast", "repro-disc-paper-depth") + TILT_CENTRE_STUDIES,
      TILT_UPRIGHT_PROBE),
-    ("the study's dense packing (poured frictionless, 0.62), bonded",
+    ("the dense packing, poured frictionless (0.64 at 5 mm; the study: 0.62), bonded",
      ("repro-disc-paper-dense-gang",), None),
-    ("the study's dense packing without bonds",
+    ("the same dense packing without bonds",
      ("repro-disc-paper-dense-unbonded", "repro-disc-paper-dense-unbonded-tilt",
       "repro-disc-paper-dense-unbonded-depth"), None),
 )
