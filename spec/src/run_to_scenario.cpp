@@ -5,6 +5,7 @@
 #include <string>
 
 #include "furrow/scenarios/hoe.h"
+#include "furrow/scenarios/base.h"
 #include "furrow/scenarios/presets.h"
 #include "furrow/scenarios/tools.h"
 #include "furrow/spec/expand.h"
@@ -139,17 +140,21 @@ void apply_effect(const furrow::v1::EffectSetting& e, furrow::scenarios::Effects
 }  // namespace
 
 furrow::scenarios::ScenarioSpec to_scenario(const furrow::v1::RunSpec& run) {
-  furrow::scenarios::ScenarioSpec spec;
-  convert_tool(run.tool(), spec.tool);
-  spec.fidelity = fidelity_name(run.fidelity());
-
-  // Fidelity picks the particle size and bin; an explicit particle diameter then overrides it.
-  furrow::scenarios::apply_fidelity(spec.fidelity, spec.tool.kind, spec.bed);
+  // Fidelity picks the particle size and bin; an explicit particle diameter then overrides it;
+  // no preset: the tool's default soil (base.h, the one home of both for every front end).
+  furrow::scenarios::ScenarioBase base;
+  convert_tool(run.tool(), base.tool);
+  base.fidelity = fidelity_name(run.fidelity());
   const furrow::v1::Soil& soil = run.soil();
-  double diameter = spec.bed.soil.particle_diameter_m;
-  if (soil.has_particle_diameter_m()) diameter = soil.particle_diameter_m();
-  const std::string preset = soil.preset().empty() ? "sandy_loam" : soil.preset();
-  spec.bed.soil = furrow::scenarios::soil_preset(preset, diameter);
+  base.soil_preset = soil.preset();
+  if (soil.has_particle_diameter_m()) base.particle_diameter_m = soil.particle_diameter_m();
+  base.seed = run.seed();
+  base.point.gang_angle_deg = run.point().gang_angle_deg();
+  base.point.tilt_angle_deg = run.point().tilt_angle_deg();
+  set_if_positive(run.point().depth_m(), base.point.depth_m);
+  set_if_positive(run.point().speed_m_s(), base.point.speed_m_s);
+  furrow::scenarios::ScenarioSpec spec = furrow::scenarios::base_scenario(base);
+
   apply_soil_overrides(soil, spec.bed.soil);
   if (soil.has_bed_depth_m()) spec.bed.bed_depth_m = soil.bed_depth_m();
   if (soil.has_bin_length_m()) spec.bed.bin_length_m = soil.bin_length_m();
@@ -168,12 +173,6 @@ furrow::scenarios::ScenarioSpec to_scenario(const furrow::v1::RunSpec& run) {
   // for every modulus of a calibration: the settling modulus, not the run's, enters the bed hash).
   if (spec.tool.kind == furrow::scenarios::ToolKind::kVane && spec.tool.vane.insertion_modulus_pa > 0)
     spec.bed.settle_modulus_pa = spec.tool.vane.insertion_modulus_pa;
-  spec.bed.seed = run.seed();
-
-  spec.point.gang_angle_deg = run.point().gang_angle_deg();
-  spec.point.tilt_angle_deg = run.point().tilt_angle_deg();
-  set_if_positive(run.point().depth_m(), spec.point.depth_m);
-  set_if_positive(run.point().speed_m_s(), spec.point.speed_m_s);
 
   for (const auto& e : run.model().effects()) apply_effect(e, spec.effects);
   if (run.model().timestep_safety_factor() > 0)

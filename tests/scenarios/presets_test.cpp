@@ -1,6 +1,7 @@
 // Presets carry the study's microproperties (shared/data/microproperties.csv) exactly, and the
 // documented readings of Table 2.
 #include "furrow/scenarios/presets.h"
+#include "furrow/scenarios/base.h"
 
 #include <gtest/gtest.h>
 
@@ -89,6 +90,47 @@ TEST(Fidelity, NamedFidelities) {
   EXPECT_FALSE(b.cylinder);
   EXPECT_LT(b.bin_length_m, 0.6);
   EXPECT_THROW(apply_fidelity("fine", ToolKind::kDisc, b), std::invalid_argument);
+}
+
+// base.h: the start of every front end's scenario (the service's builder, the loop, the probe).
+TEST(Base, EachToolGetsItsStudysSoilWhenNoneIsNamed) {
+  EXPECT_EQ(default_soil_preset(ToolKind::kDisc), "sandy_loam");  // the soil bin, Table 1
+  EXPECT_EQ(default_soil_preset(ToolKind::kBlade), "sandy_loam");
+  EXPECT_EQ(default_soil_preset(ToolKind::kMesh), "sandy_loam");
+  EXPECT_EQ(default_soil_preset(ToolKind::kHoe), "clay");  // the field, Table 2
+  EXPECT_EQ(default_soil_preset(ToolKind::kVane), "clay");
+  ScenarioBase b;
+  b.tool.kind = ToolKind::kHoe;
+  EXPECT_EQ(base_scenario(b).bed.soil.name, "clay");
+  b.soil_preset = "sandy_loam";
+  EXPECT_EQ(base_scenario(b).bed.soil.name, "sandy_loam");
+}
+
+TEST(Base, TheFidelitysBedWithThePresetAtItsParticleSize) {
+  ScenarioBase b;
+  b.tool.kind = ToolKind::kDisc;
+  b.fidelity = "paper";
+  b.seed = 7;
+  b.point.gang_angle_deg = 20;
+  const ScenarioSpec s = base_scenario(b);
+  Bed want;
+  apply_fidelity("paper", ToolKind::kDisc, want);
+  EXPECT_EQ(s.fidelity, "paper");
+  EXPECT_EQ(s.bed.bin_length_m, want.bin_length_m);
+  EXPECT_EQ(s.bed.bin_height_m, want.bin_height_m);
+  EXPECT_EQ(s.bed.soil.particle_diameter_m, 0.005);
+  EXPECT_EQ(s.bed.soil.model.ball_ball.effective_modulus_pa,
+            sandy_loam(0.005).model.ball_ball.effective_modulus_pa);
+  EXPECT_EQ(s.bed.seed, 7u);
+  EXPECT_EQ(s.point.gang_angle_deg, 20);
+  b.particle_diameter_m = 0.008;  // replaces the fidelity's, the bin stays the fidelity's
+  EXPECT_EQ(base_scenario(b).bed.soil.particle_diameter_m, 0.008);
+  EXPECT_EQ(base_scenario(b).bed.bin_length_m, want.bin_length_m);
+  b.fidelity = "fine";
+  EXPECT_THROW(base_scenario(b), std::invalid_argument);
+  b.fidelity = "test";
+  b.soil_preset = "loam";
+  EXPECT_THROW(base_scenario(b), std::invalid_argument);
 }
 
 }  // namespace

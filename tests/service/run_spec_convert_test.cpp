@@ -47,6 +47,19 @@ TEST(RunSpecConvert, HoePresetBringsItsGeometry) {
   }
 }
 
+// No soil named: the tool's study soil (base.h's default_soil_preset, which the loop's simulator
+// and the probe start from too). Until 2026-12-24 the service gave every tool the sandy loam
+// while the loop gave the hoes and the vane the clay.
+TEST(RunSpecConvert, NoSoilNamedGivesTheToolsStudySoil) {
+  furrow::v1::RunSpec hoe = hoe_run("single_shoot_spread");
+  hoe.mutable_soil()->clear_preset();
+  EXPECT_EQ(furrow::spec::to_scenario(hoe).bed.soil.name, "clay");
+  furrow::v1::RunSpec disc;
+  disc.mutable_tool()->mutable_disc();
+  disc.set_fidelity(furrow::v1::FIDELITY_TEST);
+  EXPECT_EQ(furrow::spec::to_scenario(disc).bed.soil.name, "sandy_loam");
+}
+
 TEST(RunSpecConvert, HoePresetsDiffer) {
   // The side band opener has one wing (on +x), the spread opener two.
   const auto side = furrow::spec::to_scenario(hoe_run("double_shoot_side_band")).tool.hoe;

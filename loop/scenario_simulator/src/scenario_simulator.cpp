@@ -3,8 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "furrow/scenarios/base.h"
 #include "furrow/scenarios/hoe.h"
-#include "furrow/scenarios/presets.h"
 
 namespace furrow::loop {
 namespace {
@@ -19,32 +19,29 @@ struct NullSink : scenarios::ProgressSink {
 
 scenarios::ScenarioSpec scenario_spec_for(const SimRequest& r) {
   using scenarios::ToolKind;
-  scenarios::ScenarioSpec s;
+  scenarios::ScenarioBase base;  // fidelity, soil default and preset: base.h, as the service's
   const std::string& tool = r.point.tool;
   if (tool == "disc") {
-    s.tool.kind = ToolKind::kDisc;
+    base.tool.kind = ToolKind::kDisc;
   } else if (tool.rfind("hoe/", 0) == 0) {
-    s.tool.kind = ToolKind::kHoe;
-    s.tool.hoe = scenarios::hoe_preset(tool.substr(4));
+    base.tool.kind = ToolKind::kHoe;
+    base.tool.hoe = scenarios::hoe_preset(tool.substr(4));
   } else if (tool == "blade") {
-    s.tool.kind = ToolKind::kBlade;
+    base.tool.kind = ToolKind::kBlade;
   } else if (tool == "vane") {
-    s.tool.kind = ToolKind::kVane;
+    base.tool.kind = ToolKind::kVane;
   } else {
     throw std::invalid_argument("loop request " + std::to_string(r.id) + ": tool '" + tool +
                                 "' unknown; valid: disc, hoe/<preset>, blade, vane");
   }
-  const std::string soil = r.point.soil.empty()
-                               ? (s.tool.kind == ToolKind::kDisc ? "sandy_loam" : "clay")
-                               : r.point.soil;
-  s.fidelity = r.fidelity;
-  scenarios::apply_fidelity(s.fidelity, s.tool.kind, s.bed);
-  s.bed.soil = scenarios::soil_preset(soil, s.bed.soil.particle_diameter_m);
-  s.bed.seed = r.seed;
-  s.point.gang_angle_deg = r.point.gang_deg;
-  s.point.tilt_angle_deg = r.point.tilt_deg;
-  s.point.depth_m = r.point.depth_m;
-  s.point.speed_m_s = r.point.speed_m_s;
+  base.fidelity = r.fidelity;
+  base.soil_preset = r.point.soil;
+  base.seed = r.seed;
+  base.point.gang_angle_deg = r.point.gang_deg;
+  base.point.tilt_angle_deg = r.point.tilt_deg;
+  base.point.depth_m = r.point.depth_m;
+  base.point.speed_m_s = r.point.speed_m_s;
+  scenarios::ScenarioSpec s = scenarios::base_scenario(base);
   s.effects = r.effects;
   return s;
 }

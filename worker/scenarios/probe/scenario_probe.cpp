@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "furrow/scenarios/analytic.h"
+#include "furrow/scenarios/base.h"
 #include "furrow/scenarios/hoe.h"
 #include "furrow/scenarios/metrics.h"
 #include "furrow/scenarios/presets.h"
@@ -43,19 +44,25 @@ ToolKind tool_kind(const std::string& tool) {
                           : ToolKind::kBlade;
 }
 
-// The soil and its model: the preset, the classic keys (E, mu, beta, alpha), the study's unstated
-// inputs (the screen) and the bed's size. dp: the particle diameter.
-void apply_soil_keys(const Args& a, ToolKind k, double dp, ScenarioSpec& s) {
+// The probe's soil preset (key `soil`). Its default is the disc's soil for every tool, not
+// default_soil_preset (base.h): the probe's recorded commands (docs/reproduction/direct/README.md)
+// keep their meaning.
+std::string probe_soil(const Args& a) { return a.gs("soil", "sandy_loam"); }
+
+// On the preset soil base_scenario made: the classic keys (E, mu, beta, alpha), the study's
+// unstated inputs (the screen) and the bed's size.
+void apply_soil_keys(const Args& a, ToolKind k, ScenarioSpec& s) {
   auto g = [&](const char* key, double def) { return a.g(key, def); };
-  auto gs = [&](const char* key, std::string def) { return a.gs(key, def); };
-  std::string soil = gs("soil", "sandy_loam");
-  s.bed.soil = soil == "clay" ? clay(dp, g("E", 5.692e7)) : sandy_loam(dp);
-  if (a.count("E") && soil != "clay") {
+  const std::string soil = probe_soil(a);
+  const bool a_clay = soil.rfind("clay", 0) == 0;  // the clay presets are bonded for every tool
+  if (a.count("E") && soil == "clay") {
+    s.bed.soil = clay(s.bed.soil.particle_diameter_m, g("E", 5.692e7));
+  } else if (a.count("E")) {
     s.bed.soil.model.ball_ball.effective_modulus_pa = g("E", 0);
     s.bed.soil.model.ball_wall.effective_modulus_pa = g("E", 0);
   }
   // the disc runs in the study's bonded sandy loam; the blade's checks are unbonded
-  if (!g("bond", 0) && soil != "clay" && !g("keepbond", k == ToolKind::kDisc))
+  if (!g("bond", 0) && !a_clay && !g("keepbond", k == ToolKind::kDisc))
     s.bed.soil.model.bond = furrow::dem::ParallelBondParams{};
   if (a.count("mu")) {
     s.bed.soil.model.ball_ball.friction = g("mu", 0.5);
@@ -114,18 +121,20 @@ void apply_soil_keys(const Args& a, ToolKind k, double dp, ScenarioSpec& s) {
 ScenarioSpec build_scenario(const Args& a) {
   auto g = [&](const char* key, double def) { return a.g(key, def); };
   auto gs = [&](const char* key, std::string def) { return a.gs(key, def); };
-  ScenarioSpec s;
-  s.fidelity = gs("fid", "test");
-  const ToolKind k = tool_kind(gs("tool", "blade"));
-  apply_fidelity(s.fidelity, k, s.bed);
-  double dp = g("dp", s.bed.soil.particle_diameter_m);
-  apply_soil_keys(a, k, dp, s);
-  s.bed.seed = (std::uint64_t)g("seed", 1);
+  ScenarioBase base;  // the fidelity's bed and the preset soil, as the service and the loop
+  base.fidelity = gs("fid", "test");
+  base.tool.kind = tool_kind(gs("tool", "blade"));
+  if (base.tool.kind == ToolKind::kHoe)
+    base.tool.hoe = hoe_preset(gs("preset", "single_shoot_spread"));
+  base.particle_diameter_m = g("dp", 0);
+  base.soil_preset = probe_soil(a);
+  base.seed = (std::uint64_t)g("seed", 1);
+  ScenarioSpec s = base_scenario(base);
+  const ToolKind k = s.tool.kind;
+  apply_soil_keys(a, k, s);
   if (a.count("settleE")) s.bed.settle_modulus_pa = g("settleE", 0);
   s.bed.relax_after_assign = g("norelax", 0) == 0;  // norelax 1: the tool starts at once
   s.bed.soil.model.gravity.z = -9.81 * g("G", 1.0);
-  s.tool.kind = k;
-  if (k == ToolKind::kHoe) s.tool.hoe = hoe_preset(gs("preset", "single_shoot_spread"));
   s.point.gang_angle_deg = g("gang", 10);
   s.point.tilt_angle_deg = g("tilt", 0);
   s.tool.disc.imposed_spin_rad_s = g("spin", 0);
