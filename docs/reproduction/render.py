@@ -168,6 +168,24 @@ def section_disc(db, out):
 FIDELITY_DIAMETER_MM = {"mini": 20, "test": 10, "coarse": 10, "medium": 7.5, "paper": 5}
 
 
+def pfc_vertical_scatter(pfc):
+    """The study's model ran the shared point three times (its tilt, gang and depth sweeps all
+    pass through gang 10, tilt 0, 37.5 mm): the three vertical forces and their spread, the depth
+    sweep's read off its straight line ("the vertical force linearly increased")."""
+    shallow = pfc_value(pfc, 'depth', 'vertical_force', depth_mm=12.5)
+    deep = pfc_value(pfc, 'depth', 'vertical_force', depth_mm=75)
+    on_line = shallow + (37.5 - 12.5) / (75 - 12.5) * (deep - shallow)
+    three = [pfc_value(pfc, 'tilt', 'vertical_force', tilt_deg=0),
+             pfc_value(pfc, 'gang', 'vertical_force', gang_deg=10), on_line]
+    mean = sum(three) / 3
+    sd = math.sqrt(sum((v - mean) ** 2 for v in three) / 2)
+    return (f"The depth sweep's vertical force, which \"linearly increased\" from {num(shallow)} N at "
+            f"12.5 mm to {num(deep)} N at 75 mm, is {num(on_line)} N at 37.5 mm on that line: the "
+            f"study's model gave this point's vertical force as {' / '.join(num(v) for v in three)} N "
+            f"in its three sweeps (mean {num(mean)} N, sd {num(sd)} N = {100 * sd / mean:.0f} %), "
+            f"and no 25 % band about any one of them holds all three.")
+
+
 def section_disc_grain_size(db, out, pfc, m_draft, m_vert):
     """The shared point (10 deg gang, 0 deg tilt, 37.5 mm, 2.22 m/s) from every study that ran
     it: the narrow test bin, then the study's own bin at 10, 7.5 and 5 mm grains."""
@@ -189,7 +207,7 @@ def section_disc_grain_size(db, out, pfc, m_draft, m_vert):
     out.append(f"One run per row (seed 1). The study's PFC model (5 mm, its own bin) at this point: "
                f"draft {num(pd)} N and vertical {num(pv_tilt)} N (tilt study) or {num(pv_gang)} N "
                f"(gang sweep; the study's own inconsistency); the soil bin measured {m_draft:.0f} N "
-               f"and {m_vert:.0f} N as means over the three tilts.\n")
+               f"and {m_vert:.0f} N as means over the three tilts. {pfc_vertical_scatter(pfc)}\n")
     out.append("| grains (mm) | fidelity | bin (m) | study | particles | draft furrow (N) | vs PFC | "
                "vertical furrow (N) | vs PFC (tilt / gang) | lateral furrow (N) | throw (mm) | "
                "steps | bed (s) | run (s) | model |")

@@ -15,9 +15,10 @@ doc = os.path.join(src, "docs", "reproduction.md")
 render = os.path.join(src, "docs", "reproduction", "render.py")
 store = os.path.join(src, "docs", "reproduction", "store.json")
 old = open(doc).read()
-ways = [("--direct-into", ["--direct-into", doc])]
-if os.path.exists(store):
-    ways.insert(0, ("--store", ["--store", store, "--keep-from", doc]))
+if not os.path.exists(store):  # the export is the document's source: without it nothing is checked
+    print(f"direct_rerender_test: {store} is missing (docs/reproduction/store_export.py writes it)")
+    sys.exit(1)
+ways = [("--store", ["--store", store, "--keep-from", doc]), ("--direct-into", ["--direct-into", doc])]
 failed = False
 for name, args in ways:
     new = subprocess.run([sys.executable, render] + args, check=True,
