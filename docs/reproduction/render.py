@@ -168,15 +168,21 @@ def section_disc(db, out):
 FIDELITY_DIAMETER_MM = {"mini": 20, "test": 10, "coarse": 10, "medium": 7.5, "paper": 5}
 
 
-def pfc_vertical_scatter(pfc):
+def pfc_shared_point_verticals(pfc):
     """The study's model ran the shared point three times (its tilt, gang and depth sweeps all
-    pass through gang 10, tilt 0, 37.5 mm): the three vertical forces and their spread, the depth
-    sweep's read off its straight line ("the vertical force linearly increased")."""
+    pass through gang 10, tilt 0, 37.5 mm): its three vertical forces (N), the depth sweep's read
+    off its straight line ("the vertical force linearly increased"), and that line's ends."""
     shallow = pfc_value(pfc, 'depth', 'vertical_force', depth_mm=12.5)
     deep = pfc_value(pfc, 'depth', 'vertical_force', depth_mm=75)
     on_line = shallow + (37.5 - 12.5) / (75 - 12.5) * (deep - shallow)
-    three = [pfc_value(pfc, 'tilt', 'vertical_force', tilt_deg=0),
-             pfc_value(pfc, 'gang', 'vertical_force', gang_deg=10), on_line]
+    return ([pfc_value(pfc, 'tilt', 'vertical_force', tilt_deg=0),
+             pfc_value(pfc, 'gang', 'vertical_force', gang_deg=10), on_line], shallow, deep)
+
+
+def pfc_vertical_scatter(pfc):
+    """The three vertical forces of the shared point and their spread, as a sentence."""
+    three, shallow, deep = pfc_shared_point_verticals(pfc)
+    on_line = three[2]
     mean = sum(three) / 3
     sd = math.sqrt(sum((v - mean) ** 2 for v in three) / 2)
     return (f"The depth sweep's vertical force, which \"linearly increased\" from {num(shallow)} N at "
@@ -1119,10 +1125,11 @@ def probe_result(path):
         return None
     text = open(full).read()
     m = re.search(r"draft ([-\d.]+) se ([-\d.]+) vert ([-\d.]+)", text)
-    t = re.search(r"THROW total ([-\d.]+) .* lat ([-\d.]+)", text)
+    t = re.search(r"THROW total ([-\d.]+) .* left ([-\d.]+) right ([-\d.]+) lat ([-\d.]+)", text)
     return {"draft_n": float(m.group(1)), "draft_n_se": float(m.group(2)),
-            "vertical_n": float(m.group(3)), "lateral_n": float(t.group(2)),
-            "throw_total_m": float(t.group(1))}
+            "vertical_n": float(m.group(3)), "lateral_n": float(t.group(4)),
+            "throw_total_m": float(t.group(1)), "throw_left_m": float(t.group(2)),
+            "throw_right_m": float(t.group(3))}
 
 
 # The tilt study at the paper fidelity with the disc turned about its centre (docs/scenarios.md,
@@ -1180,6 +1187,9 @@ PAPER_SOILS = (
     ("the same dense packing without bonds",
      ("repro-disc-paper-dense-unbonded", "repro-disc-paper-dense-unbonded-tilt",
       "repro-disc-paper-dense-unbonded-depth"), None),
+    ("the preset with the bond radius multiplier 0.7 (pb_rmul, unstated; the loop's leading input)",
+     ("repro-disc-paper-bond-radius-0.7-tilt", "repro-disc-paper-bond-radius-0.7-gang-ends",
+      "repro-disc-paper-bond-radius-0.7-depth"), None),
 )
 PFC_FORCES = (("draft_force", "draft_n", "draft"), ("vertical_force", "vertical_n", "vertical"),
               ("lateral_force", "lateral_n", "lateral"))
@@ -1193,7 +1203,10 @@ def paper_soil_points(studies, probe):
             continue
         g, t, d = float(r["gang_angle_deg"]), float(r["tilt_angle_deg"]), 1000 * float(r["depth_m"])
         if r["study"] in TILT_CENTRE_STUDIES:
+            # model 0.3.0 measured the sides of the throw from the line under the lowest point,
+            # which a tilt moves R sin t off the centre's (the study's reading): the total only
             t, d = -t, 37.5
+            r = dict(r, throw_left_m="", throw_right_m="")
         points[(g, t, round(d, 1))] = r
     if probe is not None and probe_result(probe) is not None:
         points[(10.0, 0.0, 37.5)] = probe_result(probe)
@@ -1206,15 +1219,21 @@ def section_paper_soils(out):
     pfc = [r for r in read_csv("disc_pfc_model.csv")
            if r["quantity"] in {q for q, _, _ in PFC_FORCES} and ";" not in r["tilt_deg"]]
     tables = ("tilt", "gang", "depth")
+    verticals = pfc_shared_point_verticals(read_csv("disc_pfc_model.csv"))[0]
     out.append("Every force of the study's PFC disc tables (tilt, gang and depth studies; "
                f"`docs/reproduction/study-data/disc_pfc_model.csv`, {len(pfc)} numbers, the tilt "
                "study's vertical forces at 10 and 20 deg derived) against each soil read at the "
                "paper fidelity (the rows above; 5 mm grains, the study's bin and bed, seed 1, one run "
                "a point; the shared point is in both the tilt and the gang table). Mean absolute "
-               "relative error over the numbers a soil has a row for, n of N:\n")
+               "relative error over the numbers a soil has a row for, n of N; the last column "
+               f"leaves out the tilt study's three vertical forces, which rest on its "
+               f"{num(verticals[0])} N at the shared point (the two others derived from it), where "
+               f"its gang and depth sweeps give {num(verticals[1])} and {num(verticals[2])} N (the "
+               "grain-size section):\n")
     columns = [(t, q, key, lab) for t in tables for q, key, lab in PFC_FORCES
                if any(r["study"] == t and r["quantity"] == q for r in pfc)]
-    head = ["soil"] + [f"{t} study, {lab}" for t, _, _, lab in columns] + ["all"]
+    head = (["soil"] + [f"{t} study, {lab}" for t, _, _, lab in columns]
+            + ["all", "all but the tilt study's vertical"])
     out.append("| " + " | ".join(head) + " |")
     out.append("|" + "---|" * len(head))
     trends = []
@@ -1222,7 +1241,7 @@ def section_paper_soils(out):
         points = paper_soil_points(studies, probe)
         if not points:
             continue
-        cells, every = [], []
+        cells, every, but_tilt_vertical = [], [], []
         for t, q, key, _ in columns:
             refs = [r for r in pfc if r["study"] == t and r["quantity"] == q]
             errs = []
@@ -1235,9 +1254,14 @@ def section_paper_soils(out):
                 v = abs(v) if q == "vertical_force" else v
                 errs.append(abs(v - float(r["value"])) / abs(float(r["value"])))
             every += errs
+            if (t, q) != ("tilt", "vertical_force"):
+                but_tilt_vertical += errs
             cells.append(f"{100 * sum(errs) / len(errs):.0f} % ({len(errs)}/{len(refs)})"
                          if errs else f"- (0/{len(refs)})")
+        n_but = sum(1 for r in pfc if (r["study"], r["quantity"]) != ("tilt", "vertical_force"))
         cells.append(f"{100 * sum(every) / len(every):.0f} % ({len(every)}/{len(pfc)})")
+        cells.append(f"{100 * sum(but_tilt_vertical) / len(but_tilt_vertical):.0f} % "
+                     f"({len(but_tilt_vertical)}/{n_but})" if but_tilt_vertical else f"- (0/{n_but})")
         out.append(f"| {soil} | " + " | ".join(cells) + " |")
         trends.append(f"- {soil}: " + "; ".join(paper_soil_trends(points)) + ".")
     out.append("")
@@ -1260,6 +1284,9 @@ def paper_soil_trends(points):
         said += [trend("draft_n", "draft (N)"), trend("vertical_n", "vertical force (N)", True),
                  trend("throw_total_m", "the thrown band's whole width (mm, both sides of the "
                        "furrow; the study read the thrown side's edge)", scale=1000)]
+        if all(r.get("throw_right_m") not in (None, "") for r in tilts):
+            said.append(trend("throw_right_m", "the thrown side's edge (mm from the line under "
+                              "the disc's centre, the study's reading)", scale=1000))
     gangs = sorted(g for g, t, d in points if t == 0 and d == 37.5)
     if len(gangs) >= 2 and gangs[0] == 0:
         lat = [float(points[(g, 0.0, 37.5)]["lateral_n"]) for g in gangs[:2]]
