@@ -3,7 +3,7 @@
 # docs/scenarios.md "Soil beds"), the preset's microproperties assigned after the settling, as the
 # study did. The gang study's ends and the shared point; with disc-paper-dense-depth.yaml the
 # depth exponent (PFC: draft ~ d^2.15; furrow's loose bonded bed d^1.64 .. 1.71). Sleeping soil and
-# safety 0.8: ~11 min a point on two threads plus the bed. Not run yet (2026-12-24).
+# safety 0.8: ~45 - 55 min a point on two threads beside other work, the bed 49 min (2026-12-24).
 spec_version: 1
 name: repro-disc-paper-dense-gang
 kind: STUDY_KIND_SWEEP
