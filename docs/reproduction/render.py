@@ -388,11 +388,15 @@ def cost_line(db, runs):
             f"docs/reproduction/notes.md): {'; '.join(parts)}.\n")
 
 
-# The hoe studies and their soils: the clay preset (Table 2, bond strength borrowed from Table 1)
-# and the clay with furrow's vane-calibrated bonds (docs/scenarios.md, "Soils").
+# The hoe studies and their soils: the clay preset (Table 2, bond strength borrowed from Table 1),
+# the clay with furrow's vane-calibrated bonds and the clay at the modulus the study's own
+# calibration gives (docs/scenarios.md, "Soils").
 HOE_STUDIES = [("repro-hoe-openers", "`clay` (Table 2; bonds 2e4 Pa, borrowed from Table 1)"),
                ("repro-hoe-openers-vane-calibrated",
-                "`clay_vane_calibrated` (bonds 1.84e5 Pa, furrow's vane calibration)")]
+                "`clay_vane_calibrated` (bonds 1.84e5 Pa, furrow's vane calibration)"),
+               ("repro-hoe-openers-study-calibrated",
+                "`clay_study_calibrated` (E* = 1.6e7 Pa on every contact: the study's own modulus "
+                "calibration, the vane in the study's order; Table 1's bonds)")]
 
 
 def section_hoe(db, out):
