@@ -1,5 +1,6 @@
-# The disturbance pictures (SVG) are a small library so unit tests can parse what the CLI draws.
-add_library(furrow_client_pictures STATIC pictures.cpp)
+# The disturbance pictures and the report's plots (SVG, one plot kit: svg_plot.h) are a small
+# library so unit tests can parse what the CLI draws.
+add_library(furrow_client_pictures STATIC pictures.cpp svg_plot.cpp)
 target_include_directories(furrow_client_pictures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(furrow_client_pictures PUBLIC furrow_proto)
 furrow_warnings(furrow_client_pictures)

@@ -1,5 +1,6 @@
 // SVG for the disturbance pictures. Plain strings, no dependencies beyond the proto: the report
-// embeds them inline, export writes them as files, and tests parse them as XML.
+// embeds them inline, export writes them as files, and tests parse them as XML. Axes, ticks and
+// frames: svg_plot.h, shared with the report's plots.
 #include "pictures.h"
 
 #include <algorithm>
@@ -9,70 +10,15 @@
 #include <stdexcept>
 
 #include "html_escape.h"
+#include "svg_plot.h"
 
 namespace furrow::client {
 namespace v1 = furrow::v1;
 namespace {
 
-std::string num(double v, const char* fmt = "%.4g") {
-  char b[32];
-  std::snprintf(b, sizeof b, fmt, v);
-  return b;
-}
-
-// Round tick positions (1, 2, 5 x 10^k) covering [lo, hi].
-std::vector<double> ticks(double lo, double hi) {
-  const double span = hi - lo;
-  if (!(span > 0)) return {lo};
-  const double raw = span / 5, mag = std::pow(10, std::floor(std::log10(raw)));
-  double step = mag;
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (raw <= m * mag) {
-      step = m * mag;
-      break;
-    }
-  std::vector<double> t;
-  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * span; v += step)
-    t.push_back(std::abs(v) < 1e-12 * span ? 0.0 : v);
-  return t;
-}
-
-// A plot frame: data box [x0, x1] x [y0, y1] mapped onto the pixel box.
-struct Frame {
-  double x0, x1, y0, y1;
-  double left = 70, top = 40, width = 600, height = 300;
-  double px(double x) const { return left + (x - x0) / (x1 - x0) * width; }
-  double py(double y) const { return top + height - (y - y0) / (y1 - y0) * height; }
-};
-
-void axes(std::ostringstream& s, const Frame& f, const std::string& xlabel,
-          const std::string& ylabel, double xscale, double yscale) {
-  s << "<rect x='" << f.left << "' y='" << f.top << "' width='" << f.width << "' height='"
-    << f.height << "' fill='none' stroke='#333'/>\n";
-  for (double t : ticks(f.x0, f.x1)) {
-    s << "<line x1='" << f.px(t) << "' y1='" << f.top + f.height << "' x2='" << f.px(t) << "' y2='"
-      << f.top + f.height + 5 << "' stroke='#333'/><text x='" << f.px(t) << "' y='"
-      << f.top + f.height + 18 << "' font-size='11' text-anchor='middle'>" << num(t * xscale)
-      << "</text>\n";
-  }
-  for (double t : ticks(f.y0, f.y1)) {
-    s << "<line x1='" << f.left - 5 << "' y1='" << f.py(t) << "' x2='" << f.left << "' y2='"
-      << f.py(t) << "' stroke='#333'/><text x='" << f.left - 8 << "' y='" << f.py(t) + 4
-      << "' font-size='11' text-anchor='end'>" << num(t * yscale) << "</text>\n";
-  }
-  s << "<text x='" << f.left + f.width / 2 << "' y='" << f.top + f.height + 36
-    << "' font-size='12' text-anchor='middle'>" << esc(xlabel) << "</text>\n";
-  s << "<text x='16' y='" << f.top + f.height / 2 << "' font-size='12' text-anchor='middle' "
-    << "transform='rotate(-90 16 " << f.top + f.height / 2 << ")'>" << esc(ylabel) << "</text>\n";
-}
-
-std::string open_svg(double w, double h, const std::string& title) {
-  std::ostringstream s;
-  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h
-    << "' viewBox='0 0 " << w << " " << h << "' font-family='sans-serif'>\n<title>" << esc(title)
-    << "</title>\n";
-  return s.str();
-}
+using svg::axes;
+using svg::Frame;
+using svg::open_svg;
 
 }  // namespace
 
@@ -124,9 +70,9 @@ std::string top_view_svg(const v1::Run& run) {
       while (end < t.ny() && d[static_cast<std::size_t>(end) * t.nx() + ix] == 1) ++end;
       // Row ix spans x0 + [ix, ix+1) cell: its top edge in pixels is py(x0 + (ix+1) cell).
       s << "<rect class='disturbed' data-cells='" << end - iy << "' x='"
-        << num(f.px(t.y0_m() + iy * t.cell_m()), "%.2f") << "' y='"
-        << num(f.py(t.x0_m() + (ix + 1) * t.cell_m()), "%.2f") << "' width='"
-        << num(cw * (end - iy), "%.2f") << "' height='" << num(ch, "%.2f") << "'/>\n";
+        << svg::number(f.px(t.y0_m() + iy * t.cell_m()), "%.2f") << "' y='"
+        << svg::number(f.py(t.x0_m() + (ix + 1) * t.cell_m()), "%.2f") << "' width='"
+        << svg::number(cw * (end - iy), "%.2f") << "' height='" << svg::number(ch, "%.2f") << "'/>\n";
       cells += end - iy;
       iy = end;
     }
@@ -147,8 +93,8 @@ std::string top_view_svg(const v1::Run& run) {
   }
   axes(s, f, "y, along travel (m)", "x, lateral (m)", 1, 1);
   s << "<text x='" << f.left << "' y='24' font-size='13'>Top view: soil displaced more than "
-    << num(m.disturbed_threshold_m() * 1000) << " mm (orange), " << cells << " of " << n
-    << " cells of " << num(t.cell_m() * 1000) << " mm</text>\n";
+    << svg::number(m.disturbed_threshold_m() * 1000) << " mm (orange), " << cells << " of " << n
+    << " cells of " << svg::number(t.cell_m() * 1000) << " mm</text>\n";
   s << "<text x='" << f.left << "' y='" << f.top + f.height + 56 << "' font-size='11'>"
     << esc(provenance(run)) << "</text>\n</svg>\n";
   return s.str();
@@ -180,7 +126,7 @@ std::string cross_section_svg(const v1::Run& run) {
     s << "<polyline class='" << cls << "' fill='none' " << style << " points='";
     for (int i = 0; i < n; ++i)
       if (std::isfinite(z[i]))
-        s << num(f.px(m.furrow_profile_x_m(i)), "%.2f") << "," << num(f.py(z[i]), "%.2f") << " ";
+        s << svg::number(f.px(m.furrow_profile_x_m(i)), "%.2f") << "," << svg::number(f.py(z[i]), "%.2f") << " ";
     s << "'/>\n";
   };
   line("before", m.furrow_profile_before_z_m(), "stroke='#888' stroke-dasharray='5 3'");
@@ -194,13 +140,13 @@ std::string cross_section_svg(const v1::Run& run) {
       s << "<circle cx='" << f.px(m.tool_path_x_m()) << "' cy='" << f.py(m.surface_z_m() - depth)
         << "' r='4' fill='#1f4e9c'/><text x='" << f.px(m.tool_path_x_m()) + 8 << "' y='"
         << f.py(m.surface_z_m() - depth) + 4 << "' font-size='11' fill='#1f4e9c'>tool depth "
-        << num(depth * 1000) << " mm; travel into the page (+y)</text>\n";
+        << svg::number(depth * 1000) << " mm; travel into the page (+y)</text>\n";
   }
   axes(s, f, "x, lateral (mm)", "surface height z (mm)", 1000, 1000);
   s << "<text x='" << f.left
     << "' y='24' font-size='13'>Furrow cross-section: surface before "
        "(dashed) and after (solid), mean over y = "
-    << num(m.profile_y_lo_m() * 1000) << " .. " << num(m.profile_y_hi_m() * 1000) << " mm</text>\n";
+    << svg::number(m.profile_y_lo_m() * 1000) << " .. " << svg::number(m.profile_y_hi_m() * 1000) << " mm</text>\n";
   s << "<text x='" << f.left << "' y='" << f.top + f.height + 56 << "' font-size='11'>"
     << esc(provenance(run)) << "</text>\n</svg>\n";
   return s.str();
@@ -259,8 +205,8 @@ std::string particle_section_svg(const v1::Run& run, Section which) {
     const bool d = c.disturbed()[static_cast<std::size_t>(i)] == 1;
     moved += d ? 1 : 0;
     s << "<circle class='" << (d ? "disturbed" : "undisturbed") << "' cx='"
-      << num(f.px(c.u_m(i)), "%.2f") << "' cy='" << num(f.py(c.z_m(i)), "%.2f") << "' r='"
-      << num(std::max(0.5, c.r_m(i) * scale), "%.2f") << "' fill='"
+      << svg::number(f.px(c.u_m(i)), "%.2f") << "' cy='" << svg::number(f.py(c.z_m(i)), "%.2f") << "' r='"
+      << svg::number(std::max(0.5, c.r_m(i) * scale), "%.2f") << "' fill='"
       << (d ? "#e8772e" : "#f4f1ea") << "' stroke='#9a8f80' stroke-width='0.4'/>\n";
   }
   // The trimmed surface before the pass, and the tool's outline in the slab's mid-plane.
@@ -271,10 +217,10 @@ std::string particle_section_svg(const v1::Run& run, Section which) {
   if (c.tool_segments_m_size() > 0) {
     s << "<path class='tool' fill='none' stroke='#1f4e9c' stroke-width='2' d='";
     for (int k = 0; k + 3 < c.tool_segments_m_size(); k += 4)
-      s << "M" << num(f.px(c.tool_segments_m(k)), "%.2f") << ","
-        << num(f.py(c.tool_segments_m(k + 1)), "%.2f") << " L"
-        << num(f.px(c.tool_segments_m(k + 2)), "%.2f") << ","
-        << num(f.py(c.tool_segments_m(k + 3)), "%.2f") << " ";
+      s << "M" << svg::number(f.px(c.tool_segments_m(k)), "%.2f") << ","
+        << svg::number(f.py(c.tool_segments_m(k + 1)), "%.2f") << " L"
+        << svg::number(f.px(c.tool_segments_m(k + 2)), "%.2f") << ","
+        << svg::number(f.py(c.tool_segments_m(k + 3)), "%.2f") << " ";
     s << "'/>\n";
   }
   if (running && c.plane_axis() == 0)
@@ -284,12 +230,12 @@ std::string particle_section_svg(const v1::Run& run, Section which) {
   s << "<text x='" << f.left << "' y='16' font-size='13'>"
     << (running ? "Running section along the tool path"
                 : "Section across the furrow after the pass")
-    << ": slab " << (c.plane_axis() == 0 ? "x = " : "y = ") << num(c.plane_m() * 1000) << " +- "
-    << num(c.half_thickness_m() * 1000) << " mm, t = " << num(c.time_s(), "%.3f") << " s"
-    << (running ? ", tool tip at y = " + num(c.tool_y_m() * 1000) + " mm (blue)" : "")
+    << ": slab " << (c.plane_axis() == 0 ? "x = " : "y = ") << svg::number(c.plane_m() * 1000) << " +- "
+    << svg::number(c.half_thickness_m() * 1000) << " mm, t = " << svg::number(c.time_s(), "%.3f") << " s"
+    << (running ? ", tool tip at y = " + svg::number(c.tool_y_m() * 1000) + " mm (blue)" : "")
     << "</text>\n";
   s << "<text x='" << f.left << "' y='32' font-size='12'>" << moved << " of " << n
-    << " particles displaced more than " << num(m.disturbed_threshold_m() * 1000)
+    << " particles displaced more than " << svg::number(m.disturbed_threshold_m() * 1000)
     << " mm (orange); dashed: surface before the pass</text>\n";
   s << "<text x='" << f.left << "' y='" << f.top + f.height + 56 << "' font-size='11'>"
     << esc(provenance(run)) << "</text>\n</svg>\n";

@@ -1,4 +1,5 @@
-// `furrow report STUDY`: the self-contained HTML report (inline SVG plots and tables).
+// `furrow report STUDY`: the self-contained HTML report (inline SVG plots and tables; the plots
+// drawn with svg_plot.h, the disturbance pictures' kit).
 #include "report_html.h"
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include "html_escape.h"
 #include "loop_report.h"
 #include "pictures.h"
+#include "svg_plot.h"
 
 namespace furrow::client {
 
@@ -22,113 +24,22 @@ namespace v1 = furrow::v1;
 
 namespace {
 
-// One line (or set of points) of a plot.
-struct Series {
-  std::string name;
-  std::vector<double> x, y, err;
-};
+using svg::Series;
 
-const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
-                          "#9467bd", "#8c564b", "#e377c2", "#17becf"};
-
-std::string svg_plot(const std::string& title, const std::string& xl, const std::string& yl,
-                     const std::vector<Series>& series, bool lines_only) {
-  constexpr double W = 640, H = 360, L = 70, R = 150, T = 30, B = 50;
-  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-  for (const auto& s : series) {
-    for (size_t i = 0; i < s.x.size(); ++i) {
-      const double e = i < s.err.size() ? s.err[i] : 0;
-      x0 = std::min(x0, s.x[i]);
-      x1 = std::max(x1, s.x[i]);
-      y0 = std::min(y0, s.y[i] - e);
-      y1 = std::max(y1, s.y[i] + e);
-    }
+// "fidelity F, seed S, model M" of the runs a plot draws (each distinct value once).
+std::string runs_caption(const std::vector<const v1::Run*>& runs) {
+  std::set<std::string> fidelities, seeds, models;
+  for (const v1::Run* r : runs) {
+    fidelities.insert(r->summary().fidelity());
+    seeds.insert(std::to_string(r->summary().seed()));
+    models.insert(r->summary().model_version());
   }
-  if (!std::isfinite(x0)) return "<p>no data for " + esc(title) + "</p>";
-  if (x1 == x0) {
-    x0 -= 1;
-    x1 += 1;
-  }
-  if (y1 == y0) {
-    y0 -= 1;
-    y1 += 1;
-  }
-  const double pad = 0.05 * (y1 - y0);
-  y0 -= pad;
-  y1 += pad;
-  auto px = [&](double x) { return L + (x - x0) / (x1 - x0) * (W - L - R); };
-  auto py = [&](double y) { return H - B - (y - y0) / (y1 - y0) * (H - T - B); };
-  std::ostringstream o;
-  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
-    << "' font-family='sans-serif' font-size='11'>";
-  o << "<text x='" << W / 2 << "' y='18' text-anchor='middle' font-size='13'>" << esc(title)
-    << "</text>";
-  o << "<rect x='" << L << "' y='" << T << "' width='" << W - L - R << "' height='" << H - T - B
-    << "' fill='none' stroke='#888'/>";
-  for (int k = 0; k <= 4; ++k) {
-    const double xv = x0 + (x1 - x0) * k / 4, yv = y0 + (y1 - y0) * k / 4;
-    o << "<text x='" << px(xv) << "' y='" << H - B + 14 << "' text-anchor='middle'>" << num(xv)
-      << "</text>";
-    o << "<text x='" << L - 4 << "' y='" << py(yv) + 4 << "' text-anchor='end'>" << num(yv)
-      << "</text>";
-    o << "<line x1='" << L << "' x2='" << W - R << "' y1='" << py(yv) << "' y2='" << py(yv)
-      << "' stroke='#eee'/>";
-  }
-  o << "<text x='" << (L + W - R) / 2 << "' y='" << H - 12 << "' text-anchor='middle'>" << esc(xl)
-    << "</text>";
-  o << "<text transform='translate(14," << (T + H - B) / 2 << ") rotate(-90)' text-anchor='middle'>"
-    << esc(yl) << "</text>";
-  for (size_t si = 0; si < series.size(); ++si) {
-    const auto& s = series[si];
-    const char* col = kColours[si % 8];
-    o << "<polyline fill='none' stroke='" << col << "' stroke-width='1.5' points='";
-    for (size_t i = 0; i < s.x.size(); ++i) o << px(s.x[i]) << "," << py(s.y[i]) << " ";
-    o << "'/>";
-    if (!lines_only) {
-      for (size_t i = 0; i < s.x.size(); ++i) {
-        o << "<circle cx='" << px(s.x[i]) << "' cy='" << py(s.y[i]) << "' r='3' fill='" << col
-          << "'/>";
-        if (i < s.err.size() && s.err[i] > 0) {
-          o << "<line x1='" << px(s.x[i]) << "' x2='" << px(s.x[i]) << "' y1='"
-            << py(s.y[i] - s.err[i]) << "' y2='" << py(s.y[i] + s.err[i]) << "' stroke='" << col
-            << "'/>";
-        }
-      }
-    }
-    o << "<text x='" << W - R + 8 << "' y='" << T + 14 * (si + 1) << "' fill='" << col << "'>"
-      << esc(s.name) << "</text>";
-  }
-  o << "</svg>";
-  return o.str();
-}
-
-std::string svg_bars(const std::string& title, const std::string& yl,
-                     const std::vector<std::pair<std::string, std::pair<double, double>>>& bars) {
-  constexpr double W = 640, H = 320, L = 70, T = 30, B = 70;
-  double ymax = 0;
-  for (const auto& [n, v] : bars) ymax = std::max(ymax, std::abs(v.first) + v.second);
-  if (ymax == 0) ymax = 1;
-  std::ostringstream o;
-  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
-    << "' font-family='sans-serif' font-size='11'>";
-  o << "<text x='" << W / 2 << "' y='18' text-anchor='middle' font-size='13'>" << esc(title)
-    << "</text>";
-  const double bw = (W - L - 20) / std::max<size_t>(1, bars.size());
-  for (size_t i = 0; i < bars.size(); ++i) {
-    const double v = std::abs(bars[i].second.first);
-    const double h = v / ymax * (H - T - B);
-    const double x = L + i * bw + bw * 0.15;
-    o << "<rect x='" << x << "' y='" << H - B - h << "' width='" << bw * 0.7 << "' height='" << h
-      << "' fill='" << kColours[i % 8] << "'/>";
-    o << "<text x='" << x + bw * 0.35 << "' y='" << H - B + 14 << "' text-anchor='middle'>"
-      << esc(bars[i].first) << "</text>";
-    o << "<text x='" << x + bw * 0.35 << "' y='" << H - B - h - 4 << "' text-anchor='middle'>"
-      << num(bars[i].second.first) << "</text>";
-  }
-  o << "<text transform='translate(14," << (T + H - B) / 2 << ") rotate(-90)' text-anchor='middle'>"
-    << esc(yl) << "</text>";
-  o << "</svg>";
-  return o.str();
+  auto list = [](const std::set<std::string>& v) {
+    std::string t;
+    for (const auto& x : v) t += (t.empty() ? "" : ", ") + x;
+    return t.empty() ? std::string("-") : t;
+  };
+  return "fidelity " + list(fidelities) + "; seed " + list(seeds) + "; model " + list(models);
 }
 
 // A run's value on a swept axis.
@@ -183,6 +94,7 @@ std::string sweep_plots(const v1::GetResultsResponse& res, const std::vector<std
   const char* outputs[] = {"draft_n", "vertical_n", "lateral_n"};
   for (const char* out : outputs) {
     std::map<std::string, Series> by_tool;
+    std::vector<const v1::Run*> drawn;
     for (const auto& r : res.runs()) {
       if (r.state() != v1::RUN_STATE_SUCCEEDED) continue;
       // Other axes at their first value: one line per tool.
@@ -194,6 +106,7 @@ std::string sweep_plots(const v1::GetResultsResponse& res, const std::vector<std
       const v1::Stat& st = std::string(out) == "draft_n"      ? m.draft_n()
                            : std::string(out) == "vertical_n" ? m.vertical_n()
                                                               : m.lateral_n();
+      drawn.push_back(&r);
       auto& s = by_tool[furrow::spec::tool_name(r.spec().tool())];
       s.name = furrow::spec::tool_name(r.spec().tool());
       s.x.push_back(axis_value(r.spec().point(), axis));
@@ -202,8 +115,10 @@ std::string sweep_plots(const v1::GetResultsResponse& res, const std::vector<std
     }
     std::vector<Series> series;
     for (auto& [n, s] : by_tool) series.push_back(s);
-    h << svg_plot(std::string(out) + " against " + axis + " (mean +- standard error)", axis, out,
-                  series, false);
+    h << svg::line_plot(svg::label_with_unit(out) + " against " + svg::label_with_unit(axis) +
+                            " (mean +- standard error)",
+                        svg::label_with_unit(axis), svg::label_with_unit(out), series, false,
+                        runs_caption(drawn));
   }
   return h.str();
 }
@@ -213,22 +128,27 @@ std::string comparison_bars(const v1::GetResultsResponse& res,
                             const std::vector<std::string>& axes) {
   if (res.study().spec().kind() != v1::STUDY_KIND_COMPARISON) return "";
   std::vector<std::pair<std::string, std::pair<double, double>>> bars;
+  std::vector<const v1::Run*> drawn;
   for (const auto& r : res.runs()) {
     if (r.state() != v1::RUN_STATE_SUCCEEDED) continue;
     if (!axes.empty() &&
         r.spec().point().SerializeAsString() != res.runs(0).spec().point().SerializeAsString())
       continue;
+    drawn.push_back(&r);
     bars.push_back({furrow::spec::tool_name(r.spec().tool()),
                     {r.summary().draft_n().mean(), r.summary().draft_n().standard_error()}});
   }
-  return svg_bars("Mean draft by opener", "draft_n", bars);
+  return svg::bar_chart("Mean draft by opener (+- standard error)", svg::label_with_unit("draft_n"),
+                        bars, runs_caption(drawn));
 }
 
 // The draft histories of the first eight succeeded runs (fetched from the server).
 std::string history_plot(const Conn& c, const v1::GetResultsResponse& res) {
   std::vector<Series> hist;
+  std::vector<const v1::Run*> drawn;
   for (const auto& r : res.runs()) {
     if (r.state() != v1::RUN_STATE_SUCCEEDED || hist.size() >= 8) continue;
+    drawn.push_back(&r);
     const auto samples = fetch_history(c, r.run_id());
     Series s;
     s.name = r.spec().label();
@@ -239,15 +159,18 @@ std::string history_plot(const Conn& c, const v1::GetResultsResponse& res) {
     }
     hist.push_back(std::move(s));
   }
-  return svg_plot("Draft force histories (first runs)", "time_s", "draft_n", hist, true);
+  return svg::line_plot("Draft force histories (first runs)", svg::label_with_unit("time_s"),
+                        svg::label_with_unit("draft_n"), hist, true, runs_caption(drawn));
 }
 
 // The furrow cross-section each run left behind (the first eight that have one); empty if none.
 std::string profile_plot(const v1::GetResultsResponse& res) {
   std::vector<Series> profiles;
+  std::vector<const v1::Run*> drawn;
   for (const auto& r : res.runs()) {
     const auto& m = r.summary();
     if (m.furrow_profile_x_m_size() == 0 || profiles.size() >= 8) continue;
+    drawn.push_back(&r);
     Series s;
     s.name = r.spec().label();
     s.x.assign(m.furrow_profile_x_m().begin(), m.furrow_profile_x_m().end());
@@ -256,8 +179,9 @@ std::string profile_plot(const v1::GetResultsResponse& res) {
     profiles.push_back(std::move(s));
   }
   if (profiles.empty()) return "";
-  return svg_plot("Furrow profiles at mid-bin (soil surface after the pass)", "x_m", "z_m",
-                  profiles, true);
+  return svg::line_plot("Furrow profiles at mid-bin (soil surface after the pass)",
+                        "x, lateral (m)", "z, surface height (m)", profiles, true,
+                        runs_caption(drawn));
 }
 
 // One table row per run: state, forces, and what produced them.

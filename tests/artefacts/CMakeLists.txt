@@ -6,6 +6,9 @@ furrow_test(NAME artefacts_pictures_test LABEL unit
   LIBS furrow_scenarios furrow_client_pictures EXPAT::EXPAT)
 target_include_directories(artefacts_pictures_test PRIVATE ${CMAKE_SOURCE_DIR}/worker)
 
+furrow_test(NAME artefacts_svg_plot_test LABEL unit SOURCES svg_plot_test.cpp
+  LIBS furrow_client_pictures EXPAT::EXPAT)
+
 # Real furrow-server, furrow-worker (synthetic runner: a labelled test double that still writes a
 # real small .vtp) and furrow CLI processes on loopback.
 furrow_test(NAME service_snapshot_test LABEL service SOURCES snapshot_test.cpp
