@@ -3,7 +3,8 @@
 # does not state): on this bed the bonds at full size double every force
 # (disc-paper-dense-gang.yaml) and without bonds the draft is 14 % low at the shared point
 # (disc-paper-dense-unbonded.yaml); the draft interpolated as a + b r^2 between the two is PFC's
-# 19.10 N near r = 0.35. The shared point only. Rows go to direct/paper-service.csv.
+# 19.10 N near r = 0.35. The shared point only (~35 - 40 min on two threads; not run yet:
+# cancelled on 2026-12-24 for the session's time). Rows go to direct/paper-service.csv.
 spec_version: 1
 name: repro-disc-paper-dense-bond-radius-0.35
 kind: STUDY_KIND_SWEEP
