@@ -209,8 +209,12 @@ furrow::v1::ListStudiesResponse Store::list(const furrow::v1::ListStudiesRequest
 namespace {
 constexpr const char* kRunColumns =
     "SELECT r.run_id, r.study_id, r.idx, r.spec, r.state, r.attempts, r.progress, r.error, "
-    "r.worker, m.summary, r.loop_request_id, r.loop_purpose, r.loop_batch "
-    "FROM runs r LEFT JOIN summaries m ON m.run_id = r.run_id ";
+    "r.worker, m.summary, r.loop_request_id, r.loop_purpose, r.loop_batch, "
+    "a.started_unix_ms, a.ended_unix_ms "
+    "FROM runs r LEFT JOIN summaries m ON m.run_id = r.run_id "
+    // the latest attempt (attempts are numbered from 1 per run)
+    "LEFT JOIN attempts a ON a.run_id = r.run_id AND a.attempt = "
+    "(SELECT MAX(attempt) FROM attempts WHERE run_id = r.run_id) ";
 
 Run run_from(const Stmt& s, bool with_spec) {
   Run r;
@@ -227,6 +231,8 @@ Run run_from(const Stmt& s, bool with_spec) {
   if (!s.is_null(10)) r.set_loop_request_id(static_cast<std::uint64_t>(s.i64(10)));
   r.set_loop_purpose(s.text(11));
   if (!s.is_null(12)) r.set_loop_batch(static_cast<int>(s.i64(12)));
+  if (!s.is_null(13)) r.set_started_unix_ms(s.i64(13));
+  if (!s.is_null(14)) r.set_finished_unix_ms(s.i64(14));
   return r;
 }
 }  // namespace

@@ -70,10 +70,14 @@ TEST(ServiceCrash, WorkerKilledMidRunIsFinishedByAnotherWithOneAttemptsHistory) 
   Server server(dir.path(), {"--lease-seconds=1"});
   auto stub = v1::StudyService::NewStub(server.channel());
   const std::string id = submit(*stub, small_sweep(1));
+  EXPECT_EQ(get_run(*stub, id, 0).started_unix_ms(), 0);  // queued: never leased
   Process a(synthetic_worker(server.address(), "doomed", 3.0), dir.path() / "a.log");
   // Wait until the run is well under way (its history partly stored), then kill -9.
   ASSERT_TRUE(wait_for([&] { return get_run(*stub, id, 0).progress() > 0.3; }, 10)) << a.log();
-  const std::string run_id = get_run(*stub, id, 0).run_id();
+  const v1::Run running = get_run(*stub, id, 0);
+  const std::string run_id = running.run_id();
+  EXPECT_GT(running.started_unix_ms(), 0);
+  EXPECT_EQ(running.finished_unix_ms(), 0);
   EXPECT_GT(stored(server.db(), run_id).samples, 0);
   a.stop(SIGKILL);
   Process b(synthetic_worker(server.address(), "rescuer", 0.5), dir.path() / "b.log");
@@ -82,6 +86,9 @@ TEST(ServiceCrash, WorkerKilledMidRunIsFinishedByAnotherWithOneAttemptsHistory) 
   const auto run = get_run(*stub, id, 0);
   EXPECT_EQ(run.attempts(), 2);
   EXPECT_EQ(run.worker(), "rescuer");
+  // The times are the second attempt's: leased after the first lease expired, then finished.
+  EXPECT_GT(run.started_unix_ms(), running.started_unix_ms());
+  EXPECT_GE(run.finished_unix_ms(), run.started_unix_ms());
   const Stored s = stored(server.db(), run_id);
   EXPECT_EQ(s.samples, kSamplesPerRun);
   EXPECT_EQ(s.attempts, 1);

@@ -18,6 +18,9 @@ function provenanceTable(study, r) {
     ['particles · steps · timestep', ok ? `${s.particles} · ${s.steps} · ${fmt(s.timestep_s)} s` : ''],
     ['wall time', ok ? `bed ${fmt(s.bed_seconds, 3)} s, run ${fmt(s.run_seconds, 3)} s` : ''],
     ['steady window', ok ? `steps ${s.window_first_step} .. ${s.window_last_step}` : ''],
+    ['latest attempt', Number(r.started_unix_ms)
+      ? `leased ${when(r.started_unix_ms)}` + (Number(r.finished_unix_ms) ? `, ended ${when(r.finished_unix_ms)}` : ', not ended')
+      : 'not leased yet'],
     ['study created', when(study.created_unix_ms)],
   ];
   if (r.loop_purpose) rows.push(['loop', `${r.loop_purpose}, batch ${r.loop_batch}, request ${r.loop_request_id}`]);
