@@ -1,7 +1,9 @@
 #include <spdlog/spdlog.h>
 
 #include <set>
+#include <vector>
 
+#include "furrow/scenarios/tool_kinds.h"
 #include "services.h"
 
 namespace furrow::server {
@@ -33,15 +35,16 @@ Status WorkerServiceImpl::Lease(grpc::ServerContext* ctx, const v1::LeaseRequest
   }
   // A lease matches what the worker says it runs: no capabilities is no match, not "anything".
   const std::vector<std::string> caps(req->capabilities().begin(), req->capabilities().end());
-  static const std::set<std::string> kKinds = {"disc", "hoe", "blade", "vane", "mesh"};
+  static const std::vector<std::string> names = furrow::scenarios::tool_kind_names();
+  static const std::set<std::string> kKinds(names.begin(), names.end());
   if (caps.empty())
-    return {StatusCode::INVALID_ARGUMENT,
-            "capabilities: name the tool kinds this worker runs (disc, hoe, blade, vane, mesh)"};
+    return {StatusCode::INVALID_ARGUMENT, "capabilities: name the tool kinds this worker runs (" +
+                                              furrow::scenarios::tool_kind_names_text() + ")"};
   for (int i = 0; i < req->capabilities_size(); ++i)
     if (!kKinds.count(req->capabilities(i)))
       return {StatusCode::INVALID_ARGUMENT,
-              "capabilities[" + std::to_string(i) + "]: unknown tool kind; allowed: disc, hoe, "
-              "blade, vane, mesh"};
+              "capabilities[" + std::to_string(i) + "]: unknown tool kind; allowed: " +
+                  furrow::scenarios::tool_kind_names_text()};
   const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(req->wait_ms());
   // The worker's name is its token's (the token file's NAME), with what it calls itself after a
   // slash: a worker cannot pass for another token's (issue 17). Open mode has only the claim.

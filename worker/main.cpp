@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "furrow/scenarios/tool_kinds.h"
 #include "furrow/spec/validate.h"
 #include "lease_session.h"
 #include "runner.h"
@@ -74,7 +75,7 @@ struct Options {
   std::string name = "worker-" + std::to_string(getpid());
   int threads = 0, wait_ms = 5000, max_runs = 0, synthetic_steps = 2000;
   double synthetic_seconds = 1.0, idle_exit_s = 0;
-  std::vector<std::string> capabilities = {"disc", "hoe", "blade", "vane", "mesh"};
+  std::vector<std::string> capabilities = furrow::scenarios::tool_kind_names();  // every kind
   int parent_pid = 0;
 };
 

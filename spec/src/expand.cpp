@@ -2,7 +2,9 @@
 
 #include <sstream>
 
+#include "furrow/scenarios/tool_kinds.h"
 #include "furrow/spec/dataset.h"
+#include "furrow/spec/run_to_scenario.h"
 #include "furrow/spec/spec_version.h"
 
 namespace furrow::spec {
@@ -88,20 +90,8 @@ furrow::v1::Tool tool_for_row(const StudySpec& s, const std::string& name) {
 }
 
 std::string tool_kind(const furrow::v1::Tool& t) {
-  switch (t.kind_case()) {
-    case furrow::v1::Tool::kDisc:
-      return "disc";
-    case furrow::v1::Tool::kHoe:
-      return "hoe";
-    case furrow::v1::Tool::kBlade:
-      return "blade";
-    case furrow::v1::Tool::kVane:
-      return "vane";
-    case furrow::v1::Tool::kMesh:
-      return "mesh";
-    default:
-      return "";
-  }
+  if (t.kind_case() == furrow::v1::Tool::KIND_NOT_SET) return "";
+  return furrow::scenarios::tool_kind_name(scenario_tool_kind(t));
 }
 
 std::string tool_name(const furrow::v1::Tool& t) {

@@ -7,6 +7,7 @@
 #include "furrow/scenarios/hoe.h"
 #include "furrow/scenarios/base.h"
 #include "furrow/scenarios/presets.h"
+#include "furrow/scenarios/tool_kinds.h"
 #include "furrow/scenarios/tools.h"
 #include "furrow/spec/expand.h"
 
@@ -42,23 +43,6 @@ void apply_soil_overrides(const furrow::v1::Soil& s, furrow::scenarios::Soil& so
   if (s.has_wall_friction()) m.ball_wall.friction = s.wall_friction();
 }
 
-furrow::scenarios::ToolKind tool_kind(const furrow::v1::Tool& tool) {
-  switch (tool.kind_case()) {
-    case furrow::v1::Tool::kDisc:
-      return furrow::scenarios::ToolKind::kDisc;
-    case furrow::v1::Tool::kHoe:
-      return furrow::scenarios::ToolKind::kHoe;
-    case furrow::v1::Tool::kBlade:
-      return furrow::scenarios::ToolKind::kBlade;
-    case furrow::v1::Tool::kVane:
-      return furrow::scenarios::ToolKind::kVane;
-    case furrow::v1::Tool::kMesh:
-      return furrow::scenarios::ToolKind::kMesh;
-    case furrow::v1::Tool::KIND_NOT_SET:
-      break;
-  }
-  throw std::invalid_argument("tool: no tool kind set (allowed: disc, hoe, blade, vane, mesh)");
-}
 
 // proto3 scalars: 0 means "not given, keep the default" for these strictly positive sizes.
 void set_if_positive(double value, double& target) {
@@ -66,7 +50,7 @@ void set_if_positive(double value, double& target) {
 }
 
 void convert_tool(const furrow::v1::Tool& in, furrow::scenarios::Tool& out) {
-  out.kind = tool_kind(in);
+  out.kind = scenario_tool_kind(in);
   switch (out.kind) {
     case furrow::scenarios::ToolKind::kDisc: {
       const furrow::v1::Disc& d = in.disc();
@@ -138,6 +122,25 @@ void apply_effect(const furrow::v1::EffectSetting& e, furrow::scenarios::Effects
 }
 
 }  // namespace
+
+furrow::scenarios::ToolKind scenario_tool_kind(const furrow::v1::Tool& tool) {
+  switch (tool.kind_case()) {
+    case furrow::v1::Tool::kDisc:
+      return furrow::scenarios::ToolKind::kDisc;
+    case furrow::v1::Tool::kHoe:
+      return furrow::scenarios::ToolKind::kHoe;
+    case furrow::v1::Tool::kBlade:
+      return furrow::scenarios::ToolKind::kBlade;
+    case furrow::v1::Tool::kVane:
+      return furrow::scenarios::ToolKind::kVane;
+    case furrow::v1::Tool::kMesh:
+      return furrow::scenarios::ToolKind::kMesh;
+    case furrow::v1::Tool::KIND_NOT_SET:
+      break;
+  }
+  throw std::invalid_argument("tool: no tool kind set (allowed: " +
+                              furrow::scenarios::tool_kind_names_text() + ")");
+}
 
 furrow::scenarios::ScenarioSpec to_scenario(const furrow::v1::RunSpec& run) {
   // Fidelity picks the particle size and bin; an explicit particle diameter then overrides it;

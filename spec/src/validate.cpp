@@ -18,6 +18,7 @@
 
 #include "furrow/dem/mesh_io.h"
 #include "furrow/scenarios/effects.h"
+#include "furrow/scenarios/tool_kinds.h"
 #include "furrow/scenarios/placement.h"
 #include "furrow/scenarios/presets.h"
 #include "furrow/scenarios/ranges.h"
@@ -235,7 +236,7 @@ void check_tool(const furrow::v1::Tool& t, const std::string& p) {
       return;
     }
     case furrow::v1::Tool::KIND_NOT_SET:
-      fail(p, "no tool given; set one of disc, hoe, blade, vane, mesh");
+      fail(p, "no tool given; set one of " + furrow::scenarios::tool_kind_names_text());
   }
 }
 

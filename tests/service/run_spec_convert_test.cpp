@@ -14,6 +14,7 @@
 #include <string>
 
 #include "furrow/scenarios/hoe.h"
+#include "furrow/scenarios/tool_kinds.h"
 #include "furrow/v1/results.pb.h"
 #include "furrow/v1/spec.pb.h"
 
@@ -58,6 +59,23 @@ TEST(RunSpecConvert, NoSoilNamedGivesTheToolsStudySoil) {
   disc.mutable_tool()->mutable_disc();
   disc.set_fidelity(furrow::v1::FIDELITY_TEST);
   EXPECT_EQ(furrow::spec::to_scenario(disc).bed.soil.name, "sandy_loam");
+}
+
+// The tool kinds' one list (furrow/scenarios/tool_kinds.h) is the contract's Tool oneof: the same
+// names in the same order, and each field converts to the kind of that name.
+TEST(RunSpecConvert, ToolKindNamesAreTheContractsToolFields) {
+  const auto* oneof = furrow::v1::Tool::descriptor()->FindOneofByName("kind");
+  ASSERT_NE(oneof, nullptr);
+  const std::vector<std::string> names = furrow::scenarios::tool_kind_names();
+  ASSERT_EQ(static_cast<int>(names.size()), oneof->field_count());
+  for (int i = 0; i < oneof->field_count(); ++i) {
+    const auto* field = oneof->field(i);
+    EXPECT_EQ(field->name(), names[static_cast<size_t>(i)]);
+    furrow::v1::Tool tool;
+    tool.GetReflection()->MutableMessage(&tool, field);  // sets that member of the oneof
+    EXPECT_EQ(furrow::scenarios::tool_kind_name(furrow::spec::scenario_tool_kind(tool)), field->name());
+  }
+  EXPECT_THROW(furrow::spec::scenario_tool_kind(furrow::v1::Tool{}), std::invalid_argument);
 }
 
 TEST(RunSpecConvert, HoePresetsDiffer) {

@@ -11,4 +11,7 @@ namespace furrow::spec {
 // Throws std::invalid_argument naming the field for anything the scenarios cannot run.
 furrow::scenarios::ScenarioSpec to_scenario(const furrow::v1::RunSpec& run);
 
+// The kind of the tool the oneof holds; throws std::invalid_argument when none is set.
+furrow::scenarios::ToolKind scenario_tool_kind(const furrow::v1::Tool& tool);
+
 }  // namespace furrow::spec
