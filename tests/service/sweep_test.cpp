@@ -151,7 +151,9 @@ TEST(ServiceSweep, TwoWorkersCompleteEveryRunAndResultsAreQueryable) {
   EXPECT_EQ(rrc, 0) << rep;
   const std::string html = slurp(dir.path() / "r.html");
   EXPECT_NE(html.find("<svg"), std::string::npos);
-  EXPECT_NE(html.find("draft_n against gang_angle_deg"), std::string::npos);
+  EXPECT_NE(html.find("draft (N) against gang angle (deg)"), std::string::npos);
+  // Every report plot is captioned with what produced it (client/svg_plot.h).
+  EXPECT_NE(html.find("model synthetic-test-double"), std::string::npos);
   EXPECT_EQ(html.find("<script"), std::string::npos);  // self-contained, static
 
   // An unreachable server: one line on stderr, non-zero exit.
