@@ -7,6 +7,6 @@ furrow_warnings(furrow_client_pictures)
 
 # main.cpp alone includes CLI11 (slow to compile); the commands are plain functions (commands.h).
 add_executable(furrow main.cpp conn.cpp cli_text.cpp cmd_studies.cpp cmd_runs.cpp cmd_datasets.cpp
-  cmd_loop.cpp report_html.cpp loop_report.cpp export.cpp history_csv.cpp)
+  cmd_loop.cpp cmd_workers.cpp report_html.cpp loop_report.cpp export.cpp history_csv.cpp)
 target_link_libraries(furrow PRIVATE furrow_spec furrow_client_pictures CLI11::CLI11 nlohmann_json::nlohmann_json)
 furrow_warnings(furrow)

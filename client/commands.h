@@ -34,6 +34,10 @@ int history(const Conn& c, const std::string& run_id);
 // `furrow export RUN`: the run's artefacts (export.h) into `output_dir` (empty: the run id).
 int export_files(const Conn& c, const std::string& run_id, const std::string& output_dir);
 
+// Workers (cmd_workers.cpp).
+// `furrow workers`: every worker the server has heard from, its runs (other owners' counted).
+int workers(const Conn& c);
+
 // Measured datasets (cmd_datasets.cpp).
 // `furrow dataset add FILE`: empty `name` or `soil_preset` keep the file's.
 int dataset_add(const Conn& c, const std::string& file, const std::string& name,

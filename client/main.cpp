@@ -25,7 +25,7 @@ struct Args {
 // The subcommands, to see which one was given.
 struct Subcommands {
   CLI::App *submit, *list, *status, *watch, *results, *history, *exp, *cancel, *dataset_add,
-      *dataset_list, *dataset_show, *loop_report, *report;
+      *dataset_list, *dataset_show, *loop_report, *report, *workers;
 };
 
 Subcommands add_subcommands(CLI::App& app, Args& a) {
@@ -76,6 +76,7 @@ Subcommands add_subcommands(CLI::App& app, Args& a) {
   s.loop_report = loop->add_subcommand("report", "a loop study's report (Markdown)");
   s.loop_report->add_option("STUDY", a.study_id)->required();
   s.loop_report->add_flag("--json", a.loop_json, "the stored report JSON instead");
+  s.workers = app.add_subcommand("workers", "the workers the server has heard from and their runs");
   s.report = app.add_subcommand("report", "write one self-contained HTML report");
   s.report->add_option("STUDY", a.study_id)->required();
   s.report->add_option("-o,--output", a.output, "file (default STUDY.html)");
@@ -99,6 +100,7 @@ int dispatch(const Subcommands& s, const Args& a, const Conn& c) {
   if (*s.dataset_list) return cmd::dataset_list(c);
   if (*s.loop_report) return cmd::loop_report(c, a.study_id, a.loop_json);
   if (*s.report) return cmd::report(c, a.study_id, a.output);
+  if (*s.workers) return cmd::workers(c);
   return 0;
 }
 

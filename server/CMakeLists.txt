@@ -15,6 +15,8 @@ add_library(furrow_server_core STATIC
   study_service.cpp
   dataset_service.cpp
   worker_service.cpp
+  worker_registry.cpp
+  workers_service.cpp
   local_workers.cpp
   snapshot_store.cpp
   snapshot_service.cpp)

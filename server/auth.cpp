@@ -23,7 +23,7 @@ bool is_read_call(const std::string& method) {
   static const char* const kReads[] = {
       "StudyService.GetStudy",    "StudyService.ListStudies",  "StudyService.WatchStudy",
       "StudyService.GetResults",  "StudyService.GetHistory",   "StudyService.GetSnapshot",
-      "DatasetService.ListDatasets", "DatasetService.GetDataset"};
+      "StudyService.ListWorkers", "DatasetService.ListDatasets", "DatasetService.GetDataset"};
   for (const char* r : kReads)
     if (method == r) return true;
   return false;

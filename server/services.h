@@ -11,6 +11,7 @@
 #include "hub.h"
 #include "scheduler.h"
 #include "store.h"
+#include "worker_registry.h"
 
 namespace furrow::server {
 
@@ -24,6 +25,7 @@ struct Shared {
   LoopOrchestrator* loops = nullptr;  // loop studies (server/loop_orchestrator.h); null: refused
   Hub& hub;
   const Auth& auth;
+  WorkerRegistry workers;  // who called Lease, and when (ListWorkers)
   std::mutex work_mu;
   std::condition_variable work_cv;
   std::atomic<bool> stopping{false};
@@ -60,6 +62,8 @@ class StudyServiceImpl final : public furrow::v1::StudyService::Service {
                           grpc::ServerWriter<furrow::v1::HistoryChunk>*) override;
   grpc::Status GetSnapshot(grpc::ServerContext*, const furrow::v1::GetSnapshotRequest*,
                            grpc::ServerWriter<furrow::v1::SnapshotChunk>*) override;
+  grpc::Status ListWorkers(grpc::ServerContext*, const furrow::v1::ListWorkersRequest*,
+                           furrow::v1::ListWorkersResponse*) override;
 
  private:
   Shared& s_;

@@ -258,6 +258,16 @@ std::optional<Run> Store::run(const std::string& run_id) {
   return run_from(s, true);
 }
 
+std::vector<Store::LeasedRun> Store::leased_runs() {
+  std::lock_guard lock(mu_);
+  Stmt s(db_,
+         "SELECT run_id, study_id, worker, updated_unix_ms FROM runs WHERE state = RUN_STATE_LEASED "
+         "ORDER BY worker, run_id");
+  std::vector<LeasedRun> out;
+  while (s.step()) out.push_back({s.text(0), s.text(1), s.text(2), s.i64(3)});
+  return out;
+}
+
 int Store::cancel(const std::string& study_id, const std::string& actor) {
   std::lock_guard lock(mu_);
   Transaction tx(db_);

@@ -68,6 +68,13 @@ class Store {
                                        const Caller& caller);
   std::vector<furrow::v1::Run> runs(const std::string& study_id, bool with_spec = true);
   std::optional<furrow::v1::Run> run(const std::string& run_id);
+  // Every leased run: which worker holds it, its study, and when its row last changed (a
+  // progress report renews it).
+  struct LeasedRun {
+    std::string run_id, study_id, worker;
+    std::int64_t updated_unix_ms = 0;
+  };
+  std::vector<LeasedRun> leased_runs();
   // Cancels every queued and leased run; returns how many. Leased runs learn it on their stream.
   // `actor` (the token's name) goes into the audit table.
   int cancel(const std::string& study_id, const std::string& actor);

@@ -51,6 +51,7 @@ Status WorkerServiceImpl::Lease(grpc::ServerContext* ctx, const v1::LeaseRequest
   const std::string claim = req->worker_name().empty() ? ctx->peer() : req->worker_name();
   const std::string holder = s_.auth.identity(ctx);
   const std::string worker = holder.empty() ? claim : holder + "/" + claim;
+  s_.workers.seen(worker, req->threads(), caps, now_ms());
   while (true) {
     // A caller that went away (worker stopped mid long-poll) must not be handed a run: that
     // lease would only expire and cost the run an attempt.

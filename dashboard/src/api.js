@@ -149,7 +149,8 @@ function makeApi({ client, schema }) {
       return { bytes: data, filename: `${runId}.${format}` };
     },
 
-    // Queued and running runs of the studies this token may see, and each worker's current run.
+    // Queued and running runs of the studies this token may see, and every worker the server has
+    // heard from (ListWorkers: idle ones too; other owners' runs counted, not named).
     queue: async (token) => {
       const studies = (await client.listStudies(token)).filter((s) => !FINISHED.has(s.state));
       const runs = [];
@@ -164,9 +165,11 @@ function makeApi({ client, schema }) {
                       priority: s.spec.priority });
         }
       }
-      const workers = {};
-      for (const r of runs) if (r.state === 'RUN_STATE_LEASED') (workers[r.worker] ||= []).push(r);
-      return { at_unix_ms: Date.now(), studies: studies.map(studyRow), runs, workers };
+      const { workers } = await client.unary('studies', 'ListWorkers', {}, token);
+      return { at_unix_ms: Date.now(), studies: studies.map(studyRow), runs,
+               workers: workers.map((w) => ({ name: w.name, threads: w.threads, capabilities: w.capabilities,
+                                              last_seen_unix_ms: Number(w.last_seen_unix_ms),
+                                              run_ids: w.run_ids, hidden_runs: w.hidden_runs })) };
     },
 
     // The token is good when the server answers a listing with it (open mode: also without one).

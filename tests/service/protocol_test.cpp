@@ -167,6 +167,68 @@ TEST(ServiceProtocol, TokensAndRoles) {
   EXPECT_TRUE(found);
 }
 
+// ListWorkers: every worker that called Lease, busy or idle, with the runs it holds; a run of a
+// study the caller may not see is counted, not named; a reader may list, a worker may not.
+TEST(ServiceProtocol, ListWorkersShowsIdleAndBusyWorkersAndHidesOtherOwnersRuns) {
+  TempDir dir;
+  std::ofstream(dir.path() / "tokens") << "c-alice-0123456789 client alice\n"
+                                          "r-alice-0123456789 reader alice\n"
+                                          "c-bobby-0123456789 client bob\n"
+                                          "w-secret-0123456789 worker pool\n";
+  Server server(dir.path(), {"--tokens=" + (dir.path() / "tokens").string()});
+  auto stub = v1::StudyService::NewStub(server.channel());
+  auto workers = v1::WorkerService::NewStub(server.channel());
+  std::string alice_study, bob_study;
+  ASSERT_TRUE(submit(*stub, small_sweep(1), "c-alice-0123456789", &alice_study).ok());
+  ASSERT_TRUE(submit(*stub, small_sweep(1), "c-bobby-0123456789", &bob_study).ok());
+  auto lease = [&](const std::string& name, std::vector<std::string> caps, int threads) {
+    grpc::ClientContext ctx;
+    with_token(ctx, "w-secret-0123456789");
+    v1::LeaseRequest req;
+    req.set_worker_name(name);
+    req.set_threads(threads);
+    for (const auto& c : caps) req.add_capabilities(c);
+    v1::LeaseResponse r;
+    EXPECT_TRUE(workers->Lease(&ctx, req, &r).ok());
+    return r;
+  };
+  const auto first = lease("a", {"disc", "hoe", "blade", "vane", "mesh"}, 2);  // first submitted
+  const auto second = lease("b", {"disc", "hoe", "blade", "vane", "mesh"}, 1);
+  const auto idle = lease("idle", {"vane"}, 4);  // no vane run queued: nothing leased
+  ASSERT_TRUE(first.has_run() && second.has_run());
+  EXPECT_FALSE(idle.has_run());
+  EXPECT_EQ(first.run_id().rfind(alice_study, 0), 0u);
+  EXPECT_EQ(second.run_id().rfind(bob_study, 0), 0u);
+  auto list = [&](const std::string& token, v1::ListWorkersResponse* out) {
+    grpc::ClientContext ctx;
+    with_token(ctx, token);
+    return stub->ListWorkers(&ctx, v1::ListWorkersRequest(), out);
+  };
+  for (const std::string token : {"c-alice-0123456789", "r-alice-0123456789"}) {
+    SCOPED_TRACE(token);
+    v1::ListWorkersResponse res;
+    ASSERT_TRUE(list(token, &res).ok());
+    ASSERT_EQ(res.workers_size(), 3);
+    std::map<std::string, v1::Worker> by;
+    for (const auto& w : res.workers()) by[w.name()] = w;
+    const v1::Worker &a = by["pool/a"], &b = by["pool/b"], &i = by["pool/idle"];
+    ASSERT_EQ(a.run_ids_size(), 1);
+    EXPECT_EQ(a.run_ids(0), first.run_id());
+    EXPECT_EQ(a.hidden_runs(), 0);
+    EXPECT_EQ(a.threads(), 2);
+    EXPECT_EQ(b.run_ids_size(), 0);  // bob's run: counted, not named
+    EXPECT_EQ(b.hidden_runs(), 1);
+    EXPECT_EQ(i.run_ids_size() + i.hidden_runs(), 0);
+    EXPECT_EQ(i.threads(), 4);
+    ASSERT_EQ(i.capabilities_size(), 1);
+    EXPECT_EQ(i.capabilities(0), "vane");
+    for (const auto* w : {&a, &b, &i}) EXPECT_GT(w->last_seen_unix_ms(), 0);
+  }
+  v1::ListWorkersResponse res;
+  EXPECT_EQ(list("", &res).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(list("w-secret-0123456789", &res).error_code(), grpc::StatusCode::PERMISSION_DENIED);
+}
+
 // Ownership (docs/service.md, "Tokens, roles and ownership"): a client sees, reads and cancels
 // its own studies only (another's answers NOT_FOUND, like a missing id), an admin all; a reader
 // token of the same name sees what that client sees and can change nothing; datasets likewise;

@@ -140,6 +140,12 @@ TEST(ServiceSweep, TwoWorkersCompleteEveryRunAndResultsAreQueryable) {
   EXPECT_EQ(slurp(dir.path() / "x" / "history.csv"), hist);
   EXPECT_NE(slurp(dir.path() / "x" / "run.json").find("\"fidelity\": \"synthetic\""),
             std::string::npos);
+  // Both of the server's own workers, idle once the study is done (ListWorkers).
+  auto [wrc, listed] = run_command(cli + " workers");
+  EXPECT_EQ(wrc, 0) << listed;
+  for (const char* name : {"local-0", "local-1"}) EXPECT_NE(listed.find(name), std::string::npos) << listed;
+  EXPECT_EQ(std::count(listed.begin(), listed.end(), '\n'), 3) << listed;  // header + 2
+  EXPECT_NE(listed.find("idle"), std::string::npos) << listed;
   auto [src, status] = run_command(cli + " status " + resp.study_id());
   EXPECT_EQ(src, 0);
   EXPECT_NE(status.find("6/6 done, 0 failed"), std::string::npos) << status;
