@@ -22,6 +22,18 @@ TEST(Presets, SandyLoamIsTable1) {
   EXPECT_EQ(s.particle_diameter_m, 0.005);
 }
 
+TEST(Presets, PfcSandyLoamIsTable1WithTheFittedBondRadius) {
+  const Soil t = sandy_loam(), s = soil_preset("sandy_loam_pfc");
+  EXPECT_EQ(s.name, "sandy_loam_pfc");
+  EXPECT_EQ(t.model.bond.radius_multiplier, 1.0);  // PFC's default
+  EXPECT_EQ(s.model.bond.radius_multiplier, 0.7);
+  Soil back = s;  // everything else is Table 1's
+  back.name = t.name;
+  back.model.bond.radius_multiplier = t.model.bond.radius_multiplier;
+  EXPECT_EQ(soil_notes(back), soil_notes(t));
+  EXPECT_NE(soil_notes(s).find("pb_rmul 0.7"), std::string::npos);
+}
+
 TEST(Presets, ClayIsTable2WithCalibratedModulus) {
   const Soil s = clay();
   EXPECT_EQ(s.model.ball_ball.effective_modulus_pa, 5.692e7);
@@ -66,7 +78,7 @@ TEST(Presets, ByNameAndErrors) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find(
-                  "sandy_loam, clay, clay_vane_calibrated, clay_study_calibrated"),
+                  "sandy_loam, sandy_loam_pfc, clay, clay_vane_calibrated, clay_study_calibrated"),
               std::string::npos);
   }
   EXPECT_THROW(sandy_loam(0.5), std::invalid_argument);

@@ -31,6 +31,12 @@ constexpr double kClayVaneBondFactor = 9.2;
 // order"). The study's own line gives 5.692e7 Pa: furrow's reading is 3.1 - 4.3x the study's
 // per pascal.
 constexpr double kClayStudyCalibratedModulus = 1.6e7;
+// The bond radius multiplier (pb_rmul, which the study does not state) that brings the disc to the
+// study's PFC tables: the loops at the test fidelity fitted 0.3 - 0.55 to them, and at the paper
+// fidelity 0.7 gives the shared point's draft within 8 % of PFC's, its vertical force at the
+// level of the study's gang and depth sweeps and the tilt study's falling trends
+// (docs/reproduction.md, "Every force of the study's PFC disc tables").
+constexpr double kPfcFitBondRadiusMultiplier = 0.7;
 constexpr double kViscousDamping = 1.0;        // Tables 1 and 2: dp_nratio
 constexpr int kDashpotMode = 0;                // PFC default (study silent)
 
@@ -79,6 +85,13 @@ Soil sandy_loam(double particle_diameter_m) {
   return s;
 }
 
+Soil sandy_loam_pfc(double particle_diameter_m) {
+  Soil s = sandy_loam(particle_diameter_m);
+  s.name = "sandy_loam_pfc";
+  s.model.bond.radius_multiplier = kPfcFitBondRadiusMultiplier;
+  return s;
+}
+
 Soil clay(double particle_diameter_m, double effective_modulus_pa) {
   check_diameter(particle_diameter_m);
   if (!(effective_modulus_pa > 0 && effective_modulus_pa <= 1e10)) {
@@ -120,7 +133,7 @@ Soil clay_study_calibrated(double particle_diameter_m) {
 }
 
 std::vector<std::string> soil_preset_names() {
-  return {"sandy_loam", "clay", "clay_vane_calibrated", "clay_study_calibrated"};
+  return {"sandy_loam", "sandy_loam_pfc", "clay", "clay_vane_calibrated", "clay_study_calibrated"};
 }
 
 std::string soil_preset_names_text() {
@@ -131,6 +144,7 @@ std::string soil_preset_names_text() {
 
 Soil soil_preset(const std::string& name, double particle_diameter_m) {
   if (name == "sandy_loam") return sandy_loam(particle_diameter_m);
+  if (name == "sandy_loam_pfc") return sandy_loam_pfc(particle_diameter_m);
   if (name == "clay") return clay(particle_diameter_m);
   if (name == "clay_vane_calibrated") return clay_vane_calibrated(particle_diameter_m);
   if (name == "clay_study_calibrated") return clay_study_calibrated(particle_diameter_m);
@@ -177,9 +191,14 @@ std::string soil_notes(const Soil& s) {
          "2.14 N m with the vane in the study's order (inserted at Table 2's kn = 1e4 N/m, then the "
          "modulus assigned; mean of three calibrations, spread 17 %; docs/reproduction.md)\n";
   }
-  if (s.name == "sandy_loam") {
-    o << "sandy_loam: Table 1 'bond normal and shear strength 2e4 Pa' read as pb_ten = pb_coh, "
+  if (s.name == "sandy_loam" || s.name == "sandy_loam_pfc") {
+    o << s.name << ": Table 1 'bond normal and shear strength 2e4 Pa' read as pb_ten = pb_coh, "
          "pb_fa 0\n";
+  }
+  if (s.name == "sandy_loam_pfc") {
+    o << "sandy_loam_pfc: Table 1 with pb_rmul " << kPfcFitBondRadiusMultiplier
+      << " (study silent), fitted to the study's PFC disc tables at the paper fidelity "
+         "(docs/reproduction.md); sandy_loam keeps PFC's default 1\n";
   }
   return o.str();
 }
