@@ -1191,9 +1191,10 @@ PAPER_SOILS = (
     ("the same dense packing without bonds",
      ("repro-disc-paper-dense-unbonded", "repro-disc-paper-dense-unbonded-tilt",
       "repro-disc-paper-dense-unbonded-depth"), None),
-    ("the preset with the bond radius multiplier 0.7 (pb_rmul, unstated; the loop's leading input)",
+    ("`sandy_loam_pfc`: the preset's packing and Table 1 with the bond radius multiplier 0.7 "
+     "(pb_rmul, unstated; the loop's leading input)",
      ("repro-disc-paper-bond-radius-0.7-tilt", "repro-disc-paper-bond-radius-0.7-gang-ends",
-      "repro-disc-paper-bond-radius-0.7-depth"), None),
+      "repro-disc-paper-bond-radius-0.7-gang-5", "repro-disc-paper-bond-radius-0.7-depth"), None),
 )
 PFC_FORCES = (("draft_force", "draft_n", "draft"), ("vertical_force", "vertical_n", "vertical"),
               ("lateral_force", "lateral_n", "lateral"))
