@@ -47,11 +47,11 @@ def main(argv):
         if name in have:
             print(f"paper_rows: {name} is already in paper-service.csv; not appended again")
             continue
-        new = sorted((e for e in export["runs"]
-                      if e["study_name"] == name and e["fidelity"] == "paper"),
+        new = sorted((e for e in export["runs"] if e["study_name"] == name
+                      and e["fidelity"] == "paper" and e["state"] == "succeeded"),
                      key=lambda e: e["run_index"])
         if not new:
-            sys.exit(f"paper_rows: no paper-fidelity study {name!r} in {EXPORT}")
+            sys.exit(f"paper_rows: no succeeded paper-fidelity run of {name!r} in {EXPORT}")
         for e in new:
             rows.append({k: ("" if k == "study" else cell(e.get(k))) for k in COLUMNS} | {"study": name})
         print(f"paper_rows: {name}: {len(new)} rows")
