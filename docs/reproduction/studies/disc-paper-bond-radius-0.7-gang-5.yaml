@@ -5,7 +5,8 @@
 spec_version: 1
 name: repro-disc-paper-bond-radius-0.7-gang-5
 kind: STUDY_KIND_SWEEP
-soil: {preset: sandy_loam, bond_radius_multiplier: 0.7}  # = sandy_loam_pfc (the paper server predates it)
+# The soil is sandy_loam_pfc's, spelled out (the paper server that ran it predates the preset).
+soil: {preset: sandy_loam, bond_radius_multiplier: 0.7}
 tools: [{disc: {}}]
 model: {sleeping_soil: true, timestep_safety_factor: 0.8}
 grid:
