@@ -10,7 +10,6 @@ namespace furrow::server {
 
 namespace v1 = furrow::v1;
 using grpc::Status;
-using grpc::StatusCode;
 
 Status StudyServiceImpl::ListWorkers(grpc::ServerContext* ctx, const v1::ListWorkersRequest*,
                                      v1::ListWorkersResponse* resp) {
