@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "furrow/loop/effects.h"
 #include "furrow/spec/dataset.h"
@@ -78,6 +79,13 @@ loop::LoopOptions loop_options(const v1::StudySpec& spec) {
   }
   // validate.cpp has checked 0 .. 3; 0 is proto3's unset, the default 1.
   o.max_effects = l.max_effects() == 0 ? 1 : l.max_effects();
+  if (!l.design().empty()) {
+    try {
+      o.design = loop::parse_loop_design(l.design());
+    } catch (const std::invalid_argument& e) {
+      throw InvalidSpec("loop.design", std::string("loop.design: ") + e.what());
+    }
+  }
   o.base_seed = spec.seed();
   o.fidelity = furrow::spec::fidelity_name(spec.fidelity());
   o.base_effects = effects_from_proto(spec.model());

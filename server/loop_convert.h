@@ -27,7 +27,8 @@ void effects_to_proto(const scenarios::Effects& effects, furrow::v1::ModelOption
 // uncertainty (0 = 0.1), fidelity and base seed from the StudySpec, base effects from its
 // ModelOptions. Throws furrow::spec::InvalidSpec naming the field and its allowed range for a
 // value this server cannot run (replicate_seeds 1 or 2; sensitivity_beds above the beds).
-// max_effects (0 = 1) goes to LoopOptions::max_effects.
+// max_effects (0 = 1) goes to LoopOptions::max_effects, design ("" = full) to LoopOptions::design
+// (an unknown name: InvalidSpec naming loop.design).
 loop::LoopOptions loop_options(const furrow::v1::StudySpec& spec);
 
 // The queue's RunSpec for one loop request: the study's soil, model, measure and fidelity, the

@@ -49,6 +49,8 @@ std::string_view purpose_name(Purpose purpose) {
       return "fit_iteration";
     case Purpose::kFinal:
       return "final";
+    case Purpose::kScreen:
+      return "screen";
   }
   return "?";
 }

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/Dense>
+
 #include "furrow/loop/effects.h"
 #include "furrow/loop/statistics.h"
 #include "internal.h"
@@ -18,12 +20,14 @@ namespace {
 
 using Vec = std::vector<double>;
 
-enum class Stage { kBaseline, kSensitivity, kSensitivityRetry, kFit, kFinal, kDone };
+enum class Stage { kBaseline, kScreen, kSensitivity, kSensitivityRetry, kFit, kFinal, kDone };
 
 std::string stage_name(Stage s) {
   switch (s) {
     case Stage::kBaseline:
       return "baseline";
+    case Stage::kScreen:
+      return "screen";
     case Stage::kSensitivity:
       return "sensitivity";
     case Stage::kSensitivityRetry:
@@ -72,6 +76,9 @@ struct Candidate {
   // Means over the sensitivity beds; y_ref = their baseline mean for continuous effects.
   Vec y_ref, y1, y2;
   bool retried = false;
+  // Sequential design: probed at every point (the full design's probes) only if a contender
+  // after the screen; the others keep their surrogate score.
+  bool contender = true;
   EffectScore score;
   Vec jacobian;  // per observation, d(model)/d(parameter)
 };
@@ -106,6 +113,15 @@ struct LoopPlanner::State {
 
   // Baseline
   std::vector<Vec> base_per_seed;  // [0] = common seed
+  // Per seed and point, the baseline's outputs: a screen probe at point u on bed k is paired
+  // with the baseline at (u, k), its common random numbers.
+  std::vector<std::vector<Outputs>> base_points;
+  std::vector<std::vector<double>> point_scale, point_sd;  // [u][output]: |mean| + sd, sd
+  // Sequential design: the design points, the seed index each is probed on, and each point's
+  // surrogate features (1, then its offsets from its tool's centre in the varying variables).
+  std::vector<std::size_t> design, design_bed;
+  std::vector<std::size_t> point_group;
+  std::vector<Vec> features;
   Vec base_sensitivity_mean;       // baseline mean over the sensitivity beds (the first S seeds)
   detail::NoiseEstimate base_noise;
   Vec sigma;  // combined sigma of the baseline judgement (measurement + model noise of the mean)
@@ -118,6 +134,7 @@ struct LoopPlanner::State {
   double current = 0;  // parameter of the pending fit iteration / final
   double fit_sigma = 0;
   std::vector<Vec> final_per_seed;  // the final runs per seed: the next stage's baseline
+  std::vector<std::vector<Outputs>> final_points;
   // Parameters the earlier stages fitted (charged in this stage's chi-square degrees of freedom).
   int parameters_fitted_earlier = 0;
 
@@ -134,36 +151,50 @@ struct LoopPlanner::State {
     return static_cast<std::size_t>(options.sensitivity_seeds);
   }
 
-  // One configuration on every sensitivity bed (blocks of points.size() requests, bed by bed).
+  // The seed index of point u's k-th sensitivity run (k < sensitivity_seeds). The full design
+  // runs slot k on bed k at every point. The sequential design rotates the beds over the points,
+  // (u + k) mod seeds, so that even one slot samples every bed: the fit then follows the mean
+  // bed's response (the bias one common bed gives, docs/loop.md) at the cost of one bed's runs,
+  // its bed-to-bed scatter left in the fit's residual instead of in an unreported bias.
+  std::size_t bed_of(std::size_t u, std::size_t k) const {
+    if (options.design == LoopDesign::kFull) return k;
+    return (u + k) % (static_cast<std::size_t>(options.replicates) + 1);
+  }
+
+  // One configuration on every sensitivity bed (blocks of points.size() requests, slot by slot).
   void add_sensitivity_requests(Purpose purpose, const EffectInfo* effect, double parameter,
                                 int iteration) {
     const auto s = seeds();
     for (std::size_t k = 0; k < sensitivity_seed_count(); ++k)
-      add_requests(purpose, effect, parameter, s[k], iteration);
+      for (std::size_t u = 0; u < points.size(); ++u)
+        add_point_request(purpose, effect, parameter, s[bed_of(u, k)], iteration, u);
   }
 
   void add_requests(Purpose purpose, const EffectInfo* effect, double parameter, std::uint64_t seed,
                     int iteration) {
-    for (std::size_t u = 0; u < points.size(); ++u) {
-      const auto [row, sub] = point_origin[u];
-      SimRequest r;
-      r.id = next_id++;
-      r.purpose = purpose;
-      r.effects = options.base_effects;
-      if (effect) {
-        r.effect = std::string(effect->name);
-        r.parameter = parameter;
-        effect->apply(r.effects, parameter);
-      }
-      r.point_index = u;
-      r.row = row;
-      r.sub_point = sub;
-      r.point = points[u];
-      r.seed = seed;
-      r.iteration = iteration;
-      r.fidelity = options.fidelity;
-      batch.push_back(std::move(r));
+    for (std::size_t u = 0; u < points.size(); ++u)
+      add_point_request(purpose, effect, parameter, seed, iteration, u);
+  }
+  void add_point_request(Purpose purpose, const EffectInfo* effect, double parameter,
+                         std::uint64_t seed, int iteration, std::size_t u) {
+    const auto [row, sub] = point_origin[u];
+    SimRequest r;
+    r.id = next_id++;
+    r.purpose = purpose;
+    r.effects = options.base_effects;
+    if (effect) {
+      r.effect = std::string(effect->name);
+      r.parameter = parameter;
+      effect->apply(r.effects, parameter);
     }
+    r.point_index = u;
+    r.row = row;
+    r.sub_point = sub;
+    r.point = points[u];
+    r.seed = seed;
+    r.iteration = iteration;
+    r.fidelity = options.fidelity;
+    batch.push_back(std::move(r));
   }
 
   // Observation values for the configuration whose requests start at batch[first].
@@ -201,11 +232,28 @@ struct LoopPlanner::State {
     }
     return y;
   }
-  Vec mean_of_first_beds(const std::vector<Vec>& per_seed) const {
+  // Observation values of sensitivity slot k from per-seed, per-point outputs (the baseline's or
+  // the final runs'): each point on its bed_of(u, k), summed as values_from does.
+  Vec slot_values(const std::vector<std::vector<Outputs>>& per_seed_points, std::size_t k) const {
+    Vec y(obs.size(), 0);
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      const auto& [row, output] = obs.keys[i];
+      const auto& used = row_points[row];
+      double sum = 0;
+      for (std::size_t u : used) sum += *per_seed_points[bed_of(u, k)][u][output];
+      y[i] = sum / static_cast<double>(used.size());
+    }
+    return y;
+  }
+  // The same runs' mean over the sensitivity slots: the counterpart of sensitivity_values_from,
+  // so a paired difference compares each point on the same bed.
+  Vec mean_of_sensitivity_beds(const std::vector<std::vector<Outputs>>& per_seed_points) const {
     const std::size_t beds = sensitivity_seed_count();
     Vec y(obs.size(), 0);
-    for (std::size_t k = 0; k < beds; ++k)
-      for (std::size_t i = 0; i < y.size(); ++i) y[i] += per_seed[k][i] / static_cast<double>(beds);
+    for (std::size_t k = 0; k < beds; ++k) {
+      const Vec yk = slot_values(per_seed_points, k);
+      for (std::size_t i = 0; i < y.size(); ++i) y[i] += yk[i] / static_cast<double>(beds);
+    }
     return y;
   }
   // Noise of a sensitivity response: the sd of one run over sqrt(S), the beds averaged.
@@ -221,25 +269,54 @@ struct LoopPlanner::State {
       add_requests(k == 0 ? Purpose::kBaseline : Purpose::kReplicate, nullptr, 0, s[k], 0);
   }
 
+  // The current batch's outputs per seed and point (a batch laid out seed by seed, every point).
+  std::vector<std::vector<Outputs>> point_outputs_per_seed() const {
+    const std::size_t m = points.size();
+    std::vector<std::vector<Outputs>> out(static_cast<std::size_t>(options.replicates) + 1);
+    for (std::size_t k = 0; k < out.size(); ++k)
+      for (std::size_t u = 0; u < m; ++u) out[k].push_back(*batch_results[k * m + u]);
+    return out;
+  }
+
   void finish_baseline() {
     const std::size_t m = points.size();
     std::vector<Vec> per_seed;
     for (std::size_t k = 0; k <= static_cast<std::size_t>(options.replicates); ++k)
       per_seed.push_back(values_from(k * m));
-    judge_baseline(std::move(per_seed));
+    judge_baseline(std::move(per_seed), point_outputs_per_seed());
+    after_baseline();
   }
 
   // A later stage starts here, on the previous stage's final runs (the same seeds and points with
   // the effects fitted so far): its baseline costs no simulation.
-  void start_from_baseline(std::vector<Vec> per_seed) {
-    judge_baseline(std::move(per_seed));
-    stage = Stage::kSensitivity;
+  void start_from_baseline(std::vector<Vec> per_seed, std::vector<std::vector<Outputs>> per_point) {
+    judge_baseline(std::move(per_seed), std::move(per_point));
+    after_baseline();
   }
 
-  void judge_baseline(std::vector<Vec> per_seed) {
+  // The sequential design asks for no probe whose answer cannot change the verdict: with too
+  // few rows, or a baseline residual consistent with the noise, decide() adds nothing whatever
+  // the candidates' fits, so the screen is skipped and the ranking left empty.
+  void after_baseline() {
+    if (options.design == LoopDesign::kFull) {
+      stage = Stage::kSensitivity;
+      return;
+    }
+    if (static_cast<int>(obs.row_count) < options.min_rows_to_add ||
+        !report.before.test.significant) {
+      decide();
+      return;
+    }
+    stage = Stage::kScreen;
+  }
+
+  void judge_baseline(std::vector<Vec> per_seed, std::vector<std::vector<Outputs>> per_point) {
+    base_points = std::move(per_point);
+    measure_points();
     base_per_seed = std::move(per_seed);
     base_noise = detail::estimate_noise(obs, base_per_seed);
-    base_sensitivity_mean = mean_of_first_beds(base_per_seed);
+    pool_point_noise();
+    base_sensitivity_mean = mean_of_sensitivity_beds(base_points);
     const double n_seeds = static_cast<double>(base_per_seed.size());
     Vec sigma_model(obs.size());
     sigma.assign(obs.size(), 0);
@@ -310,10 +387,248 @@ struct LoopPlanner::State {
     return std::min(std::abs(c.p1 - ref), std::abs(c.p2 - ref));
   }
 
+  // ---- sequential design: the screen ---------------------------------------------------
+  // Per point and output: the baseline's scale (|mean| + sd over the seeds: the surrogate works
+  // on responses relative to it, so a force that grows with depth needs no curvature in the
+  // surrogate, and an output near zero is scaled by its noise, not by its mean) and its noise.
+  // The noise is the pooled sd of one run of a row made of this point alone where there is one
+  // (the pool is better estimated than 4 seeds at one point), else the point's own sd.
+  void measure_points() {
+    const std::size_t m = points.size(), seeds_n = base_points.size();
+    point_scale.assign(m, Vec(kOutputCount, 1));
+    point_sd.assign(m, Vec(kOutputCount, 0));
+    for (std::size_t u = 0; u < m; ++u)
+      for (std::size_t o = 0; o < kOutputCount; ++o) {
+        if (!point_needs[u][o]) continue;
+        double mean = 0, var = 0;
+        for (std::size_t k = 0; k < seeds_n; ++k)
+          mean += *base_points[k][u].values[o] / static_cast<double>(seeds_n);
+        for (std::size_t k = 0; k < seeds_n; ++k) {
+          const double d = *base_points[k][u].values[o] - mean;
+          var += d * d / static_cast<double>(seeds_n - 1);
+        }
+        point_sd[u][o] = std::sqrt(var);
+        point_scale[u][o] = std::abs(mean) + std::sqrt(var);
+        if (!(point_scale[u][o] > 0)) point_scale[u][o] = 1;
+      }
+  }
+  // After estimate_noise: the pooled sd where a single-point row measures the output.
+  void pool_point_noise() {
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      const auto& [row, output] = obs.keys[i];
+      if (row_points[row].size() != 1) continue;
+      point_sd[row_points[row][0]][static_cast<std::size_t>(output)] = base_noise.sd_single[i];
+    }
+  }
+
+  // The design points: per tool and soil, for each variable that varies among its operating
+  // points, the point at its lowest and the point at its highest value (of those, the one
+  // nearest the centre in the other variables, scaled to 0 .. 1): a one-at-a-time sweep gives
+  // its ends, a grid its edges. The surrogate, linear in those variables, then interpolates
+  // between probed points instead of extrapolating (a response that saturates with the gang
+  // angle, like the free-rolling disc's, was mispredicted by half when one end was taken from
+  // the centre), and with 2 points per variable for 1 + (varying) coefficients its least
+  // squares has residual degrees of freedom. Design points are probed on the beds the
+  // sequential design rotates over the points, so the screen samples the mean bed's response
+  // rather than one bed's.
+  void choose_design() {
+    const std::size_t m = points.size();
+    auto coords = [](const PointSpec& p) {
+      return std::array<double, 4>{p.gang_deg, p.tilt_deg, p.depth_m, p.speed_m_s};
+    };
+    point_group.assign(m, 0);
+    features.assign(m, Vec{});
+    std::vector<std::pair<std::string, std::string>> groups;
+    for (std::size_t u = 0; u < m; ++u) {
+      const std::pair key{points[u].tool, points[u].soil};
+      auto it = std::find(groups.begin(), groups.end(), key);
+      point_group[u] = static_cast<std::size_t>(it - groups.begin());
+      if (it == groups.end()) groups.push_back(key);
+    }
+    const std::size_t seeds_n = static_cast<std::size_t>(options.replicates) + 1;
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      std::vector<std::size_t> members;
+      for (std::size_t u = 0; u < m; ++u)
+        if (point_group[u] == g) members.push_back(u);
+      std::array<double, 4> lo, hi;
+      lo.fill(std::numeric_limits<double>::infinity());
+      hi.fill(-std::numeric_limits<double>::infinity());
+      for (auto u : members)
+        for (std::size_t v = 0; v < 4; ++v) {
+          lo[v] = std::min(lo[v], coords(points[u])[v]);
+          hi[v] = std::max(hi[v], coords(points[u])[v]);
+        }
+      std::vector<std::size_t> varying;
+      for (std::size_t v = 0; v < 4; ++v)
+        if (hi[v] > lo[v]) varying.push_back(v);
+      auto z = [&](std::size_t u, std::size_t v) {
+        return (coords(points[u])[v] - lo[v]) / (hi[v] - lo[v]);
+      };
+      std::array<double, 4> mid{};
+      for (auto u : members)
+        for (auto v : varying) mid[v] += z(u, v) / static_cast<double>(members.size());
+      // Squared distance from the centre in every varying variable but `skip`.
+      auto off_axis = [&](std::size_t u, std::size_t skip) {
+        double d = 0;
+        for (auto v : varying)
+          if (v != skip) d += (z(u, v) - mid[v]) * (z(u, v) - mid[v]);
+        return d;
+      };
+      std::vector<std::size_t> chosen;
+      for (auto v : varying)
+        for (double end : {0.0, 1.0}) {
+          std::size_t best = m;
+          for (auto u : members)
+            if (z(u, v) == end && (best == m || off_axis(u, v) < off_axis(best, v) - 1e-12))
+              best = u;
+          if (std::find(chosen.begin(), chosen.end(), best) == chosen.end())
+            chosen.push_back(best);
+        }
+      if (chosen.empty()) chosen.push_back(members.front());  // one point: nothing varies
+      for (auto u : members) {
+        features[u] = {1.0};
+        for (auto v : varying) features[u].push_back(z(u, v) - mid[v]);
+      }
+      // The bed of a point's first sensitivity slot (bed_of(u, 0)): a contender's step-2 run
+      // there is then this very run, which a run cache (furrow_loop_run --run-cache, the
+      // service's run reuse) does not simulate twice.
+      for (auto u : chosen) {
+        design_bed.push_back(u % seeds_n);
+        design.push_back(u);
+      }
+    }
+  }
+
+  void plan_screen() {
+    const auto s = seeds();
+    for (auto& c : candidates) {
+      const auto& e = *c.info;
+      for (std::size_t j = 0; j < design.size(); ++j) {
+        if (e.is_switch)
+          add_point_request(Purpose::kScreen, &e, reference_of(e), s[design_bed[j]], 0, design[j]);
+        add_point_request(Purpose::kScreen, &e, c.p2, s[design_bed[j]], 0, design[j]);
+      }
+    }
+  }
+
+  // The surrogate of one response over the operating point: per tool and output, a least-squares
+  // fit in the features (1, and each varying variable) through the design points' responses,
+  // then the prediction at every point. Two forms are fitted, the response in force units and
+  // relative to the baseline's scale (|mean| + sd: a response that grows with the force, as a
+  // friction's does, is linear in it where the force is not); the one whose residual at the
+  // design points is smaller (in force units) is used, the relative one on a tie (a square
+  // design fits both exactly). Returns the prediction per observation (a row over several
+  // points: their mean).
+  Vec surrogate(const std::vector<Outputs>& response) const {
+    const std::size_t m = points.size();
+    std::vector<Vec> at_point(m, Vec(kOutputCount, 0));
+    std::size_t groups = 0;
+    for (auto g : point_group) groups = std::max(groups, g + 1);
+    for (std::size_t g = 0; g < groups; ++g)
+      for (std::size_t o = 0; o < kOutputCount; ++o) {
+        std::vector<std::size_t> rows;
+        for (std::size_t j = 0; j < design.size(); ++j)
+          if (point_group[design[j]] == g && response[j].values[o]) rows.push_back(j);
+        if (rows.empty()) continue;
+        const std::size_t dim = std::min(rows.size(), features[design[rows[0]]].size());
+        Eigen::MatrixXd a(rows.size(), dim);
+        for (std::size_t r = 0; r < rows.size(); ++r)
+          for (std::size_t q = 0; q < dim; ++q) a(r, q) = features[design[rows[r]]][q];
+        const auto qr = a.colPivHouseholderQr();
+        auto scale = [&](std::size_t u, bool relative) {
+          return relative ? point_scale[u][o] : 1.0;
+        };
+        Eigen::VectorXd beta[2];
+        double misfit[2] = {0, 0};
+        for (int relative : {0, 1}) {
+          Eigen::VectorXd b(rows.size());
+          for (std::size_t r = 0; r < rows.size(); ++r)
+            b(r) = *response[rows[r]].values[o] / scale(design[rows[r]], relative);
+          beta[relative] = qr.solve(b);
+          const Eigen::VectorXd fitted = a * beta[relative];
+          for (std::size_t r = 0; r < rows.size(); ++r) {
+            const double e = (fitted(r) - b(r)) * scale(design[rows[r]], relative);
+            misfit[relative] += e * e;
+          }
+        }
+        const bool relative = misfit[1] <= misfit[0] * (1 + 1e-9) + 1e-300;
+        for (std::size_t u = 0; u < m; ++u) {
+          if (point_group[u] != g) continue;
+          double r = 0;
+          for (std::size_t q = 0; q < dim; ++q) r += beta[relative](q) * features[u][q];
+          at_point[u][o] = r * scale(u, relative);
+        }
+      }
+    Vec y(obs.size(), 0);
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      const auto& [row, output] = obs.keys[i];
+      for (std::size_t u : row_points[row])
+        y[i] += at_point[u][static_cast<std::size_t>(output)] /
+                static_cast<double>(row_points[row].size());
+    }
+    return y;
+  }
+
+  void finish_screen() {
+    std::size_t at = 0;
+    for (auto& c : candidates) {
+      const auto& e = *c.info;
+      const double ref = reference_of(e);
+      // Per design point: the switch's jump (on at its reference minus the baseline) and the
+      // response per unit parameter (probe minus reference), each a paired difference on the
+      // design point's bed.
+      std::vector<Outputs> jump(design.size()), slope(design.size());
+      double snr2 = 0;
+      bool moves = false;
+      for (std::size_t j = 0; j < design.size(); ++j) {
+        const std::size_t u = design[j];
+        const Outputs& base = base_points[design_bed[j]][u];
+        const Outputs* on = e.is_switch ? &*batch_results[at++] : &base;
+        const Outputs& probe = *batch_results[at++];
+        for (std::size_t o = 0; o < kOutputCount; ++o) {
+          if (!point_needs[u][o]) continue;
+          const double d_ref = *on->values[o] - *base.values[o];
+          const double d = *probe.values[o] - *on->values[o];
+          jump[j].values[o] = d_ref;
+          slope[j].values[o] = d / (c.p2 - ref);
+          moves = moves || d != 0 || d_ref != 0;
+          if (point_sd[u][o] > 0) snr2 += (d / point_sd[u][o]) * (d / point_sd[u][o]);
+        }
+      }
+      c.jacobian = surrogate(slope);
+      c.y_ref = base_sensitivity_mean;
+      if (e.is_switch) {
+        const Vec j = surrogate(jump);
+        for (std::size_t i = 0; i < obs.size(); ++i) c.y_ref[i] += j[i];
+      }
+      set_status(c.score, moves, std::sqrt(snr2), 0);
+      fit_linearised(c);
+    }
+    // Contenders: every candidate that responds and whose surrogate BIC is within the ambiguity
+    // margin plus the surrogate's slack of the best; only their fits can decide the verdict.
+    double best_bic = std::numeric_limits<double>::infinity();
+    for (const auto& c : candidates)
+      if (c.score.status != "not applicable") best_bic = std::min(best_bic, c.score.bic);
+    bool any = false;
+    for (auto& c : candidates) {
+      c.contender = c.score.status != "not applicable" &&
+                    c.score.bic <= best_bic + options.ambiguity_bic_margin +
+                                       options.contender_window_bic;
+      if (!c.contender && c.score.status != "not applicable") c.score.status = "screened out";
+      any = any || c.contender;
+    }
+    if (any) {
+      stage = Stage::kSensitivity;
+      return;
+    }
+    rank();
+    decide();
+  }
+
   // ---- stage: sensitivity ----------------------------------------------------------------
   void plan_sensitivity(bool retry) {
     for (auto& c : candidates) {
-      if (retry && !c.retried) continue;
+      if (!c.contender || (retry && !c.retried)) continue;
       const auto& e = *c.info;
       if (e.is_switch && !retry)
         add_sensitivity_requests(Purpose::kSensitivityRef, &e, reference_of(e), 0);
@@ -326,7 +641,7 @@ struct LoopPlanner::State {
     const std::size_t block = points.size() * sensitivity_seed_count();
     std::size_t at = 0;
     for (auto& c : candidates) {
-      if (retry && !c.retried) continue;
+      if (!c.contender || (retry && !c.retried)) continue;
       if (c.info->is_switch && !retry) {
         c.y_ref = sensitivity_values_from(at);
         at += block;
@@ -339,7 +654,7 @@ struct LoopPlanner::State {
     }
     bool any_retry = false;
     for (auto& c : candidates) {
-      if (retry && !c.retried) continue;
+      if (!c.contender || (retry && !c.retried)) continue;
       const ChordStats st = chord_stats(c);
       const bool weak = st.snr < options.min_snr && st.snr > 0;
       const bool bent = st.snr > 0 && st.nonlinearity > options.max_nonlinearity;
@@ -405,19 +720,15 @@ struct LoopPlanner::State {
   }
 
   void score(Candidate& c) {
-    const auto& e = *c.info;
-    const std::size_t n = obs.size();
-    const double ref = e.is_switch ? e.reference : e.neutral;
-    EffectScore& s = c.score;
-    s.name = std::string(e.name);
-    s.kind = std::string(kind_name(e.kind));
-    s.step = c.step;
-    s.parameters_charged = e.is_switch ? 2 : 1;
     ChordStats st = chord_stats(c);
     c.jacobian = std::move(st.jacobian);
-    const bool moves = st.moves;
-    s.snr = st.snr;
-    s.nonlinearity = st.nonlinearity;
+    set_status(c.score, st.moves, st.snr, st.nonlinearity);
+    fit_linearised(c);
+  }
+
+  void set_status(EffectScore& s, bool moves, double snr, double nonlinearity) const {
+    s.snr = snr;
+    s.nonlinearity = nonlinearity;
     if (!moves)
       s.status = "not applicable";
     else if (s.snr < options.min_snr)
@@ -426,6 +737,19 @@ struct LoopPlanner::State {
       s.status = "nonlinear";
     else
       s.status = "ok";
+  }
+
+  // The candidate's one-parameter fit on its fingerprint (c.jacobian, c.y_ref): parameter,
+  // chi-square, likelihood ratio, BIC and the leave-one-row-out chi-square.
+  void fit_linearised(Candidate& c) {
+    const auto& e = *c.info;
+    const std::size_t n = obs.size();
+    const double ref = e.is_switch ? e.reference : e.neutral;
+    EffectScore& s = c.score;
+    s.name = std::string(e.name);
+    s.kind = std::string(kind_name(e.kind));
+    s.step = c.step;
+    s.parameters_charged = e.is_switch ? 2 : 1;
     // Linearised model around the reference:
     // y(p) = ybar + (y_ref - y_base,sensitivity beds) + J (p - ref).
     Vec a(n), b(n), y0(n);
@@ -449,8 +773,14 @@ struct LoopPlanner::State {
     detail::loo_predictions(obs, y0, c.jacobian, sigma, e.min - ref, e.max - ref, s.cv_chi2);
   }
 
+  // Scores every contender from its probes at every point (a non-contender keeps its surrogate
+  // score from the screen) and ranks them all by BIC.
   void score_all() {
-    for (auto& c : candidates) score(c);
+    for (auto& c : candidates)
+      if (c.contender) score(c);
+    rank();
+  }
+  void rank() {
     std::vector<EffectScore> ranking;
     for (const auto& c : candidates) ranking.push_back(c.score);
     std::stable_sort(ranking.begin(), ranking.end(),
@@ -639,6 +969,7 @@ struct LoopPlanner::State {
       per_seed.push_back(values_from(k * m));
     const auto noise = detail::estimate_noise(obs, per_seed);
     final_per_seed = per_seed;
+    final_points = point_outputs_per_seed();
     const double n_seeds = static_cast<double>(per_seed.size());
     Vec sigma_model(n), sig(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -662,7 +993,7 @@ struct LoopPlanner::State {
     for (const auto& [output, nd] : crn)
       if (nd.second > 0)
         report.crn_noise_ratio[std::string(output_name(output))] = std::sqrt(nd.first / nd.second);
-    const Vec j = secant_at(current, mean_of_first_beds(per_seed));
+    const Vec j = secant_at(current, mean_of_sensitivity_beds(final_points));
     double cv_chi2 = 0;
     const Vec cv =
         detail::loo_predictions(obs, noise.mean, j, sig, e.min - current, e.max - current, cv_chi2);
@@ -701,18 +1032,21 @@ struct LoopPlanner::State {
         << "); RMS residual " << num(report.before.rms_normalised) << " -> "
         << num(report.after->rms_normalised) << " sigma. ";
     }
+    // The fidelity is part of the verdict: a verdict at a coarse fidelity judges the model at
+    // that fidelity, whose own bias against the next one may be larger than any effect.
+    const std::string verdict = "Verdict at the " + options.fidelity + " fidelity: ";
     switch (report.verdict) {
       case Verdict::kNoSignificantResidual:
-        s << "Verdict: no significant residual; the model stands as it is.";
+        s << verdict << "no significant residual; the model stands as it is.";
         break;
       case Verdict::kExplained:
-        s << "Verdict: explained by " << *report.added_effect << ".";
+        s << verdict << "explained by " << *report.added_effect << ".";
         break;
       case Verdict::kAmbiguous:
-        s << "Verdict: ambiguous; more measurements that separate the candidates are needed.";
+        s << verdict << "ambiguous; more measurements that separate the candidates are needed.";
         break;
       case Verdict::kUnexplained: {
-        s << "Verdict: unexplained; the residual is more than noise and no registry effect "
+        s << verdict << "unexplained; the residual is more than noise and no registry effect "
              "removes it"
           << (report.added_effect ? " (" + *report.added_effect +
                                         " was the best available fit: do not read its "
@@ -734,7 +1068,9 @@ struct LoopPlanner::State {
     switch (stage) {
       case Stage::kBaseline:
         finish_baseline();
-        stage = Stage::kSensitivity;
+        break;
+      case Stage::kScreen:
+        finish_screen();
         break;
       case Stage::kSensitivity:
         finish_sensitivity(false);
@@ -778,6 +1114,8 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
   if (options.min_rows_to_add < 2) bad("min_rows_to_add must be >= 2");
   if (options.max_fit_iterations < 1 || options.max_fit_iterations > 20)
     bad("max_fit_iterations must be in [1, 20]");
+  if (!(options.contender_window_bic >= 0))
+    bad("contender_window_bic must be >= 0 (BIC slack of the sequential design's screen)");
   if (options.max_effects < 1 || options.max_effects > 3)
     bad("max_effects must be in [1, 3] (effects the loop may add), got " +
         std::to_string(options.max_effects));
@@ -814,6 +1152,7 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
     }
   s.dataset = std::move(dataset);
   s.options = std::move(options);
+  if (s.options.design == LoopDesign::kSequential) s.choose_design();
 
   auto& rep = s.report;
   const auto& o = s.options;
@@ -836,7 +1175,9 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
                  {"fit_tolerance_sigmas", num(o.fit_tolerance_sigmas)},
                  {"fidelity", o.fidelity},
                  {"base_effects", describe(o.base_effects)},
-                 {"max_effects", std::to_string(o.max_effects)}};
+                 {"max_effects", std::to_string(o.max_effects)},
+                 {"design", std::string(loop_design_name(o.design))},
+                 {"contender_window_bic", num(o.contender_window_bic)}};
   std::ostringstream rules;
   rules << "Residuals are normalised by sqrt(sigma_measured^2 + sigma_model^2); sigma_measured is "
            "the row's standard error (else sd/sqrt(count), else sd, else "
@@ -876,6 +1217,20 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
              "more than noise, a further stage fits one more on top of the fitted ones, its "
              "baseline the previous stage's final runs, with the same rules over the candidates "
              "left.";
+  if (o.design == LoopDesign::kSequential)
+    rules << " Sequential design: no candidate is probed when the baseline already fixes the "
+             "verdict (fewer rows than the minimum, or a residual consistent with the noise); "
+             "otherwise each is probed once at "
+          << s.design.size()
+          << " design point(s) (per tool the lowest and the highest value of each varying "
+             "variable, each on another bed, paired with the baseline on that bed), "
+             "its response at every point taken from a surrogate linear in the operating "
+             "variables (relative to the baseline's |mean| + sd), and only the candidates "
+             "within "
+          << num(o.ambiguity_bic_margin + o.contender_window_bic)
+          << " BIC of the best are probed at every point as in the full design; the others are "
+             "ranked by their surrogate fit (\"screened out\") and still count as rivals in "
+             "the ambiguity rule.";
   rep.rules = rules.str();
   return state;
 }
@@ -900,7 +1255,7 @@ void LoopPlanner::next_stage_or_finish() {
     next->next_id = last.next_id;
     next->parameters_fitted_earlier =
         last.parameters_fitted_earlier + last.chosen->score.parameters_charged;
-    next->start_from_baseline(last.final_per_seed);
+    next->start_from_baseline(last.final_per_seed, last.final_points);
     stages_.push_back(std::move(next));
     return;
   }
@@ -932,6 +1287,9 @@ std::vector<SimRequest> LoopPlanner::next_batch() {
   switch (s.stage) {
     case Stage::kBaseline:
       s.plan_baseline();
+      break;
+    case Stage::kScreen:
+      s.plan_screen();
       break;
     case Stage::kSensitivity:
       s.plan_sensitivity(false);
@@ -997,6 +1355,17 @@ std::string LoopPlanner::stage() const {
 const LoopReport& LoopPlanner::report() const {
   if (!done()) throw std::logic_error("loop: report() before the loop is done");
   return report_;
+}
+
+std::string_view loop_design_name(LoopDesign design) {
+  return design == LoopDesign::kSequential ? "sequential" : "full";
+}
+
+LoopDesign parse_loop_design(std::string_view name) {
+  if (name == "full") return LoopDesign::kFull;
+  if (name == "sequential") return LoopDesign::kSequential;
+  throw std::invalid_argument("unknown loop design '" + std::string(name) +
+                              "'; allowed: full, sequential");
 }
 
 std::vector<AddedEffect> added_effects(const LoopReport& report) {

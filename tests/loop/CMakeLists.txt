@@ -7,6 +7,7 @@ target_include_directories(loop_statistics_test PRIVATE ${CMAKE_SOURCE_DIR}/loop
 furrow_test(NAME loop_dataset_test LABEL unit SOURCES loop_dataset_test.cpp LIBS furrow_loop)
 furrow_test(NAME loop_planner_test LABEL unit SOURCES loop_planner_test.cpp LIBS furrow_loop)
 furrow_test(NAME loop_synthetic_test LABEL unit SOURCES loop_synthetic_test.cpp LIBS furrow_loop)
+furrow_test(NAME loop_sequential_test LABEL unit SOURCES loop_sequential_test.cpp LIBS furrow_loop)
 furrow_test(NAME loop_run_cache_test LABEL unit SOURCES loop_run_cache_test.cpp
   LIBS furrow_loop_scenarios)
 

@@ -247,6 +247,40 @@ TEST(ServiceLoop, LoopStudyRunsThroughTheQueueExactlyAsThePlannerInProcess) {
   EXPECT_NE(brc, 0);
 }
 
+// The sequential design (loop.design "sequential", docs/loop.md) through the queue: its screen
+// runs are stored with purpose "screen", and the study's report is the in-process planner's to
+// the last number, as for the full design.
+TEST(ServiceLoop, SequentialDesignRunsThroughTheQueueAsThePlannerInProcess) {
+  TempDir dir;
+  Server server(dir.path(), {"--lease-seconds=5"});
+  Client c(server);
+  const v1::Dataset ds = c.upload(measured_dataset());
+  v1::StudySpec spec = loop_spec(ds.dataset_id());
+  spec.mutable_loop()->set_design("sequential");
+  Process w1(worker_argv(server.address(), "w1"), dir.path() / "w1.log");
+  std::string id;
+  const auto st = c.submit(spec, &id);
+  ASSERT_TRUE(st.ok()) << st.error_message();
+  const auto done = wait_study(*c.studies, id, 90);
+  ASSERT_EQ(done.state(), v1::STUDY_STATE_SUCCEEDED)
+      << done.analysis_json() << server.process().log();
+  const json report = json::parse(done.analysis_json())["loop"]["report"];
+  EXPECT_EQ(report["options"]["design"], "sequential");
+  const InProcess ref = drive_in_process(spec, ds);
+  const auto res = c.results(id);
+  EXPECT_EQ(res.runs_size(), ref.runs);
+  EXPECT_EQ(stored_purposes(res), ref.purposes);
+  EXPECT_GT(ref.purposes.count("screen"), 0u);
+  EXPECT_EQ(report, json::parse(loop::to_json(ref.report)));
+  // The same data, the full design: the same effect added, in more runs.
+  v1::StudySpec full = spec;
+  full.mutable_loop()->set_design("full");
+  const InProcess full_ref = drive_in_process(full, ds);
+  EXPECT_EQ(report["added_effect"], json::parse(loop::to_json(full_ref.report))["added_effect"]);
+  std::cout << "sequential design through the service: " << res.runs_size()
+            << " runs (the full design in process: " << full_ref.runs << ")\n";
+}
+
 TEST(ServiceLoop, ServerKilledBetweenBatchesCarriesOnWithTheSameReportAndNoDuplicates) {
   TempDir dir;
   Server server(dir.path(), {"--lease-seconds=2"});
@@ -507,6 +541,7 @@ TEST(ServiceLoop, BadLoopSpecsAreInvalidArgumentNamingTheFieldAndStoreNothing) {
        [](v1::StudySpec& s) { s.mutable_loop()->set_sensitivity_beds(5); }},
       {"loop.candidates[0]",
        [](v1::StudySpec& s) { s.mutable_loop()->set_candidates(0, static_cast<v1::Effect>(42)); }},
+      {"loop.design", [](v1::StudySpec& s) { s.mutable_loop()->set_design("adaptive"); }},
   };
   for (const auto& k : cases) {
     v1::StudySpec spec = loop_spec(ds.dataset_id());

@@ -5,6 +5,7 @@
 //                   [--default-uncertainty X] [--fit-iterations N] [--bed-cache DIR]
 //                   [--threads N] [--json FILE] [--markdown FILE]
 //                   [--exclude-rows ID,..] [--run-cache FILE] [--max-effects N]
+//                   [--design full|sequential]
 // --exclude-rows leaves dataset rows out (a point the fidelity cannot run: deeper than its bed,
 // or shallower than two of its grains); --run-cache keeps every finished run in FILE and reuses
 // it, so a loop stopped by a crash or the end of a session resumes where it stopped.
@@ -26,7 +27,8 @@ int usage(const std::string& why) {
             << "\nusage: furrow_loop_run DATASET.csv [--effects a,b,..] [--replicates N] "
                "[--sensitivity-beds S] [--seed S] [--fidelity F] [--default-uncertainty X] "
                "[--fit-iterations N] [--bed-cache DIR] [--threads N] [--json FILE] "
-               "[--markdown FILE] [--exclude-rows ID,..] [--run-cache FILE] [--max-effects N]\n";
+               "[--markdown FILE] [--exclude-rows ID,..] [--run-cache FILE] [--max-effects N] "
+               "[--design full|sequential]\n";
   return 2;
 }
 
@@ -78,6 +80,8 @@ int main(int argc, char** argv) {
         cache_path = value();
       } else if (a == "--max-effects") {
         options.max_effects = std::stoi(value());
+      } else if (a == "--design") {
+        options.design = parse_loop_design(value());
       } else if (!a.empty() && a[0] == '-') {
         return usage("unknown option " + a);
       } else {

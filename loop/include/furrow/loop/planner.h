@@ -11,6 +11,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "furrow/loop/dataset.h"
@@ -18,6 +19,23 @@
 #include "furrow/loop/sim_request.h"
 
 namespace furrow::loop {
+
+// How the candidates' sensitivities are sampled (docs/loop.md "The sequential design").
+enum class LoopDesign {
+  // Every candidate probed at every operating point on every sensitivity bed.
+  kFull,
+  // The decision first, the probes where it needs them: no screening when the baseline already
+  // fixes the verdict (its residual is consistent with noise, or too few rows); otherwise every
+  // candidate probed once at a few design points (the centre of each tool's operating points
+  // and the extreme of each variable that varies), each on another bed, and its response over
+  // the operating point taken from a linear surrogate through them; only the contenders (within
+  // the ambiguity margin plus contender_window_bic of the best) then get the full design's
+  // probes at every point.
+  kSequential,
+};
+std::string_view loop_design_name(LoopDesign design);
+// Throws std::invalid_argument naming the allowed values.
+LoopDesign parse_loop_design(std::string_view name);
 
 struct LoopOptions {
   std::vector<std::string> effects;            // candidate names; empty = the whole registry
@@ -50,6 +68,11 @@ struct LoopOptions {
   // runs as its baseline (no simulation is repeated); each stage's add test is charged as the
   // first's (likelihood ratio, BIC, cross-validation, Bonferroni over the candidates left).
   int max_effects = 1;
+  LoopDesign design = LoopDesign::kFull;
+  // Sequential design: a candidate whose surrogate BIC is within ambiguity_bic_margin plus this
+  // of the best's is a contender (refined at every point); the slack covers the surrogate's own
+  // error, so that a candidate the full design would have counted is not screened out.
+  double contender_window_bic = 10;
 };
 
 class LoopPlanner {

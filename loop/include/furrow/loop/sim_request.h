@@ -20,6 +20,7 @@ enum class Purpose {
   kSensitivityStep2,  // effect parameter at reference + 2 step (linearity check)
   kFitIteration,      // Gauss-Newton iterate of the chosen effect (common seed)
   kFinal,             // fitted model, every seed, every point
+  kScreen,            // sequential design: one probe at a design point, on a rotating bed
 };
 std::string_view purpose_name(Purpose purpose);
 

@@ -1,0 +1,246 @@
+// The sequential design (LoopDesign::kSequential, docs/loop.md "The sequential design") against
+// the full design on the SYNTHETIC ANALYTIC SIMULATOR (synthetic_model.h: a closed-form response,
+// not the DEM). The sequential design probes every candidate at a few design points only, takes
+// its response elsewhere from a surrogate linear in the operating variables, and gives the full
+// design's probes at every point only to the contenders (their beds rotated over the points);
+// when the baseline alone fixes the verdict it probes nothing. Its claim is "the same verdicts
+// in fewer simulations". The tests hold it to that on the synthetic cases of
+// loop_synthetic_test.cpp (each effect, noise only, an effect outside the registry, two effects,
+// a residual consistent with noise) and on a 6-row disc grid, and count the simulations.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <iostream>
+#include <numeric>
+#include <set>
+#include <tuple>
+
+#include "furrow/loop/driver.h"
+#include "furrow/loop/effects.h"
+#include "synthetic_data.h"
+
+namespace furrow::loop {
+namespace {
+
+using testing::SyntheticModel;
+
+int simulations(const LoopReport& r) {
+  return std::accumulate(r.simulations.begin(), r.simulations.end(), 0,
+                         [](int s, const auto& kv) { return s + kv.second; });
+}
+
+struct Compared {
+  LoopReport full, sequential;
+  int sequential_distinct = 0;  // the sequential design's simulations behind a run cache
+};
+
+// The simulator behind a run cache (what furrow_loop_run --run-cache and the service's run reuse
+// do): a request identical to an earlier one (point, bed, effects) is not simulated again. The
+// sequential design's screen probes sit on the beds of the contenders' first slot, so a
+// contender's step-2 run at a design point is the screen's.
+struct CountingSimulator {
+  const SyntheticModel& model;
+  std::set<std::tuple<std::size_t, std::uint64_t, std::string, double>> seen;
+  Outputs operator()(const SimRequest& r) {
+    seen.insert({r.point_index, r.seed, r.effect, r.effect.empty() ? 0.0 : r.parameter});
+    return model(r);
+  }
+};
+
+Compared run_both(const Dataset& ds, const SyntheticModel& model, LoopOptions o = {}) {
+  o.design = LoopDesign::kFull;
+  LoopPlanner full(ds, o);
+  o.design = LoopDesign::kSequential;
+  LoopPlanner sequential(ds, o);
+  CountingSimulator counted{model, {}};
+  Compared c{run_loop(full, model), run_loop(sequential, std::ref(counted)), 0};
+  c.sequential_distinct = static_cast<int>(counted.seen.size());
+  return c;
+}
+
+// Same verdict, same effects added, and (where one was added) the same fitted value within the
+// full design's reported sigma: both fits rest on the same measurements, and their difference is
+// the model noise of probes on other beds (the sequential design rotates them over the points),
+// a fraction of the sigma, which the 4 % measurement noise dominates.
+// With two effects (`overlap_only`), forward selection may add them in the other order when
+// their first-stage fits are close, and the first-added absorbs part of the second (docs/loop.md:
+// the stages are not refitted jointly), so the values then agree only as far as their 95 %
+// intervals overlap.
+void expect_same_outcome(const Compared& c, const std::string& what, bool overlap_only = false) {
+  EXPECT_EQ(c.sequential.verdict, c.full.verdict)
+      << what << "\n full: " << c.full.summary << "\n sequential: " << c.sequential.summary;
+  auto by_name = [](std::vector<AddedEffect> v) {
+    std::sort(v.begin(), v.end(), [](const auto& x, const auto& y) { return x.name < y.name; });
+    return v;
+  };
+  const auto a = by_name(added_effects(c.full)), b = by_name(added_effects(c.sequential));
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].name, b[k].name) << what;
+    if (overlap_only) {
+      EXPECT_TRUE(b[k].low95 <= a[k].high95 && a[k].low95 <= b[k].high95) << what;
+      continue;
+    }
+    EXPECT_NEAR(b[k].parameter, a[k].parameter, a[k].sigma) << what;
+    EXPECT_NEAR(b[k].sigma / a[k].sigma, 1.0, 0.5) << what;
+  }
+}
+
+// Totals over a case's draws, printed for docs/loop.md.
+struct Tally {
+  int full = 0, sequential = 0, distinct = 0;
+  void add(const Compared& c) {
+    full += simulations(c.full);
+    sequential += simulations(c.sequential);
+    distinct += c.sequential_distinct;
+  }
+  // The screen is an overhead where every candidate turns out a contender (a false alarm on
+  // noise, whose candidates all fit about equally), so a single loop may cost more than the full
+  // design; over a case's draws the sequential design must cost less.
+  void print(const std::string& what, int draws) const {
+    std::cout << what << ": simulations per loop, full " << full / draws << ", sequential "
+              << sequential / draws << " (" << distinct / draws << " behind a run cache)\n";
+    EXPECT_LT(sequential, full) << what;
+  }
+};
+
+constexpr int kDraws = 10;
+
+TEST(SequentialDesign, SameVerdictAsTheFullDesignForEachInjectedEffect) {
+  const SyntheticModel model;
+  const std::pair<const char*, double> injected[] = {
+      {"rolling_resistance", 0.12}, {"tool_friction", 1.4},         {"tool_adhesion", 4500},
+      {"free_rolling_disc", 0.6},   {"strength_depth_gradient", 12}, {"rate_damping", 0.35}};
+  for (const auto& [name, value] : injected) {
+    Tally t;
+    for (int k = 0; k < kDraws; ++k) {
+      const Dataset ds = testing::synthetic_dataset(
+          model, effects_with(find_effect(name), value), 1000 + k, name);
+      const Compared c = run_both(ds, model);
+      expect_same_outcome(c, std::string(name) + " draw " + std::to_string(k));
+      // The full design explains each of these (loop_synthetic_test.cpp), so the comparison
+      // is about a loop that adds an effect, not one that stops early.
+      EXPECT_EQ(c.full.verdict, Verdict::kExplained) << name << " " << k;
+      t.add(c);
+    }
+    t.print(name, kDraws);
+  }
+}
+
+TEST(SequentialDesign, SameVerdictsWithoutASingleEffect) {
+  const SyntheticModel model;
+  SyntheticModel hidden;
+  hidden.hidden_coarse_particles = true;
+  Tally noise, outside, small;
+  for (int k = 0; k < kDraws; ++k) {
+    const Compared n = run_both(testing::synthetic_dataset(model, {}, 4000 + k, "noise"), model);
+    expect_same_outcome(n, "noise only " + std::to_string(k));
+    noise.add(n);
+    const Compared h = run_both(testing::synthetic_dataset(hidden, {}, 5000 + k, "hidden"), model);
+    expect_same_outcome(h, "outside the registry " + std::to_string(k));
+    EXPECT_EQ(h.sequential.verdict, Verdict::kUnexplained) << k;
+    outside.add(h);
+    const Compared s = run_both(
+        testing::synthetic_dataset(model, effects_with(find_effect("tool_friction"), 1.04),
+                                   7000 + k, "small"),
+        model);
+    expect_same_outcome(s, "residual within noise " + std::to_string(k));
+    small.add(s);
+    // A baseline consistent with the noise fixes the verdict: the sequential design then
+    // simulates the baseline and nothing else.
+    if (!s.sequential.before.test.significant) {
+      EXPECT_EQ(s.sequential.verdict, Verdict::kNoSignificantResidual);
+      EXPECT_EQ(simulations(s.sequential),
+                s.sequential.simulations.at("baseline") + s.sequential.simulations.at("replicate"));
+      EXPECT_TRUE(s.sequential.ranking.empty());
+    }
+  }
+  noise.print("noise only", kDraws);
+  outside.print("effect outside the registry", kDraws);
+  small.print("residual within noise", kDraws);
+}
+
+TEST(SequentialDesign, SameVerdictWithTwoEffectsAtOnce) {
+  const SyntheticModel model;
+  scenarios::Effects truth;
+  find_effect("rolling_resistance").apply(truth, 0.12);
+  find_effect("strength_depth_gradient").apply(truth, 12);
+  LoopOptions o;
+  o.max_effects = 2;
+  Tally t;
+  for (int k = 0; k < kDraws; ++k) {
+    const Compared c = run_both(testing::synthetic_dataset(model, truth, 8000 + k, "two"), model, o);
+    expect_same_outcome(c, "two effects " + std::to_string(k), true);
+    EXPECT_EQ(added_effects(c.sequential).size(), 2u) << k;
+    t.add(c);
+  }
+  t.print("two effects, max_effects 2", kDraws);
+}
+
+// The issue's case: a 6-row disc grid (gang 0 / 15 / 30 deg x depths 25 / 50 mm, draft, vertical
+// and lateral) whose data hold a free-rolling disc. The full design as the loop was run through
+// the service, with the mini tests' sensitivity beds (all 4 seeds); the sequential design on
+// one rotated slot, which samples every bed too.
+Dataset disc_grid(const SyntheticModel& model, const scenarios::Effects& truth,
+                  std::uint64_t noise_seed) {
+  Dataset ds = testing::synthetic_dataset(model, truth, noise_seed, "disc_grid");
+  Dataset grid;
+  grid.name = ds.name;
+  for (double gang : {0.0, 15.0, 30.0})
+    for (double depth : {0.025, 0.05}) {
+      DatasetRow row;
+      row.id = std::to_string(grid.rows.size());
+      row.line = static_cast<int>(grid.rows.size()) + 2;
+      row.points = {{"disc", "", gang, 0, depth, 2.22}};
+      const Outputs y = model.expected(row.points[0], truth);
+      for (Output out : {Output::kDraft, Output::kVertical, Output::kLateral}) {
+        const auto i = static_cast<std::size_t>(out);
+        const double e = testing::kMeasurementRel *
+                         SyntheticModel::gaussian(SyntheticModel::point_key(row.points[0], noise_seed) ^ (i + 1));
+        Measurement m;
+        m.value = *y.values[i] * (1 + e);
+        m.standard_error = testing::kMeasurementRel * std::abs(*y.values[i]);
+        row.measured[i] = m;
+      }
+      grid.rows.push_back(row);
+    }
+  return grid;
+}
+
+TEST(SequentialDesign, SixRowDiscGridWithAFreeRollingDisc) {
+  const SyntheticModel model;
+  LoopOptions o;
+  o.sensitivity_seeds = 4;
+  Tally strong, weak, rotated;
+  for (int k = 0; k < kDraws; ++k) {
+    const Dataset strong_ds =
+        disc_grid(model, effects_with(find_effect("free_rolling_disc"), 0.6), 9000 + k);
+    const Compared c = run_both(strong_ds, model, o);
+    expect_same_outcome(c, "disc grid, free-rolling 0.6 N m, draw " + std::to_string(k));
+    if (k == 3) std::cout << to_markdown(c.sequential) << "\n" << to_markdown(c.full) << "\n";
+    strong.add(c);
+    LoopOptions one_slot = o;
+    one_slot.design = LoopDesign::kSequential;
+    one_slot.sensitivity_seeds = 1;
+    LoopPlanner planner(strong_ds, one_slot);
+    CountingSimulator counted{model, {}};
+    Compared r{c.full, run_loop(planner, std::ref(counted)), 0};
+    r.sequential_distinct = static_cast<int>(counted.seen.size());
+    expect_same_outcome(r, "disc grid, one rotated slot, draw " + std::to_string(k));
+    rotated.add(r);
+    const Compared w = run_both(disc_grid(model, {}, 9100 + k), model, o);
+    expect_same_outcome(w, "disc grid, noise only, draw " + std::to_string(k));
+    weak.add(w);
+    // Without a significant residual the sequential design stops at the baseline: 6 points x
+    // 4 seeds, the issue's 60-simulation bar met by design, not by luck.
+    if (!w.sequential.before.test.significant) {
+      EXPECT_EQ(simulations(w.sequential), 24) << k;
+    }
+  }
+  strong.print("disc grid, free-rolling disc 0.6 N m", kDraws);
+  rotated.print("disc grid, free-rolling disc 0.6 N m, sequential on one rotated slot", kDraws);
+  weak.print("disc grid, noise only", kDraws);
+}
+
+}  // namespace
+}  // namespace furrow::loop
