@@ -764,6 +764,11 @@ struct LoopPlanner::State {
     const double dof =
         std::max(1.0, static_cast<double>(n) - parameters_fitted_earlier - s.parameters_charged);
     s.parameter_sigma = f.sigma * std::max(1.0, std::sqrt(f.chi2 / dof));
+    const double k = s.parameters_charged;
+    const double bar =
+        std::max(chi_square_isf(options.alpha_add / static_cast<double>(candidates.size()), k),
+                 k * std::log(static_cast<double>(n)));
+    s.detectable = std::sqrt(bar) * f.sigma;
     s.chi2 = f.chi2;
     s.delta_chi2 = chi2_base - f.chi2;
     s.lrt_p_value = chi_square_sf(std::max(0.0, s.delta_chi2), s.parameters_charged);

@@ -96,6 +96,7 @@ json report_j(const LoopReport& r) {
                             {"nonlinearity", s.nonlinearity},
                             {"parameter", s.parameter},
                             {"parameter_sigma", s.parameter_sigma},
+                            {"detectable", s.detectable},
                             {"at_bound", s.at_bound},
                             {"chi2", s.chi2},
                             {"delta_chi2", s.delta_chi2},

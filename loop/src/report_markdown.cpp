@@ -97,12 +97,14 @@ std::string to_markdown(const LoopReport& r) {
        << g(*r.fitted_sigma) << " (95 % interval " << g(*r.fitted_low95) << " .. "
        << g(*r.fitted_high95) << ").\n\n";
   md << "## Ranking of candidate effects\n\n" << r.decision << "\n\n";
-  md << "| rank | candidate | kind | status | step | SNR | nonlin. | parameter | sigma | delta chi2 "
-        "| LRT p | delta BIC | CV chi2 |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| rank | candidate | kind | status | step | SNR | nonlin. | parameter | sigma | detectable "
+        "| delta chi2 | LRT p | delta BIC | CV chi2 |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : r.ranking)
     md << "| " << s.rank << " | " << s.name << " | " << s.kind << " | " << s.status << " | " << g(s.step) << " | "
        << g(s.snr) << " | " << g(s.nonlinearity) << " | " << g(s.parameter)
        << (s.at_bound ? " (bound)" : "") << " | " << g(s.parameter_sigma) << " | "
+       << g(s.detectable) << " | "
        << g(s.delta_chi2) << " | " << g(s.lrt_p_value) << " | " << g(s.delta_bic) << " | "
        << g(s.cv_chi2) << " |\n";
   md << "\nBaseline CV chi2 " << g(r.before.cv_chi2) << ".\n\n";

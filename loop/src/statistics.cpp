@@ -55,6 +55,17 @@ double chi_square_sf(double x, double dof) {
   return regularized_gamma_q(dof / 2, x / 2);
 }
 
+double chi_square_isf(double p, double dof) {
+  if (!(p > 0 && p < 1)) throw std::invalid_argument("chi_square_isf: p must be in (0, 1)");
+  double lo = 0, hi = 1;
+  while (chi_square_sf(hi, dof) > p) hi *= 2;
+  for (int k = 0; k < 200 && hi - lo > 1e-12 * hi; ++k) {
+    const double mid = (lo + hi) / 2;
+    (chi_square_sf(mid, dof) > p ? lo : hi) = mid;
+  }
+  return (lo + hi) / 2;
+}
+
 LinearFit1 fit_one_parameter(std::span<const double> a, std::span<const double> b, double lo,
                              double hi) {
   if (a.size() != b.size()) throw std::invalid_argument("fit_one_parameter: size mismatch");

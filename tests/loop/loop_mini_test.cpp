@@ -175,6 +175,12 @@ LoopReport run(const Dataset& ds, const std::vector<std::string>& candidates, do
   o.sensitivity_seeds = replicates + 1;
   o.max_fit_iterations = 2;
   o.fidelity = "mini";
+  // FURROW_LOOP_DESIGN=sequential runs a case with the sequential design, on one sensitivity
+  // slot: its beds rotate over the points, so one slot samples every bed (docs/loop.md).
+  if (const char* d = std::getenv("FURROW_LOOP_DESIGN")) {
+    o.design = parse_loop_design(d);
+    if (o.design == LoopDesign::kSequential) o.sensitivity_seeds = 1;
+  }
   LoopPlanner planner(ds, o);
   const LoopReport r = run_loop(planner, make_scenario_simulator(sim_options(rake_deg)));
   std::cout << to_markdown(r) << "\n";

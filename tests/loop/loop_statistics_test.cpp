@@ -31,6 +31,16 @@ TEST(ChiSquare, TabulatedQuantiles) {
   EXPECT_THROW(chi_square_sf(1, 0), std::invalid_argument);
 }
 
+TEST(ChiSquare, InverseTailMatchesTablesAndTheNormal) {
+  // Tabulated points (3 decimals), and for 1 dof the square of the normal quantile:
+  // P(chi2_1 >= z^2) = P(|Z| >= z), z(0.995) = 2.5758293.
+  EXPECT_NEAR(chi_square_isf(0.05, 10), 18.307, 1e-3);
+  EXPECT_NEAR(chi_square_isf(0.01, 10), 23.209, 1e-3);
+  EXPECT_NEAR(chi_square_isf(0.01, 1), 2.5758293 * 2.5758293, 1e-6);
+  for (double p : {0.3, 0.01, 1e-6}) EXPECT_NEAR(chi_square_sf(chi_square_isf(p, 3), 3), p, 1e-9 * p);
+  EXPECT_THROW(chi_square_isf(0, 1), std::invalid_argument);
+}
+
 TEST(FitOneParameter, RecoversExactSlopeAndCurvatureSigma) {
   std::vector<double> a{1, 2, 3, 4}, b;
   for (double x : a) b.push_back(0.7 * x);

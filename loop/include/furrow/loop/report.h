@@ -102,6 +102,14 @@ struct EffectScore {
   double bic = 0, delta_bic = 0;  // delta = effect - baseline (negative = better)
   double cv_chi2 = 0;
   int rank = 0;  // 1 = best BIC
+  // The smallest departure from the reference this dataset's design can detect (50 % power):
+  // the one at which the expected drop in chi-square, (departure / sigma)^2 with the fit's
+  // noise-only sigma (not inflated by a poor fit), reaches the add rules' bar, the larger of the
+  // likelihood-ratio test's (chi-square quantile at alpha_add / candidates, k dof) and the
+  // BIC's (k ln N). In the parameter's unit; infinite when the effect moves nothing. Depends on
+  // the rows, their uncertainties, the fidelity's noise and the beds, not on the measured values:
+  // docs/loop.md's detectability table is made of it.
+  double detectable = 0;
 };
 
 struct FitIteration {

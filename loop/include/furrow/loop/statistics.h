@@ -9,6 +9,8 @@ namespace furrow::loop {
 double regularized_gamma_q(double a, double x);
 // P(X >= x) for X ~ chi-square with `dof` degrees of freedom (dof >= 1).
 double chi_square_sf(double x, double dof);
+// The x with chi_square_sf(x, dof) = p (0 < p < 1), by bisection.
+double chi_square_isf(double p, double dof);
 
 // Minimise sum_i (b_i - a_i d)^2 over d in [lo, hi] (a_i = J_i / sigma_i, b_i = r_i / sigma_i).
 struct LinearFit1 {
