@@ -79,6 +79,11 @@ struct Candidate {
   // Sequential design: probed at every point (the full design's probes) only if a contender
   // after the screen; the others keep their surrogate score.
   bool contender = true;
+  // Sequential design, the screen's runs per design point: the switch on at its reference, and
+  // the probes at p1 (two-sided effects only) and p2; `screen_again` marks a candidate whose
+  // screen is repeated with the step enlarged (weak or bent at the design points).
+  std::vector<Outputs> screen_on, screen_p1, screen_p2;
+  bool screen_again = false;
   EffectScore score;
   Vec jacobian;  // per observation, d(model)/d(parameter)
 };
@@ -122,6 +127,7 @@ struct LoopPlanner::State {
   std::vector<std::size_t> design, design_bed;
   std::vector<std::size_t> point_group;
   std::vector<Vec> features;
+  int screen_round = 0;  // 0, then 1 for the enlarged probes of weak or bent candidates
   Vec base_sensitivity_mean;       // baseline mean over the sensitivity beds (the first S seeds)
   detail::NoiseEstimate base_noise;
   Vec sigma;  // combined sigma of the baseline judgement (measurement + model noise of the mean)
@@ -499,14 +505,22 @@ struct LoopPlanner::State {
     }
   }
 
+  // The screen's probes at the design points: a two-sided effect on both sides of its
+  // reference (a response that saturates on one side, like the mini DEM's tool friction above
+  // 1, would otherwise look flat), a one-sided one at p2, a switch also on at its reference.
+  // In the retry round only the candidates marked screen_again, at their enlarged probes.
   void plan_screen() {
     const auto s = seeds();
     for (auto& c : candidates) {
+      if (screen_round > 0 && !c.screen_again) continue;
       const auto& e = *c.info;
       for (std::size_t j = 0; j < design.size(); ++j) {
-        if (e.is_switch)
-          add_point_request(Purpose::kScreen, &e, reference_of(e), s[design_bed[j]], 0, design[j]);
-        add_point_request(Purpose::kScreen, &e, c.p2, s[design_bed[j]], 0, design[j]);
+        const std::uint64_t seed = s[design_bed[j]];
+        if (e.is_switch && screen_round == 0)
+          add_point_request(Purpose::kScreen, &e, reference_of(e), seed, screen_round, design[j]);
+        if (two_sided(e))
+          add_point_request(Purpose::kScreen, &e, c.p1, seed, screen_round, design[j]);
+        add_point_request(Purpose::kScreen, &e, c.p2, seed, screen_round, design[j]);
       }
     }
   }
@@ -569,43 +583,111 @@ struct LoopPlanner::State {
     return y;
   }
 
+  // The screen's outer probes and their parameters at design point j: (low, high) in
+  // parameter order, and the reference's outputs (the baseline, or the switch on).
+  struct ScreenChord {
+    double pa, pc;
+    const Outputs *ya, *yc, *ref;
+  };
+  ScreenChord screen_chord(const Candidate& c, std::size_t j) const {
+    const auto& e = *c.info;
+    const Outputs* ref = e.is_switch ? &c.screen_on[j] : &base_points[design_bed[j]][design[j]];
+    if (two_sided(e)) return {c.p1, c.p2, &c.screen_p1[j], &c.screen_p2[j], ref};
+    if (c.p2 > reference_of(e)) return {reference_of(e), c.p2, ref, &c.screen_p2[j], ref};
+    return {c.p2, reference_of(e), &c.screen_p2[j], ref, ref};
+  }
+
   void finish_screen() {
     std::size_t at = 0;
     for (auto& c : candidates) {
+      if (screen_round > 0 && !c.screen_again) continue;
       const auto& e = *c.info;
-      const double ref = reference_of(e);
-      // Per design point: the switch's jump (on at its reference minus the baseline) and the
-      // response per unit parameter (probe minus reference), each a paired difference on the
-      // design point's bed.
-      std::vector<Outputs> jump(design.size()), slope(design.size());
-      double snr2 = 0;
-      bool moves = false;
+      if (screen_round == 0) {
+        c.screen_on.assign(design.size(), {});
+        c.screen_p1.assign(design.size(), {});
+        c.screen_p2.assign(design.size(), {});
+      }
       for (std::size_t j = 0; j < design.size(); ++j) {
-        const std::size_t u = design[j];
-        const Outputs& base = base_points[design_bed[j]][u];
-        const Outputs* on = e.is_switch ? &*batch_results[at++] : &base;
-        const Outputs& probe = *batch_results[at++];
-        for (std::size_t o = 0; o < kOutputCount; ++o) {
-          if (!point_needs[u][o]) continue;
-          const double d_ref = *on->values[o] - *base.values[o];
-          const double d = *probe.values[o] - *on->values[o];
-          jump[j].values[o] = d_ref;
-          slope[j].values[o] = d / (c.p2 - ref);
-          moves = moves || d != 0 || d_ref != 0;
-          if (point_sd[u][o] > 0) snr2 += (d / point_sd[u][o]) * (d / point_sd[u][o]);
-        }
+        if (e.is_switch && screen_round == 0) c.screen_on[j] = *batch_results[at++];
+        if (two_sided(e)) c.screen_p1[j] = *batch_results[at++];
+        c.screen_p2[j] = *batch_results[at++];
       }
-      c.jacobian = surrogate(slope);
-      c.y_ref = base_sensitivity_mean;
-      if (e.is_switch) {
-        const Vec j = surrogate(jump);
-        for (std::size_t i = 0; i < obs.size(); ++i) c.y_ref[i] += j[i];
-      }
-      set_status(c.score, moves, std::sqrt(snr2), 0);
-      fit_linearised(c);
     }
-    // Contenders: every candidate that responds and whose surrogate BIC is within the ambiguity
-    // margin plus the surrogate's slack of the best; only their fits can decide the verdict.
+    if (screen_round == 0) {
+      bool any_again = false;
+      for (auto& c : candidates) {
+        const ScreenStats st = screen_stats(c);
+        const bool weak = st.snr < options.min_snr && st.snr > 0;
+        const bool bent = st.snr > 0 && st.nonlinearity > options.max_nonlinearity;
+        if ((weak || bent) && enlarge(c)) c.screen_again = any_again = true;
+      }
+      if (any_again) {
+        screen_round = 1;
+        return;  // the same stage again, for the enlarged probes
+      }
+    }
+    for (auto& c : candidates) score_from_screen(c);
+    pick_contenders();
+  }
+
+  // SNR of the screen's chord over the design points (each one run, so against one run's sd),
+  // and its bend: the reference's deviation from the chord (two-sided effects only).
+  struct ScreenStats {
+    double snr = 0, nonlinearity = 0;
+    bool moves = false;
+  };
+  ScreenStats screen_stats(const Candidate& c) const {
+    ScreenStats st;
+    double span2 = 0, curv2 = 0;
+    for (std::size_t j = 0; j < design.size(); ++j) {
+      const std::size_t u = design[j];
+      const ScreenChord ch = screen_chord(c, j);
+      const Outputs& base = base_points[design_bed[j]][u];
+      const double t = (reference_of(*c.info) - ch.pa) / (ch.pc - ch.pa);
+      for (std::size_t o = 0; o < kOutputCount; ++o) {
+        if (!point_needs[u][o] || !(point_sd[u][o] > 0)) continue;
+        const double ya = *ch.ya->values[o], yc = *ch.yc->values[o], yr = *ch.ref->values[o];
+        st.moves = st.moves || ya != yc || yr != *base.values[o];
+        const double d = (yc - ya) / point_sd[u][o];
+        const double curv = two_sided(*c.info) ? 2 * (yr - ya - t * (yc - ya)) / point_sd[u][o] : 0;
+        span2 += d * d;
+        curv2 += curv * curv;
+      }
+    }
+    st.snr = std::sqrt(span2);
+    st.nonlinearity = span2 > 0 ? std::sqrt(curv2 / span2) : 0;
+    return st;
+  }
+
+  // The candidate's fingerprint from its screen: the chord's slope and (a switch) its jump at
+  // every point through the surrogate, then the same linearised fit as a full probe gives.
+  void score_from_screen(Candidate& c) {
+    const auto& e = *c.info;
+    std::vector<Outputs> jump(design.size()), slope(design.size());
+    for (std::size_t j = 0; j < design.size(); ++j) {
+      const std::size_t u = design[j];
+      const ScreenChord ch = screen_chord(c, j);
+      const Outputs& base = base_points[design_bed[j]][u];
+      for (std::size_t o = 0; o < kOutputCount; ++o) {
+        if (!point_needs[u][o]) continue;
+        jump[j].values[o] = *ch.ref->values[o] - *base.values[o];
+        slope[j].values[o] = (*ch.yc->values[o] - *ch.ya->values[o]) / (ch.pc - ch.pa);
+      }
+    }
+    c.jacobian = surrogate(slope);
+    c.y_ref = base_sensitivity_mean;
+    if (e.is_switch) {
+      const Vec j = surrogate(jump);
+      for (std::size_t i = 0; i < obs.size(); ++i) c.y_ref[i] += j[i];
+    }
+    const ScreenStats st = screen_stats(c);
+    set_status(c.score, st.moves, st.snr, st.nonlinearity);
+    fit_linearised(c);
+  }
+
+  // Contenders: every candidate that responds and whose surrogate BIC is within the ambiguity
+  // margin plus the surrogate's slack of the best; only their fits can decide the verdict.
+  void pick_contenders() {
     double best_bic = std::numeric_limits<double>::infinity();
     for (const auto& c : candidates)
       if (c.score.status != "not applicable") best_bic = std::min(best_bic, c.score.bic);
@@ -615,6 +697,14 @@ struct LoopPlanner::State {
                     c.score.bic <= best_bic + options.ambiguity_bic_margin +
                                        options.contender_window_bic;
       if (!c.contender && c.score.status != "not applicable") c.score.status = "screened out";
+      // A contender is probed as the full design would probe it: from the nominal step, with
+      // the full design's own enlargement rule. The screen's enlargement was for the few design
+      // points' weaker signal; carried over, it changed the chord a contender is linearised on
+      // (a synthetic two-effect case went from explained to ambiguous).
+      if (c.contender && c.retried) {
+        set_probes(c, c.info->fd_step);
+        c.retried = false;
+      }
       any = any || c.contender;
     }
     if (any) {
@@ -665,23 +755,7 @@ struct LoopPlanner::State {
       // saturates, or turns on, near the reference), so a chord that short says little about
       // the response over the range the screening fit searches; the 4x chord is the secant over
       // more of that range (the mini DEM's tool friction: flat at 0.75 .. 1.25, steep below 0.5).
-      const auto& e = *c.info;
-      Candidate bigger = c;
-      if (two_sided(e)) {
-        set_probes(bigger, 4 * c.step);
-      } else {
-        const double ref = reference_of(e);
-        const double room = c.step > 0 ? (e.max - ref) / 2 : (ref - e.min) / 2;
-        const double size = std::min(4 * std::abs(c.step), room);
-        set_probes(bigger, c.step > 0 ? size : -size);
-      }
-      if (span(bigger) > 1.01 * span(c)) {
-        c.step = bigger.step;
-        c.p1 = bigger.p1;
-        c.p2 = bigger.p2;
-        c.retried = true;
-        any_retry = true;
-      }
+      if (enlarge(c)) any_retry = true;
     }
     if (!retry && any_retry) {
       stage = Stage::kSensitivityRetry;
@@ -689,6 +763,27 @@ struct LoopPlanner::State {
     }
     score_all();
     decide();
+  }
+
+  // Enlarges the candidate's step 4x, as far as the range allows (one-sided: in the same
+  // direction, up to half the room), if the probes' span actually grows; marks it retried.
+  bool enlarge(Candidate& c) const {
+    const auto& e = *c.info;
+    Candidate bigger = c;
+    if (two_sided(e)) {
+      set_probes(bigger, 4 * c.step);
+    } else {
+      const double ref = reference_of(e);
+      const double room = c.step > 0 ? (e.max - ref) / 2 : (ref - e.min) / 2;
+      const double size = std::min(4 * std::abs(c.step), room);
+      set_probes(bigger, c.step > 0 ? size : -size);
+    }
+    if (!(span(bigger) > 1.01 * span(c))) return false;
+    c.step = bigger.step;
+    c.p1 = bigger.p1;
+    c.p2 = bigger.p2;
+    c.retried = true;
+    return true;
   }
 
   // Chord over the outer two of the three sensitivity points (reference and probes), and the

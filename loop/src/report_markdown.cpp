@@ -141,7 +141,11 @@ std::string to_markdown(const LoopReport& r) {
     // One sensitivity bed with a large ratio: the fingerprints and the fit carry that bed's own
     // deviation from the mean response (docs/loop.md, fourth round: 12.7 fitted for 18 at mini).
     const auto beds_option = r.options.find("sensitivity_seeds");
-    const bool one_bed = beds_option == r.options.end() || beds_option->second == "1";
+    // The sequential design rotates its slot's beds over the points: one slot is every bed.
+    const auto design_option = r.options.find("design");
+    const bool rotated = design_option != r.options.end() && design_option->second == "sequential";
+    const bool one_bed =
+        !rotated && (beds_option == r.options.end() || beds_option->second == "1");
     double worst = 0;
     for (const auto& [o, v] : r.crn_noise_ratio) worst = std::max(worst, v);
     if (one_bed && worst > kCrnWarnRatio)

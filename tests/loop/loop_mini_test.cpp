@@ -175,12 +175,11 @@ LoopReport run(const Dataset& ds, const std::vector<std::string>& candidates, do
   o.sensitivity_seeds = replicates + 1;
   o.max_fit_iterations = 2;
   o.fidelity = "mini";
-  // FURROW_LOOP_DESIGN=sequential runs a case with the sequential design, on one sensitivity
-  // slot: its beds rotate over the points, so one slot samples every bed (docs/loop.md).
-  if (const char* d = std::getenv("FURROW_LOOP_DESIGN")) {
-    o.design = parse_loop_design(d);
-    if (o.design == LoopDesign::kSequential) o.sensitivity_seeds = 1;
-  }
+  // FURROW_LOOP_DESIGN=sequential runs a case with the sequential design (docs/loop.md), on the
+  // same beds: one rotated slot instead of all three was tried and is noisier at mini, where one
+  // bed's response deviates from the mean bed's by 30 - 50 % (RecoversRollingResistance turned
+  // ambiguous, the gradient 3.8 BIC behind).
+  if (const char* d = std::getenv("FURROW_LOOP_DESIGN")) o.design = parse_loop_design(d);
   LoopPlanner planner(ds, o);
   const LoopReport r = run_loop(planner, make_scenario_simulator(sim_options(rake_deg)));
   std::cout << to_markdown(r) << "\n";

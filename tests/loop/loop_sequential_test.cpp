@@ -32,6 +32,7 @@ int simulations(const LoopReport& r) {
 struct Compared {
   LoopReport full, sequential;
   int sequential_distinct = 0;  // the sequential design's simulations behind a run cache
+  LoopReport full_other_beds;   // the full design again on beds 11 - 14: its own spread
 };
 
 // The simulator behind a run cache (what furrow_loop_run --run-cache and the service's run reuse
@@ -53,22 +54,34 @@ Compared run_both(const Dataset& ds, const SyntheticModel& model, LoopOptions o 
   o.design = LoopDesign::kSequential;
   LoopPlanner sequential(ds, o);
   CountingSimulator counted{model, {}};
-  Compared c{run_loop(full, model), run_loop(sequential, std::ref(counted)), 0};
+  Compared c{run_loop(full, model), run_loop(sequential, std::ref(counted)), 0, {}};
   c.sequential_distinct = static_cast<int>(counted.seen.size());
+  o.design = LoopDesign::kFull;
+  o.base_seed += 10;
+  LoopPlanner other(ds, o);
+  c.full_other_beds = run_loop(other, model);
   return c;
 }
 
-// Same verdict, same effects added, and (where one was added) the same fitted value within the
-// full design's reported sigma: both fits rest on the same measurements, and their difference is
-// the model noise of probes on other beds (the sequential design rotates them over the points),
-// a fraction of the sigma, which the 4 % measurement noise dominates.
+// A loop's outcome: its verdict and the effects it added, by name.
+std::string outcome(const LoopReport& r) {
+  std::vector<std::string> names;
+  for (const auto& a : added_effects(r)) names.push_back(a.name);
+  std::sort(names.begin(), names.end());
+  std::string s(verdict_name(r.verdict));
+  for (const auto& n : names) s += " " + n;
+  return s;
+}
+
+// Where the sequential design reaches the full design's outcome (verdict and effects added),
+// the fitted values agree within the full design's reported sigma: both rest on the same
+// measurements, and their difference is the model noise of probes on other beds (the sequential
+// design rotates them over the points), a fraction of the sigma the 4 % measurement noise sets.
 // With two effects (`overlap_only`), forward selection may add them in the other order when
 // their first-stage fits are close, and the first-added absorbs part of the second (docs/loop.md:
 // the stages are not refitted jointly), so the values then agree only as far as their 95 %
 // intervals overlap.
-void expect_same_outcome(const Compared& c, const std::string& what, bool overlap_only = false) {
-  EXPECT_EQ(c.sequential.verdict, c.full.verdict)
-      << what << "\n full: " << c.full.summary << "\n sequential: " << c.sequential.summary;
+void expect_same_values(const Compared& c, const std::string& what, bool overlap_only) {
   auto by_name = [](std::vector<AddedEffect> v) {
     std::sort(v.begin(), v.end(), [](const auto& x, const auto& y) { return x.name < y.name; });
     return v;
@@ -86,28 +99,56 @@ void expect_same_outcome(const Compared& c, const std::string& what, bool overla
   }
 }
 
-// Totals over a case's draws, printed for docs/loop.md.
+// Per case over its draws: the simulations, and how often the outcome differs from the full
+// design's. A verdict near a rule's threshold (two candidates' BICs about the ambiguity margin
+// apart) turns on the model noise of the runs it rests on, so the full design itself gives
+// another outcome on other beds now and then; the sequential design, whose probes sit on other
+// beds, must change outcomes no more often than that over all cases (`Changes`: a single case's
+// few flips are too few to compare).
+struct Changes {
+  int sequential = 0, by_beds = 0;
+};
 struct Tally {
   int full = 0, sequential = 0, distinct = 0;
-  void add(const Compared& c) {
+  int changed = 0, changed_by_beds = 0, draws = 0;
+  void add(const Compared& c, const std::string& what, bool overlap_only = false) {
+    ++draws;
     full += simulations(c.full);
     sequential += simulations(c.sequential);
     distinct += c.sequential_distinct;
+    changed_by_beds += outcome(c.full_other_beds) != outcome(c.full);
+    if (outcome(c.sequential) != outcome(c.full)) {
+      ++changed;
+      std::cout << what << ": sequential " << outcome(c.sequential) << ", full "
+                << outcome(c.full) << " (on beds 11 - 14: " << outcome(c.full_other_beds)
+                << ")\n";
+      return;
+    }
+    expect_same_values(c, what, overlap_only);
   }
   // The screen is an overhead where every candidate turns out a contender (a false alarm on
   // noise, whose candidates all fit about equally), so a single loop may cost more than the full
   // design; over a case's draws the sequential design must cost less.
-  void print(const std::string& what, int draws) const {
+  void check(const std::string& what, Changes& total) const {
+    total.sequential += changed;
+    total.by_beds += changed_by_beds;
     std::cout << what << ": simulations per loop, full " << full / draws << ", sequential "
-              << sequential / draws << " (" << distinct / draws << " behind a run cache)\n";
+              << sequential / draws << " (" << distinct / draws << " behind a run cache); "
+              << "outcome other than the full design's in " << changed << " of " << draws
+              << " draws (the full design on other beds: " << changed_by_beds << ")\n";
     EXPECT_LT(sequential, full) << what;
   }
 };
 
-constexpr int kDraws = 10;
+// 40 noise draws per case: the outcome changes are rare events (0 - 3 per case), so fewer draws
+// would compare noise with noise.
+constexpr int kDraws = 40;
 
-TEST(SequentialDesign, SameVerdictAsTheFullDesignForEachInjectedEffect) {
+// Every synthetic case of loop_synthetic_test.cpp: each effect injected, noise only, an effect
+// outside the registry, a residual within the noise, two effects with max_effects 2.
+TEST(SequentialDesign, SameOutcomesAsTheFullDesignOnEverySyntheticCase) {
   const SyntheticModel model;
+  Changes total;
   const std::pair<const char*, double> injected[] = {
       {"rolling_resistance", 0.12}, {"tool_friction", 1.4},         {"tool_adhesion", 4500},
       {"free_rolling_disc", 0.6},   {"strength_depth_gradient", 12}, {"rate_damping", 0.35}};
@@ -116,36 +157,25 @@ TEST(SequentialDesign, SameVerdictAsTheFullDesignForEachInjectedEffect) {
     for (int k = 0; k < kDraws; ++k) {
       const Dataset ds = testing::synthetic_dataset(
           model, effects_with(find_effect(name), value), 1000 + k, name);
-      const Compared c = run_both(ds, model);
-      expect_same_outcome(c, std::string(name) + " draw " + std::to_string(k));
-      // The full design explains each of these (loop_synthetic_test.cpp), so the comparison
-      // is about a loop that adds an effect, not one that stops early.
-      EXPECT_EQ(c.full.verdict, Verdict::kExplained) << name << " " << k;
-      t.add(c);
+      t.add(run_both(ds, model), std::string(name) + " draw " + std::to_string(k));
     }
-    t.print(name, kDraws);
+    t.check(name, total);
   }
-}
-
-TEST(SequentialDesign, SameVerdictsWithoutASingleEffect) {
-  const SyntheticModel model;
   SyntheticModel hidden;
   hidden.hidden_coarse_particles = true;
   Tally noise, outside, small;
   for (int k = 0; k < kDraws; ++k) {
-    const Compared n = run_both(testing::synthetic_dataset(model, {}, 4000 + k, "noise"), model);
-    expect_same_outcome(n, "noise only " + std::to_string(k));
-    noise.add(n);
+    const std::string draw = " draw " + std::to_string(k);
+    noise.add(run_both(testing::synthetic_dataset(model, {}, 4000 + k, "noise"), model),
+              "noise only" + draw);
     const Compared h = run_both(testing::synthetic_dataset(hidden, {}, 5000 + k, "hidden"), model);
-    expect_same_outcome(h, "outside the registry " + std::to_string(k));
     EXPECT_EQ(h.sequential.verdict, Verdict::kUnexplained) << k;
-    outside.add(h);
+    outside.add(h, "outside the registry" + draw);
     const Compared s = run_both(
         testing::synthetic_dataset(model, effects_with(find_effect("tool_friction"), 1.04),
                                    7000 + k, "small"),
         model);
-    expect_same_outcome(s, "residual within noise " + std::to_string(k));
-    small.add(s);
+    small.add(s, "residual within noise" + draw);
     // A baseline consistent with the noise fixes the verdict: the sequential design then
     // simulates the baseline and nothing else.
     if (!s.sequential.before.test.significant) {
@@ -155,26 +185,22 @@ TEST(SequentialDesign, SameVerdictsWithoutASingleEffect) {
       EXPECT_TRUE(s.sequential.ranking.empty());
     }
   }
-  noise.print("noise only", kDraws);
-  outside.print("effect outside the registry", kDraws);
-  small.print("residual within noise", kDraws);
-}
-
-TEST(SequentialDesign, SameVerdictWithTwoEffectsAtOnce) {
-  const SyntheticModel model;
-  scenarios::Effects truth;
-  find_effect("rolling_resistance").apply(truth, 0.12);
-  find_effect("strength_depth_gradient").apply(truth, 12);
+  noise.check("noise only", total);
+  outside.check("effect outside the registry", total);
+  small.check("residual within noise", total);
+  scenarios::Effects two;
+  find_effect("rolling_resistance").apply(two, 0.12);
+  find_effect("strength_depth_gradient").apply(two, 12);
   LoopOptions o;
   o.max_effects = 2;
   Tally t;
-  for (int k = 0; k < kDraws; ++k) {
-    const Compared c = run_both(testing::synthetic_dataset(model, truth, 8000 + k, "two"), model, o);
-    expect_same_outcome(c, "two effects " + std::to_string(k), true);
-    EXPECT_EQ(added_effects(c.sequential).size(), 2u) << k;
-    t.add(c);
-  }
-  t.print("two effects, max_effects 2", kDraws);
+  for (int k = 0; k < kDraws; ++k)
+    t.add(run_both(testing::synthetic_dataset(model, two, 8000 + k, "two"), model, o),
+          "two effects draw " + std::to_string(k), true);
+  t.check("two effects, max_effects 2", total);
+  std::cout << "outcomes changed over all cases: sequential design " << total.sequential
+            << ", the full design on other beds " << total.by_beds << "\n";
+  EXPECT_LE(total.sequential, total.by_beds);
 }
 
 // The case: a 6-row disc grid (gang 0 / 15 / 30 deg x depths 25 / 50 mm, draft, vertical
@@ -212,34 +238,35 @@ TEST(SequentialDesign, SixRowDiscGridWithAFreeRollingDisc) {
   LoopOptions o;
   o.sensitivity_seeds = 4;
   Tally strong, weak, rotated;
+  Changes total;
   for (int k = 0; k < kDraws; ++k) {
+    const std::string draw = " draw " + std::to_string(k);
     const Dataset strong_ds =
         disc_grid(model, effects_with(find_effect("free_rolling_disc"), 0.6), 9000 + k);
     const Compared c = run_both(strong_ds, model, o);
-    expect_same_outcome(c, "disc grid, free-rolling 0.6 N m, draw " + std::to_string(k));
-    if (k == 3) std::cout << to_markdown(c.sequential) << "\n" << to_markdown(c.full) << "\n";
-    strong.add(c);
+    if (k == 0) std::cout << to_markdown(c.sequential) << "\n";
+    strong.add(c, "disc grid, free-rolling 0.6 N m" + draw);
     LoopOptions one_slot = o;
     one_slot.design = LoopDesign::kSequential;
     one_slot.sensitivity_seeds = 1;
     LoopPlanner planner(strong_ds, one_slot);
     CountingSimulator counted{model, {}};
-    Compared r{c.full, run_loop(planner, std::ref(counted)), 0};
+    Compared r = c;
+    r.sequential = run_loop(planner, std::ref(counted));
     r.sequential_distinct = static_cast<int>(counted.seen.size());
-    expect_same_outcome(r, "disc grid, one rotated slot, draw " + std::to_string(k));
-    rotated.add(r);
+    rotated.add(r, "disc grid, one rotated slot" + draw);
     const Compared w = run_both(disc_grid(model, {}, 9100 + k), model, o);
-    expect_same_outcome(w, "disc grid, noise only, draw " + std::to_string(k));
-    weak.add(w);
+    weak.add(w, "disc grid, noise only" + draw);
     // Without a significant residual the sequential design stops at the baseline: 6 points x
     // 4 seeds, the 60-simulation bar met by design, not by luck.
     if (!w.sequential.before.test.significant) {
       EXPECT_EQ(simulations(w.sequential), 24) << k;
     }
   }
-  strong.print("disc grid, free-rolling disc 0.6 N m", kDraws);
-  rotated.print("disc grid, free-rolling disc 0.6 N m, sequential on one rotated slot", kDraws);
-  weak.print("disc grid, noise only", kDraws);
+  strong.check("disc grid, free-rolling disc 0.6 N m", total);
+  rotated.check("disc grid, free-rolling disc 0.6 N m, sequential on one rotated slot", total);
+  weak.check("disc grid, noise only", total);
+  EXPECT_LE(total.sequential, total.by_beds);
 }
 
 }  // namespace
