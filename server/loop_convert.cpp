@@ -88,6 +88,13 @@ loop::LoopOptions loop_options(const v1::StudySpec& spec) {
   }
   o.base_seed = spec.seed();
   o.fidelity = furrow::spec::fidelity_name(spec.fidelity());
+  if (l.confirm_fidelity() != v1::FIDELITY_UNSPECIFIED) {
+    if (l.confirm_fidelity() == spec.fidelity())
+      throw InvalidSpec("loop.confirm_fidelity",
+                        "loop.confirm_fidelity: " + o.fidelity +
+                            " is the study's own fidelity; give a finer one (or leave it unset)");
+    o.confirm_fidelity = furrow::spec::fidelity_name(l.confirm_fidelity());
+  }
   o.base_effects = effects_from_proto(spec.model());
   return o;
 }
@@ -96,7 +103,11 @@ v1::RunSpec run_spec_for(const v1::StudySpec& s, const v1::Dataset& d, const loo
   v1::RunSpec run;
   run.set_spec_version(furrow::spec::kSpecVersion);
   *run.mutable_soil() = furrow::spec::run_soil(s, d, r.point.soil);  // the point carries the row's
-  run.set_fidelity(s.fidelity());
+  // The confirmation's runs ask for the loop's confirmation fidelity by name; all others run at
+  // the study's.
+  const bool confirm = s.loop().confirm_fidelity() != v1::FIDELITY_UNSPECIFIED &&
+                       r.fidelity == furrow::spec::fidelity_name(s.loop().confirm_fidelity());
+  run.set_fidelity(confirm ? s.loop().confirm_fidelity() : s.fidelity());
   run.set_seed(r.seed);
   *run.mutable_model() = s.model();
   effects_to_proto(r.effects, run.mutable_model());

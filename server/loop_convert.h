@@ -28,7 +28,8 @@ void effects_to_proto(const scenarios::Effects& effects, furrow::v1::ModelOption
 // ModelOptions. Throws furrow::spec::InvalidSpec naming the field and its allowed range for a
 // value this server cannot run (replicate_seeds 1 or 2; sensitivity_beds above the beds).
 // max_effects (0 = 1) goes to LoopOptions::max_effects, design ("" = full) to LoopOptions::design
-// (an unknown name: InvalidSpec naming loop.design).
+// (an unknown name: InvalidSpec naming loop.design), confirm_fidelity (unset = none; the study's
+// own: InvalidSpec naming loop.confirm_fidelity) to LoopOptions::confirm_fidelity.
 loop::LoopOptions loop_options(const furrow::v1::StudySpec& spec);
 
 // The queue's RunSpec for one loop request: the study's soil, model, measure and fidelity, the

@@ -51,6 +51,8 @@ std::string_view purpose_name(Purpose purpose) {
       return "final";
     case Purpose::kScreen:
       return "screen";
+    case Purpose::kConfirm:
+      return "confirm";
   }
   return "?";
 }
@@ -65,6 +67,8 @@ std::string_view verdict_name(Verdict v) {
       return "ambiguous";
     case Verdict::kUnexplained:
       return "unexplained";
+    case Verdict::kNotConfirmed:
+      return "not_confirmed";
   }
   return "?";
 }

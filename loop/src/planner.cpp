@@ -20,7 +20,16 @@ namespace {
 
 using Vec = std::vector<double>;
 
-enum class Stage { kBaseline, kScreen, kSensitivity, kSensitivityRetry, kFit, kFinal, kDone };
+enum class Stage {
+  kBaseline,
+  kScreen,
+  kSensitivity,
+  kSensitivityRetry,
+  kFit,
+  kFinal,
+  kConfirm,
+  kDone
+};
 
 std::string stage_name(Stage s) {
   switch (s) {
@@ -36,6 +45,8 @@ std::string stage_name(Stage s) {
       return "fit";
     case Stage::kFinal:
       return "final";
+    case Stage::kConfirm:
+      return "confirm";
     case Stage::kDone:
       return "done";
   }
@@ -140,6 +151,11 @@ struct LoopPlanner::State {
   double current = 0;  // parameter of the pending fit iteration / final
   double fit_sigma = 0;
   std::vector<Vec> final_per_seed;  // the final runs per seed: the next stage's baseline
+  Vec final_mean;                   // their seed mean
+  // furrow's baseline as the loop began (the first stage's base effects and its baseline's seed
+  // mean), what the confirmation compares the fitted model with.
+  scenarios::Effects loop_base_effects;
+  Vec loop_base_mean;
   std::vector<std::vector<Outputs>> final_points;
   // Parameters the earlier stages fitted (charged in this stage's chi-square degrees of freedom).
   int parameters_fitted_earlier = 0;
@@ -290,6 +306,7 @@ struct LoopPlanner::State {
     for (std::size_t k = 0; k <= static_cast<std::size_t>(options.replicates); ++k)
       per_seed.push_back(values_from(k * m));
     judge_baseline(std::move(per_seed), point_outputs_per_seed());
+    loop_base_mean = base_noise.mean;
     after_baseline();
   }
 
@@ -1069,6 +1086,7 @@ struct LoopPlanner::State {
       per_seed.push_back(values_from(k * m));
     const auto noise = detail::estimate_noise(obs, per_seed);
     final_per_seed = per_seed;
+    final_mean = noise.mean;
     final_points = point_outputs_per_seed();
     const double n_seeds = static_cast<double>(per_seed.size());
     Vec sigma_model(n), sig(n);
@@ -1112,6 +1130,70 @@ struct LoopPlanner::State {
     report.fit = fit;
     report.verdict = after.test.significant ? Verdict::kUnexplained : Verdict::kExplained;
     report.after = std::move(after);
+    if (report.verdict == Verdict::kExplained && !options.confirm_fidelity.empty()) {
+      stage = Stage::kConfirm;
+      return;
+    }
+    finish();
+  }
+
+  // ---- stage: confirmation at a finer fidelity -------------------------------------------
+  // Every point on the common bed at the confirmation fidelity, twice: with furrow's baseline
+  // (the first stage's base effects) and with every effect fitted so far (this stage's base
+  // effects plus its own), so the pair shares its bed and the effect's change there is a
+  // paired difference.
+  void plan_confirm() {
+    scenarios::Effects fitted = options.base_effects;
+    chosen->info->apply(fitted, current);
+    for (const auto* fx : {&loop_base_effects, &fitted})
+      for (std::size_t u = 0; u < points.size(); ++u) {
+        const auto [row, sub] = point_origin[u];
+        SimRequest r;
+        r.id = next_id++;
+        r.purpose = Purpose::kConfirm;
+        r.effects = *fx;
+        if (fx == &fitted) {
+          r.effect = std::string(chosen->info->name);
+          r.parameter = current;
+        }
+        r.point_index = u;
+        r.row = row;
+        r.sub_point = sub;
+        r.point = points[u];
+        r.seed = options.base_seed;
+        r.fidelity = options.confirm_fidelity;
+        batch.push_back(std::move(r));
+      }
+  }
+
+  void finish_confirm() {
+    const std::size_t n = obs.size(), m = points.size();
+    const Vec base_hi = values_from(0), fitted_hi = values_from(m);
+    const Vec& fitted_lo = final_mean;
+    LoopReport::Confirmation c;
+    c.fidelity = options.confirm_fidelity;
+    double bias2 = 0, lo2 = 0, hi2 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double sig = std::hypot(obs.sigma_measured[i], base_noise.sd_single[i]);
+      const double rb = (obs.measured[i] - base_hi[i]) / sig;
+      const double rf = (obs.measured[i] - fitted_hi[i]) / sig;
+      c.chi2_baseline += rb * rb;
+      c.chi2_fitted += rf * rf;
+      bias2 += std::pow((base_hi[i] - loop_base_mean[i]) / sig, 2);
+      lo2 += std::pow((fitted_lo[i] - loop_base_mean[i]) / sig, 2);
+      hi2 += std::pow((fitted_hi[i] - base_hi[i]) / sig, 2);
+    }
+    c.delta_chi2 = c.chi2_baseline - c.chi2_fitted;
+    const double k = parameters_fitted_earlier + chosen->score.parameters_charged;
+    c.bar = std::max(
+        chi_square_isf(options.alpha_add / static_cast<double>(candidates.size()), k),
+        k * std::log(static_cast<double>(n)));
+    c.bias_rms = std::sqrt(bias2 / static_cast<double>(n));
+    c.effect_rms_loop = std::sqrt(lo2 / static_cast<double>(n));
+    c.effect_rms_confirm = std::sqrt(hi2 / static_cast<double>(n));
+    c.confirmed = c.delta_chi2 >= c.bar;
+    if (!c.confirmed) report.verdict = Verdict::kNotConfirmed;
+    report.confirmation = c;
     finish();
   }
 
@@ -1132,6 +1214,17 @@ struct LoopPlanner::State {
         << "); RMS residual " << num(report.before.rms_normalised) << " -> "
         << num(report.after->rms_normalised) << " sigma. ";
     }
+    if (report.confirmation) {
+      const auto& c = *report.confirmation;
+      s << "At the " << c.fidelity << " fidelity (furrow's baseline and the fitted model on the "
+        << "common bed): chi2 " << num(c.chi2_baseline) << " -> " << num(c.chi2_fitted)
+        << ", a drop of " << num(c.delta_chi2) << " against the bar " << num(c.bar) << " ("
+        << (c.confirmed ? "confirmed" : "not confirmed") << "); the " << options.fidelity
+        << " fidelity's own bias against it is " << num(c.bias_rms)
+        << " sigma RMS, the fitted effects' change " << num(c.effect_rms_loop) << " sigma at the "
+        << options.fidelity << " fidelity and " << num(c.effect_rms_confirm) << " at the "
+        << c.fidelity << ". ";
+    }
     // The fidelity is part of the verdict: a verdict at a coarse fidelity judges the model at
     // that fidelity, whose own bias against the next one may be larger than any effect.
     const std::string verdict = "Verdict at the " + options.fidelity + " fidelity: ";
@@ -1144,6 +1237,10 @@ struct LoopPlanner::State {
         break;
       case Verdict::kAmbiguous:
         s << verdict << "ambiguous; more measurements that separate the candidates are needed.";
+        break;
+      case Verdict::kNotConfirmed:
+        s << verdict << "explained by " << *report.added_effect << ", but not confirmed at the "
+          << report.confirmation->fidelity << " fidelity, so nothing is claimed.";
         break;
       case Verdict::kUnexplained: {
         s << verdict << "unexplained; the residual is more than noise and no registry effect "
@@ -1184,6 +1281,9 @@ struct LoopPlanner::State {
       case Stage::kFinal:
         finish_final();
         break;
+      case Stage::kConfirm:
+        finish_confirm();
+        break;
       case Stage::kDone:
         break;
     }
@@ -1214,6 +1314,9 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
   if (options.min_rows_to_add < 2) bad("min_rows_to_add must be >= 2");
   if (options.max_fit_iterations < 1 || options.max_fit_iterations > 20)
     bad("max_fit_iterations must be in [1, 20]");
+  if (!options.confirm_fidelity.empty() && options.confirm_fidelity == options.fidelity)
+    bad("confirm_fidelity must differ from fidelity (" + options.fidelity +
+        "): a finer one, to check an explained verdict at");
   if (!(options.contender_window_bic >= 0))
     bad("contender_window_bic must be >= 0 (BIC slack of the sequential design's screen)");
   if (options.max_effects < 1 || options.max_effects > 3)
@@ -1253,6 +1356,7 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
   s.dataset = std::move(dataset);
   s.options = std::move(options);
   if (s.options.design == LoopDesign::kSequential) s.choose_design();
+  s.loop_base_effects = s.options.base_effects;
 
   auto& rep = s.report;
   const auto& o = s.options;
@@ -1277,7 +1381,8 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
                  {"base_effects", describe(o.base_effects)},
                  {"max_effects", std::to_string(o.max_effects)},
                  {"design", std::string(loop_design_name(o.design))},
-                 {"contender_window_bic", num(o.contender_window_bic)}};
+                 {"contender_window_bic", num(o.contender_window_bic)},
+                 {"confirm_fidelity", o.confirm_fidelity.empty() ? "none" : o.confirm_fidelity}};
   std::ostringstream rules;
   rules << "Residuals are normalised by sqrt(sigma_measured^2 + sigma_model^2); sigma_measured is "
            "the row's standard error (else sd/sqrt(count), else sd, else "
@@ -1331,6 +1436,11 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
           << " BIC of the best are probed at every point as in the full design; the others are "
              "ranked by their surrogate fit (\"screened out\") and still count as rivals in "
              "the ambiguity rule.";
+  if (!o.confirm_fidelity.empty())
+    rules << " An explained verdict is confirmed at the " << o.confirm_fidelity
+          << " fidelity: every point there with furrow's baseline and with the fitted effects, on "
+             "the common bed; the claim stands only if the fitted effects lower the chi-square "
+             "there by the add rules' bar, else the verdict is not_confirmed.";
   rep.rules = rules.str();
   return state;
 }
@@ -1353,6 +1463,8 @@ void LoopPlanner::next_stage_or_finish() {
       if (&c != last.chosen) o.effects.emplace_back(c.info->name);
     auto next = State::make(last.dataset, std::move(o));
     next->next_id = last.next_id;
+    next->loop_base_effects = last.loop_base_effects;
+    next->loop_base_mean = last.loop_base_mean;
     next->parameters_fitted_earlier =
         last.parameters_fitted_earlier + last.chosen->score.parameters_charged;
     next->start_from_baseline(last.final_per_seed, last.final_points);
@@ -1367,6 +1479,7 @@ void LoopPlanner::next_stage_or_finish() {
     for (const auto& [purpose, n] : stage.simulations) report_.simulations[purpose] += n;
     if (stage.after) report_.after = stage.after;
     report_.verdict = stage.verdict;
+    report_.confirmation = stage.confirmation;  // only the last stage confirms
   }
 }
 
@@ -1402,6 +1515,9 @@ std::vector<SimRequest> LoopPlanner::next_batch() {
       break;
     case Stage::kFinal:
       s.plan_final();
+      break;
+    case Stage::kConfirm:
+      s.plan_confirm();
       break;
     case Stage::kDone:
       return {};

@@ -121,6 +121,18 @@ json report_j(const LoopReport& r) {
   j["summary"] = r.summary;
   j["simulations"] = r.simulations;
   j["crn_noise_ratio"] = r.crn_noise_ratio;
+  if (r.confirmation) {
+    const auto& c = *r.confirmation;
+    j["confirmation"] = {{"fidelity", c.fidelity},
+                         {"chi2_baseline", c.chi2_baseline},
+                         {"chi2_fitted", c.chi2_fitted},
+                         {"delta_chi2", c.delta_chi2},
+                         {"bar", c.bar},
+                         {"bias_rms_sigma", c.bias_rms},
+                         {"effect_rms_sigma_loop", c.effect_rms_loop},
+                         {"effect_rms_sigma_confirm", c.effect_rms_confirm},
+                         {"confirmed", c.confirmed}};
+  }
   j["further_stages"] = json::array();
   for (const auto& stage : r.further_stages) j["further_stages"].push_back(report_j(stage));
   return j;

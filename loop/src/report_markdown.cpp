@@ -156,6 +156,20 @@ std::string to_markdown(const LoopReport& r) {
             "reported sigma includes. Rerun with more sensitivity beds (the service's "
             "`loop.sensitivity_beds`, up to replicates + 1; docs/loop.md).\n";
   }
+  if (r.confirmation) {
+    const auto& c = *r.confirmation;
+    md << "\n## Confirmation at the " << c.fidelity << " fidelity\n\n"
+       << "| | baseline | fitted | drop | bar | the loop fidelity's bias (RMS sigma) | effect, "
+          "loop fidelity | effect, " << c.fidelity << " |\n|---|---|---|---|---|---|---|---|\n"
+       << "| chi2 | " << g(c.chi2_baseline) << " | " << g(c.chi2_fitted) << " | "
+       << g(c.delta_chi2) << " | " << g(c.bar) << " | " << g(c.bias_rms) << " | "
+       << g(c.effect_rms_loop) << " | " << g(c.effect_rms_confirm) << " |\n\n"
+       << (c.confirmed ? "Confirmed: the fitted effects improve the fit at this fidelity by the "
+                         "add rules' bar."
+                       : "Not confirmed: at this fidelity the fitted effects do not improve the "
+                         "fit by the add rules' bar, so the verdict claims nothing.")
+       << "\n";
+  }
   md << "\n## Simulations\n\n";
   for (const auto& [purpose, n] : r.simulations) md << "- " << purpose << ": " << n << "\n";
   md << "\n## Rules\n\n" << r.rules << "\n\nOptions: ";

@@ -300,6 +300,51 @@ TEST(LoopSynthetic, InsensitiveRivalThatFitsAsWellMakesItAmbiguous) {
   }
 }
 
+// The confirmation at a finer fidelity (LoopOptions::confirm_fidelity). The loop runs at a
+// fidelity whose own bias is a depth trend (forces x (1 + 0.25 (depth / 37.5 mm - 1)): coarse
+// grains' error, say), the data hold no effect, and the strength-depth gradient fits the bias
+// away, so at the loop's fidelity the verdict would be "explained". At the unbiased
+// confirmation fidelity the fitted gradient makes the fit worse, not better: the claim must not
+// stand (not_confirmed). With a real gradient in the data and no fidelity bias, the same
+// confirmation holds (explained, confirmed). 5 noise draws each.
+TEST(LoopSynthetic, AnEffectThatOnlyExplainsTheFidelitysOwnBiasIsNotConfirmed) {
+  SyntheticModel biased;
+  biased.biased_fidelity = "coarse";
+  biased.fidelity_depth_bias = -0.25;
+  const SyntheticModel unbiased;
+  LoopOptions o;
+  o.fidelity = "coarse";
+  o.confirm_fidelity = "paper";
+  int confirmed_runs = 0;
+  for (int k = 0; k < 5; ++k) {
+    const Dataset none = testing::synthetic_dataset(unbiased, {}, 7300 + k, "fidelity_bias");
+    LoopPlanner p(none, o);
+    const LoopReport r = run_loop(p, biased);
+    if (k == 0) std::cout << to_markdown(r) << "\n";
+    ASSERT_TRUE(r.added_effect.has_value()) << k << ": " << r.summary;  // the bias looks like one
+    // The claim never stands. Where the gradient explained the residual at the loop's fidelity
+    // the confirmation ran and refused it; where the fit left a residual (unexplained, a draw of
+    // the measurement noise) nothing was claimed to confirm.
+    EXPECT_NE(r.verdict, Verdict::kExplained) << k << ": " << r.summary;
+    if (r.confirmation) {
+      ++confirmed_runs;
+      EXPECT_FALSE(r.confirmation->confirmed) << k << ": " << r.summary;
+      EXPECT_EQ(r.verdict, Verdict::kNotConfirmed) << k << ": " << r.summary;
+      EXPECT_GT(r.confirmation->bias_rms, 1.0) << k;  // the bias is what the loop explained
+      EXPECT_EQ(r.simulations.at("confirm"), 2 * 17) << k;
+    }
+
+    const Dataset real = testing::synthetic_dataset(
+        unbiased, effects_with(find_effect("strength_depth_gradient"), 12), 7400 + k, "gradient");
+    LoopPlanner q(real, o);
+    const LoopReport t = run_loop(q, unbiased);
+    EXPECT_EQ(t.verdict, Verdict::kExplained) << k << ": " << t.summary;
+    ASSERT_TRUE(t.confirmation.has_value()) << k;
+    EXPECT_TRUE(t.confirmation->confirmed) << k << ": " << t.summary;
+  }
+  EXPECT_GE(confirmed_runs, 3) << "too few draws exercised the confirmation";
+}
+
 // Beds that respond unequally (bed_response_sd 0.3: each bed's whole response to the effects
 // scaled by its own gain g_k, as a chaotic packing responds). The data are made with the mean
 // response (gain 1). Rolling resistance is linear in its parameter for every output of the model,

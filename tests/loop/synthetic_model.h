@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <cstring>
 #include <numbers>
+#include <string>
 
 #include "furrow/loop/dataset.h"
 #include "furrow/loop/outputs.h"
@@ -157,7 +158,22 @@ struct SyntheticModel {
     }
     return out;
   }
-  Outputs operator()(const SimRequest& r) const { return simulate(r.point, r.effects, r.seed); }
+  // A fidelity whose own bias mimics an effect (the confirmation tests): at `biased_fidelity`
+  // every force scales by 1 + b (depth / 0.0375 m - 1) and the throw by 1 + 0.3 b (...), with
+  // b = fidelity_depth_bias: exactly the strength-depth gradient's fingerprint (above) at
+  // g = -b / 0.0375 m, the worst case for a loop; every other fidelity is the unbiased model.
+  std::string biased_fidelity;
+  double fidelity_depth_bias = 0;
+
+  Outputs operator()(const SimRequest& r) const {
+    Outputs out = simulate(r.point, r.effects, r.seed);
+    if (biased_fidelity.empty() || r.fidelity != biased_fidelity) return out;
+    const double x = fidelity_depth_bias * (r.point.depth_m / 0.0375 - 1);
+    for (Output o : {Output::kDraft, Output::kVertical, Output::kLateral})
+      if (auto& v = out[o]) *v *= 1 + x;
+    if (auto& v = out[Output::kThrowTotal]) *v *= 1 + 0.3 * x;
+    return out;
+  }
 };
 
 }  // namespace furrow::loop::testing

@@ -247,16 +247,18 @@ TEST(ServiceLoop, LoopStudyRunsThroughTheQueueExactlyAsThePlannerInProcess) {
   EXPECT_NE(brc, 0);
 }
 
-// The sequential design (loop.design "sequential", docs/loop.md) through the queue: its screen
-// runs are stored with purpose "screen", and the study's report is the in-process planner's to
-// the last number, as for the full design.
-TEST(ServiceLoop, SequentialDesignRunsThroughTheQueueAsThePlannerInProcess) {
+// The sequential design (loop.design "sequential", docs/loop.md) and the confirmation at a finer
+// fidelity (loop.confirm_fidelity) through the queue: the screen's runs are stored with purpose
+// "screen", the confirmation's with purpose "confirm" at the confirmation fidelity, and the
+// study's report is the in-process planner's to the last number, as for the full design.
+TEST(ServiceLoop, SequentialDesignAndConfirmationRunThroughTheQueueAsThePlannerInProcess) {
   TempDir dir;
   Server server(dir.path(), {"--lease-seconds=5"});
   Client c(server);
   const v1::Dataset ds = c.upload(measured_dataset());
   v1::StudySpec spec = loop_spec(ds.dataset_id());
   spec.mutable_loop()->set_design("sequential");
+  spec.mutable_loop()->set_confirm_fidelity(v1::FIDELITY_PAPER);
   Process w1(worker_argv(server.address(), "w1"), dir.path() / "w1.log");
   std::string id;
   const auto st = c.submit(spec, &id);
@@ -272,6 +274,19 @@ TEST(ServiceLoop, SequentialDesignRunsThroughTheQueueAsThePlannerInProcess) {
   EXPECT_EQ(stored_purposes(res), ref.purposes);
   EXPECT_GT(ref.purposes.count("screen"), 0u);
   EXPECT_EQ(report, json::parse(loop::to_json(ref.report)));
+  // The synthetic worker's response does not depend on the fidelity: the effect it explained
+  // holds at the confirmation fidelity too.
+  EXPECT_EQ(report["verdict"], "explained") << report.dump(2);
+  EXPECT_EQ(report["confirmation"]["confirmed"], true) << report.dump(2);
+  int confirm_runs = 0;
+  for (const auto& r : res.runs())
+    if (r.loop_purpose() == "confirm") {
+      ++confirm_runs;
+      EXPECT_EQ(r.spec().fidelity(), v1::FIDELITY_PAPER) << r.run_id();
+    } else {
+      EXPECT_EQ(r.spec().fidelity(), v1::FIDELITY_TEST) << r.run_id();
+    }
+  EXPECT_EQ(confirm_runs, ref.purposes.at("confirm"));
   // The same data, the full design: the same effect added, in more runs.
   v1::StudySpec full = spec;
   full.mutable_loop()->set_design("full");
@@ -542,6 +557,8 @@ TEST(ServiceLoop, BadLoopSpecsAreInvalidArgumentNamingTheFieldAndStoreNothing) {
       {"loop.candidates[0]",
        [](v1::StudySpec& s) { s.mutable_loop()->set_candidates(0, static_cast<v1::Effect>(42)); }},
       {"loop.design", [](v1::StudySpec& s) { s.mutable_loop()->set_design("adaptive"); }},
+      {"loop.confirm_fidelity",  // the study's own fidelity
+       [](v1::StudySpec& s) { s.mutable_loop()->set_confirm_fidelity(s.fidelity()); }},
   };
   for (const auto& k : cases) {
     v1::StudySpec spec = loop_spec(ds.dataset_id());

@@ -73,6 +73,11 @@ struct LoopOptions {
   // of the best's is a contender (refined at every point); the slack covers the surrogate's own
   // error, so that a candidate the full design would have counted is not screened out.
   double contender_window_bic = 10;
+  // A finer fidelity to confirm an explained verdict at ("" = none; not `fidelity` itself):
+  // every point with furrow's baseline and with the fitted effects on the common bed (2 runs a
+  // point), and the claim stands only if the fitted effects improve the chi-square there by the
+  // add rules' bar; otherwise the verdict is not_confirmed (report.h, Confirmation).
+  std::string confirm_fidelity;
 };
 
 class LoopPlanner {

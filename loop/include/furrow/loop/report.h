@@ -123,6 +123,10 @@ enum class Verdict {
   kExplained,              // an effect was added and the residual is now consistent with noise
   kAmbiguous,              // effects explain it but none beats the next by the margin
   kUnexplained,            // significant residual that no registry effect removes
+  // Explained at the loop's fidelity, but at the confirmation fidelity the fitted effect does
+  // not improve the fit by the add rules' margin: the loop fidelity's own bias, not missing
+  // physics, may be what it explained, so nothing is claimed.
+  kNotConfirmed,
 };
 std::string_view verdict_name(Verdict v);
 
@@ -150,6 +154,22 @@ struct LoopReport {
   // cancellation; about 1: none (the sensitivities were then as noisy as independent runs).
   std::map<std::string, double> crn_noise_ratio;
   std::vector<LoopReport> further_stages;  // the second effect's stage, then the third's
+  // The explained verdict checked at a finer fidelity (LoopOptions::confirm_fidelity): every
+  // point with furrow's baseline and with the fitted effects, on the common bed, judged against
+  // the measurements. All chi-squares use sigma = sqrt(sigma_measured^2 + sd_one_run^2), the
+  // loop fidelity's one-run sd standing in for the finer one's (one seed there gives none).
+  struct Confirmation {
+    std::string fidelity;
+    double chi2_baseline = 0, chi2_fitted = 0;  // at the confirmation fidelity, N observations
+    double delta_chi2 = 0;                      // baseline - fitted
+    double bar = 0;  // the add rules' bar: max(LRT quantile at alpha_add / candidates, k ln N)
+    // RMS over the observations, in sigmas: the loop fidelity's bias against the confirmation
+    // fidelity (baseline there minus the baseline's seed mean here), and the fitted effects'
+    // change of the model at each fidelity.
+    double bias_rms = 0, effect_rms_loop = 0, effect_rms_confirm = 0;
+    bool confirmed = false;
+  };
+  std::optional<Confirmation> confirmation;
 };
 
 // Every effect the loop added, stage by stage, with its fitted parameter and 95 % interval.

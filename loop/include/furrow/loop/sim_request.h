@@ -21,6 +21,7 @@ enum class Purpose {
   kFitIteration,      // Gauss-Newton iterate of the chosen effect (common seed)
   kFinal,             // fitted model, every seed, every point
   kScreen,            // sequential design: one probe at a design point, on a rotating bed
+  kConfirm,           // the baseline and the fitted model at the confirmation fidelity
 };
 std::string_view purpose_name(Purpose purpose);
 
