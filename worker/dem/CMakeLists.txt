@@ -7,12 +7,17 @@ file(GLOB_RECURSE FURROW_DEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DI
 add_library(furrow_stl STATIC stl/stl.cpp)
 target_include_directories(furrow_stl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 furrow_warnings(furrow_stl)
+# The model version stamped on every result (furrow/dem/version.h) alone, plain C++ without
+# OpenMP: the server links it to key its run cache (server/run_key.h) by the engine version.
+add_library(furrow_model_version STATIC version/version.cpp)
+target_include_directories(furrow_model_version PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(furrow_model_version PRIVATE FURROW_MODEL_VERSION="${FURROW_MODEL_VERSION}")
+furrow_warnings(furrow_model_version)
 add_library(furrow_dem STATIC
   ${FURROW_DEM_SOURCES})
 target_include_directories(furrow_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_compile_definitions(furrow_dem PRIVATE FURROW_MODEL_VERSION="${FURROW_MODEL_VERSION}")
-target_link_libraries(furrow_dem PUBLIC furrow_stl OpenMP::OpenMP_CXX)
+target_link_libraries(furrow_dem PUBLIC furrow_stl furrow_model_version OpenMP::OpenMP_CXX)
 furrow_warnings(furrow_dem)
 # sqrt without the errno branch; no trapping FP (lets the contact pass if-convert and vectorise:
 # values unchanged, FP exceptions are not trapped anyway); no -ffast-math: it would reorder sums.

@@ -16,6 +16,7 @@
 #include <unordered_map>
 
 #include "file_lock.h"
+#include "furrow/dem/content_hash.h"
 #include "furrow/dem/version.h"
 
 namespace furrow::scenarios {
@@ -105,15 +106,6 @@ std::int64_t settle(dem::Simulation& sim, double threshold, std::int64_t min_ste
   return n;
 }
 
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
 }  // namespace
 
 double settle_threshold_per_particle_j(const Bed& b) {
@@ -146,9 +138,7 @@ std::string bed_hash(const Bed& b) {
   put(o, "cyl", b.cylinder ? 1 : 0);
   put(o, "E", b.settle_energy_j);
   o << "seed=" << b.seed;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(o.str())));
-  return buf;
+  return dem::fnv1a64_hex(o.str());
 }
 
 std::size_t add_bin(dem::Simulation& sim, const Bed& b, const dem::LinearContactParams& wall) {
