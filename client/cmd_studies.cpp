@@ -178,13 +178,18 @@ int status(const Conn& c, const std::string& study_id) {
   const auto& s = res.study();
   std::cout << s.study_id() << "  " << terminal_safe(s.spec().name()) << "  "
             << state_name(s.state()) << "  " << s.runs_done() << "/" << s.runs_total() << " done, "
-            << s.runs_failed() << " failed\n";
+            << s.runs_failed() << " failed";
+  // Runs completed from the store's results of identical earlier runs (docs/service.md, "Run
+  // reuse"): done without a worker.
+  if (s.runs_reused() > 0) std::cout << ", " << s.runs_reused() << " reused from the store";
+  std::cout << "\n";
   if (!s.loop_stage().empty()) std::cout << "loop stage: " << s.loop_stage() << "\n";
   std::vector<std::vector<std::string>> rows;
   for (const auto& r : res.runs()) {
     rows.push_back({r.run_id(), r.spec().label(), state_name(r.state()),
                     std::to_string(r.attempts()), num(std::round(r.progress() * 100)) + "%",
-                    r.worker(), r.error()});
+                    r.worker(),
+                    r.reused_from().empty() ? r.error() : "reused from " + r.reused_from()});
   }
   print_table({"run", "label", "state", "attempts", "progress", "worker", "note"}, rows);
   return 0;

@@ -223,6 +223,9 @@ std::string loop_html(const std::string& analysis_json) {
   }
   const json& r = l["report"];
   h << "<p>" << esc(r.value("summary", std::string())) << "</p>";
+  if (l.contains("simulations_run"))  // docs/service.md, "Run reuse"
+    h << "<p>Simulations run: " << l.value("simulations_run", 0)
+      << ", reused from the store: " << l.value("reused_from_store", 0) << ".</p>";
   h << "<p>Verdict: <b>" << esc(str(r["verdict"]))
     << "</b>. Decision: " << esc(r.value("decision", std::string())) << "</p>";
   // The first stage's effect, then each further stage's (loop.max_effects > 1).

@@ -71,7 +71,11 @@ std::string report_heading(const std::string& study_id, const v1::GetResultsResp
        "td,th{border:1px solid #ccc;padding:2px 6px;font-size:12px}</style></head><body>";
   h << "<h1>" << esc(spec.name().empty() ? study_id : spec.name()) << "</h1>";
   h << "<p>Study " << esc(study_id) << ": " << esc(v1::StudyKind_Name(spec.kind())) << ", "
-    << res.study().runs_total() << " runs, state " << state_name(res.study().state())
+    << res.study().runs_total() << " runs";
+  if (res.study().runs_reused() > 0)
+    h << " (" << res.study().runs_reused()
+      << " reused from the store: the results of identical earlier runs, not simulated again)";
+  h << ", state " << state_name(res.study().state())
     << ", requested fidelity " << furrow::spec::fidelity_name(spec.fidelity()) << ", seed "
     << spec.seed() << ".</p>";
   std::set<std::string> models;
@@ -193,7 +197,9 @@ std::string runs_table(const v1::GetResultsResponse& res) {
   for (const auto& r : res.runs()) {
     const auto& m = r.summary();
     h << "<tr><td>" << esc(r.run_id()) << "</td><td>" << esc(r.spec().label()) << "</td><td>"
-      << state_name(r.state()) << "</td><td>" << num(m.draft_n().mean()) << " &plusmn; "
+      << state_name(r.state())
+      << (r.reused_from().empty() ? "" : " (reused from " + esc(r.reused_from()) + ")")
+      << "</td><td>" << num(m.draft_n().mean()) << " &plusmn; "
       << num(m.draft_n().standard_error()) << "</td><td>" << num(m.vertical_n().mean())
       << "</td><td>" << num(m.lateral_n().mean()) << "</td><td>" << esc(m.fidelity()) << "</td><td>"
       << m.seed() << "</td><td>" << esc(m.model_version()) << "</td></tr>";

@@ -5,6 +5,8 @@ add_library(furrow_server_core STATIC
   sql_states.cpp
   schema.cpp
   store.cpp
+  run_key.cpp
+  run_cache.cpp
   scheduler.cpp
   analysis.cpp
   analysis_validation.cpp
@@ -21,7 +23,7 @@ add_library(furrow_server_core STATIC
   snapshot_store.cpp
   snapshot_service.cpp)
 target_include_directories(furrow_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(furrow_server_core PUBLIC furrow_spec furrow_loop SQLite::SQLite3 spdlog::spdlog
+target_link_libraries(furrow_server_core PUBLIC furrow_spec furrow_loop furrow_model_version SQLite::SQLite3 spdlog::spdlog
   nlohmann_json::nlohmann_json)
 furrow_warnings(furrow_server_core)
 

@@ -222,17 +222,19 @@ std::string analyse(const furrow::v1::StudySpec& spec, const std::vector<furrow:
   a["fidelity"] = furrow::spec::fidelity_name(spec.fidelity());
   a["seed"] = spec.seed();
   std::set<std::string> models;
-  int ok = 0, failed = 0;
+  int ok = 0, failed = 0, reused = 0;
   for (const auto& r : runs) {
     if (r.state() == furrow::v1::RUN_STATE_SUCCEEDED) {
       ++ok;
       models.insert(r.summary().model_version());
     }
     if (r.state() == furrow::v1::RUN_STATE_FAILED) ++failed;
+    if (!r.reused_from().empty()) ++reused;  // completed from the store, not simulated
   }
   a["model_versions"] = models;
   a["runs_succeeded"] = ok;
   a["runs_failed"] = failed;
+  a["runs_reused"] = reused;
   switch (spec.kind()) {
     case furrow::v1::STUDY_KIND_SWEEP:
       a["trends"] = trends(spec, runs);

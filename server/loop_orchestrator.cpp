@@ -42,6 +42,26 @@ std::string failure(const std::string& reason) {
   return json{{"status", "failed"}, {"reason", reason}}.dump();
 }
 
+// How the loop's evidence was obtained: runs simulated by a worker, and runs completed from the
+// store's results of earlier identical runs (docs/service.md, "Run reuse"). The planner cannot
+// tell them apart (the results are the same bytes), so the report says it.
+struct Provenance {
+  int simulated = 0, reused = 0;
+};
+Provenance provenance(const std::vector<v1::Run>& runs) {
+  Provenance p;
+  for (const auto& r : runs) {
+    if (r.state() != v1::RUN_STATE_SUCCEEDED) continue;
+    (r.reused_from().empty() ? p.simulated : p.reused) += 1;
+  }
+  return p;
+}
+
+std::string provenance_line(const Provenance& p) {
+  return "simulations run: " + std::to_string(p.simulated) +
+         ", reused from the store: " + std::to_string(p.reused);
+}
+
 }  // namespace
 
 LoopOrchestrator::LoopOrchestrator(Store& store, Scheduler& scheduler)
@@ -117,18 +137,22 @@ LoopAdvance LoopOrchestrator::advance(const v1::Study& study, const std::vector<
     a.planner.submit_results(results);
     if (a.planner.done()) {
       const auto& report = a.planner.report();
+      const Provenance runs_from = provenance(runs);
       out.kind = LoopAdvance::kDone;
-      out.markdown = loop::to_markdown(report);
+      out.markdown = loop::to_markdown(report) + "\n## Through the service\n\n" +
+                     provenance_line(runs_from) + " (docs/service.md, \"Run reuse\").\n";
       out.stage = "done";
       out.section_json = json{
           {"status", "done"},
           {"dataset_id", a.spec.loop().dataset_id()},
           {"batches", a.batch + 1},
+          {"simulations_run", runs_from.simulated},
+          {"reused_from_store", runs_from.reused},
           {"report", json::parse(loop::to_json(report))},
           {"markdown",
            out.markdown}}.dump();
-      spdlog::info("loop study {} done after {} batches: {}", study.study_id(), a.batch + 1,
-                   loop::verdict_name(report.verdict));
+      spdlog::info("loop study {} done after {} batches ({}): {}", study.study_id(), a.batch + 1,
+                   provenance_line(runs_from), loop::verdict_name(report.verdict));
       active_.erase(it);
       return out;
     }

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "furrow/dem/version.h"
 #include "furrow/spec/validate.h"
 #include "local_workers.h"
 #include "loop_orchestrator.h"
@@ -47,6 +48,8 @@ struct Options {
   std::vector<std::string> worker_args;
   bool open_remote = false;
   bool plaintext_remote = false;
+  bool no_run_reuse = false;
+  std::string reuse_model_version;
 };
 
 void add_options(CLI::App& app, Options& o) {
@@ -76,6 +79,15 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--watch-buffer", o.watch_buffer,
                  "events buffered per watcher before it is dropped")
       ->check(CLI::Range(8, 1000000));
+  app.add_flag("--no-run-reuse", o.no_run_reuse,
+               "simulate every run, even one whose physics and model version match a stored "
+               "succeeded run (by default such a run is completed from the store at once: "
+               "docs/service.md, \"Run reuse\"); for benchmarks and determinism checks");
+  app.add_option("--reuse-model-version", o.reuse_model_version,
+                 "the model version a stored result must carry to be reused (default: this "
+                 "build's, " + std::string(furrow::dem::model_version()) +
+                     "); for workers of another build")
+      ->check([](const std::string& v) { return v.empty() ? "must not be empty" : ""; });
   app.add_flag("--insecure-open-remote", o.open_remote,
                "allow open mode (no tokens) on a non-loopback address");
   app.add_flag("--insecure-plaintext-remote", o.plaintext_remote,
@@ -173,9 +185,13 @@ std::unique_ptr<grpc::Server> start_server(const Options& o, const Auth& auth,
   if (!server || bound == 0) throw std::runtime_error("cannot listen on " + addr);
   std::printf("listening on %s:%d\n", host.c_str(), bound);
   std::fflush(stdout);
-  spdlog::info("furrow-server on {}:{} ({}, {}, db {}, lease {} s)", host, bound,
+  spdlog::info("furrow-server on {}:{} ({}, {}, db {}, lease {} s, run reuse {})", host, bound,
                auth.open() ? "open mode" : "token auth", o.tls_cert.empty() ? "plaintext" : "TLS",
-               o.db_path, o.lease_s);
+               o.db_path, o.lease_s,
+               o.no_run_reuse ? std::string("off")
+                              : "on for " + (o.reuse_model_version.empty()
+                                                 ? std::string(furrow::dem::model_version())
+                                                 : o.reuse_model_version));
   return server;
 }
 
@@ -271,8 +287,13 @@ int serve(const Options& o) {
   const Auth auth = checked_auth(o);
   const auto parent = std::filesystem::path(o.db_path).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent);
-  furrow::server::Store store(
-      o.db_path, {static_cast<std::int64_t>(o.lease_s * 1000), o.max_attempts, o.max_handbacks});
+  furrow::server::StoreOptions store_options;
+  store_options.lease_ms = static_cast<std::int64_t>(o.lease_s * 1000);
+  store_options.max_attempts = o.max_attempts;
+  store_options.max_handbacks = o.max_handbacks;
+  store_options.reuse_runs = !o.no_run_reuse;
+  store_options.model_version = o.reuse_model_version;  // empty: this build's
+  furrow::server::Store store(o.db_path, store_options);
   furrow::server::Scheduler scheduler(store);
   scheduler.grace_leases();  // workers of a previous server process get time to reconnect
   furrow::server::Hub hub(o.watch_buffer);

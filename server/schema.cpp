@@ -201,13 +201,40 @@ SELECT s.study_id, s.name, s.kind, s.owner, s.fidelity, s.seed, s.priority,
 FROM studies s;
 )sql";
 
-const char* const kMigrations[] = {kV1, kV2LoopState, kV3Artefacts, kV4Ownership};
+// The run cache (docs/service.md, "Run reuse"): each run's key (server/run_key.h: the digest of
+// its canonical spec and the model version), indexed with the state for the lookup at insertion,
+// and for a run completed from the store the run that was simulated. Rows stored before this
+// version get their key from Store's start-up backfill (the key needs the spec's protobuf, which
+// SQL cannot read). The run_results view gains reused_from as its last column.
+constexpr const char* kV5RunCache = R"sql(
+ALTER TABLE runs ADD COLUMN run_key TEXT;
+ALTER TABLE runs ADD COLUMN reused_from TEXT;
+CREATE INDEX runs_run_key ON runs(run_key, state);
+DROP VIEW run_results;
+CREATE VIEW run_results AS
+SELECT r.run_id, r.study_id, s.name AS study_name, s.kind AS study_kind, r.idx AS run_index,
+       r.label, r.tool, r.tool_kind, r.gang_angle_deg, r.tilt_angle_deg, r.depth_m, r.speed_m_s,
+       r.fidelity, r.seed,
+       CASE r.state WHEN RUN_STATE_QUEUED THEN 'queued' WHEN RUN_STATE_LEASED THEN 'leased'
+                    WHEN RUN_STATE_SUCCEEDED THEN 'succeeded' WHEN RUN_STATE_FAILED THEN 'failed'
+                    WHEN RUN_STATE_CANCELLED THEN 'cancelled' ELSE 'unknown' END AS state,
+       r.attempts, r.error,
+       m.model_version, m.draft_n, m.draft_n_se, m.vertical_n, m.vertical_n_se,
+       m.lateral_n, m.lateral_n_se, m.torque_nm, m.throw_left_m, m.throw_right_m,
+       m.throw_total_m, m.throw_height_m, m.disturbed_area_m2, m.peak_torque_nm,
+       m.residual_torque_nm, m.particles, m.steps, m.timestep_s, m.run_seconds, m.bed_hash,
+       r.updated_unix_ms, r.reused_from
+FROM runs r JOIN studies s ON s.study_id = r.study_id
+LEFT JOIN summaries m ON m.run_id = r.run_id;
+)sql";
+
+const char* const kMigrations[] = {kV1, kV2LoopState, kV3Artefacts, kV4Ownership, kV5RunCache};
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion,
               "one migration per schema version");
 
 }  // namespace
 
-void migrate(Db& db) {
+void migrate(Db& db, int to_version) {
   db.exec("PRAGMA journal_mode=WAL");
   // FULL: a committed transaction survives power loss too, not only a killed process.
   db.exec("PRAGMA synchronous=FULL");
@@ -221,7 +248,10 @@ void migrate(Db& db) {
     throw DbError("database schema version " + std::to_string(version) +
                   " is newer than this server's " + std::to_string(kSchemaVersion));
   }
-  for (int v = version; v < kSchemaVersion; ++v) {
+  if (to_version < 1 || to_version > kSchemaVersion) {
+    throw DbError("no schema version " + std::to_string(to_version));
+  }
+  for (int v = version; v < to_version; ++v) {
     Transaction tx(db);
     db.exec(kMigrations[v]);
     db.exec("PRAGMA user_version=" + std::to_string(v + 1));

@@ -1,5 +1,5 @@
 // VTK snapshots of run attempts (schema migration kV3Artefacts): stored on a lease by the
-// Scheduler, served by the Store.
+// Scheduler, served by the Store (a reused run's through the run it was reused from).
 #include "scheduler.h"
 #include "store.h"
 
@@ -28,11 +28,14 @@ LeaseStatus Scheduler::put_snapshot(const std::string& token, const std::string&
 
 std::optional<Store::StoredSnapshot> Store::snapshot(const std::string& run_id) {
   std::lock_guard lock(mu_);
+  // A run reused from the store (docs/service.md, "Run reuse") has no attempt of its own: its
+  // snapshot is the simulated run's, served through runs.reused_from rather than copied.
   Stmt s(db_,
          "SELECT s.format, s.data, s.attempt FROM snapshots s JOIN attempts a "
          "ON a.run_id = s.run_id AND a.attempt = s.attempt "
-         "WHERE s.run_id = ? AND a.outcome = 'succeeded'");
-  s.bind(1, run_id);
+         "WHERE s.run_id = COALESCE((SELECT reused_from FROM runs WHERE run_id = ?), ?) "
+         "AND a.outcome = 'succeeded'");
+  s.bind(1, run_id).bind(2, run_id);
   if (!s.step()) return std::nullopt;
   return StoredSnapshot{s.text(0), s.blob(1), s.i64(2)};
 }

@@ -4,8 +4,12 @@
 #include <chrono>
 #include <random>
 
+#include <spdlog/spdlog.h>
+
 #include "analysis.h"
+#include "furrow/dem/version.h"
 #include "furrow/spec/expand.h"
+#include "run_key.h"
 #include "scheduler.h"
 #include "schema.h"
 
@@ -28,8 +32,12 @@ std::string random_id(const char* prefix, int hex_digits) {
   return id;
 }
 
-Store::Store(const std::string& path, StoreOptions options) : options_(options), db_(path) {
+Store::Store(const std::string& path, StoreOptions options)
+    : options_(std::move(options)), db_(path) {
+  if (options_.model_version.empty()) options_.model_version = furrow::dem::model_version();
   migrate(db_);
+  std::lock_guard lock(mu_);
+  backfill_run_keys();
 }
 
 Store::Submitted Store::submit(const furrow::v1::StudySpec& spec,
@@ -90,27 +98,36 @@ Store::Submitted Store::insert_study(const furrow::v1::StudySpec& spec,
   ins.run();
   audit(owner, "submit", study_id, spec.name());
   insert_runs(study_id, seq, spec.priority(), 0, runs, loop);
-  // A study with no runs is done at once: the scheduler finishes it in this transaction.
-  if (run_count == 0 && scheduler_) scheduler_->finish_study_if_done(study_id);
+  // A study with nothing to simulate (no runs, or every run reused from the store) is done at
+  // once: the scheduler finishes it in this transaction (a loop study waits for its planner:
+  // LoopOrchestrator::submit pokes it once registered).
+  if (scheduler_) scheduler_->finish_study_if_done(study_id);
   tx.commit();
   return {study_id, false};
 }
 
-void Store::insert_runs(const std::string& study_id, std::int64_t seq, int priority,
-                        int first_index, const std::vector<furrow::v1::RunSpec>& runs,
-                        const std::vector<LoopRun>* loop) {
+int Store::insert_runs(const std::string& study_id, std::int64_t seq, int priority,
+                       int first_index, const std::vector<furrow::v1::RunSpec>& runs,
+                       const std::vector<LoopRun>* loop) {
   const std::int64_t now = now_ms();
   Stmt r(db_,
          "INSERT INTO runs (run_id, study_id, idx, label, tool, tool_kind, fidelity, seed, "
          "gang_angle_deg, tilt_angle_deg, depth_m, speed_m_s, spec, priority, queue_seq, state, "
-         "updated_unix_ms, loop_request_id, loop_purpose, loop_batch) "
-         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+         "updated_unix_ms, loop_request_id, loop_purpose, loop_batch, run_key, reused_from, "
+         "progress) "
+         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   const size_t n = loop ? loop->size() : runs.size();
+  int reused = 0;
   for (size_t k = 0; k < n; ++k) {
     const auto& rs = loop ? (*loop)[k].spec : runs[k];
     const std::int64_t i = first_index + static_cast<std::int64_t>(k);
+    const std::string run_id = study_id + "-r" + std::to_string(i);
+    // The key is stored whether or not reuse is on, so a later server can reuse this result.
+    const std::string key = run_key(rs, options_.model_version);
+    const std::optional<ReuseSource> source =
+        options_.reuse_runs ? reusable(rs, key) : std::nullopt;
     r.reset();
-    r.bind(1, study_id + "-r" + std::to_string(i)).bind(2, study_id).bind(3, i);
+    r.bind(1, run_id).bind(2, study_id).bind(3, i);
     r.bind(4, rs.label()).bind(5, furrow::spec::tool_name(rs.tool()));
     r.bind(6, furrow::spec::tool_kind(rs.tool()));
     r.bind(7, furrow::spec::fidelity_name(rs.fidelity()));
@@ -120,15 +137,32 @@ void Store::insert_runs(const std::string& study_id, std::int64_t seq, int prior
     r.bind_blob(13, rs.SerializeAsString()).bind(14, priority);
     // FIFO within a priority: by study, then by index within the study.
     r.bind(15, seq * 100000 + i);
-    r.bind(16, furrow::v1::RUN_STATE_QUEUED).bind(17, now);
+    r.bind(16, source ? furrow::v1::RUN_STATE_SUCCEEDED : furrow::v1::RUN_STATE_QUEUED);
+    r.bind(17, now);
     if (loop) {
       r.bind(18, static_cast<std::int64_t>((*loop)[k].request_id)).bind(19, (*loop)[k].purpose);
       r.bind(20, (*loop)[k].batch);
     } else {
       r.bind_null(18).bind(19, "").bind_null(20);
     }
+    r.bind(21, key);
+    if (source) {
+      r.bind(22, source->simulated_run_id).bind(23, 1.0);
+    } else {
+      r.bind_null(22).bind(23, 0.0);
+    }
     r.run();
+    // After the run's row: the summary and history rows reference it.
+    if (source) {
+      copy_result(*source, run_id);
+      ++reused;
+    }
   }
+  if (reused > 0) {
+    spdlog::info("study {}: {} of {} new runs reused from the store, not simulated", study_id,
+                 reused, n);
+  }
+  return reused;
 }
 
 Store::Submitted Store::submit_loop(const furrow::v1::StudySpec& spec,
@@ -154,7 +188,8 @@ Study Store::study_locked(const std::string& id, bool* found) {
       "SELECT study_id, spec, state, created_unix_ms, runs_total, analysis_json, loop_stage, "
       "(SELECT COUNT(*) FROM runs r WHERE r.study_id = studies.study_id AND r.state IN (RUN_STATE_SUCCEEDED, "
       "RUN_STATE_FAILED, RUN_STATE_CANCELLED)), "
-      "(SELECT COUNT(*) FROM runs r WHERE r.study_id = studies.study_id AND r.state = RUN_STATE_FAILED), owner "
+      "(SELECT COUNT(*) FROM runs r WHERE r.study_id = studies.study_id AND r.state = RUN_STATE_FAILED), owner, "
+      "(SELECT COUNT(*) FROM runs r WHERE r.study_id = studies.study_id AND r.reused_from IS NOT NULL) "
       "FROM studies WHERE study_id = ?");
   s.bind(1, id);
   *found = s.step();
@@ -169,6 +204,7 @@ Study Store::study_locked(const std::string& id, bool* found) {
   st.set_runs_done(static_cast<int>(s.i64(7)));
   st.set_runs_failed(static_cast<int>(s.i64(8)));
   st.set_owner(s.text(9));
+  st.set_runs_reused(static_cast<int>(s.i64(10)));
   return st;
 }
 
@@ -210,7 +246,7 @@ namespace {
 constexpr const char* kRunColumns =
     "SELECT r.run_id, r.study_id, r.idx, r.spec, r.state, r.attempts, r.progress, r.error, "
     "r.worker, m.summary, r.loop_request_id, r.loop_purpose, r.loop_batch, "
-    "a.started_unix_ms, a.ended_unix_ms "
+    "a.started_unix_ms, a.ended_unix_ms, r.reused_from "
     "FROM runs r LEFT JOIN summaries m ON m.run_id = r.run_id "
     // the latest attempt (attempts are numbered from 1 per run)
     "LEFT JOIN attempts a ON a.run_id = r.run_id AND a.attempt = "
@@ -233,6 +269,7 @@ Run run_from(const Stmt& s, bool with_spec) {
   if (!s.is_null(12)) r.set_loop_batch(static_cast<int>(s.i64(12)));
   if (!s.is_null(13)) r.set_started_unix_ms(s.i64(13));
   if (!s.is_null(14)) r.set_finished_unix_ms(s.i64(14));
+  if (!s.is_null(15)) r.set_reused_from(s.text(15));
   return r;
 }
 }  // namespace
@@ -292,8 +329,15 @@ int Store::cancel(const std::string& study_id, const std::string& actor) {
 std::vector<furrow::v1::HistorySample> Store::history(const std::string& run_id,
                                                       std::int64_t* attempt) {
   std::lock_guard lock(mu_);
+  // The summary's attempt when the run succeeded (a run reused from the store has no attempts:
+  // its copied history is stored as attempt 0), else the latest attempt's partial history.
   std::int64_t a = -1;
   {
+    Stmt m(db_, "SELECT attempt FROM summaries WHERE run_id = ?");
+    m.bind(1, run_id);
+    if (m.step()) a = m.i64(0);
+  }
+  if (a < 0) {
     Stmt s(db_,
            "SELECT attempt FROM attempts WHERE run_id = ? "
            "ORDER BY (outcome = 'succeeded') DESC, attempt DESC LIMIT 1");

@@ -29,6 +29,15 @@ struct StoreOptions {
   // with the reason: polite, so not counted as lost attempts, but not endless either (issue 17:
   // one worker handed a run back 41 times).
   int max_handbacks = 20;
+  // The run cache (docs/service.md, "Run reuse"): a run whose canonical spec is a succeeded
+  // run's, and whose result carries `model_version`, is completed from that result when it is
+  // inserted instead of being simulated again. false (furrow-server --no-run-reuse): every run
+  // is simulated, for benchmarks and determinism checks; the keys are stored either way.
+  bool reuse_runs = true;
+  // The model version a stored result must carry to be reused; empty means this build's
+  // (furrow::dem::model_version()). Workers of another build, or the service tests' synthetic
+  // runner ("synthetic-test-double"), stamp their results with theirs.
+  std::string model_version;
 };
 
 // One run of a loop study: the planner's request it answers (docs/service.md "Loop studies").
@@ -108,9 +117,25 @@ class Store {
                          const std::vector<LoopRun>* loop, const std::string& key,
                          const std::string& owner,
                          const std::string& stage);
-  // All with mu_ held and inside a transaction.
-  void insert_runs(const std::string& study_id, std::int64_t seq, int priority, int first_index,
-                   const std::vector<furrow::v1::RunSpec>& runs, const std::vector<LoopRun>* loop);
+  // All with mu_ held and inside a transaction. Returns how many of the runs were reused from
+  // the store (inserted SUCCEEDED, server/run_cache.cpp) rather than queued.
+  int insert_runs(const std::string& study_id, std::int64_t seq, int priority, int first_index,
+                  const std::vector<furrow::v1::RunSpec>& runs, const std::vector<LoopRun>* loop);
+
+  // The run cache (server/run_cache.cpp), with mu_ held and inside a transaction.
+  // A succeeded run whose result `spec` may reuse (same key, same canonical spec, a summary of
+  // options_.model_version): the run that was simulated, and the row to copy from.
+  struct ReuseSource {
+    std::string simulated_run_id;  // the run whose attempt produced the result
+    std::string copy_run_id;       // the row found (the simulated run, or an earlier reuse of it)
+    std::int64_t attempt = 0;      // copy_run_id's summary attempt (its history's)
+  };
+  std::optional<ReuseSource> reusable(const furrow::v1::RunSpec& spec, const std::string& key);
+  // Copies the source's summary row and force history under `run_id` (attempt 0: a reused run
+  // has no attempt of its own).
+  void copy_result(const ReuseSource& from, const std::string& run_id);
+  // At start: the key of every run stored before the run cache (schema version 5); with mu_ held.
+  void backfill_run_keys();
   // With mu_ held.
   furrow::v1::Study study_locked(const std::string& study_id, bool* found);
   std::vector<furrow::v1::Run> runs_locked(const std::string& study_id, bool with_spec);
