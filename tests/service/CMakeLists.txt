@@ -5,6 +5,9 @@ furrow_test(NAME spec_test LABEL unit SOURCES spec_test.cpp LIBS furrow_spec fur
 furrow_test(NAME hub_test LABEL unit SOURCES hub_test.cpp LIBS furrow_server_core)
 furrow_test(NAME analysis_test LABEL unit SOURCES analysis_test.cpp LIBS furrow_server_core)
 furrow_test(NAME sql_states_test LABEL unit SOURCES sql_states_test.cpp LIBS furrow_server_core)
+# The run cache at the store: its key and the schema migration that added it (no processes).
+furrow_test(NAME service_run_cache_test LABEL service SOURCES run_cache_test.cpp
+  LIBS furrow_server_core SQLite::SQLite3)
 # The worker's spec conversion, compiled in (the worker has no library of its own).
 furrow_test(NAME run_spec_convert_test LABEL unit SOURCES run_spec_convert_test.cpp
   ${PROJECT_SOURCE_DIR}/worker/run_spec_convert.cpp ${PROJECT_SOURCE_DIR}/worker/summary_pictures.cpp
