@@ -20,8 +20,10 @@ furrow::v1::RunSpec canonical_run_spec(const furrow::v1::RunSpec& spec);
 std::string canonical_run_bytes(const furrow::v1::RunSpec& spec);
 
 // The digest of canonical_run_bytes(spec) and `model_version`, 16 hex digits (the project's one
-// content hash, furrow/dem/content_hash.h): the indexed column runs.run_key. A hash can collide,
-// so a match is confirmed by comparing canonical_run_bytes before a result is reused.
+// content hash, furrow/dem/content_hash.h): the indexed column runs.run_key. A run is keyed at
+// insertion with the version expected to run it (StoreOptions::model_version) and re-keyed when
+// it succeeds with the version its summary names. A hash can collide, so a match is confirmed by
+// comparing canonical_run_bytes before a result is reused.
 std::string run_key(const furrow::v1::RunSpec& spec, std::string_view model_version);
 
 }  // namespace furrow::server

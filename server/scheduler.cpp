@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "analysis.h"
+#include "run_key.h"
 
 namespace furrow::server {
 
@@ -271,6 +272,19 @@ std::string Scheduler::summary_contradicts_history(const std::string& run_id, st
   return "";
 }
 
+// A succeeded run's key names the model version that produced it (its summary's), which is the
+// one a later run must be simulated by to reuse it: the version expected at insertion
+// (StoreOptions::model_version) may not be the worker's (docs/service.md, "Run reuse").
+std::string Scheduler::result_key(const std::string& run_id, const std::string& model_version) {
+  Stmt s(db_, "SELECT spec FROM runs WHERE run_id = ?");
+  s.bind(1, run_id);
+  furrow::v1::RunSpec spec;
+  if (!s.step() || !spec.ParseFromString(s.blob(0))) {
+    throw DbError("run " + run_id + ": its stored spec cannot be read");
+  }
+  return run_key(spec, model_version);
+}
+
 LeaseStatus Scheduler::complete(const std::string& token, const furrow::v1::RunSummary& m,
                                 std::int64_t chunks) {
   std::lock_guard lock(mu_);
@@ -318,10 +332,10 @@ LeaseStatus Scheduler::complete(const std::string& token, const furrow::v1::RunS
   ins.bind(22, m.run_seconds()).bind(23, m.model_version()).bind(24, m.fidelity());
   ins.bind(25, static_cast<std::int64_t>(m.seed())).bind(26, m.bed_hash()).bind(27, now);
   ins.run();
-  Stmt r(
-      db_,
-      "UPDATE runs SET state = RUN_STATE_SUCCEEDED, progress = 1, error = '', updated_unix_ms = ? WHERE run_id = ?");
-  r.bind(1, now).bind(2, st.run_id);
+  Stmt r(db_,
+         "UPDATE runs SET state = RUN_STATE_SUCCEEDED, progress = 1, error = '', updated_unix_ms = ?, "
+         "run_key = ? WHERE run_id = ?");
+  r.bind(1, now).bind(2, result_key(st.run_id, m.model_version())).bind(3, st.run_id);
   r.run();
   Stmt a(db_,
          "UPDATE attempts SET outcome = 'succeeded', ended_unix_ms = ? WHERE run_id = ? AND "

@@ -104,6 +104,8 @@ class Scheduler {
                                           const furrow::v1::RunSummary& summary);
   // All with mu_ held and inside a transaction.
   LeaseStatus lookup(const std::string& token);
+  // The run cache's key of the run's result, made by `model_version` (server/run_key.h).
+  std::string result_key(const std::string& run_id, const std::string& model_version);
   // Removes a lease row (the run is finished, failed, handed back or cancelled).
   void delete_lease(const std::string& token);
   void expire_one(const std::string& run_id, std::int64_t attempt, const std::string& reason);

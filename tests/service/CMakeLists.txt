@@ -15,7 +15,7 @@ furrow_test(NAME run_spec_convert_test LABEL unit SOURCES run_spec_convert_test.
 target_include_directories(run_spec_convert_test PRIVATE ${PROJECT_SOURCE_DIR}/worker)
 
 set(FURROW_SERVICE_BINARIES furrow-server furrow-worker furrow)
-foreach(t sweep_test crash_test protocol_test)
+foreach(t sweep_test crash_test protocol_test run_reuse_test)
   furrow_test(NAME service_${t} LABEL service SOURCES ${t}.cpp
     LIBS furrow_proto furrow_spec SQLite::SQLite3 TIMEOUT 120)
   add_dependencies(service_${t} ${FURROW_SERVICE_BINARIES})

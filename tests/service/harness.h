@@ -144,6 +144,8 @@ class Server {
         10);
     if (!up) throw std::runtime_error("server did not start: " + slurp(log));
   }
+  // The arguments of the next start (a restart with other flags).
+  void set_args(std::vector<std::string> args) { args_ = std::move(args); }
   int port() const { return port_; }
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
   Process& process() { return proc_; }
