@@ -280,6 +280,157 @@ TEST(ServiceLoop, ServerKilledBetweenBatchesCarriesOnWithTheSameReportAndNoDupli
   EXPECT_EQ(analysis["loop"]["report"], json::parse(loop::to_json(ref.report)));
 }
 
+// The run cache (docs/service.md, "Run reuse"): the synthetic runner's results carry its own
+// model version, which the server is told to reuse.
+const char* const kReuseSynthetic = "--reuse-model-version=synthetic-test-double";
+
+int reused_runs(const v1::GetResultsResponse& res) {
+  int n = 0;
+  for (const auto& r : res.runs()) n += r.reused_from().empty() ? 0 : 1;
+  return n;
+}
+
+TEST(ServiceLoop, ALoopStudyRunTwiceIsCompletedFromTheStoreWithTheSameReport) {
+  TempDir dir;
+  Server server(dir.path(), {"--lease-seconds=5", kReuseSynthetic});
+  Client c(server);
+  const v1::Dataset ds = c.upload(measured_dataset());
+  const v1::StudySpec spec = loop_spec(ds.dataset_id());
+  std::string first;
+  ASSERT_TRUE(c.submit(spec, &first).ok());
+  {
+    Process w1(worker_argv(server.address(), "w1"), dir.path() / "w1.log");
+    Process w2(worker_argv(server.address(), "w2"), dir.path() / "w2.log");
+    ASSERT_EQ(wait_study(*c.studies, first, 90).state(), v1::STUDY_STATE_SUCCEEDED)
+        << server.process().log();
+  }  // no worker from here on
+  const v1::Study one = c.study(first);
+  const json loop1 = json::parse(one.analysis_json())["loop"];
+  // Within one loop a request may repeat an earlier batch's simulation: that is reused too.
+  EXPECT_EQ(loop1["simulations_run"].get<int>() + loop1["reused_from_store"].get<int>(),
+            one.runs_total());
+  EXPECT_EQ(loop1["reused_from_store"], one.runs_reused());
+  EXPECT_GT(loop1["simulations_run"].get<int>(), 0);
+  std::cout << "first loop: " << one.runs_total() << " runs, " << loop1["simulations_run"]
+            << " simulated, " << loop1["reused_from_store"] << " reused\n";
+
+  // The same loop again: every batch completed from the store, batch after batch, in the submit.
+  std::string second;
+  ASSERT_TRUE(c.submit(spec, &second).ok());
+  const v1::Study two = c.study(second);
+  ASSERT_EQ(two.state(), v1::STUDY_STATE_SUCCEEDED) << two.analysis_json();
+  EXPECT_EQ(two.loop_stage(), "done");
+  EXPECT_EQ(two.runs_total(), one.runs_total());
+  EXPECT_EQ(two.runs_reused(), two.runs_total());
+  const json loop2 = json::parse(two.analysis_json())["loop"];
+  EXPECT_EQ(loop2["report"], loop1["report"]) << "the same numbers, the same decisions";
+  EXPECT_EQ(loop2["batches"], loop1["batches"]);
+  EXPECT_EQ(loop2["simulations_run"], 0);
+  EXPECT_EQ(loop2["reused_from_store"], two.runs_total());
+  const auto res1 = c.results(first), res2 = c.results(second);
+  EXPECT_EQ(stored_purposes(res2), stored_purposes(res1));
+  EXPECT_EQ(reused_runs(res2), res2.runs_size());
+  // And the report says how its evidence was obtained.
+  const std::string line = "simulations run: 0, reused from the store: " +
+                           std::to_string(two.runs_total());
+  const std::string cli =
+      (build_dir() / "client" / "furrow").string() + " --server=" + server.address();
+  const auto [rc, md] = run_command(cli + " loop report " + second);
+  EXPECT_EQ(rc, 0) << md;
+  EXPECT_NE(md.find(line), std::string::npos) << md;
+  const auto [rc1, md1] = run_command(cli + " loop report " + first);
+  EXPECT_NE(md1.find("simulations run: " + loop1["simulations_run"].dump() +
+                     ", reused from the store: " + loop1["reused_from_store"].dump()),
+            std::string::npos)
+      << md1;
+  const auto [src, status] = run_command(cli + " status " + second);
+  EXPECT_NE(status.find(std::to_string(two.runs_total()) + " reused from the store"),
+            std::string::npos)
+      << status;
+  const auto html_path = dir.path() / "loop.html";
+  ASSERT_EQ(run_command(cli + " report " + second + " -o " + html_path.string()).first, 0);
+  EXPECT_NE(slurp(html_path).find("Simulations run: 0, reused from the store: " +
+                                  std::to_string(two.runs_total())),
+            std::string::npos);
+}
+
+TEST(ServiceLoop, ALoopPartlyFromTheStoreAdvancesAtOnceAndSurvivesAKill) {
+  TempDir dir;
+  Server server(dir.path(), {"--lease-seconds=2", kReuseSynthetic});
+  Client c(server);
+  const v1::Dataset ds = c.upload(measured_dataset());
+  const v1::StudySpec spec1 = loop_spec(ds.dataset_id());
+  // The second loop probes the sensitivities on two beds: its baseline batch is the first's,
+  // its later batches are not.
+  v1::StudySpec spec2 = spec1;
+  spec2.mutable_loop()->set_sensitivity_beds(2);
+  {
+    loop::LoopPlanner p1(furrow::spec::to_loop(ds), furrow::server::loop_options(spec1));
+    loop::LoopPlanner p2(furrow::spec::to_loop(ds), furrow::server::loop_options(spec2));
+    const auto b1 = p1.next_batch(), b2 = p2.next_batch();
+    ASSERT_EQ(b1.size(), b2.size()) << "precondition: the same first batch";
+    for (size_t i = 0; i < b1.size(); ++i)
+      ASSERT_EQ(furrow::server::run_spec_for(spec1, ds, b1[i]).SerializeAsString(),
+                furrow::server::run_spec_for(spec2, ds, b2[i]).SerializeAsString())
+          << i;
+  }
+  std::string first;
+  ASSERT_TRUE(c.submit(spec1, &first).ok());
+  {
+    Process w1(worker_argv(server.address(), "w1"), dir.path() / "w1.log");
+    Process w2(worker_argv(server.address(), "w2"), dir.path() / "w2.log");
+    ASSERT_EQ(wait_study(*c.studies, first, 90).state(), v1::STUDY_STATE_SUCCEEDED);
+  }
+  std::string id;
+  ASSERT_TRUE(c.submit(spec2, &id).ok());
+  // Batch 0 came from the store, so batch 1 was queued in the submit, without a worker.
+  const auto res = c.results(id);
+  int batch0 = 0, pending = 0;
+  for (const auto& r : res.runs()) {
+    if (r.loop_batch() == 0) {
+      ++batch0;
+      EXPECT_EQ(r.state(), v1::RUN_STATE_SUCCEEDED) << r.run_id();
+      EXPECT_FALSE(r.reused_from().empty()) << r.run_id();
+    }
+    if (r.state() == v1::RUN_STATE_QUEUED) ++pending;
+  }
+  ASSERT_GT(batch0, 0);
+  EXPECT_GT(res.runs_size(), batch0) << "the next batch is queued at once";
+  ASSERT_GT(pending, 0) << "the second loop must need workers for this test";
+  EXPECT_NE(c.study(id).loop_stage(), "baseline");
+
+  // kill -9 with a finished batch of reused runs behind it: the replay goes through them.
+  const int port = server.port();
+  server.process().stop(SIGKILL);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  server.start(port);
+  EXPECT_NE(server.process().log().find("planner rebuilt by replaying"), std::string::npos)
+      << server.process().log();
+  Client c2(server);
+  Process w1(worker_argv(server.address(), "w1"), dir.path() / "w1b.log");
+  Process w2(worker_argv(server.address(), "w2"), dir.path() / "w2b.log");
+  const auto done = wait_study(*c2.studies, id, 90);
+  ASSERT_EQ(done.state(), v1::STUDY_STATE_SUCCEEDED)
+      << done.analysis_json() << server.process().log();
+  const InProcess ref = drive_in_process(spec2, ds);
+  const auto all = c2.results(id);
+  EXPECT_EQ(all.runs_size(), ref.runs);
+  EXPECT_EQ(stored_purposes(all), ref.purposes);
+  std::set<std::uint64_t> ids;
+  for (const auto& r : all.runs()) ids.insert(r.loop_request_id());
+  EXPECT_EQ(static_cast<int>(ids.size()), all.runs_size()) << "a loop request stored twice";
+  const json loop2 = json::parse(done.analysis_json())["loop"];
+  EXPECT_EQ(loop2["report"], json::parse(loop::to_json(ref.report)));
+  EXPECT_EQ(loop2["reused_from_store"], reused_runs(all));
+  EXPECT_GE(loop2["reused_from_store"].get<int>(), batch0);
+  std::cout << "second loop: " << all.runs_size() << " runs, batch 0 of " << batch0
+            << " from the store, " << pending << " queued at the submit; "
+            << loop2["simulations_run"] << " simulated, " << loop2["reused_from_store"]
+            << " reused\n";
+  EXPECT_EQ(loop2["simulations_run"].get<int>() + loop2["reused_from_store"].get<int>(),
+            all.runs_size());
+}
+
 TEST(ServiceValidation, ValidationErrorsEqualTheValuesRecomputedFromStoredSummaries) {
   TempDir dir;
   Server server(dir.path(), {});
