@@ -3,8 +3,11 @@
 // one transaction, as it was when this code was part of the Store.
 #include "scheduler.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "analysis.h"
@@ -285,6 +288,55 @@ std::string Scheduler::result_key(const std::string& run_id, const std::string& 
   return run_key(spec, model_version);
 }
 
+std::vector<std::string> Scheduler::complete_queued_twins(const std::string& run_id,
+                                                          const std::string& study_id,
+                                                          const std::string& key,
+                                                          const std::string& model_version,
+                                                          std::int64_t attempt) {
+  if (!options_.reuse_runs || model_version != options_.model_version) return {};
+  std::vector<std::pair<std::string, std::string>> twins;  // run, study
+  {
+    Stmt src(db_, "SELECT spec FROM runs WHERE run_id = ?");
+    src.bind(1, run_id);
+    furrow::v1::RunSpec spec;
+    if (!src.step() || !spec.ParseFromString(src.blob(0))) return {};
+    const std::string wanted = canonical_run_bytes(spec);
+    Stmt s(db_, "SELECT run_id, study_id, spec FROM runs WHERE run_key = ? AND "
+                "state = RUN_STATE_QUEUED ORDER BY queue_seq");
+    s.bind(1, key);
+    while (s.step()) {
+      furrow::v1::RunSpec other;
+      // The hash narrowed the search; the canonical bytes decide.
+      if (other.ParseFromString(s.blob(2)) && canonical_run_bytes(other) == wanted)
+        twins.emplace_back(s.text(0), s.text(1));
+    }
+  }
+  if (twins.empty()) return {};
+  const Store::ReuseSource source{run_id, run_id, attempt};
+  std::vector<std::string> ids;
+  for (const auto& [twin, study] : twins) {
+    // A twin requeued after a lost lease may hold an earlier attempt's partial history.
+    Stmt d(db_, "DELETE FROM history_samples WHERE run_id = ?");
+    d.bind(1, twin);
+    d.run();
+    Stmt u(db_,
+           "UPDATE runs SET state = RUN_STATE_SUCCEEDED, progress = 1, error = '', worker = '', "
+           "reused_from = ?, updated_unix_ms = ? WHERE run_id = ?");
+    u.bind(1, run_id).bind(2, now_ms()).bind(3, twin);
+    u.run();
+    store_.copy_result(source, twin);
+    ids.push_back(twin);
+  }
+  spdlog::info("run {}: {} queued runs of the same physics completed from its result", run_id,
+               ids.size());
+  // Their studies may be done now (or, for a loop, their batch); the caller finishes run_id's.
+  std::set<std::string> studies;
+  for (const auto& [twin, study] : twins)
+    if (study != study_id) studies.insert(study);
+  for (const auto& study : studies) finish_study_if_done(study);
+  return ids;
+}
+
 LeaseStatus Scheduler::complete(const std::string& token, const furrow::v1::RunSummary& m,
                                 std::int64_t chunks) {
   std::lock_guard lock(mu_);
@@ -332,10 +384,11 @@ LeaseStatus Scheduler::complete(const std::string& token, const furrow::v1::RunS
   ins.bind(22, m.run_seconds()).bind(23, m.model_version()).bind(24, m.fidelity());
   ins.bind(25, static_cast<std::int64_t>(m.seed())).bind(26, m.bed_hash()).bind(27, now);
   ins.run();
+  const std::string key = result_key(st.run_id, m.model_version());
   Stmt r(db_,
          "UPDATE runs SET state = RUN_STATE_SUCCEEDED, progress = 1, error = '', updated_unix_ms = ?, "
          "run_key = ? WHERE run_id = ?");
-  r.bind(1, now).bind(2, result_key(st.run_id, m.model_version())).bind(3, st.run_id);
+  r.bind(1, now).bind(2, key).bind(3, st.run_id);
   r.run();
   Stmt a(db_,
          "UPDATE attempts SET outcome = 'succeeded', ended_unix_ms = ? WHERE run_id = ? AND "
@@ -343,6 +396,8 @@ LeaseStatus Scheduler::complete(const std::string& token, const furrow::v1::RunS
   a.bind(1, now).bind(2, st.run_id).bind(3, st.attempt);
   a.run();
   delete_lease(token);
+  st.twins_completed =
+      complete_queued_twins(st.run_id, st.study_id, key, m.model_version(), st.attempt);
   st.study_finished = finish_study_if_done(st.study_id);
   tx.commit();
   return st;

@@ -41,6 +41,9 @@ struct LeaseStatus {
   std::string run_id, study_id;
   std::int64_t attempt = 0, deadline_ms = 0, next_sequence = 0;
   bool study_finished = false;  // this call finished the study (its analysis is stored)
+  // Complete only: queued runs of the same physics completed from this run's result (the run
+  // cache's twins, server/run_cache.cpp), for the watchers of their studies.
+  std::vector<std::string> twins_completed;
 };
 
 // What the loop orchestration says when every run of a loop study's current batch has finished
@@ -106,6 +109,14 @@ class Scheduler {
   LeaseStatus lookup(const std::string& token);
   // The run cache's key of the run's result, made by `model_version` (server/run_key.h).
   std::string result_key(const std::string& run_id, const std::string& model_version);
+  // Completes from `run_id`'s fresh result every queued run of the same physics (a twin study
+  // submitted while it ran), finishing or advancing their studies other than `study_id` (the
+  // caller's); returns their ids.
+  std::vector<std::string> complete_queued_twins(const std::string& run_id,
+                                                 const std::string& study_id,
+                                                 const std::string& key,
+                                                 const std::string& model_version,
+                                                 std::int64_t attempt);
   // Removes a lease row (the run is finished, failed, handed back or cancelled).
   void delete_lease(const std::string& token);
   void expire_one(const std::string& run_id, std::int64_t attempt, const std::string& reason);

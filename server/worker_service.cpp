@@ -162,6 +162,7 @@ Status WorkerServiceImpl::Complete(grpc::ServerContext* ctx, const v1::CompleteR
   }
   spdlog::info("run {} attempt {} succeeded", st.run_id, st.attempt);
   s_.publish_run(st.run_id, true);
+  for (const auto& twin : st.twins_completed) s_.publish_run(twin, true);  // the run cache's
   if (st.study_finished) spdlog::info("study {} finished", st.study_id);
   s_.work_changed();  // a loop study may have queued its next batch
   resp->set_ok(true);

@@ -232,6 +232,54 @@ TEST(ServiceRunReuse, AStudyMadeOnlyOfStoredRunsFinishesWithoutAnyWorker) {
   }
 }
 
+int count_rows(const std::filesystem::path& db_path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr);
+  const int n = sqlite3_step(st) == SQLITE_ROW ? sqlite3_column_int(st, 0) : -1;
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return n;
+}
+
+TEST(ServiceRunReuse, TwinStudiesQueuedTogetherAreSimulatedOnceAndTheirWatchersSeeTheEnd) {
+  TempDir dir;
+  Server server(dir.path(), {"--lease-seconds=5", kReuseSynthetic});
+  Client c(server);
+  const v1::StudySpec spec = sweep_at({0, 5, 10}, "twin");
+  const std::string a = c.submit(spec);
+  const std::string b = c.submit(spec);  // before anything ran: nothing to reuse yet
+  EXPECT_EQ(c.study(b).runs_reused(), 0);
+  // Watch the twin to its end: its runs are completed by A's completions, never leased.
+  grpc::ClientContext ctx;
+  v1::WatchStudyRequest w;
+  w.set_study_id(b);
+  auto reader = c.studies->WatchStudy(&ctx, w);
+  v1::StudyEvent e;
+  ASSERT_TRUE(reader->Read(&e));  // the first snapshot is there: the watch is registered
+  {
+    // One worker: A's runs come first in the queue, each completion completes B's twin.
+    Process worker_process(worker(server, "w1"), dir.path() / "w1.log");
+    ASSERT_EQ(wait_study(*c.studies, a, 60).state(), v1::STUDY_STATE_SUCCEEDED);
+  }
+  v1::Study last;
+  while (reader->Read(&e))
+    if (e.has_study()) last = e.study();
+  EXPECT_TRUE(reader->Finish().ok());
+  EXPECT_EQ(last.state(), v1::STUDY_STATE_SUCCEEDED);
+  EXPECT_EQ(last.runs_reused(), 3);
+  const auto a_runs = c.runs(a), b_runs = c.runs(b);
+  ASSERT_EQ(b_runs.size(), 3u);
+  for (size_t i = 0; i < b_runs.size(); ++i) {
+    EXPECT_EQ(b_runs[i].reused_from(), a_runs[i].run_id());
+    EXPECT_EQ(b_runs[i].attempts(), 0) << b_runs[i].run_id();
+    EXPECT_EQ(b_runs[i].summary().SerializeAsString(), a_runs[i].summary().SerializeAsString());
+    EXPECT_EQ(c.history(b_runs[i].run_id()), c.history(a_runs[i].run_id()));
+  }
+  EXPECT_EQ(count_rows(server.db(), "SELECT COUNT(*) FROM attempts"), 3) << "three simulations";
+}
+
 TEST(ServiceRunReuse, ASpecThatDiffersInAnyPhysicsFieldIsSimulated) {
   TempDir dir;
   Server server(dir.path(), {"--lease-seconds=5", kReuseSynthetic});
@@ -303,7 +351,9 @@ TEST(ServiceRunReuse, NothingIsReusedAcrossModelVersionsOrWithNoRunReuseAndTheKe
   {
     // The right version but --no-run-reuse: every run simulated.
     restart({"--lease-seconds=5", kReuseSynthetic, "--no-run-reuse"});
-    EXPECT_NE(server.process().log().find("run reuse off"), std::string::npos);
+    // The start-up line (logged just after the port is printed) says how it runs.
+    EXPECT_TRUE(wait_for(
+        [&] { return server.process().log().find("run reuse off") != std::string::npos; }, 5));
     Client c2(server);
     const auto st = c2.study(c2.submit(spec));
     EXPECT_EQ(st.runs_reused(), 0);
@@ -313,8 +363,12 @@ TEST(ServiceRunReuse, NothingIsReusedAcrossModelVersionsOrWithNoRunReuseAndTheKe
   {
     // Reuse on again: the runs stored before (keyed all along) are reused.
     restart({"--lease-seconds=5", kReuseSynthetic});
-    EXPECT_NE(server.process().log().find("run reuse on for synthetic-test-double"),
-              std::string::npos);
+    EXPECT_TRUE(wait_for(
+        [&] {
+          return server.process().log().find("run reuse on for synthetic-test-double") !=
+                 std::string::npos;
+        },
+        5));
     Client c3(server);
     const auto st = c3.study(c3.submit(spec));
     EXPECT_EQ(st.runs_reused(), 2);
