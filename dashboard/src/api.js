@@ -23,6 +23,7 @@ function studyRow(s) {
   return {
     study_id: s.study_id, name: s.spec.name, kind: s.spec.kind, owner: s.owner, state: s.state,
     runs_total: s.runs_total, runs_done: s.runs_done, runs_failed: s.runs_failed,
+    runs_reused: s.runs_reused,  // completed from the store, not simulated (docs/service.md "Run reuse")
     fidelity: s.spec.fidelity, seed: s.spec.seed, priority: s.spec.priority,
     model_versions: a.model_versions || [], created_unix_ms: Number(s.created_unix_ms),
     loop_stage: s.loop_stage,

@@ -60,6 +60,11 @@ function plots(container, xAxisName) {
   }
 }
 
+// Who ran it: the worker, or for a run completed from the store the run that was simulated.
+function workerText(r) {
+  return r.worker || (r.reused_from ? `reused from ${r.reused_from}` : '');
+}
+
 function runsTable(study, runs) {
   const outs = schema.outputs.filter((o) => measured(runs, o));
   const head = ['run', 'label', 'state', 'progress', 'attempts', 'worker',
@@ -73,7 +78,7 @@ function runsTable(study, runs) {
       h('td', {}, h('a', { href: `/run?id=${r.run_id}&study=${study.study_id}` }, r.run_id)),
       h('td', {}, r.spec.label), h('td', { class: `state state-${enumText(r.state)}` }, enumText(r.state)),
       h('td', { class: 'num progress' }, `${Math.round(100 * r.progress)} %`),
-      h('td', { class: 'num attempts' }, r.attempts), h('td', { class: 'worker' }, r.worker),
+      h('td', { class: 'num attempts' }, r.attempts), h('td', { class: 'worker' }, workerText(r)),
       outs.map((o) => { const v = outputValue(r, o); return h('td', { class: 'num' }, v ? (o.stat ? `${fmt(v.y)} ± ${fmt(v.se, 2)}` : fmt(v.y)) : ''); }),
       h('td', {}, ok ? s.fidelity : ''), h('td', { class: 'num' }, ok ? s.seed : ''), h('td', {}, ok ? s.model_version : '')));
   }
@@ -143,7 +148,8 @@ function render(main) {
     h('p', {}, `${study.study_id} · ${enumText(study.kind)} · owner ${study.owner || '(none)'} · created ${when(study.created_unix_ms)} · `,
       h('span', { id: 'study-state', class: `state-${enumText(study.state)}` }, enumText(study.state)),
       ' · ', h('span', { id: 'study-progress' }, `${study.runs_done}/${study.runs_total} runs done`),
-      study.runs_failed ? `, ${study.runs_failed} failed` : ''),
+      study.runs_failed ? `, ${study.runs_failed} failed` : '',
+      study.runs_reused ? `, ${study.runs_reused} reused from the store` : ''),
     h('p', {}, `requested: fidelity ${enumText(study.fidelity)} · seed ${study.seed} · priority ${study.priority}. `,
       window.FURROW_EMBED ? '' : [h('a', { href: `/download/studies/${study.study_id}.csv`, id: 'csv' }, 'results CSV'), ' · ',
         h('a', { href: `/download/studies/${study.study_id}.html`, id: 'report' }, 'standalone HTML report'), ' · ',
@@ -166,7 +172,7 @@ function live(main, id) {
     row.querySelector('.state').textContent = enumText(r.state);
     row.querySelector('.state').className = `state state-${enumText(r.state)}`;
     row.querySelector('.progress').textContent = `${Math.round(100 * r.progress)} %`;
-    row.querySelector('.worker').textContent = r.worker;
+    row.querySelector('.worker').textContent = workerText(r);
     row.querySelector('.attempts').textContent = r.attempts;
   });
   es.addEventListener('study', async (ev) => {
