@@ -124,8 +124,12 @@ int watch_progress(const Conn& c, const std::string& study_id) {
         progress_bar(runs, total, start);
       },
       &fin);
-  std::fprintf(stderr, "\nstudy %s %s: %d runs, %d failed\n", study_id.c_str(),
-               state_name(fin.state()).c_str(), fin.runs_total(), fin.runs_failed());
+  const std::string reused = fin.runs_reused() > 0 ? ", " + std::to_string(fin.runs_reused()) +
+                                                         " reused from the store"
+                                                   : "";
+  std::fprintf(stderr, "\nstudy %s %s: %d runs, %d failed%s\n", study_id.c_str(),
+               state_name(fin.state()).c_str(), fin.runs_total(), fin.runs_failed(),
+               reused.c_str());
   return fin.state() == v1::STUDY_STATE_SUCCEEDED ? 0 : 1;
 }
 

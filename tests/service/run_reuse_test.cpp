@@ -3,6 +3,7 @@
 // the model version "synthetic-test-double", so the server is told to reuse results of that
 // version (--reuse-model-version); without it nothing synthetic is reused (the model version
 // rule, tested below too).
+#include <google/protobuf/util/json_util.h>
 #include <sqlite3.h>
 
 #include <nlohmann/json.hpp>
@@ -230,6 +231,19 @@ TEST(ServiceRunReuse, AStudyMadeOnlyOfStoredRunsFinishesWithoutAnyWorker) {
       EXPECT_EQ(runs[i].summary().SerializeAsString(), a_runs[i].summary().SerializeAsString());
     }
   }
+  // From the CLI: `furrow submit --wait` returns at once and says so.
+  std::string json_spec;
+  google::protobuf::util::JsonPrintOptions opts;
+  opts.preserve_proto_field_names = true;
+  ASSERT_TRUE(google::protobuf::util::MessageToJsonString(sweep_at({0, 5, 10, 15}, "from the CLI"),
+                                                          &json_spec, opts)
+                  .ok());
+  const auto file = dir.path() / "again.json";
+  std::ofstream(file) << json_spec;
+  const auto [rc, out] = run_command(cli(server) + " submit --wait " + file.string());
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("succeeded: 4 runs, 0 failed, 4 reused from the store"), std::string::npos)
+      << out;
 }
 
 int count_rows(const std::filesystem::path& db_path, const std::string& sql) {
