@@ -567,53 +567,57 @@ bool Scheduler::finish_study_if_done(const std::string& study_id) {
 // ends.
 bool Scheduler::advance_loop(const std::string& study_id) {
   for (;;) {
-    Stmt s(db_,
-           "SELECT state, (SELECT COUNT(*) FROM runs WHERE study_id = ? AND state IN (RUN_STATE_QUEUED, "
-           "RUN_STATE_LEASED)), (SELECT COUNT(*) FROM runs WHERE study_id = ? AND "
-           "state = RUN_STATE_FAILED), seq, priority "
-           "FROM studies WHERE study_id = ?");
-    s.bind(1, study_id).bind(2, study_id).bind(3, study_id);
-    if (!s.step()) return false;
-    const auto state = s.i64(0);
-    if (state != furrow::v1::STUDY_STATE_QUEUED && state != furrow::v1::STUDY_STATE_RUNNING) {
-      return false;
-    }
-    const bool failed = s.i64(2) > 0;
-    if (s.i64(1) > 0 && !failed) return false;  // the batch is still running
-    const std::int64_t seq = s.i64(3);
-    const int priority = static_cast<int>(s.i64(4));
-    bool found = false;
-    const Study st = store_.study_locked(study_id, &found);
-    std::vector<Run> all = store_.runs_locked(study_id, true);
-    LoopAdvance next;
-    try {
-      next = loop_hook_(st, all);
-    } catch (const std::exception& e) {
-      next.kind = LoopAdvance::kFail;
-      next.section_json = nlohmann::json{{"status", "failed"}, {"reason", e.what()}}.dump();
-    }
-    switch (next.kind) {
-      case LoopAdvance::kWait:
-        return false;
-      case LoopAdvance::kRuns: {
-        std::vector<furrow::v1::RunSpec> none;
-        store_.insert_runs(study_id, seq, priority, static_cast<int>(all.size()), none,
-                           &next.runs);
-        Stmt u(db_, "UPDATE studies SET runs_total = ?, loop_stage = ? WHERE study_id = ?");
-        u.bind(1, static_cast<int>(all.size() + next.runs.size())).bind(2, next.stage);
-        u.bind(3, study_id);
-        u.run();
-        continue;  // finished already if every run of it was reused; else the top returns
-      }
-      case LoopAdvance::kDone:
-        end_loop(study_id, false, next.section_json, next.markdown);
-        return true;
-      case LoopAdvance::kFail:
-        end_loop(study_id, true, next.section_json, "");
-        return true;
-    }
-    return false;
+    const LoopStep step = loop_step(study_id);
+    if (step != LoopStep::kQueuedBatch) return step == LoopStep::kEnded;
   }
+}
+
+Scheduler::LoopStep Scheduler::loop_step(const std::string& study_id) {
+  Stmt s(db_,
+         "SELECT state, (SELECT COUNT(*) FROM runs WHERE study_id = ? AND state IN (RUN_STATE_QUEUED, "
+         "RUN_STATE_LEASED)), (SELECT COUNT(*) FROM runs WHERE study_id = ? AND "
+         "state = RUN_STATE_FAILED), seq, priority "
+         "FROM studies WHERE study_id = ?");
+  s.bind(1, study_id).bind(2, study_id).bind(3, study_id);
+  if (!s.step()) return LoopStep::kWaiting;
+  const auto state = s.i64(0);
+  if (state != furrow::v1::STUDY_STATE_QUEUED && state != furrow::v1::STUDY_STATE_RUNNING) {
+    return LoopStep::kWaiting;
+  }
+  const bool failed = s.i64(2) > 0;
+  if (s.i64(1) > 0 && !failed) return LoopStep::kWaiting;  // the batch is still running
+  const std::int64_t seq = s.i64(3);
+  const int priority = static_cast<int>(s.i64(4));
+  bool found = false;
+  const Study st = store_.study_locked(study_id, &found);
+  std::vector<Run> all = store_.runs_locked(study_id, true);
+  LoopAdvance next;
+  try {
+    next = loop_hook_(st, all);
+  } catch (const std::exception& e) {
+    next.kind = LoopAdvance::kFail;
+    next.section_json = nlohmann::json{{"status", "failed"}, {"reason", e.what()}}.dump();
+  }
+  switch (next.kind) {
+    case LoopAdvance::kWait:
+      return LoopStep::kWaiting;
+    case LoopAdvance::kRuns: {
+      std::vector<furrow::v1::RunSpec> none;
+      store_.insert_runs(study_id, seq, priority, static_cast<int>(all.size()), none, &next.runs);
+      Stmt u(db_, "UPDATE studies SET runs_total = ?, loop_stage = ? WHERE study_id = ?");
+      u.bind(1, static_cast<int>(all.size() + next.runs.size())).bind(2, next.stage);
+      u.bind(3, study_id);
+      u.run();
+      return LoopStep::kQueuedBatch;
+    }
+    case LoopAdvance::kDone:
+      end_loop(study_id, false, next.section_json, next.markdown);
+      return LoopStep::kEnded;
+    case LoopAdvance::kFail:
+      end_loop(study_id, true, next.section_json, "");
+      return LoopStep::kEnded;
+  }
+  return LoopStep::kWaiting;
 }
 
 void Scheduler::end_loop(const std::string& study_id, bool failed, const std::string& section_json,

@@ -7,9 +7,10 @@
 // transactions as before the split (issue 18): every public call takes the Store's mutex and
 // opens one Transaction on the Store's Db, exactly as the Store did. It is a friend of Store and
 // binds references to the Store's Db, mutex and options at construction, so its statements read
-// as they did in the Store; it also uses three of the Store's locked reads and writes
-// (study_locked, runs_locked, insert_runs). One call goes the other way: a study submitted with
-// no runs is finished at once in the Store's submit transaction, so the Scheduler registers
+// as they did in the Store; it also uses the Store's locked reads and writes (study_locked,
+// runs_locked, insert_runs, and the run cache's copy_result). One call goes the other way: a
+// study submitted with nothing to simulate (no runs, or every run reused from the store) is
+// finished at once in the Store's submit transaction, so the Scheduler registers
 // itself with its Store (Store::scheduler_) and the Store is a friend of the Scheduler for that
 // call (finish_study_if_done) only. One Scheduler per Store, constructed right after it and
 // destroyed before it; a Store with no Scheduler stores but never finishes a study.
@@ -100,7 +101,7 @@ class Scheduler {
   void grace_leases();
 
  private:
-  friend class Store;  // Store::insert_study: finish_study_if_done for a study with no runs
+  friend class Store;  // Store::insert_study: finish_study_if_done for a study with nothing to run
 
   // Why a completion's summary cannot be what its stored history gives ("" = consistent).
   std::string summary_contradicts_history(const std::string& run_id, std::int64_t attempt,
@@ -123,6 +124,10 @@ class Scheduler {
   void requeue_or_fail(const std::string& run_id, const std::string& reason, bool handback);
   bool finish_study_if_done(const std::string& study_id);
   bool advance_loop(const std::string& study_id);
+  // One round of advance_loop: the study waits (a batch running, no planner yet, not active),
+  // got its next batch inserted, or ended (done or failed).
+  enum class LoopStep { kWaiting, kQueuedBatch, kEnded };
+  LoopStep loop_step(const std::string& study_id);
   void end_loop(const std::string& study_id, bool failed, const std::string& section_json,
                 const std::string& markdown);
   void touch_study_running(const std::string& study_id);
