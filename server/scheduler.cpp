@@ -3,11 +3,15 @@
 // one transaction, as it was when this code was part of the Store.
 #include "scheduler.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "analysis.h"
+#include "run_key.h"
 
 namespace furrow::server {
 
@@ -271,6 +275,68 @@ std::string Scheduler::summary_contradicts_history(const std::string& run_id, st
   return "";
 }
 
+// A succeeded run's key names the model version that produced it (its summary's), which is the
+// one a later run must be simulated by to reuse it: the version expected at insertion
+// (StoreOptions::model_version) may not be the worker's (docs/service.md, "Run reuse").
+std::string Scheduler::result_key(const std::string& run_id, const std::string& model_version) {
+  Stmt s(db_, "SELECT spec FROM runs WHERE run_id = ?");
+  s.bind(1, run_id);
+  furrow::v1::RunSpec spec;
+  if (!s.step() || !spec.ParseFromString(s.blob(0))) {
+    throw DbError("run " + run_id + ": its stored spec cannot be read");
+  }
+  return run_key(spec, model_version);
+}
+
+std::vector<std::string> Scheduler::complete_queued_twins(const std::string& run_id,
+                                                          const std::string& study_id,
+                                                          const std::string& key,
+                                                          const std::string& model_version,
+                                                          std::int64_t attempt) {
+  if (!options_.reuse_runs || model_version != options_.model_version) return {};
+  std::vector<std::pair<std::string, std::string>> twins;  // run, study
+  {
+    Stmt src(db_, "SELECT spec FROM runs WHERE run_id = ?");
+    src.bind(1, run_id);
+    furrow::v1::RunSpec spec;
+    if (!src.step() || !spec.ParseFromString(src.blob(0))) return {};
+    const std::string wanted = canonical_run_bytes(spec);
+    Stmt s(db_, "SELECT run_id, study_id, spec FROM runs WHERE run_key = ? AND "
+                "state = RUN_STATE_QUEUED ORDER BY queue_seq");
+    s.bind(1, key);
+    while (s.step()) {
+      furrow::v1::RunSpec other;
+      // The hash narrowed the search; the canonical bytes decide.
+      if (other.ParseFromString(s.blob(2)) && canonical_run_bytes(other) == wanted)
+        twins.emplace_back(s.text(0), s.text(1));
+    }
+  }
+  if (twins.empty()) return {};
+  const Store::ReuseSource source{run_id, run_id, attempt};
+  std::vector<std::string> ids;
+  for (const auto& [twin, study] : twins) {
+    // A twin requeued after a lost lease may hold an earlier attempt's partial history.
+    Stmt d(db_, "DELETE FROM history_samples WHERE run_id = ?");
+    d.bind(1, twin);
+    d.run();
+    Stmt u(db_,
+           "UPDATE runs SET state = RUN_STATE_SUCCEEDED, progress = 1, error = '', worker = '', "
+           "reused_from = ?, updated_unix_ms = ? WHERE run_id = ?");
+    u.bind(1, run_id).bind(2, now_ms()).bind(3, twin);
+    u.run();
+    store_.copy_result(source, twin);
+    ids.push_back(twin);
+  }
+  spdlog::info("run {}: {} queued runs of the same physics completed from its result", run_id,
+               ids.size());
+  // Their studies may be done now (or, for a loop, their batch); the caller finishes run_id's.
+  std::set<std::string> studies;
+  for (const auto& [twin, study] : twins)
+    if (study != study_id) studies.insert(study);
+  for (const auto& study : studies) finish_study_if_done(study);
+  return ids;
+}
+
 LeaseStatus Scheduler::complete(const std::string& token, const furrow::v1::RunSummary& m,
                                 std::int64_t chunks) {
   std::lock_guard lock(mu_);
@@ -318,10 +384,11 @@ LeaseStatus Scheduler::complete(const std::string& token, const furrow::v1::RunS
   ins.bind(22, m.run_seconds()).bind(23, m.model_version()).bind(24, m.fidelity());
   ins.bind(25, static_cast<std::int64_t>(m.seed())).bind(26, m.bed_hash()).bind(27, now);
   ins.run();
-  Stmt r(
-      db_,
-      "UPDATE runs SET state = RUN_STATE_SUCCEEDED, progress = 1, error = '', updated_unix_ms = ? WHERE run_id = ?");
-  r.bind(1, now).bind(2, st.run_id);
+  const std::string key = result_key(st.run_id, m.model_version());
+  Stmt r(db_,
+         "UPDATE runs SET state = RUN_STATE_SUCCEEDED, progress = 1, error = '', updated_unix_ms = ?, "
+         "run_key = ? WHERE run_id = ?");
+  r.bind(1, now).bind(2, key).bind(3, st.run_id);
   r.run();
   Stmt a(db_,
          "UPDATE attempts SET outcome = 'succeeded', ended_unix_ms = ? WHERE run_id = ? AND "
@@ -329,6 +396,8 @@ LeaseStatus Scheduler::complete(const std::string& token, const furrow::v1::RunS
   a.bind(1, now).bind(2, st.run_id).bind(3, st.attempt);
   a.run();
   delete_lease(token);
+  st.twins_completed =
+      complete_queued_twins(st.run_id, st.study_id, key, m.model_version(), st.attempt);
   st.study_finished = finish_study_if_done(st.study_id);
   tx.commit();
   return st;
@@ -492,21 +561,31 @@ bool Scheduler::finish_study_if_done(const std::string& study_id) {
 
 // A loop study's runs finish batch by batch: when none is pending (or one failed for good), the
 // orchestration's hook submits the batch to the planner and answers with the next batch, the
-// report, or the failure, all written in the caller's transaction.
+// report, or the failure, all written in the caller's transaction. A next batch whose runs were
+// all reused from the store (docs/service.md, "Run reuse") is complete as it is inserted, so
+// the planner is fed again at once: round after round until a batch needs a worker or the loop
+// ends.
 bool Scheduler::advance_loop(const std::string& study_id) {
+  for (;;) {
+    const LoopStep step = loop_step(study_id);
+    if (step != LoopStep::kQueuedBatch) return step == LoopStep::kEnded;
+  }
+}
+
+Scheduler::LoopStep Scheduler::loop_step(const std::string& study_id) {
   Stmt s(db_,
          "SELECT state, (SELECT COUNT(*) FROM runs WHERE study_id = ? AND state IN (RUN_STATE_QUEUED, "
          "RUN_STATE_LEASED)), (SELECT COUNT(*) FROM runs WHERE study_id = ? AND "
          "state = RUN_STATE_FAILED), seq, priority "
          "FROM studies WHERE study_id = ?");
   s.bind(1, study_id).bind(2, study_id).bind(3, study_id);
-  if (!s.step()) return false;
+  if (!s.step()) return LoopStep::kWaiting;
   const auto state = s.i64(0);
   if (state != furrow::v1::STUDY_STATE_QUEUED && state != furrow::v1::STUDY_STATE_RUNNING) {
-    return false;
+    return LoopStep::kWaiting;
   }
   const bool failed = s.i64(2) > 0;
-  if (s.i64(1) > 0 && !failed) return false;  // the batch is still running
+  if (s.i64(1) > 0 && !failed) return LoopStep::kWaiting;  // the batch is still running
   const std::int64_t seq = s.i64(3);
   const int priority = static_cast<int>(s.i64(4));
   bool found = false;
@@ -521,7 +600,7 @@ bool Scheduler::advance_loop(const std::string& study_id) {
   }
   switch (next.kind) {
     case LoopAdvance::kWait:
-      return false;
+      return LoopStep::kWaiting;
     case LoopAdvance::kRuns: {
       std::vector<furrow::v1::RunSpec> none;
       store_.insert_runs(study_id, seq, priority, static_cast<int>(all.size()), none, &next.runs);
@@ -529,16 +608,16 @@ bool Scheduler::advance_loop(const std::string& study_id) {
       u.bind(1, static_cast<int>(all.size() + next.runs.size())).bind(2, next.stage);
       u.bind(3, study_id);
       u.run();
-      return false;
+      return LoopStep::kQueuedBatch;
     }
     case LoopAdvance::kDone:
       end_loop(study_id, false, next.section_json, next.markdown);
-      return true;
+      return LoopStep::kEnded;
     case LoopAdvance::kFail:
       end_loop(study_id, true, next.section_json, "");
-      return true;
+      return LoopStep::kEnded;
   }
-  return false;
+  return LoopStep::kWaiting;
 }
 
 void Scheduler::end_loop(const std::string& study_id, bool failed, const std::string& section_json,

@@ -7,9 +7,10 @@
 // transactions as before the split (issue 18): every public call takes the Store's mutex and
 // opens one Transaction on the Store's Db, exactly as the Store did. It is a friend of Store and
 // binds references to the Store's Db, mutex and options at construction, so its statements read
-// as they did in the Store; it also uses three of the Store's locked reads and writes
-// (study_locked, runs_locked, insert_runs). One call goes the other way: a study submitted with
-// no runs is finished at once in the Store's submit transaction, so the Scheduler registers
+// as they did in the Store; it also uses the Store's locked reads and writes (study_locked,
+// runs_locked, insert_runs, and the run cache's copy_result). One call goes the other way: a
+// study submitted with nothing to simulate (no runs, or every run reused from the store) is
+// finished at once in the Store's submit transaction, so the Scheduler registers
 // itself with its Store (Store::scheduler_) and the Store is a friend of the Scheduler for that
 // call (finish_study_if_done) only. One Scheduler per Store, constructed right after it and
 // destroyed before it; a Store with no Scheduler stores but never finishes a study.
@@ -41,6 +42,9 @@ struct LeaseStatus {
   std::string run_id, study_id;
   std::int64_t attempt = 0, deadline_ms = 0, next_sequence = 0;
   bool study_finished = false;  // this call finished the study (its analysis is stored)
+  // Complete only: queued runs of the same physics completed from this run's result (the run
+  // cache's twins, server/run_cache.cpp), for the watchers of their studies.
+  std::vector<std::string> twins_completed;
 };
 
 // What the loop orchestration says when every run of a loop study's current batch has finished
@@ -97,19 +101,33 @@ class Scheduler {
   void grace_leases();
 
  private:
-  friend class Store;  // Store::insert_study: finish_study_if_done for a study with no runs
+  friend class Store;  // Store::insert_study: finish_study_if_done for a study with nothing to run
 
   // Why a completion's summary cannot be what its stored history gives ("" = consistent).
   std::string summary_contradicts_history(const std::string& run_id, std::int64_t attempt,
                                           const furrow::v1::RunSummary& summary);
   // All with mu_ held and inside a transaction.
   LeaseStatus lookup(const std::string& token);
+  // The run cache's key of the run's result, made by `model_version` (server/run_key.h).
+  std::string result_key(const std::string& run_id, const std::string& model_version);
+  // Completes from `run_id`'s fresh result every queued run of the same physics (a twin study
+  // submitted while it ran), finishing or advancing their studies other than `study_id` (the
+  // caller's); returns their ids.
+  std::vector<std::string> complete_queued_twins(const std::string& run_id,
+                                                 const std::string& study_id,
+                                                 const std::string& key,
+                                                 const std::string& model_version,
+                                                 std::int64_t attempt);
   // Removes a lease row (the run is finished, failed, handed back or cancelled).
   void delete_lease(const std::string& token);
   void expire_one(const std::string& run_id, std::int64_t attempt, const std::string& reason);
   void requeue_or_fail(const std::string& run_id, const std::string& reason, bool handback);
   bool finish_study_if_done(const std::string& study_id);
   bool advance_loop(const std::string& study_id);
+  // One round of advance_loop: the study waits (a batch running, no planner yet, not active),
+  // got its next batch inserted, or ended (done or failed).
+  enum class LoopStep { kWaiting, kQueuedBatch, kEnded };
+  LoopStep loop_step(const std::string& study_id);
   void end_loop(const std::string& study_id, bool failed, const std::string& section_json,
                 const std::string& markdown);
   void touch_study_running(const std::string& study_id);
