@@ -48,6 +48,14 @@ foreach(c ${LOOP_MINI_CASES})
   set_tests_properties(loop_mini_${c} PROPERTIES FIXTURES_REQUIRED loop_mini_beds)
   list(APPEND LOOP_MINI_TESTS loop_mini_${c})
 endforeach()
+# The sequential design on the DEM (docs/loop.md "The sequential design"): the gradient case
+# again with FURROW_LOOP_DESIGN=sequential (its environment is set below, after the common one):
+# 114 scenario runs where the full design takes 240 (2026-12-24).
+add_test(NAME loop_mini_sequential_RecoversStrengthDepthGradientSlowAndFast COMMAND ${LOOP_MINI_EXE}
+  --gtest_filter=LoopMini.RecoversStrengthDepthGradientSlowAndFast)
+set_tests_properties(loop_mini_sequential_RecoversStrengthDepthGradientSlowAndFast PROPERTIES
+  FIXTURES_REQUIRED loop_mini_beds)
+list(APPEND LOOP_MINI_TESTS loop_mini_sequential_RecoversStrengthDepthGradientSlowAndFast)
 # CPU time with the sensitivities on all three model beds (2026-12-16, one thread): rolling
 # resistance 183 s, low friction ~390 s (the 1 m/s rows run twice as long
 # as 2.22 m/s ones; 240 scenario runs a case); wall at load ~4: 6, 10 and 12 min. The bed entries
@@ -61,3 +69,6 @@ set_tests_properties(loop_mini_RecoversStrengthDepthGradientSlowAndFast PROPERTI
   TIMEOUT 2400)
 set_tests_properties(loop_mini_RecoversLowToolFrictionOnBlade PROPERTIES COST 2000)
 set_tests_properties(loop_mini_RecoversRollingResistance PROPERTIES COST 1000)
+set_tests_properties(loop_mini_sequential_RecoversStrengthDepthGradientSlowAndFast PROPERTIES
+  COST 1500 TIMEOUT 2400 ENVIRONMENT
+  "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive;FURROW_BUILD_DIR=${CMAKE_BINARY_DIR};FURROW_LOOP_DESIGN=sequential")
