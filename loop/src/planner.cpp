@@ -411,9 +411,10 @@ struct LoopPlanner::State {
   }
 
   // ---- sequential design: the screen ---------------------------------------------------
-  // Per point and output: the baseline's scale (|mean| + sd over the seeds: the surrogate works
-  // on responses relative to it, so a force that grows with depth needs no curvature in the
-  // surrogate, and an output near zero is scaled by its noise, not by its mean) and its noise.
+  // Per point and output: the baseline's scale (|mean| + sd over the seeds: the surrogate's
+  // relative form works on responses relative to it, so a response that grows with the force
+  // needs no curvature, and an output near zero is scaled by its noise, not by its mean) and
+  // its noise.
   // The noise is the pooled sd of one run of a row made of this point alone where there is one
   // (the pool is better estimated than 4 seeds at one point), else the point's own sd.
   void measure_points() {

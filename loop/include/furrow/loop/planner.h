@@ -5,8 +5,10 @@
 // through a function. Stages: baseline + replicate seeds -> sensitivities of every candidate
 // (common random numbers on one or more beds; a step that stays below the noise or bends is
 // enlarged once) -> ranking and decision -> Gauss-Newton iterations of the chosen effect (on the
-// same beds) -> final re-simulation on every seed; with max_effects > 1, the same again for a
-// further effect on top of the fitted ones while the residual stays more than noise.
+// same beds) -> final re-simulation on every seed (-> with confirm_fidelity, the baseline and the
+// fitted model at a finer fidelity); with max_effects > 1, the same again for a further effect on
+// top of the fitted ones while the residual stays more than noise. The sequential design
+// (LoopDesign) puts a surrogate screen before the sensitivities and probes only the contenders.
 #include <cstdint>
 #include <memory>
 #include <span>
