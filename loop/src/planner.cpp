@@ -1431,7 +1431,8 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
           << " design point(s) (per tool the lowest and the highest value of each varying "
              "variable, each on another bed, paired with the baseline on that bed), "
              "its response at every point taken from a surrogate linear in the operating "
-             "variables (relative to the baseline's |mean| + sd), and only the candidates "
+             "variables (in force units or relative to the baseline's |mean| + sd, whichever "
+             "fits the design points better), and only the candidates "
              "within "
           << num(o.ambiguity_bic_margin + o.contender_window_bic)
           << " BIC of the best are probed at every point as in the full design; the others are "
