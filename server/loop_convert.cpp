@@ -95,6 +95,23 @@ loop::LoopOptions loop_options(const v1::StudySpec& spec) {
                             " is the study's own fidelity; give a finer one (or leave it unset)");
     o.confirm_fidelity = furrow::spec::fidelity_name(l.confirm_fidelity());
   }
+  if (l.screen_fidelity() != v1::FIDELITY_UNSPECIFIED) {
+    if (l.screen_fidelity() == spec.fidelity())
+      throw InvalidSpec("loop.screen_fidelity",
+                        "loop.screen_fidelity: " + o.fidelity +
+                            " is the study's own fidelity; give a cheaper one (or leave it unset)");
+    if (o.design != loop::LoopDesign::kSequential)
+      throw InvalidSpec("loop.screen_fidelity",
+                        "loop.screen_fidelity needs loop.design \"sequential\" (the full design "
+                        "has no screen)");
+    o.screen_fidelity = furrow::spec::fidelity_name(l.screen_fidelity());
+  }
+  if (l.screen_beds() < 0 || l.screen_beds() > beds)
+    throw InvalidSpec("loop.screen_beds",
+                      "loop.screen_beds: " + std::to_string(l.screen_beds()) +
+                          "; allowed 0 .. loop.replicate_seeds (" + std::to_string(beds) +
+                          " here), 0 for the default (every bed with a screen_fidelity, else 1)");
+  o.screen_beds = l.screen_beds();
   o.base_effects = effects_from_proto(spec.model());
   return o;
 }
@@ -103,11 +120,14 @@ v1::RunSpec run_spec_for(const v1::StudySpec& s, const v1::Dataset& d, const loo
   v1::RunSpec run;
   run.set_spec_version(furrow::spec::kSpecVersion);
   *run.mutable_soil() = furrow::spec::run_soil(s, d, r.point.soil);  // the point carries the row's
-  // The confirmation's runs ask for the loop's confirmation fidelity by name; all others run at
-  // the study's.
-  const bool confirm = s.loop().confirm_fidelity() != v1::FIDELITY_UNSPECIFIED &&
-                       r.fidelity == furrow::spec::fidelity_name(s.loop().confirm_fidelity());
-  run.set_fidelity(confirm ? s.loop().confirm_fidelity() : s.fidelity());
+  // The confirmation's and the screen's runs ask for the loop's confirmation or screen fidelity
+  // by name; all others run at the study's.
+  auto asks_for = [&](v1::Fidelity f) {
+    return f != v1::FIDELITY_UNSPECIFIED && r.fidelity == furrow::spec::fidelity_name(f);
+  };
+  run.set_fidelity(asks_for(s.loop().confirm_fidelity())  ? s.loop().confirm_fidelity()
+                   : asks_for(s.loop().screen_fidelity()) ? s.loop().screen_fidelity()
+                                                          : s.fidelity());
   run.set_seed(r.seed);
   *run.mutable_model() = s.model();
   effects_to_proto(r.effects, run.mutable_model());

@@ -29,7 +29,10 @@ void effects_to_proto(const scenarios::Effects& effects, furrow::v1::ModelOption
 // value this server cannot run (replicate_seeds 1 or 2; sensitivity_beds above the beds).
 // max_effects (0 = 1) goes to LoopOptions::max_effects, design ("" = full) to LoopOptions::design
 // (an unknown name: InvalidSpec naming loop.design), confirm_fidelity (unset = none; the study's
-// own: InvalidSpec naming loop.confirm_fidelity) to LoopOptions::confirm_fidelity.
+// own: InvalidSpec naming loop.confirm_fidelity) to LoopOptions::confirm_fidelity,
+// screen_fidelity likewise (the study's own, or set without design "sequential": InvalidSpec
+// naming loop.screen_fidelity) to LoopOptions::screen_fidelity, screen_beds (0 .. the beds, else
+// InvalidSpec naming loop.screen_beds) to LoopOptions::screen_beds.
 loop::LoopOptions loop_options(const furrow::v1::StudySpec& spec);
 
 // The queue's RunSpec for one loop request: the study's soil, model, measure and fidelity, the

@@ -95,6 +95,9 @@ struct Candidate {
   // screen is repeated with the step enlarged (weak or bent at the design points).
   std::vector<Outputs> screen_on, screen_p1, screen_p2;
   bool screen_again = false;
+  // The screen's fingerprint (kept when a contender's probes replace it, to report how well the
+  // screen predicted them): the slope per observation and the switch's jump.
+  Vec screen_jacobian, screen_shift;
   EffectScore score;
   Vec jacobian;  // per observation, d(model)/d(parameter)
 };
@@ -139,6 +142,10 @@ struct LoopPlanner::State {
   std::vector<std::size_t> point_group;
   std::vector<Vec> features;
   int screen_round = 0;  // 0, then 1 for the enlarged probes of weak or bent candidates
+  // A screen at another fidelity: its baseline at each design point (on the design point's bed)
+  // and, per point and output, the factor carrying a response from there to the loop's fidelity.
+  std::vector<Outputs> screen_base;
+  std::vector<std::array<double, kOutputCount>> fidelity_gain;
   Vec base_sensitivity_mean;       // baseline mean over the sensitivity beds (the first S seeds)
   detail::NoiseEstimate base_noise;
   Vec sigma;  // combined sigma of the baseline judgement (measurement + model noise of the mean)
@@ -527,20 +534,108 @@ struct LoopPlanner::State {
   // reference (a response that saturates on one side, like the mini DEM's tool friction above
   // 1, would otherwise look flat), a one-sided one at p2, a switch also on at its reference.
   // In the retry round only the candidates marked screen_again, at their enlarged probes.
+  // At another screen fidelity the first round starts with the baseline there at every design
+  // point, each probe's pair and the correction's data.
+  bool screen_elsewhere() const { return !options.screen_fidelity.empty(); }
+  // Beds each design point is screened on (LoopOptions::screen_beds; 0: every bed at another
+  // fidelity, whose paired differences are noisier, else one), and the b-th of them.
+  std::size_t screen_bed_count() const {
+    if (options.screen_beds > 0) return static_cast<std::size_t>(options.screen_beds);
+    return screen_elsewhere() ? seeds().size() : 1;
+  }
+  std::size_t screen_bed(std::size_t j, std::size_t b) const {
+    return (design_bed[j] + b) % seeds().size();
+  }
+  void add_screen_request(const EffectInfo* effect, double parameter, std::size_t j) {
+    for (std::size_t b = 0; b < screen_bed_count(); ++b) {
+      add_point_request(Purpose::kScreen, effect, parameter, seeds()[screen_bed(j, b)],
+                        screen_round, design[j]);
+      if (screen_elsewhere()) batch.back().fidelity = options.screen_fidelity;
+    }
+  }
+  // The mean of the next screen_bed_count() results from batch_results[at] (one configuration
+  // at one design point on its screen beds); advances `at`.
+  Outputs next_screen_mean(std::size_t& at) const {
+    const std::size_t beds = screen_bed_count();
+    Outputs mean;
+    for (std::size_t b = 0; b < beds; ++b, ++at)
+      for (std::size_t o = 0; o < kOutputCount; ++o)
+        if (const auto& v = (*batch_results[at]).values[o])
+          mean.values[o] = mean.values[o].value_or(0) + *v / static_cast<double>(beds);
+    return mean;
+  }
+  // The loop fidelity's baseline at design point j, over its screen beds.
+  Outputs loop_base_at(std::size_t j) const {
+    const std::size_t beds = screen_bed_count();
+    Outputs mean;
+    for (std::size_t b = 0; b < beds; ++b)
+      for (std::size_t o = 0; o < kOutputCount; ++o)
+        if (const auto& v = base_points[screen_bed(j, b)][design[j]].values[o])
+          mean.values[o] = mean.values[o].value_or(0) + *v / static_cast<double>(beds);
+    return mean;
+  }
   void plan_screen() {
-    const auto s = seeds();
+    if (screen_elsewhere() && screen_round == 0)
+      for (std::size_t j = 0; j < design.size(); ++j) add_screen_request(nullptr, 0, j);
     for (auto& c : candidates) {
       if (screen_round > 0 && !c.screen_again) continue;
       const auto& e = *c.info;
       for (std::size_t j = 0; j < design.size(); ++j) {
-        const std::uint64_t seed = s[design_bed[j]];
-        if (e.is_switch && screen_round == 0)
-          add_point_request(Purpose::kScreen, &e, reference_of(e), seed, screen_round, design[j]);
-        if (two_sided(e))
-          add_point_request(Purpose::kScreen, &e, c.p1, seed, screen_round, design[j]);
-        add_point_request(Purpose::kScreen, &e, c.p2, seed, screen_round, design[j]);
+        if (e.is_switch && screen_round == 0) add_screen_request(&e, reference_of(e), j);
+        if (two_sided(e)) add_screen_request(&e, c.p1, j);
+        add_screen_request(&e, c.p2, j);
       }
     }
+  }
+
+  // The baseline a screen probe at design point j is paired with (on the same beds): the loop
+  // fidelity's, or the screen fidelity's.
+  const Outputs& screen_reference(std::size_t j) const { return screen_base[j]; }
+  // A response at the screen fidelity in the loop fidelity's terms (1 without a screen fidelity).
+  double gain(std::size_t j, std::size_t o) const {
+    return screen_elsewhere() ? fidelity_gain[j][o] : 1.0;
+  }
+
+  // Per tool and output, loop = gain x screen through the origin over the design points' paired
+  // baselines: a response relative to the force taken as the same at both fidelities (a finer
+  // bed carries a smaller force for the same relative effect). Where the screen fidelity's
+  // baseline is zero throughout, 1.
+  void learn_fidelity_correction() {
+    fidelity_gain.assign(design.size(), {});
+    for (auto& g : fidelity_gain) g.fill(1);
+    std::size_t groups = 0;
+    for (auto g : point_group) groups = std::max(groups, g + 1);
+    for (std::size_t g = 0; g < groups; ++g)
+      for (std::size_t o = 0; o < kOutputCount; ++o) {
+        double sxy = 0, sxx = 0, syy = 0;
+        int n = 0;
+        std::vector<std::size_t> members;
+        for (std::size_t j = 0; j < design.size(); ++j) {
+          if (point_group[design[j]] != g || !point_needs[design[j]][o]) continue;
+          const double x = *screen_base[j].values[o];
+          const double y = *loop_base_at(j).values[o];
+          sxy += x * y;
+          sxx += x * x;
+          syy += y * y;
+          ++n;
+          members.push_back(j);
+        }
+        if (n == 0) continue;
+        const double k = sxx > 0 ? sxy / sxx : 1.0;
+        double miss = 0;
+        for (auto j : members) {
+          const double e = *loop_base_at(j).values[o] - k * *screen_base[j].values[o];
+          miss += e * e;
+        }
+        for (auto j : members) fidelity_gain[j][o] = k;
+        FidelityCorrection fc;
+        fc.tool = points[design[members[0]]].tool;
+        fc.output = static_cast<Output>(o);
+        fc.points = n;
+        fc.gain = k;
+        fc.misfit = syy > 0 ? std::sqrt(miss / syy) : 0;
+        report.fidelity_corrections.push_back(fc);
+      }
   }
 
   // The surrogate of one response over the operating point: per tool and output, a least-squares
@@ -609,7 +704,7 @@ struct LoopPlanner::State {
   };
   ScreenChord screen_chord(const Candidate& c, std::size_t j) const {
     const auto& e = *c.info;
-    const Outputs* ref = e.is_switch ? &c.screen_on[j] : &base_points[design_bed[j]][design[j]];
+    const Outputs* ref = e.is_switch ? &c.screen_on[j] : &screen_reference(j);
     if (two_sided(e)) return {c.p1, c.p2, &c.screen_p1[j], &c.screen_p2[j], ref};
     if (c.p2 > reference_of(e)) return {reference_of(e), c.p2, ref, &c.screen_p2[j], ref};
     return {c.p2, reference_of(e), &c.screen_p2[j], ref, ref};
@@ -617,6 +712,12 @@ struct LoopPlanner::State {
 
   void finish_screen() {
     std::size_t at = 0;
+    if (screen_round == 0) {
+      screen_base.clear();
+      for (std::size_t j = 0; j < design.size(); ++j)
+        screen_base.push_back(screen_elsewhere() ? next_screen_mean(at) : loop_base_at(j));
+      if (screen_elsewhere()) learn_fidelity_correction();
+    }
     for (auto& c : candidates) {
       if (screen_round > 0 && !c.screen_again) continue;
       const auto& e = *c.info;
@@ -626,9 +727,9 @@ struct LoopPlanner::State {
         c.screen_p2.assign(design.size(), {});
       }
       for (std::size_t j = 0; j < design.size(); ++j) {
-        if (e.is_switch && screen_round == 0) c.screen_on[j] = *batch_results[at++];
-        if (two_sided(e)) c.screen_p1[j] = *batch_results[at++];
-        c.screen_p2[j] = *batch_results[at++];
+        if (e.is_switch && screen_round == 0) c.screen_on[j] = next_screen_mean(at);
+        if (two_sided(e)) c.screen_p1[j] = next_screen_mean(at);
+        c.screen_p2[j] = next_screen_mean(at);
       }
     }
     if (screen_round == 0) {
@@ -648,8 +749,8 @@ struct LoopPlanner::State {
     pick_contenders();
   }
 
-  // SNR of the screen's chord over the design points (each one run, so against one run's sd),
-  // and its bend: the reference's deviation from the chord (two-sided effects only).
+  // SNR of the screen's chord over the design points (each a mean over its screen beds, so
+  // against the sd of that mean), and its bend: the reference's deviation from the chord (two-sided effects only).
   struct ScreenStats {
     double snr = 0, nonlinearity = 0;
     bool moves = false;
@@ -660,14 +761,18 @@ struct LoopPlanner::State {
     for (std::size_t j = 0; j < design.size(); ++j) {
       const std::size_t u = design[j];
       const ScreenChord ch = screen_chord(c, j);
-      const Outputs& base = base_points[design_bed[j]][u];
+      const Outputs& base = screen_reference(j);
       const double t = (reference_of(*c.info) - ch.pa) / (ch.pc - ch.pa);
       for (std::size_t o = 0; o < kOutputCount; ++o) {
         if (!point_needs[u][o] || !(point_sd[u][o] > 0)) continue;
         const double ya = *ch.ya->values[o], yc = *ch.yc->values[o], yr = *ch.ref->values[o];
         st.moves = st.moves || ya != yc || yr != *base.values[o];
-        const double d = (yc - ya) / point_sd[u][o];
-        const double curv = two_sided(*c.info) ? 2 * (yr - ya - t * (yc - ya)) / point_sd[u][o] : 0;
+        // Against the loop fidelity's noise of a mean over the screen beds: would the response
+        // stand out there.
+        const double to_sd =
+            gain(j, o) * std::sqrt(static_cast<double>(screen_bed_count())) / point_sd[u][o];
+        const double d = (yc - ya) * to_sd;
+        const double curv = two_sided(*c.info) ? 2 * (yr - ya - t * (yc - ya)) * to_sd : 0;
         span2 += d * d;
         curv2 += curv * curv;
       }
@@ -685,19 +790,22 @@ struct LoopPlanner::State {
     for (std::size_t j = 0; j < design.size(); ++j) {
       const std::size_t u = design[j];
       const ScreenChord ch = screen_chord(c, j);
-      const Outputs& base = base_points[design_bed[j]][u];
+      const Outputs& base = screen_reference(j);
       for (std::size_t o = 0; o < kOutputCount; ++o) {
         if (!point_needs[u][o]) continue;
-        jump[j].values[o] = *ch.ref->values[o] - *base.values[o];
-        slope[j].values[o] = (*ch.yc->values[o] - *ch.ya->values[o]) / (ch.pc - ch.pa);
+        jump[j].values[o] = gain(j, o) * (*ch.ref->values[o] - *base.values[o]);
+        slope[j].values[o] =
+            gain(j, o) * (*ch.yc->values[o] - *ch.ya->values[o]) / (ch.pc - ch.pa);
       }
     }
     c.jacobian = surrogate(slope);
     c.y_ref = base_sensitivity_mean;
+    c.screen_shift.assign(obs.size(), 0);
     if (e.is_switch) {
-      const Vec j = surrogate(jump);
-      for (std::size_t i = 0; i < obs.size(); ++i) c.y_ref[i] += j[i];
+      c.screen_shift = surrogate(jump);
+      for (std::size_t i = 0; i < obs.size(); ++i) c.y_ref[i] += c.screen_shift[i];
     }
+    c.screen_jacobian = c.jacobian;
     const ScreenStats st = screen_stats(c);
     set_status(c.score, st.moves, st.snr, st.nonlinearity);
     fit_linearised(c);
@@ -837,6 +945,25 @@ struct LoopPlanner::State {
     c.jacobian = std::move(st.jacobian);
     set_status(c.score, st.moves, st.snr, st.nonlinearity);
     fit_linearised(c);
+    compare_with_screen(c);
+  }
+
+  // A contender's screen fingerprint against its probes': the response each predicts at the
+  // probes' outer parameter, sigma-weighted (EffectScore::screen_size_ratio, screen_cosine).
+  void compare_with_screen(Candidate& c) const {
+    if (c.screen_jacobian.empty()) return;
+    const double dp = c.p2 - reference_of(*c.info);
+    double ss = 0, pp = 0, sp = 0;
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      const double rs = (c.screen_shift[i] + c.screen_jacobian[i] * dp) / sigma[i];
+      const double rp = (c.y_ref[i] - base_sensitivity_mean[i] + c.jacobian[i] * dp) / sigma[i];
+      ss += rs * rs;
+      pp += rp * rp;
+      sp += rs * rp;
+    }
+    if (!(pp > 0)) return;
+    c.score.screen_size_ratio = std::sqrt(ss / pp);
+    if (ss > 0) c.score.screen_cosine = sp / std::sqrt(ss * pp);
   }
 
   void set_status(EffectScore& s, bool moves, double snr, double nonlinearity) const {
@@ -1262,7 +1389,10 @@ struct LoopPlanner::State {
   }
 
   void complete_batch() {
-    for (const auto& r : batch) ++report.simulations[std::string(purpose_name(r.purpose))];
+    for (const auto& r : batch) {
+      ++report.simulations[std::string(purpose_name(r.purpose))];
+      ++report.simulations_by_fidelity[r.fidelity];
+    }
     switch (stage) {
       case Stage::kBaseline:
         finish_baseline();
@@ -1318,6 +1448,15 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
   if (!options.confirm_fidelity.empty() && options.confirm_fidelity == options.fidelity)
     bad("confirm_fidelity must differ from fidelity (" + options.fidelity +
         "): a finer one, to check an explained verdict at");
+  if (!options.screen_fidelity.empty() && options.screen_fidelity == options.fidelity)
+    bad("screen_fidelity must differ from fidelity (" + options.fidelity +
+        "): a cheaper one to screen at, or empty for the loop's own");
+  if (options.screen_beds < 0 || options.screen_beds > options.replicates + 1)
+    bad("screen_beds must be in [0, replicates + 1 = " + std::to_string(options.replicates + 1) +
+        "] (0: every bed at another screen fidelity, else one), got " +
+        std::to_string(options.screen_beds));
+  if (!options.screen_fidelity.empty() && options.design != LoopDesign::kSequential)
+    bad("screen_fidelity needs design sequential (the full design has no screen)");
   if (!(options.contender_window_bic >= 0))
     bad("contender_window_bic must be >= 0 (BIC slack of the sequential design's screen)");
   if (options.max_effects < 1 || options.max_effects > 3)
@@ -1383,7 +1522,11 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
                  {"max_effects", std::to_string(o.max_effects)},
                  {"design", std::string(loop_design_name(o.design))},
                  {"contender_window_bic", num(o.contender_window_bic)},
+                 {"screen_fidelity", o.screen_fidelity.empty() ? o.fidelity : o.screen_fidelity},
+                 {"screen_beds", std::to_string(o.screen_beds)},
                  {"confirm_fidelity", o.confirm_fidelity.empty() ? "none" : o.confirm_fidelity}};
+  if (o.design == LoopDesign::kSequential)
+    rep.screen_fidelity = o.screen_fidelity.empty() ? o.fidelity : o.screen_fidelity;
   std::ostringstream rules;
   rules << "Residuals are normalised by sqrt(sigma_measured^2 + sigma_model^2); sigma_measured is "
            "the row's standard error (else sd/sqrt(count), else sd, else "
@@ -1438,6 +1581,14 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
           << " BIC of the best are probed at every point as in the full design; the others are "
              "ranked by their surrogate fit (\"screened out\") and still count as rivals in "
              "the ambiguity rule.";
+  if (!o.screen_fidelity.empty())
+    rules << " The screen runs at the " << o.screen_fidelity
+          << " fidelity, with a baseline there at each design point on its bed; its responses "
+             "are carried to the "
+          << o.fidelity
+          << " fidelity by a factor per tool and output learned from those paired baselines "
+             "(loop = factor x screen, least squares through the origin), a relative response "
+             "taken as the same at both.";
   if (!o.confirm_fidelity.empty())
     rules << " An explained verdict is confirmed at the " << o.confirm_fidelity
           << " fidelity: every point there with furrow's baseline and with the fitted effects, on "
@@ -1479,6 +1630,8 @@ void LoopPlanner::next_stage_or_finish() {
     report_.further_stages.push_back(stage);
     report_.summary += " Effect " + std::to_string(k + 1) + ": " + stage.summary;
     for (const auto& [purpose, n] : stage.simulations) report_.simulations[purpose] += n;
+    for (const auto& [fidelity, n] : stage.simulations_by_fidelity)
+      report_.simulations_by_fidelity[fidelity] += n;
     if (stage.after) report_.after = stage.after;
     report_.verdict = stage.verdict;
     report_.confirmation = stage.confirmation;  // only the last stage confirms

@@ -8,6 +8,8 @@ namespace {
 
 using nlohmann::json;
 
+json opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
 json to_j(const Observation& o) {
   return {{"row", o.row},
           {"row_id", o.row_id},
@@ -104,7 +106,9 @@ json report_j(const LoopReport& r) {
                             {"lrt_p_value", s.lrt_p_value},
                             {"bic", s.bic},
                             {"delta_bic", s.delta_bic},
-                            {"cv_chi2", s.cv_chi2}});
+                            {"cv_chi2", s.cv_chi2},
+                            {"screen_size_ratio", opt(s.screen_size_ratio)},
+                            {"screen_cosine", opt(s.screen_cosine)}});
   j["decision"] = r.decision;
   j["added_effect"] = r.added_effect ? json(*r.added_effect) : json(nullptr);
   if (r.fitted_parameter)
@@ -120,6 +124,15 @@ json report_j(const LoopReport& r) {
   j["verdict"] = verdict_name(r.verdict);
   j["summary"] = r.summary;
   j["simulations"] = r.simulations;
+  j["simulations_by_fidelity"] = r.simulations_by_fidelity;
+  j["screen_fidelity"] = r.screen_fidelity.empty() ? json(nullptr) : json(r.screen_fidelity);
+  j["fidelity_corrections"] = json::array();
+  for (const auto& c : r.fidelity_corrections)
+    j["fidelity_corrections"].push_back({{"tool", c.tool},
+                                         {"output", output_name(c.output)},
+                                         {"design_points", c.points},
+                                         {"gain", c.gain},
+                                         {"misfit", c.misfit}});
   j["crn_noise_ratio"] = r.crn_noise_ratio;
   if (r.confirmation) {
     const auto& c = *r.confirmation;

@@ -62,6 +62,36 @@ void structure(std::ostringstream& md, const Assessment& a) {
   md << "\n";
 }
 
+// The sequential design's screen: the fidelity it ran at, the corrections that carried its
+// responses to the loop's fidelity, and how well it predicted the contenders' probes.
+void screen_section(std::ostringstream& md, const LoopReport& r) {
+  if (r.screen_fidelity.empty()) return;
+  md << "Screen at the " << r.screen_fidelity << " fidelity";
+  if (!r.fidelity_corrections.empty()) {
+    md << "; its responses carried to the " << r.fidelity
+       << " fidelity by the factors its paired baselines give (" << r.fidelity << " = factor x "
+       << r.screen_fidelity << "):\n\n| tool | output | design points | factor | misfit |\n"
+                              "|---|---|---|---|---|\n";
+    for (const auto& c : r.fidelity_corrections)
+      md << "| " << c.tool << " | " << output_name(c.output) << " | " << c.points << " | "
+         << g(c.gain) << " | " << g(c.misfit) << " |\n";
+  } else {
+    md << ".\n";
+  }
+  bool any = false;
+  for (const auto& s : r.ranking) any = any || s.screen_size_ratio.has_value();
+  if (any) {
+    md << "\nThe screen against the contenders' probes at every point (response at the probes' "
+          "outer step, sigma-weighted; 1 and 1 = predicted exactly):\n\n"
+          "| candidate | size, screen / probes | cosine |\n|---|---|---|\n";
+    for (const auto& s : r.ranking)
+      if (s.screen_size_ratio)
+        md << "| " << s.name << " | " << g(*s.screen_size_ratio) << " | "
+           << (s.screen_cosine ? g(*s.screen_cosine) : std::string("-")) << " |\n";
+  }
+  md << "\n";
+}
+
 }  // namespace
 
 std::string to_markdown(const LoopReport& r) {
@@ -108,6 +138,7 @@ std::string to_markdown(const LoopReport& r) {
        << g(s.delta_chi2) << " | " << g(s.lrt_p_value) << " | " << g(s.delta_bic) << " | "
        << g(s.cv_chi2) << " |\n";
   md << "\nBaseline CV chi2 " << g(r.before.cv_chi2) << ".\n\n";
+  screen_section(md, r);
   if (!r.fit.empty()) {
     const auto beds_option = r.options.find("sensitivity_seeds");
     const std::string beds = beds_option == r.options.end() ? "1" : beds_option->second;
@@ -172,6 +203,15 @@ std::string to_markdown(const LoopReport& r) {
   }
   md << "\n## Simulations\n\n";
   for (const auto& [purpose, n] : r.simulations) md << "- " << purpose << ": " << n << "\n";
+  if (r.simulations_by_fidelity.size() > 1) {
+    md << "\nBy fidelity: ";
+    bool first_f = true;
+    for (const auto& [fidelity, n] : r.simulations_by_fidelity) {
+      md << (first_f ? "" : ", ") << fidelity << " " << n;
+      first_f = false;
+    }
+    md << ".\n";
+  }
   md << "\n## Rules\n\n" << r.rules << "\n\nOptions: ";
   bool first = true;
   for (const auto& [k, v] : r.options) {

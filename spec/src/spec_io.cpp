@@ -63,6 +63,8 @@ json to_json_node(const YAML::Node& n) {
 void normalise_enums(json& j) {
   static const std::map<std::string, std::string> kPrefix = {{"kind", "STUDY_KIND_"},
                                                              {"fidelity", "FIDELITY_"},
+                                                             {"screen_fidelity", "FIDELITY_"},
+                                                             {"confirm_fidelity", "FIDELITY_"},
                                                              {"effect", "EFFECT_"},
                                                              {"candidates", "EFFECT_"}};
   auto fix = [](json& v, const std::string& prefix) {

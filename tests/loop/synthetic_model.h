@@ -165,8 +165,33 @@ struct SyntheticModel {
   std::string biased_fidelity;
   double fidelity_depth_bias = 0;
 
+  // A cheaper fidelity whose whole response is scaled (the screen-fidelity tests): at
+  // `scaled_fidelity` every force is multiplied by cheap_force_gain x (1 + cheap_gain_depth_slope
+  // (depth / 0.0375 m - 1)), baseline and effects alike (a relative response the same as at the
+  // other fidelities, up to the depth slope), and every output gets cheap_extra_noise more
+  // relative noise drawn from (seed, point, output, effects): a coarser bed's larger forces and
+  // chaos.
+  std::string scaled_fidelity;
+  double cheap_force_gain = 1, cheap_gain_depth_slope = 0, cheap_extra_noise = 0;
+  double cheap_gain(const PointSpec& p) const {
+    return cheap_force_gain * (1 + cheap_gain_depth_slope * (p.depth_m / 0.0375 - 1));
+  }
+
   Outputs operator()(const SimRequest& r) const {
     Outputs out = simulate(r.point, r.effects, r.seed);
+    if (!scaled_fidelity.empty() && r.fidelity == scaled_fidelity) {
+      const std::uint64_t k = mix(point_key(r.point, r.seed) ^ effects_key(r.effects) ^ 0x6368ULL);
+      for (std::size_t i = 0; i < kOutputCount; ++i) {
+        auto& v = out.values[i];
+        if (!v) continue;
+        const bool force = i == static_cast<std::size_t>(Output::kDraft) ||
+                           i == static_cast<std::size_t>(Output::kVertical) ||
+                           i == static_cast<std::size_t>(Output::kLateral);
+        if (force) *v *= cheap_gain(r.point);
+        *v *= 1 + cheap_extra_noise * gaussian(k ^ (i * 0x100000001b3ULL));
+      }
+      return out;
+    }
     if (biased_fidelity.empty() || r.fidelity != biased_fidelity) return out;
     const double x = fidelity_depth_bias * (r.point.depth_m / 0.0375 - 1);
     for (Output o : {Output::kDraft, Output::kVertical, Output::kLateral})

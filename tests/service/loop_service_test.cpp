@@ -251,7 +251,7 @@ TEST(ServiceLoop, LoopStudyRunsThroughTheQueueExactlyAsThePlannerInProcess) {
 // fidelity (loop.confirm_fidelity) through the queue: the screen's runs are stored with purpose
 // "screen", the confirmation's with purpose "confirm" at the confirmation fidelity, and the
 // study's report is the in-process planner's to the last number, as for the full design.
-TEST(ServiceLoop, SequentialDesignAndConfirmationRunThroughTheQueueAsThePlannerInProcess) {
+TEST(ServiceLoop, SequentialDesignScreenAndConfirmationRunThroughTheQueueAsThePlannerInProcess) {
   TempDir dir;
   Server server(dir.path(), {"--lease-seconds=5"});
   Client c(server);
@@ -259,6 +259,7 @@ TEST(ServiceLoop, SequentialDesignAndConfirmationRunThroughTheQueueAsThePlannerI
   v1::StudySpec spec = loop_spec(ds.dataset_id());
   spec.mutable_loop()->set_design("sequential");
   spec.mutable_loop()->set_confirm_fidelity(v1::FIDELITY_PAPER);
+  spec.mutable_loop()->set_screen_fidelity(v1::FIDELITY_MINI);
   Process w1(worker_argv(server.address(), "w1"), dir.path() / "w1.log");
   std::string id;
   const auto st = c.submit(spec, &id);
@@ -278,18 +279,28 @@ TEST(ServiceLoop, SequentialDesignAndConfirmationRunThroughTheQueueAsThePlannerI
   // holds at the confirmation fidelity too.
   EXPECT_EQ(report["verdict"], "explained") << report.dump(2);
   EXPECT_EQ(report["confirmation"]["confirmed"], true) << report.dump(2);
-  int confirm_runs = 0;
+  // Each run at the fidelity its purpose asks for: the screen at the screen fidelity (its
+  // correction factors 1: the synthetic worker's response does not depend on the fidelity).
+  int confirm_runs = 0, screen_runs = 0;
   for (const auto& r : res.runs())
     if (r.loop_purpose() == "confirm") {
       ++confirm_runs;
       EXPECT_EQ(r.spec().fidelity(), v1::FIDELITY_PAPER) << r.run_id();
+    } else if (r.loop_purpose() == "screen") {
+      ++screen_runs;
+      EXPECT_EQ(r.spec().fidelity(), v1::FIDELITY_MINI) << r.run_id();
     } else {
       EXPECT_EQ(r.spec().fidelity(), v1::FIDELITY_TEST) << r.run_id();
     }
   EXPECT_EQ(confirm_runs, ref.purposes.at("confirm"));
+  EXPECT_EQ(screen_runs, ref.purposes.at("screen"));
+  EXPECT_EQ(report["screen_fidelity"], "mini");
+  ASSERT_FALSE(report["fidelity_corrections"].empty());
+  for (const auto& f : report["fidelity_corrections"]) EXPECT_DOUBLE_EQ(f["gain"], 1.0) << f;
   // The same data, the full design: the same effect added, in more runs.
   v1::StudySpec full = spec;
   full.mutable_loop()->set_design("full");
+  full.mutable_loop()->clear_screen_fidelity();
   const InProcess full_ref = drive_in_process(full, ds);
   EXPECT_EQ(report["added_effect"], json::parse(loop::to_json(full_ref.report))["added_effect"]);
   std::cout << "sequential design through the service: " << res.runs_size()
@@ -710,6 +721,15 @@ TEST(ServiceLoop, BadLoopSpecsAreInvalidArgumentNamingTheFieldAndStoreNothing) {
       {"loop.design", [](v1::StudySpec& s) { s.mutable_loop()->set_design("adaptive"); }},
       {"loop.confirm_fidelity",  // the study's own fidelity
        [](v1::StudySpec& s) { s.mutable_loop()->set_confirm_fidelity(s.fidelity()); }},
+      {"loop.screen_fidelity",  // the study's own fidelity
+       [](v1::StudySpec& s) {
+         s.mutable_loop()->set_design("sequential");
+         s.mutable_loop()->set_screen_fidelity(s.fidelity());
+       }},
+      {"loop.screen_fidelity",  // the full design has no screen
+       [](v1::StudySpec& s) { s.mutable_loop()->set_screen_fidelity(v1::FIDELITY_MINI); }},
+      {"loop.screen_beds",  // more beds than the study has (loop_spec: 3)
+       [](v1::StudySpec& s) { s.mutable_loop()->set_screen_beds(4); }},
   };
   for (const auto& k : cases) {
     v1::StudySpec spec = loop_spec(ds.dataset_id());

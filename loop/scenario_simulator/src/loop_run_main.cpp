@@ -5,7 +5,8 @@
 //                   [--default-uncertainty X] [--fit-iterations N] [--bed-cache DIR]
 //                   [--threads N] [--json FILE] [--markdown FILE]
 //                   [--exclude-rows ID,..] [--run-cache FILE] [--max-effects N]
-//                   [--design full|sequential] [--confirm-fidelity F]
+//                   [--design full|sequential] [--screen-fidelity F] [--screen-beds N]
+//                   [--confirm-fidelity F]
 // --exclude-rows leaves dataset rows out (a point the fidelity cannot run: deeper than its bed,
 // or shallower than two of its grains); --run-cache keeps every finished run in FILE and reuses
 // it, so a loop stopped by a crash or the end of a session resumes where it stopped.
@@ -28,7 +29,8 @@ int usage(const std::string& why) {
                "[--sensitivity-beds S] [--seed S] [--fidelity F] [--default-uncertainty X] "
                "[--fit-iterations N] [--bed-cache DIR] [--threads N] [--json FILE] "
                "[--markdown FILE] [--exclude-rows ID,..] [--run-cache FILE] [--max-effects N] "
-               "[--design full|sequential] [--confirm-fidelity F]\n";
+               "[--design full|sequential] [--screen-fidelity F] [--screen-beds N] "
+               "[--confirm-fidelity F]\n";
   return 2;
 }
 
@@ -82,6 +84,10 @@ int main(int argc, char** argv) {
         options.max_effects = std::stoi(value());
       } else if (a == "--design") {
         options.design = parse_loop_design(value());
+      } else if (a == "--screen-fidelity") {
+        options.screen_fidelity = value();
+      } else if (a == "--screen-beds") {
+        options.screen_beds = std::stoi(value());
       } else if (a == "--confirm-fidelity") {
         options.confirm_fidelity = value();
       } else if (!a.empty() && a[0] == '-') {

@@ -8,7 +8,8 @@
 // same beds) -> final re-simulation on every seed (-> with confirm_fidelity, the baseline and the
 // fitted model at a finer fidelity); with max_effects > 1, the same again for a further effect on
 // top of the fitted ones while the residual stays more than noise. The sequential design
-// (LoopDesign) puts a surrogate screen before the sensitivities and probes only the contenders.
+// (LoopDesign) puts a surrogate screen before the sensitivities and probes only the contenders;
+// the screen may run at a cheaper fidelity (screen_fidelity).
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -75,6 +76,17 @@ struct LoopOptions {
   // of the best's is a contender (refined at every point); the slack covers the surrogate's own
   // error, so that a candidate the full design would have counted is not screened out.
   double contender_window_bic = 10;
+  // The sequential design's screen at a cheaper fidelity ("" = the loop's own): the screen's
+  // probes and a baseline at each design point run there on the design point's bed, and their
+  // responses are carried to the loop's fidelity by a correction learned from those paired
+  // baselines (per tool and output, loop-fidelity baseline over screen-fidelity baseline: a
+  // relative response assumed the same at both fidelities; report.h, FidelityCorrection). The
+  // contenders' probes, the fit and the decision stay at `fidelity`. Needs design kSequential.
+  std::string screen_fidelity;
+  // Beds each design point is screened on (0 .. replicates + 1), the screen's responses their
+  // mean: 0 = every bed where the screen runs at another fidelity (its paired differences there
+  // are noisier: a coarser bed's chaos), else one (the bed of a contender's first slot).
+  int screen_beds = 0;
   // A finer fidelity to confirm an explained verdict at ("" = none; not `fidelity` itself):
   // every point with furrow's baseline and with the fitted effects on the common bed (2 runs a
   // point), and the claim stands only if the fitted effects improve the chi-square there by the

@@ -110,6 +110,25 @@ struct EffectScore {
   // the rows, their uncertainties, the fidelity's noise and the beds, not on the measured values:
   // docs/loop.md's detectability table is made of it.
   double detectable = 0;
+  // Sequential design, a contender probed at every point after the screen: how its screen
+  // fingerprint (the surrogate's response, carried over from the screen fidelity where that is
+  // another) compares with the probes' (sigma-weighted): the size ratio |J_screen| / |J_probes|
+  // (1 = the screen predicted the response's size) and the cosine between the two (1 = the
+  // same shape over the observations). Unset for a candidate the screen left out, or without
+  // a screen.
+  std::optional<double> screen_size_ratio, screen_cosine;
+};
+
+// The sequential design's screen at another fidelity (LoopOptions::screen_fidelity): per tool
+// and output, the factor carrying a response from the screen fidelity to the loop's, learned
+// from the baselines both ran at the design points on the same beds (least squares through the
+// origin: loop = gain x screen), and how far those baselines are from that proportion.
+struct FidelityCorrection {
+  std::string tool;
+  Output output = Output::kDraft;
+  int points = 0;       // design points it was learned from
+  double gain = 1;      // d(loop fidelity) / d(screen fidelity)
+  double misfit = 0;    // RMS of (loop - gain x screen) over RMS of loop, at those points
 };
 
 struct FitIteration {
@@ -149,6 +168,7 @@ struct LoopReport {
   Verdict verdict = Verdict::kNoSignificantResidual;
   std::string summary;                     // one paragraph
   std::map<std::string, int> simulations;  // per purpose
+  std::map<std::string, int> simulations_by_fidelity;
   // How well common random numbers cancel the bed noise, per output, from the final runs: sd over
   // seeds of (fitted - baseline) on the same seed, over sqrt(2) x the sd of one run. 0: perfect
   // cancellation; about 1: none (the sensitivities were then as noisy as independent runs).
@@ -170,6 +190,10 @@ struct LoopReport {
     bool confirmed = false;
   };
   std::optional<Confirmation> confirmation;
+  // The fidelity the screen ran at (the loop's own unless screen_fidelity was given) and, where
+  // it was another, the corrections that carried its responses over.
+  std::string screen_fidelity;
+  std::vector<FidelityCorrection> fidelity_corrections;
 };
 
 // Every effect the loop added, stage by stage, with its fitted parameter and 95 % interval.
