@@ -71,6 +71,15 @@ TEST(Spec, JsonAndYamlReadTheSame) {
   EXPECT_EQ(y.SerializeAsString(), j.SerializeAsString());
 }
 
+// The loop's screen and confirmation fidelities take the short spelling as the study's does.
+TEST(Spec, LoopFidelitiesTakeTheShortSpelling) {
+  const auto s = furrow::spec::parse_study(
+      "kind: loop\nfidelity: test\nloop: {dataset_id: ds-x, design: sequential, "
+      "screen_fidelity: mini, confirm_fidelity: medium}\n");
+  EXPECT_EQ(s.loop().screen_fidelity(), furrow::v1::FIDELITY_MINI);
+  EXPECT_EQ(s.loop().confirm_fidelity(), furrow::v1::FIDELITY_MEDIUM);
+}
+
 TEST(Spec, UnknownFieldIsRefusedByName) {
   try {
     furrow::spec::parse_study("kind: sweep\ntools: [{disc: {}}]\ngird: {}\n");
