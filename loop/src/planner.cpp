@@ -1569,10 +1569,12 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
   if (o.design == LoopDesign::kSequential)
     rules << " Sequential design: no candidate is probed when the baseline already fixes the "
              "verdict (fewer rows than the minimum, or a residual consistent with the noise); "
-             "otherwise each is probed once at "
+             "otherwise each is probed at "
           << s.design.size()
           << " design point(s) (per tool the lowest and the highest value of each varying "
-             "variable, each on another bed, paired with the baseline on that bed), "
+             "variable, each starting on another bed, on "
+          << s.screen_bed_count()
+          << " bed(s) a point, paired with the baseline on each bed), "
              "its response at every point taken from a surrogate linear in the operating "
              "variables (in force units or relative to the baseline's |mean| + sd, whichever "
              "fits the design points better), and only the candidates "
