@@ -530,12 +530,7 @@ struct LoopPlanner::State {
     }
   }
 
-  // The screen's probes at the design points: a two-sided effect on both sides of its
-  // reference (a response that saturates on one side, like the mini DEM's tool friction above
-  // 1, would otherwise look flat), a one-sided one at p2, a switch also on at its reference.
-  // In the retry round only the candidates marked screen_again, at their enlarged probes.
-  // At another screen fidelity the first round starts with the baseline there at every design
-  // point, each probe's pair and the correction's data.
+  // The screen at another fidelity than the loop's (LoopOptions::screen_fidelity).
   bool screen_elsewhere() const { return !options.screen_fidelity.empty(); }
   // Beds each design point is screened on (LoopOptions::screen_beds; 0: every bed at another
   // fidelity, whose paired differences are noisier, else one), and the b-th of them.
@@ -574,6 +569,13 @@ struct LoopPlanner::State {
           mean.values[o] = mean.values[o].value_or(0) + *v / static_cast<double>(beds);
     return mean;
   }
+
+  // The screen's probes at the design points: a two-sided effect on both sides of its
+  // reference (a response that saturates on one side, like the mini DEM's tool friction above
+  // 1, would otherwise look flat), a one-sided one at p2, a switch also on at its reference.
+  // In the retry round only the candidates marked screen_again, at their enlarged probes.
+  // At another screen fidelity the first round starts with the baseline there at every design
+  // point, each probe's pair and the correction's data.
   void plan_screen() {
     if (screen_elsewhere() && screen_round == 0)
       for (std::size_t j = 0; j < design.size(); ++j) add_screen_request(nullptr, 0, j);
@@ -750,7 +752,8 @@ struct LoopPlanner::State {
   }
 
   // SNR of the screen's chord over the design points (each a mean over its screen beds, so
-  // against the sd of that mean), and its bend: the reference's deviation from the chord (two-sided effects only).
+  // against the sd of that mean), and its bend: the reference's deviation from the chord
+  // (two-sided effects only).
   struct ScreenStats {
     double snr = 0, nonlinearity = 0;
     bool moves = false;
