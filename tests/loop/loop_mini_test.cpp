@@ -70,6 +70,7 @@ struct Design {
   std::uint64_t measured_seed0 = kMeasuredSeed;  // s0: the first "measured" bed
   double min_snr = 3;                            // LoopOptions::min_snr (3: the loop's default)
   int model_replicates = kReplicates;            // the model's beds: seeds 1 .. 1 + this
+  bool sequential = false;  // the sequential design whatever FURROW_LOOP_DESIGN says
 };
 
 Design blade() {
@@ -122,6 +123,7 @@ Dataset furrow_dataset(const Design& design, const scenarios::Effects& truth,
     DatasetRow row;
     std::ostringstream id;  // (not string +: GCC 12 warns falsely about it under -O3)
     id << "d" << static_cast<int>(p.depth_m * 1000) << "_v" << static_cast<int>(p.speed_m_s * 100);
+    if (p.gang_deg != 0) id << "_g" << static_cast<int>(p.gang_deg);
     row.id = id.str();
     row.points = {p};
     // k replicate passes on unseen beds, averaged as a lab averages them (k = 1: one pass).
@@ -167,7 +169,7 @@ Dataset furrow_dataset(const Design& design, const scenarios::Effects& truth,
 // 30 - 50 % (the common-random-number noise ratio), and a fit on the common bed alone carried that
 // deviation into the parameter unseen (docs/loop.md, "Sensitivities on several beds").
 LoopReport run(const Dataset& ds, const std::vector<std::string>& candidates, double rake_deg = 90,
-               double min_snr = 3, int replicates = kReplicates) {
+               double min_snr = 3, int replicates = kReplicates, bool sequential = false) {
   LoopOptions o;
   o.min_snr = min_snr;
   o.effects = candidates;
@@ -180,6 +182,7 @@ LoopReport run(const Dataset& ds, const std::vector<std::string>& candidates, do
   // bed's response deviates from the mean bed's by 30 - 50 % (RecoversRollingResistance turned
   // ambiguous, the gradient 3.8 BIC behind).
   if (const char* d = std::getenv("FURROW_LOOP_DESIGN")) o.design = parse_loop_design(d);
+  if (sequential) o.design = LoopDesign::kSequential;
   LoopPlanner planner(ds, o);
   const LoopReport r = run_loop(planner, make_scenario_simulator(sim_options(rake_deg)));
   std::cout << to_markdown(r) << "\n";
@@ -205,7 +208,8 @@ constexpr double kMinRmsBefore = 2.7;
 void expect_recovers(const Design& design, const std::string& name, double truth,
                      const std::vector<std::string>& candidates = kCandidates) {
   const LoopReport r = run(furrow_dataset(design, effects_with(find_effect(name), truth)),
-                           candidates, design.rake_deg, design.min_snr, design.model_replicates);
+                           candidates, design.rake_deg, design.min_snr, design.model_replicates,
+                           design.sequential);
   // The cut below assumes an effect of at least ~2.5 sigma per observation (rms before >= 2.7
   // on the scale where noise alone gives ~1): a weaker truth is a badly designed case, not a
   // loop failure, so it fails here, by name. Only where the rows' sigma IS the observed scatter
@@ -230,7 +234,7 @@ void expect_recovers(const Design& design, const std::string& name, double truth
 
 // Builds (or finds) the beds every case uses (seeds 1, 2, 3 and the measured 101; one set per
 // tool's bin), so the cases read them from the cache. Two entries per bin so two cores build at
-// once (the disc's are not in CI: the disc case is disabled, below).
+// once.
 void build_beds(const Design& design, std::initializer_list<std::uint64_t> seeds) {
   const Simulator sim = make_scenario_simulator(sim_options());
   for (std::uint64_t seed : seeds)
@@ -247,6 +251,8 @@ TEST(LoopMiniBeds, Blade107And108) { build_beds(blade(), {107, 108}); }
 TEST(LoopMiniBeds, Blade4) { build_beds(blade(), {4}); }  // the four-bed model of the gradient
 TEST(LoopMiniBeds, Disc1And2) { build_beds(disc(), {1, 2}); }
 TEST(LoopMiniBeds, Disc3And101) { build_beds(disc(), {3, kMeasuredSeed}); }
+TEST(LoopMiniBeds, Disc102And103) { build_beds(disc(), {102, 103}); }
+TEST(LoopMiniBeds, Disc104) { build_beds(disc(), {104}); }
 
 // Probe (not a test; run by hand, it asserts nothing): prints draft and vertical of one mini
 // run per (depth, seed) for the blade at FURROW_PROBE_SPEED m/s, with FURROW_PROBE_EFFECT at
@@ -503,6 +509,33 @@ TEST(LoopMini, DISABLED_RecoversToolAdhesion) {
 
 TEST(LoopMini, DISABLED_RecoversToolFriction) {
   expect_recovers(raked_blade(), "tool_friction", 1.9, kAllBladeCandidates);
+}
+
+// The FREE-ROLLING DISC (the effect the study says PFC could not model), on a design made for
+// it at mini: the disc at gang 0 and 15 deg x 40 and 60 mm (2 and 3 grains; gang 20 at 60 mm
+// reaches the side wall of the mini bin), 2.22 m/s, each
+// "measured" row the mean of four passes (beds 101 .. 104). What mini resolves of it (the screen
+// of the test-fidelity loop in docs/loop.md, "The screen at a cheaper fidelity": the disc grid's
+// four design points at mini, four beds each): switched on at a 0 N m bearing the disc's forces
+// move by less than their bed noise (draft +0.2 .. +1.0 N), at 0.4 N m the draft rises 2.3 -
+// 3.6 N at every point, the bearing's own drag torque / R = 2.6 N, the vertical force not at all.
+// So at mini the effect shows as its bearing torque, and the truth is the range's top, 1 N m
+// (about +6.6 N of draft at every point),
+// against every registry effect as a rival (tool adhesion also raises the draft, but in
+// proportion to the depth and with the vertical force falling). The sequential design (the
+// screen on the common bed's rotation, contenders probed on all three model beds).
+Design disc_free_rolling() {
+  Design d{"disc", {}, 0.06, 0.15, 90, 4};
+  d.sequential = true;
+  for (double gang : {0.0, 15.0})
+    for (double depth : {0.04, 0.06})
+      d.points.push_back(PointSpec{"disc", "sandy_loam", gang, 0, depth, 2.22});
+  return d;
+}
+TEST(LoopMini, RecoversFreeRollingDisc) {
+  expect_recovers(disc_free_rolling(), "free_rolling_disc", 1.0,
+                  {"rolling_resistance", "tool_friction", "tool_adhesion", "free_rolling_disc",
+                   "strength_depth_gradient", "rate_damping"});
 }
 
 // Noise only: the "measured" bed differs from the model's beds, nothing else. With the stated
