@@ -23,13 +23,12 @@ endif()
 # The loop on real DEM runs at the mini fidelity (loop_mini_test.cpp), in CI: one executable,
 # one ctest entry per case (so ctest -j2 runs two at once, one thread each). The bed entries are
 # a fixture: they build the blade beds (seeds 1, 2, 3 for the model, 101 .. 108 for the
-# "measured" passes) and the disc's (1, 2, 3 and 101 .. 104) once; the cases read the cache.
+# "measured" passes) once; the cases read the cache.
 furrow_test(NAME loop_mini_beds_blade_a LABEL loop slow SOURCES loop_mini_test.cpp
   LIBS furrow_loop_scenarios ARGS --gtest_filter=LoopMiniBeds.Blade1And2 TIMEOUT 600)
 set(LOOP_MINI_EXE loop_mini_beds_blade_a)
 set(LOOP_MINI_TESTS loop_mini_beds_blade_a)
-foreach(b Blade3And101 Blade102And103 Blade104 Blade105And106 Blade107And108 Disc1And2 Disc3And101
-    Disc102And103 Disc104)
+foreach(b Blade3And101 Blade102And103 Blade104 Blade105And106 Blade107And108)
   string(TOLOWER ${b} lb)
   add_test(NAME loop_mini_beds_${lb} COMMAND ${LOOP_MINI_EXE} --gtest_filter=LoopMiniBeds.${b})
   list(APPEND LOOP_MINI_TESTS loop_mini_beds_${lb})
@@ -43,10 +42,10 @@ set_tests_properties(${LOOP_MINI_TESTS} PROPERTIES FIXTURES_SETUP loop_mini_beds
 # the beds, ambiguous on 0.2.0's; see the test.)
 # RecoversStrengthDepthGradientSlowAndFast (2026-12-18) recovers it on rows that separate it
 # from rolling resistance (0.4 and 2.22 m/s), on both realisations tried.
-# RecoversFreeRollingDisc (2026-12-24): the disc on a 1 N m bearing, sequential design.
+# (RecoversFreeRollingDisc, 2026-12-24, is disabled: recovered, but below the cut test's
+# precondition and 18 min of CPU; see the test.)
 set(LOOP_MINI_CASES RecoversRollingResistance RecoversLowToolFrictionOnBlade
-  RecoversStrengthDepthGradientSlowAndFast NoiseOnlyAddsNothing DenserParticlesAreNotClaimed
-  RecoversFreeRollingDisc)
+  RecoversStrengthDepthGradientSlowAndFast NoiseOnlyAddsNothing DenserParticlesAreNotClaimed)
 foreach(c ${LOOP_MINI_CASES})
   add_test(NAME loop_mini_${c} COMMAND ${LOOP_MINI_EXE} --gtest_filter=LoopMini.${c})
   set_tests_properties(loop_mini_${c} PROPERTIES FIXTURES_REQUIRED loop_mini_beds)

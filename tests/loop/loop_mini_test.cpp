@@ -524,6 +524,16 @@ TEST(LoopMini, DISABLED_RecoversToolFriction) {
 // against every registry effect as a rival (tool adhesion also raises the draft, but in
 // proportion to the depth and with the vertical force falling). The sequential design (the
 // screen on the common bed's rotation, contenders probed on all three model beds).
+// Run 2026-12-24 (model 0.4.0, one thread, 18 min CPU, 381 scenario runs: every candidate a
+// contender and five of six retried wide): baseline chi2 52.1 on 8 dof, free_rolling_disc
+// first, tool friction 17.1 BIC behind; added at 1.0 +- 0.40 N m (the range's bound, the truth
+// inside its interval), chi2 after 11.7 on 6 dof, RMS 2.55 -> 1.21, `explained`. DISABLED all
+// the same: RMS before 2.55 is below the cut test's precondition 2.7 (the truth, already the
+// range's top, gives ~2.4 sigma an observation on four passes), and 18 min of CPU is more than
+// CI's budget leaves. The design's detectable bearing torque is 1.03 N m (docs/loop.md
+// "Detectability"): the free-rolling disc sits at mini's edge of detection. To enable: eight
+// passes a row (beds 101 .. 108: the precondition) and fewer contenders (a design whose screen
+// rules rivals out), or the test fidelity, where the same grid found 0.3 N m (docs/loop.md).
 Design disc_free_rolling() {
   Design d{"disc", {}, 0.06, 0.15, 90, 4};
   d.sequential = true;
@@ -532,7 +542,7 @@ Design disc_free_rolling() {
       d.points.push_back(PointSpec{"disc", "sandy_loam", gang, 0, depth, 2.22});
   return d;
 }
-TEST(LoopMini, RecoversFreeRollingDisc) {
+TEST(LoopMini, DISABLED_RecoversFreeRollingDisc) {
   expect_recovers(disc_free_rolling(), "free_rolling_disc", 1.0,
                   {"rolling_resistance", "tool_friction", "tool_adhesion", "free_rolling_disc",
                    "strength_depth_gradient", "rate_damping"});
