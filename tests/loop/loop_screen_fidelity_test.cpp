@@ -15,11 +15,14 @@
 
 #include "furrow/loop/driver.h"
 #include "furrow/loop/effects.h"
+#include "loop_outcome.h"
 #include "synthetic_data.h"
 
 namespace furrow::loop {
 namespace {
 
+using testing::outcome;
+using testing::simulations;
 using testing::SyntheticModel;
 
 constexpr double kGain = 1.6, kDepthSlope = 0.15;
@@ -36,20 +39,6 @@ SyntheticModel cheap_model() {
 // The cheap fidelity's force gain over the dataset's depths (synthetic_points: 12.5 .. 75 mm).
 double gain_at(double depth_m) { return kGain * (1 + kDepthSlope * (depth_m / 0.0375 - 1)); }
 const double kLowestGain = gain_at(0.0125), kHighestGain = gain_at(0.075);
-
-int simulations(const LoopReport& r) {
-  return std::accumulate(r.simulations.begin(), r.simulations.end(), 0,
-                         [](int s, const auto& kv) { return s + kv.second; });
-}
-
-std::string outcome(const LoopReport& r) {
-  std::vector<std::string> names;
-  for (const auto& a : added_effects(r)) names.push_back(a.name);
-  std::sort(names.begin(), names.end());
-  std::string s(verdict_name(r.verdict));
-  for (const auto& n : names) s += " " + n;
-  return s;
-}
 
 struct Compared {
   LoopReport own, cheap, own_other_beds;

@@ -17,17 +17,15 @@
 
 #include "furrow/loop/driver.h"
 #include "furrow/loop/effects.h"
+#include "loop_outcome.h"
 #include "synthetic_data.h"
 
 namespace furrow::loop {
 namespace {
 
+using testing::outcome;
+using testing::simulations;
 using testing::SyntheticModel;
-
-int simulations(const LoopReport& r) {
-  return std::accumulate(r.simulations.begin(), r.simulations.end(), 0,
-                         [](int s, const auto& kv) { return s + kv.second; });
-}
 
 struct Compared {
   LoopReport full, sequential;
@@ -61,16 +59,6 @@ Compared run_both(const Dataset& ds, const SyntheticModel& model, LoopOptions o 
   LoopPlanner other(ds, o);
   c.full_other_beds = run_loop(other, model);
   return c;
-}
-
-// A loop's outcome: its verdict and the effects it added, by name.
-std::string outcome(const LoopReport& r) {
-  std::vector<std::string> names;
-  for (const auto& a : added_effects(r)) names.push_back(a.name);
-  std::sort(names.begin(), names.end());
-  std::string s(verdict_name(r.verdict));
-  for (const auto& n : names) s += " " + n;
-  return s;
 }
 
 // Where the sequential design reaches the full design's outcome (verdict and effects added),
