@@ -112,9 +112,10 @@ struct EffectScore {
   double detectable = 0;
   // Sequential design, a contender probed at every point after the screen: how its screen
   // fingerprint (the surrogate's response, carried over from the screen fidelity where that is
-  // another) compares with the probes' (sigma-weighted): the size ratio |J_screen| / |J_probes|
-  // (1 = the screen predicted the response's size) and the cosine between the two (1 = the
-  // same shape over the observations). Unset for a candidate the screen left out, or without
+  // another) compares with the probes': the response each predicts at the probes' outer step
+  // (a switch's jump included), sigma-weighted, as a size ratio screen / probes (1 = the screen
+  // predicted the response's size) and the cosine between the two (1 = the same shape over
+  // the observations). Unset for a candidate the screen left out, or without
   // a screen.
   std::optional<double> screen_size_ratio, screen_cosine;
 };
