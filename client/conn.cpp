@@ -87,19 +87,42 @@ v1::GetResultsResponse fetch_results(const Conn& c, const std::string& study_id)
   return all;
 }
 
-std::vector<v1::HistorySample> fetch_history(const Conn& c, const std::string& run_id) {
+std::vector<v1::HistoryChunk> fetch_history_chunks(const Conn& c, const std::string& run_id) {
   auto stub = v1::StudyService::NewStub(c.channel);
   grpc::ClientContext ctx;
   c.setup(ctx, 120);
   v1::GetHistoryRequest req;
   req.set_run_id(run_id);
   auto reader = stub->GetHistory(&ctx, req);
-  std::vector<v1::HistorySample> out;
-  v1::HistoryChunk chunk;
-  while (reader->Read(&chunk)) {
-    for (const auto& s : chunk.samples()) out.push_back(s);
-  }
+  std::vector<v1::HistoryChunk> out;
+  for (v1::HistoryChunk chunk; reader->Read(&chunk);) out.push_back(chunk);
   check(reader->Finish(), c);
+  return out;
+}
+
+std::vector<v1::HistorySample> fetch_history(const Conn& c, const std::string& run_id) {
+  std::vector<v1::HistorySample> out;
+  for (const auto& chunk : fetch_history_chunks(c, run_id))
+    out.insert(out.end(), chunk.samples().begin(), chunk.samples().end());
+  return out;
+}
+
+std::vector<v1::Dataset> fetch_datasets(const Conn& c) {
+  auto stub = v1::DatasetService::NewStub(c.channel);
+  v1::ListDatasetsResponse list;
+  {
+    grpc::ClientContext ctx;
+    c.setup(ctx);
+    check(stub->ListDatasets(&ctx, v1::ListDatasetsRequest(), &list), c);
+  }
+  std::vector<v1::Dataset> out;
+  for (const auto& d : list.datasets()) {
+    grpc::ClientContext ctx;
+    c.setup(ctx);
+    v1::GetDatasetRequest req;
+    req.set_dataset_id(d.dataset_id());
+    check(stub->GetDataset(&ctx, req, &out.emplace_back()), c);
+  }
   return out;
 }
 

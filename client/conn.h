@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "furrow/v1/dataset_service.grpc.pb.h"
 #include "furrow/v1/study_service.grpc.pb.h"
 
 namespace furrow::client {
@@ -32,7 +33,10 @@ void check(const grpc::Status& st, const Conn& c);
 
 // The study and all its runs.
 furrow::v1::GetResultsResponse fetch_results(const Conn& c, const std::string& study_id);
-// A run's stored force history.
+// A run's stored force history, as the server streams it and as one list of samples.
+std::vector<furrow::v1::HistoryChunk> fetch_history_chunks(const Conn& c, const std::string& run_id);
 std::vector<furrow::v1::HistorySample> fetch_history(const Conn& c, const std::string& run_id);
+// Every dataset the token may see (ListDatasets, then GetDataset of each).
+std::vector<furrow::v1::Dataset> fetch_datasets(const Conn& c);
 
 }  // namespace furrow::client

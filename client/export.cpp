@@ -7,7 +7,7 @@
 #include "furrow/spec/spec_io.h"
 #include "furrow/v1/study_service.grpc.pb.h"
 #include "history_csv.h"
-#include "pictures.h"
+#include "standalone_page.h"
 
 namespace furrow::client {
 namespace v1 = furrow::v1;
@@ -30,6 +30,23 @@ void write_file(const std::filesystem::path& p, const std::string& text,
   if (!out || !(out << text) || !out.flush())
     throw std::runtime_error("cannot write " + p.string());
   written.push_back(p);
+}
+
+// The dashboard's run page as one file (standalone_page.h): provenance, the force histories, the
+// disturbance pictures and the spec, drawn by the dashboard's own scripts.
+std::string run_page(const v1::Study& study, const v1::Run& run,
+                     const std::vector<v1::HistoryChunk>& chunks) {
+  Embed embed;
+  embed.made_by = "furrow export";
+  embed.params = {{"id", run.run_id()}, {"study", study.study_id()}};
+  embed.answers["/api/contract"] = contract_tables();
+  embed.answers["/api/runs/" + run.run_id() + "?study=" + study.study_id()] = {
+      {"study", message_json(study)}, {"run", message_json(run)}};
+  nlohmann::json history = nlohmann::json::array();
+  for (const auto& chunk : chunks) history.push_back(message_json(chunk));
+  embed.answers["/api/runs/" + run.run_id() + "/history"] = {{"run_id", run.run_id()},
+                                                             {"chunks", history}};
+  return standalone_page("run.html", "furrow export · run " + run.run_id(), embed);
 }
 
 }  // namespace
@@ -85,29 +102,23 @@ std::vector<std::filesystem::path> export_run(const std::shared_ptr<grpc::Channe
 
   std::filesystem::create_directories(dir);
   std::vector<std::filesystem::path> written;
+  std::vector<v1::HistoryChunk> chunks;
   {
     grpc::ClientContext ctx;
     setup(ctx, 120);
     v1::GetHistoryRequest req;
     req.set_run_id(run_id);
     auto reader = stub->GetHistory(&ctx, req);
-    std::string csv = history_csv_header();
-    v1::HistoryChunk chunk;
-    while (reader->Read(&chunk))
-      for (const auto& h : chunk.samples()) csv += history_csv_line(h);
+    for (v1::HistoryChunk chunk; reader->Read(&chunk);) chunks.push_back(chunk);
     ok_or_throw(reader->Finish(), "history of " + run_id);
-    write_file(dir / "history.csv", csv, written);
   }
+  std::string csv = history_csv_header();
+  for (const auto& chunk : chunks)
+    for (const auto& h : chunk.samples()) csv += history_csv_line(h);
+  write_file(dir / "history.csv", csv, written);
   write_file(dir / "run.json", furrow::spec::to_json(*run) + "\n", written);
+  write_file(dir / "run.html", run_page(res.study(), *run, chunks), written);
   if (run->state() == v1::RUN_STATE_SUCCEEDED) {
-    if (has_top_view(*run)) write_file(dir / "top_view.svg", top_view_svg(*run), written);
-    if (has_cross_section(*run))
-      write_file(dir / "cross_section.svg", cross_section_svg(*run), written);
-    if (has_section(*run, Section::kRunning))
-      write_file(dir / "running_section.svg", particle_section_svg(*run, Section::kRunning),
-                 written);
-    if (has_section(*run, Section::kAfter))
-      write_file(dir / "after_section.svg", particle_section_svg(*run, Section::kAfter), written);
     if (run->summary().has_snapshot()) {
       write_file(dir / "snapshot.vtp", fetch_snapshot(channel, setup, run_id), written);
     } else if (run->spec().measure().snapshots()) {

@@ -13,8 +13,9 @@ namespace furrow::client {
 // Adds the bearer token and a deadline of timeout_s to a call.
 using CallSetup = std::function<void(grpc::ClientContext&, int timeout_s)>;
 
-// Writes history.csv, run.json, and when the run has them top_view.svg, cross_section.svg,
-// running_section.svg, after_section.svg and snapshot.vtp into `dir` (created). Returns the files written. Throws std::runtime_error with
+// Writes history.csv, run.json, run.html (the dashboard's run page as one file that opens
+// offline: provenance, force histories, disturbance pictures) and, when the run has one,
+// snapshot.vtp into `dir` (created). Returns the files written. Throws std::runtime_error with
 // one line ("not found: ...") on failure.
 std::vector<std::filesystem::path> export_run(const std::shared_ptr<grpc::Channel>& channel,
                                               const CallSetup& setup, const std::string& run_id,

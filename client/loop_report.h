@@ -14,9 +14,4 @@ std::string loop_report_text(const std::string& analysis_json, bool json);
 // plain text; empty when the analysis has no validation section.
 std::string validation_text(const std::string& analysis_json);
 
-// Sections of `furrow report STUDY` (self-contained HTML with inline SVG); empty when the
-// analysis has no such section.
-std::string validation_html(const std::string& analysis_json);
-std::string loop_html(const std::string& analysis_json);
-
 }  // namespace furrow::client

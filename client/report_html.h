@@ -1,20 +1,16 @@
 #pragma once
-// `furrow report STUDY`: a study as one self-contained HTML file.
-// Inline SVG plots, the validation and loop sections, the disturbance pictures per run, the runs
-// table.
+// `furrow report STUDY`: a study as one HTML file that opens offline: the dashboard's study page
+// (its plots, tables and analysis sections, drawn by the dashboard's own scripts and uPlot) with
+// the server's answers embedded (standalone_page.h), and the first runs' force histories and
+// disturbance pictures.
 #include <string>
 
 #include "conn.h"
-#include "furrow/v1/study_service.pb.h"
 
 namespace furrow::client {
 
-// Fetches the study's results and the first runs' histories and writes the report to `path`.
-// Throws Failure when the file cannot be written.
+// Fetches the study's results, the visible datasets and the first runs' histories and writes the
+// report to `path`. Throws Failure when the file cannot be written.
 void write_report(const Conn& c, const std::string& study_id, const std::string& path);
-
-// Per run: the top view of disturbed soil, the furrow cross-section and the particle sections
-// (client/pictures.cpp); empty when no succeeded run has pictures.
-std::string run_pictures_html(const furrow::v1::GetResultsResponse& res);
 
 }  // namespace furrow::client

@@ -1,10 +1,11 @@
 'use strict';
 // The JSON API the pages call: each handler is one or a few gRPC calls made with the visitor's
-// token, reshaped for plotting. What a page shows is what the server answered to that token; the
-// one thing kept between requests is a finished study's analysis (it never changes), and it is
-// only looked up for a study the token's own listing returned.
+// token, answered as the contract's own messages (the pages read them with public/js/contract.js,
+// as they read the CLI's standalone files). What a page shows is what the server answered to that
+// token; the one thing kept between requests is a finished study's analysis (it never changes),
+// and it is only looked up for a study the token's own listing returned.
 const { httpError } = require('./furrow_client');
-const { referencesFor, toolName } = require('./references');
+const { analysisOf, studyRow, toolName } = require('../public/js/contract');
 
 // The summary's picture arrays are big (particle sections: a point per particle); the study page
 // does not draw them, the run page does.
@@ -13,41 +14,11 @@ const PICTURE_FIELDS = ['top_view', 'running_section', 'after_section', 'furrow_
 
 const FINISHED = new Set(['STUDY_STATE_SUCCEEDED', 'STUDY_STATE_FAILED', 'STUDY_STATE_CANCELLED']);
 
-function analysisOf(study) {
-  try { return study.analysis_json ? JSON.parse(study.analysis_json) : {}; } catch { return {}; }
-}
-
-// A study as the list shows it: the spec's request and the server's analysis provenance.
-function studyRow(s) {
-  const a = analysisOf(s);
-  return {
-    study_id: s.study_id, name: s.spec.name, kind: s.spec.kind, owner: s.owner, state: s.state,
-    runs_total: s.runs_total, runs_done: s.runs_done, runs_failed: s.runs_failed,
-    runs_reused: s.runs_reused,  // completed from the store, not simulated (docs/service.md "Run reuse")
-    fidelity: s.spec.fidelity, seed: s.spec.seed, priority: s.spec.priority,
-    model_versions: a.model_versions || [], created_unix_ms: Number(s.created_unix_ms),
-    loop_stage: s.loop_stage,
-  };
-}
-
 function stripPictures(run) {
   if (!run.summary) return run;
   const summary = { ...run.summary };
   for (const f of PICTURE_FIELDS) delete summary[f];
   return { ...run, summary };
-}
-
-// bytes fields arrive as Buffers; the pages want arrays of 0/1.
-function plainBytes(run) {
-  const s = run.summary;
-  if (!s) return run;
-  for (const k of ['running_section', 'after_section']) {
-    if (s[k] && Buffer.isBuffer(s[k].disturbed)) s[k].disturbed = Array.from(s[k].disturbed);
-  }
-  if (s.top_view && Buffer.isBuffer(s.top_view.top_disturbed)) {
-    s.top_view.top_disturbed = Array.from(s.top_view.top_disturbed);
-  }
-  return run;
 }
 
 // A run id names its study: "<study_id>-r<index>" (server/store.cpp). The pages pass the study
@@ -86,11 +57,18 @@ function resultsCsv(schema, runs) {
   return lines.join('\n') + '\n';
 }
 
-function makeApi({ client, schema }) {
-  const pointAxes = schema.axes.filter((a) => a.path[0] === 'point').map((a) => a.path[1]);
+// Every dataset the token may see (the study page overlays the rows at its runs' points).
+async function visibleDatasets(client, token) {
+  const list = await client.unary('datasets', 'ListDatasets', {}, token);
+  const out = [];
+  for (const d of list.datasets) out.push(await client.unary('datasets', 'GetDataset', { dataset_id: d.dataset_id }, token));
+  return out;
+}
+
+function makeApi({ client, schema, contract }) {
   const analysisCache = new Map();
   return {
-    schema: async () => schema,
+    contract: async () => contract,
 
     // ListStudies leaves out analysis_json (it can be large); the list's model versions come from
     // GetStudy of each finished study, once.
@@ -111,11 +89,10 @@ function makeApi({ client, schema }) {
       return { server: client.address, studies: rows };
     },
 
+    // GetResults (without the pictures: the run page draws them) and the visible datasets.
     study: async (token, q, id) => {
       const { study, runs } = await client.results(id, token);
-      const references = await referencesFor(client, token, study, runs, pointAxes);
-      return { study: { ...studyRow(study), spec: study.spec, analysis: analysisOf(study) },
-               runs: runs.map(stripPictures), references };
+      return { study, runs: runs.map(stripPictures), datasets: await visibleDatasets(client, token) };
     },
 
     studyCsv: async (token, q, id) => {
@@ -127,21 +104,10 @@ function makeApi({ client, schema }) {
       const { study, runs } = await client.results(studyOfRun(runId, q.get('study')), token);
       const run = runs.find((r) => r.run_id === runId);
       if (!run) return { status: 404, body: { error: `run ${runId}: not found`, code: 'NOT_FOUND' } };
-      return { study: studyRow(study), run: plainBytes(run) };
+      return { study, run };
     },
 
-    history: async (token, q, runId) => {
-      const chunks = await client.collect('GetHistory', { run_id: runId }, token);
-      const cols = { step: [] };
-      for (const f of schema.sampleFields) cols[f.name] = [];
-      for (const c of chunks) {
-        for (const s of c.samples) {
-          cols.step.push(Number(s.step));
-          for (const f of schema.sampleFields) cols[f.name].push(s[f.name]);
-        }
-      }
-      return { run_id: runId, attempt: chunks.length ? chunks[0].attempt : null, samples: cols };
-    },
+    history: async (token, q, runId) => ({ run_id: runId, chunks: await client.collect('GetHistory', { run_id: runId }, token) }),
 
     snapshot: async (token, q, runId) => {
       const chunks = await client.collect('GetSnapshot', { run_id: runId }, token);
@@ -178,4 +144,4 @@ function makeApi({ client, schema }) {
   };
 }
 
-module.exports = { makeApi, httpError, studyRow, resultsCsv, FINISHED };
+module.exports = { makeApi, httpError, resultsCsv, FINISHED };

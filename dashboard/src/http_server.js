@@ -3,8 +3,8 @@
 // WatchStudy), downloads, login and logout.
 const fs = require('node:fs');
 const path = require('node:path');
-const { httpError, studyRow } = require('./api');
-const { studyReport } = require('./report');
+const { httpError } = require('./api');
+const { studyRow } = require('../public/js/contract');
 
 const PUBLIC = path.resolve(__dirname, '..', 'public');
 const UPLOT = path.dirname(require.resolve('uplot/dist/uPlot.iife.min.js'));
@@ -62,7 +62,7 @@ function relayWatch(req, res, client, token, studyId) {
 
 function makeHandler({ api, sessions, client }) {
   const routes = [
-    [/^\/api\/schema$/, (t, q) => api.schema()],
+    [/^\/api\/contract$/, () => api.contract()],
     [/^\/api\/session$/, () => ({ login: sessions.loginNeeded })],
     [/^\/api\/studies$/, (t, q) => api.studies(t, q)],
     [/^\/api\/studies\/([\w.-]+)$/, (t, q, id) => api.study(t, q, id)],
@@ -107,12 +107,6 @@ function makeHandler({ api, sessions, client }) {
         const r = await api.studyCsv(token, url.searchParams, m[1]);
         return send(res, 200, r.csv, 'text/csv; charset=utf-8',
                     { 'Content-Disposition': `attachment; filename="${r.filename}"` });
-      }
-      if ((m = /^\/download\/studies\/([\w.-]+)\.html$/.exec(p))) {
-        const html = studyReport({ schema: await api.schema(), study: await api.study(token, url.searchParams, m[1]),
-                                   server: client.address });
-        return send(res, 200, html, 'text/html; charset=utf-8',
-                    { 'Content-Disposition': `attachment; filename="${m[1]}.html"` });
       }
       if ((m = /^\/download\/runs\/([\w.-]+)\.vtp$/.exec(p))) {
         const r = await api.snapshot(token, url.searchParams, m[1]);

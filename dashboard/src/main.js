@@ -70,10 +70,10 @@ function options() {
 
 function main() {
   const o = options();
-  const { pkg, schema } = load();
+  const { pkg, schema, contract } = load();
   const client = new FurrowClient(pkg, o.server, { tlsCaFile: o['tls-ca'] });
   const sessions = new Sessions({ fixedToken: o.token === undefined ? null : o.token, secureCookie: o.tls });
-  const handler = makeHandler({ api: makeApi({ client, schema }), sessions, client });
+  const handler = makeHandler({ api: makeApi({ client, schema, contract }), sessions, client });
   const server = o.tls
     ? https.createServer({ cert: fs.readFileSync(o['tls-cert']), key: fs.readFileSync(o['tls-key']) }, handler)
     : http.createServer(handler);

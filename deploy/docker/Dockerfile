@@ -4,9 +4,12 @@ FROM debian:12 AS build
 RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       cmake ninja-build pkgconf g++ libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev \
       protobuf-compiler grpc-proto libeigen3-dev libspdlog-dev libsqlite3-dev libcli11-dev \
-      nlohmann-json3-dev libyaml-cpp-dev && rm -rf /var/lib/apt/lists/*
+      nlohmann-json3-dev libyaml-cpp-dev nodejs npm && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
+# The CLI compiles the dashboard's pages and uPlot in (its report and export: docs/dashboards.md,
+# "Standalone files"): uPlot comes from the npm registry, pinned by dashboard/package-lock.json.
+RUN cd dashboard && npm ci --omit=dev --no-audit --no-fund --loglevel=error
 RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFURROW_TESTS=OFF \
  && cmake --build /build --target furrow-server furrow-worker furrow
 

@@ -412,7 +412,9 @@ def section_hoe(db, out):
         out.append("Not run yet (`repro-hoe-openers`).\n")
 
 
-FIGURES = [("top_view.svg", "top view of disturbed soil (fig. 31)"),
+# run.html: `furrow export`'s run page (since 2026-12-25); the SVG pictures: earlier exports.
+FIGURES = [("run.html", "the run's page: force history and pictures (figs. 31, 32, 34; opens offline)"),
+           ("top_view.svg", "top view of disturbed soil (fig. 31)"),
            ("after_section.svg", "furrow section after the pass (fig. 32)"),
            ("running_section.svg", "running section along the tool path (fig. 34)"),
            ("cross_section.svg", "surface profile before / after")]
@@ -420,7 +422,7 @@ FIGURES = [("top_view.svg", "top view of disturbed soil (fig. 31)"),
 
 def figure_links(out, folder, runs):
     """Links to the runs' pictures that docs/reproduction/run exported beside this file
-    (figures/FOLDER/LABEL/*.svg), when they are there."""
+    (figures/FOLDER/LABEL/: run.html, or the SVG pictures of earlier exports), when they are there."""
     base = os.path.join(HERE, "figures", folder)
     if not os.path.isdir(base):
         return

@@ -180,9 +180,10 @@ furrow::v1::StudySpec parse_study_file(const std::string& path) {
   return from_tree<furrow::v1::StudySpec>(std::move(tree));
 }
 
-std::string to_json(const google::protobuf::Message& message, bool pretty) {
+std::string to_json(const google::protobuf::Message& message, bool pretty, bool with_defaults) {
   google::protobuf::util::JsonPrintOptions options;
   options.add_whitespace = pretty;
+  options.always_print_primitive_fields = with_defaults;
   options.preserve_proto_field_names = true;
   std::string out;
   (void)google::protobuf::util::MessageToJsonString(message, &out, options);

@@ -1,7 +1,7 @@
 // Disturbance pictures from a synthetic displaced-particle set whose disturbed cells are known by
 // construction: the raster (scenarios/pictures.h), the particle sections (scenarios/sections.h),
-// their conversion into the RunSummary (worker/summary_pictures.cpp) and the SVG the CLI draws
-// (client/pictures.cpp). Exact counts:
+// and their conversion into the RunSummary (worker/summary_pictures.cpp), which the pages draw.
+// Exact counts:
 // every particle sits at a cell centre, so no particle is near a cell edge and nothing depends on
 // rounding.
 #include "furrow/scenarios/pictures.h"
@@ -9,11 +9,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
 
-#include "pictures.h"
+#include "furrow/v1/study_service.pb.h"
 #include "summary_pictures.h"
 #include "xml_check.h"
 
@@ -210,90 +211,36 @@ v1::Run run_with_pictures() {
   return run;
 }
 
-TEST(PictureSvg, TopViewIsWellFormedAndShowsExactlyTheDisturbedCells) {
+// What the pages draw (dashboard/public/js/pictures.js and runplots.js, in the dashboard, in
+// `furrow report` and in `furrow export`'s run.html; the browser test checks they are drawn):
+// the summary's pictures hold the known disturbance exactly.
+TEST(SummaryPictures, CarryTheRasterProfilesAndSectionsOfTheKnownDisturbance) {
   const v1::Run run = run_with_pictures();
-  ASSERT_TRUE(furrow::client::has_top_view(run));
-  const std::string svg = furrow::client::top_view_svg(run);
-  const auto doc = furrow::test::parse_xml(svg);
-  ASSERT_TRUE(doc.ok) << doc.error;
-  ASSERT_EQ(doc.elements.front().name, "svg");
-  int cells = 0, rects = 0;
-  for (const auto* e : doc.named("rect")) {
-    const auto c = e->attributes.find("class");
-    if (c == e->attributes.end() || c->second != "disturbed") continue;
-    ++rects;
-    cells += std::stoi(e->attributes.at("data-cells"));
-  }
-  EXPECT_EQ(cells, 24);
-  EXPECT_EQ(rects, 3);  // rows ix 3..5, each one run of 8 cells along travel
-  // Tool path with its direction, axes with units, and the provenance in the caption.
-  EXPECT_EQ(doc.named("line").empty(), false);
-  EXPECT_NE(svg.find("class='tool-path'"), std::string::npos);
-  EXPECT_NE(svg.find("travel +y"), std::string::npos);
-  EXPECT_NE(svg.find("y, along travel (m)"), std::string::npos);
-  EXPECT_NE(svg.find("x, lateral (m)"), std::string::npos);
-  EXPECT_NE(svg.find("fidelity test, seed 7, model furrow-dem 9.9"), std::string::npos);
-  EXPECT_NE(svg.find("more than 5 mm"), std::string::npos);
-}
-
-TEST(PictureSvg, CrossSectionIsWellFormedWithBeforeAndAfterSurfaces) {
-  const v1::Run run = run_with_pictures();
-  ASSERT_TRUE(furrow::client::has_cross_section(run));
-  const std::string svg = furrow::client::cross_section_svg(run);
-  const auto doc = furrow::test::parse_xml(svg);
-  ASSERT_TRUE(doc.ok) << doc.error;
-  std::map<std::string, int> points;
-  for (const auto* e : doc.named("polyline")) {
-    std::istringstream in(e->attributes.at("points"));
-    std::string p;
-    int n = 0;
-    while (in >> p) ++n;
-    points[e->attributes.at("class")] = n;
-  }
-  EXPECT_EQ(points["before"], kNx);  // one vertex per x bin
-  EXPECT_EQ(points["after"], kNx);
-  EXPECT_NE(svg.find("x, lateral (mm)"), std::string::npos);
-  EXPECT_NE(svg.find("surface height z (mm)"), std::string::npos);
-  EXPECT_NE(svg.find("fidelity test, seed 7"), std::string::npos);
+  const auto& s = run.summary();
+  ASSERT_TRUE(s.has_top_view());
+  EXPECT_EQ(s.top_view().nx(), kNx);
+  EXPECT_EQ(s.top_view().ny(), kNy);
+  EXPECT_EQ(std::count(s.top_view().top_disturbed().begin(), s.top_view().top_disturbed().end(), 1),
+            24);
   // The before surface is the flat bed top: 10 mm everywhere; after: lifted columns 3..5 by
   // 8 mm in 8 of 20 y bins, so their mean top is 10 + 8 * 8 / 20 = 13.2 mm.
-  const auto& s = run.summary();
+  ASSERT_EQ(s.furrow_profile_before_z_m_size(), kNx);
+  ASSERT_EQ(s.furrow_profile_after_z_m_size(), kNx);
   for (int i = 0; i < kNx; ++i) {
     EXPECT_NEAR(s.furrow_profile_before_z_m(i), 0.010, 1e-12);
     const double expect = (i >= 3 && i <= 5) ? 0.0132 : (i == 10 ? 0.010 + 0.004 / 20 : 0.010);
     EXPECT_NEAR(s.furrow_profile_after_z_m(i), expect, 1e-12) << i;
   }
-}
-
-TEST(PictureSvg, SectionsDrawEveryParticleOfTheSlabAndTheTool) {
-  const v1::Run run = run_with_pictures();
-  using furrow::client::Section;
-  ASSERT_TRUE(furrow::client::has_section(run, Section::kRunning));
-  ASSERT_TRUE(furrow::client::has_section(run, Section::kAfter));
-  for (Section which : {Section::kRunning, Section::kAfter}) {
-    const std::string svg = furrow::client::particle_section_svg(run, which);
-    const auto doc = furrow::test::parse_xml(svg);
-    ASSERT_TRUE(doc.ok) << doc.error;
-    int disturbed = 0, undisturbed = 0;
-    for (const auto* e : doc.named("circle")) {
-      const auto c = e->attributes.find("class");
-      if (c == e->attributes.end()) continue;
-      disturbed += c->second == "disturbed" ? 1 : 0;
-      undisturbed += c->second == "undisturbed" ? 1 : 0;
-    }
-    const bool running = which == Section::kRunning;
-    EXPECT_EQ(disturbed, running ? 8 : 1);
-    EXPECT_EQ(disturbed + undisturbed, running ? 2 * kNy : 2 * kNx);
-    EXPECT_EQ(svg.find("class='tool'") != std::string::npos, running);
-    EXPECT_NE(svg.find("fidelity test, seed 7, model furrow-dem 9.9"), std::string::npos);
-    EXPECT_NE(svg.find("z, height (mm)"), std::string::npos);
-    EXPECT_NE(svg.find(running ? "y, along travel (mm)" : "x, lateral (mm)"), std::string::npos);
+  for (const bool running : {true, false}) {
+    const v1::ParticleSection& c = running ? s.running_section() : s.after_section();
+    const auto n = static_cast<int>(running ? 2 * kNy : 2 * kNx);
+    ASSERT_EQ(c.u_m_size(), n);
+    ASSERT_EQ(c.z_m_size(), n);
+    ASSERT_EQ(c.r_m_size(), n);
+    ASSERT_EQ(static_cast<int>(c.disturbed().size()), n);
+    EXPECT_EQ(std::count(c.disturbed().begin(), c.disturbed().end(), 1), running ? 8 : 1);
+    EXPECT_EQ(c.tool_segments_m_size() > 0, running);
   }
-  // Inconsistent arrays are refused, naming the run.
-  v1::Run bad = run;
-  bad.mutable_summary()->mutable_running_section()->add_u_m(0.1f);
-  EXPECT_THROW(furrow::client::particle_section_svg(bad, Section::kRunning),
-               std::invalid_argument);
 }
 
 TEST(SnapshotVtp, WellFormedWithOnePointPerParticleAndTheDisturbedFlag) {

@@ -1,12 +1,13 @@
 // VTK snapshots through the service, real processes on loopback: a synthetic worker (the labelled
 // test double; it writes a real small .vtp of a made-up bed) uploads the snapshot on its lease,
 // the server stores it, and `furrow export RUN --dir D` writes history.csv, run.json,
-// snapshot.vtp and the two SVGs. Also the server side on its own: a multi-chunk upload comes
+// snapshot.vtp and run.html (the dashboard's run page with the run's pictures). Also the server side on its own: a multi-chunk upload comes
 // back byte for byte in chunks under gRPC's 4 MB limit, and a stale lease is refused.
 #include <filesystem>
 #include <sstream>
 
 #include "harness.h"
+#include "standalone_embed.h"
 #include "xml_check.h"
 
 namespace {
@@ -55,8 +56,7 @@ TEST(ServiceSnapshot, ExportWritesTheVtpAndPicturesOfARun) {
       run_command((build_dir() / "client" / "furrow").string() + " --server " + server.address() +
                   " export " + run.run_id() + " --dir " + out.string());
   ASSERT_EQ(rc, 0) << text;
-  for (const char* f :
-       {"history.csv", "run.json", "snapshot.vtp", "top_view.svg", "cross_section.svg"})
+  for (const char* f : {"history.csv", "run.json", "snapshot.vtp", "run.html"})
     EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
 
   // The snapshot parses as XML, has one point per particle of the run, and its disturbed flags
@@ -69,30 +69,31 @@ TEST(ServiceSnapshot, ExportWritesTheVtpAndPicturesOfARun) {
   ASSERT_EQ(pieces.size(), 1u);
   EXPECT_EQ(pieces[0]->attributes.at("NumberOfPoints"), std::to_string(run.summary().particles()));
 
-  // The top view's disturbed rects add up to the summary's raster.
+  // run.html carries the run as the server stored it, pictures included (the browser test,
+  // tests/dashboard, checks that its page draws them), and its history.
+  const auto page = standalone_embed(slurp(out / "run.html"));
+  ASSERT_TRUE(page.is_object()) << "run.html has no embedded answers";
+  const auto& answer = page.at("answers").at("/api/runs/" + run.run_id() + "?study=" + study);
   const auto& tv = run.summary().top_view();
-  const long expected = std::count(tv.top_disturbed().begin(), tv.top_disturbed().end(), 1);
-  ASSERT_GT(expected, 0);
-  const auto svg = parse_xml(slurp(out / "top_view.svg"));
-  ASSERT_TRUE(svg.ok) << svg.error;
-  long cells = 0;
-  for (const auto* e : svg.named("rect"))
-    if (e->attributes.count("class") && e->attributes.at("class") == "disturbed")
-      cells += std::stol(e->attributes.at("data-cells"));
-  EXPECT_EQ(cells, expected);
-  EXPECT_TRUE(parse_xml(slurp(out / "cross_section.svg")).ok);
+  ASSERT_GT(std::count(tv.top_disturbed().begin(), tv.top_disturbed().end(), 1), 0);
+  EXPECT_EQ(answer["run"]["summary"]["top_view"]["nx"], tv.nx());
+  EXPECT_EQ(answer["study"]["study_id"], study);
+  EXPECT_TRUE(page["answers"].contains("/api/runs/" + run.run_id() + "/history"));
+  EXPECT_TRUE(page["answers"]["/api/contract"]["messages"].contains("RunSummary"));
 
-  // The report embeds both pictures for each run.
+  // The report carries each run with its pictures and history (both runs: fewer than its eight).
   const auto [rrc, rtext] =
       run_command((build_dir() / "client" / "furrow").string() + " --server " + server.address() +
                   " report " + study + " -o " + (dir.path() / "r.html").string());
   ASSERT_EQ(rrc, 0) << rtext;
-  const std::string html = slurp(dir.path() / "r.html");
-  std::size_t n = 0;
-  for (auto at = html.find("Top view: soil displaced"); at != std::string::npos;
-       at = html.find("Top view: soil displaced", at + 1))
-    ++n;
-  EXPECT_EQ(n, 2u);
+  const auto report = standalone_embed(slurp(dir.path() / "r.html"));
+  ASSERT_TRUE(report.is_object()) << "the report has no embedded answers";
+  const auto& runs = report.at("answers").at("/api/studies/" + study).at("runs");
+  ASSERT_EQ(runs.size(), 2u);
+  for (const auto& r : runs) {
+    EXPECT_TRUE(r["summary"].contains("top_view")) << r["run_id"];
+    EXPECT_TRUE(report["answers"].contains("/api/runs/" + r["run_id"].get<std::string>() + "/history"));
+  }
 }
 
 TEST(ServiceSnapshot, ServerStoresAMultiChunkUploadAndServesItBackInSmallChunks) {

@@ -8,12 +8,13 @@
 //    as its runs finish, and B's study page follows its runs live (WatchStudy);
 //  - A's plots: every plotted point and error bar equals `furrow results A --format csv` (the
 //    CLI, not the dashboard), every reference point equals the dataset file's number at that
-//    point, and every caption names the fidelity, seed and model version; the same holds in the
-//    standalone report opened from a file offline; the CSV download agrees with the CLI; the run
-//    page's history equals `furrow history`, the VTK download is the snapshot; compare and queue
-//    pages load;
-//  - bob's reader token sees none of alice's studies (NOT_FOUND on each page and download), and a
-//    token the server does not know cannot log in.
+//    point, and every caption names the fidelity, seed and model version; the same holds in
+//    `furrow report A` (the CLI's standalone file of the same page) opened offline, which also
+//    draws each run's history (equal to `furrow history`) and pictures; `furrow export`'s run.html
+//    offline draws its history.csv; the CSV download agrees with the CLI; the run page's history
+//    equals `furrow history`, the VTK download is the snapshot; compare and queue pages load;
+//  - bob's reader token sees none of alice's studies (NOT_FOUND on each page and download, and
+//    `furrow report` with it fails), and a token the server does not know cannot log in.
 // Writes a PNG of each page to --screenshots DIR (docs/dashboards/ holds the committed ones).
 // Usage: dashboard_test.js --build BUILD_DIR [--screenshots DIR] [--keep]
 const assert = require('node:assert/strict');
@@ -193,29 +194,44 @@ async function run(browser) {
   const dl = parseCsv(await csv.text()).sort((a, b) => a.gang_angle_deg - b.gang_angle_deg);
   stored.forEach((r, i) => { for (const k of ['draft_n', 'draft_n_se', 'vertical_n', 'lateral_n_se', 'throw_total_m']) near(dl[i][k], r[k], `CSV ${k} of ${r.run_id}`); });
 
-  // The standalone report draws the same points offline (from a file, no server).
-  const report = await page.request.get(`${base}/download/studies/${A}.html`);
-  assert.equal(report.status(), 200);
+  // `furrow report A` (the CLI: the dashboard's study page as one file) draws the same points
+  // offline, from a file with no server, and the first runs' histories and pictures.
   const reportFile = path.join(TMP, `${A}.html`);
-  fs.writeFileSync(reportFile, await report.body());
-  const offline = await browser.newContext({ offline: true });
+  cli(server, TOKENS.aliceReader, 'report', A, '-o', reportFile);
+  const offline = await browser.newContext({ offline: true, viewport: { width: 1100, height: 900 } });
   const rpage = await offline.newPage();
+  const offlineErrors = [];
+  rpage.on('pageerror', (e) => offlineErrors.push(e.message));
   await rpage.goto(`file://${reportFile}`);
   await rpage.waitForFunction(() => document.body.dataset.loaded, null, { timeout: 20000 });
   const inReport = await checkStudyPlots(rpage, stored, datasetFile);
+  for (const r of stored) {
+    await checkHistory(rpage, r.run_id, parseCsv(cli(server, TOKENS.aliceReader, 'history', r.run_id)));
+    const figures = await rpage.$$eval(`div[data-run-id="${r.run_id}"] figure`, (f) => f.length);
+    assert.ok(figures >= 5, `furrow report: run ${r.run_id} has ${figures} figures (history, profile, top view, two sections expected)`);
+  }
+  await shot(rpage, 'report');
+  log(`furrow report ${A} (${fs.statSync(reportFile).size} bytes), opened offline: ${inReport.plots} plots equal the store, each run's history and pictures drawn`);
+
+  // `furrow export RUN` writes the dashboard's run page as run.html: the same history, offline.
+  const exported = path.join(TMP, 'export');
+  cli(server, TOKENS.aliceReader, 'export', stored[0].run_id, '--dir', exported);
+  const epage = await offline.newPage();
+  epage.on('pageerror', (e) => offlineErrors.push(e.message));
+  await epage.goto(`file://${path.join(exported, 'run.html')}`);
+  await epage.waitForFunction(() => document.body.dataset.loaded, null, { timeout: 20000 });
+  await checkHistory(epage, stored[0].run_id, parseCsv(fs.readFileSync(path.join(exported, 'history.csv'), 'utf8')));
+  const exportedPictures = await epage.$$eval('#pictures figure', (f) => f.length);
+  assert.ok(exportedPictures >= 4, `furrow export: run.html has ${exportedPictures} pictures`);
+  assert.deepEqual(offlineErrors, [], 'script errors in the standalone files');
   await offline.close();
-  log(`standalone report of ${A} (${(await report.body()).length} bytes), opened offline: ${inReport.plots} plots equal the store`);
+  log(`furrow export ${stored[0].run_id}: run.html opened offline draws history.csv and ${exportedPictures} pictures`);
 
   // ---- A's first run: history, pictures, VTK.
   const run = stored[0].run_id;
   await loaded(page, `${base}/run?id=${run}&study=${A}`);
   const hist = parseCsv(cli(server, TOKENS.aliceReader, 'history', run));
-  const forces = await page.evaluate((id) => window.furrowPlots.find((p) => p.id === `${id}:history:draft_n`).uplot.data, run);
-  assert.equal(forces[0].length, hist.length, 'history: sample count');
-  for (const i of [0, Math.floor(hist.length / 2), hist.length - 1]) {
-    near(forces[0][i], hist[i].time_s, `history time_s[${i}]`);
-    near(forces[1][i], hist[i].draft_n, `history draft_n[${i}]`);
-  }
+  await checkHistory(page, run, hist);
   const pictures = await page.$$eval('#pictures figure', (f) => f.length);
   assert.ok(pictures >= 3, `run page: ${pictures} pictures (profile, top view, sections expected)`);
   const vtk = await page.request.get(`${base}/download/runs/${run}.vtp`);
@@ -245,9 +261,11 @@ async function run(browser) {
     assert.equal(await bob.page.getAttribute('[data-error-code]', 'data-error-code'), 'NOT_FOUND', `bob on ${url}`);
     if (url.startsWith('/study')) await shot(bob.page, 'no-rights');
   }
-  for (const url of [`/api/studies/${A}`, `/download/studies/${A}.csv`, `/download/studies/${A}.html`, `/download/runs/${run}.vtp`, `/api/runs/${run}/history`]) {
+  for (const url of [`/api/studies/${A}`, `/download/studies/${A}.csv`, `/download/runs/${run}.vtp`, `/api/runs/${run}/history`]) {
     assert.equal((await bob.page.request.get(`${base}${url}`)).status(), 404, `bob on ${url}`);
   }
+  assert.throws(() => cli(server, TOKENS.bobReader, 'report', A, '-o', path.join(TMP, 'bob.html')), /not found/i, 'bob: furrow report');
+  assert.ok(!fs.existsSync(path.join(TMP, 'bob.html')), 'bob: furrow report wrote a file');
   log('bob\'s reader token: no studies listed, NOT_FOUND on every page and download of alice\'s');
 
   // ---- a token the server does not know cannot log in; no token, no API.
@@ -260,8 +278,10 @@ async function run(browser) {
 // Every plotted point and error bar of a sweep's study page (or its standalone report) against
 // the CLI's numbers, every reference point against the dataset file, every caption's provenance.
 async function checkStudyPlots(page, stored, datasetFile) {
-  const plots = await page.evaluate(() => window.furrowPlots.map((p) => ({ id: p.id, caption: p.caption,
-    data: p.uplot.data, series: p.series, labels: p.uplot.series.map((s) => s.label), axes: p.uplot.axes.map((a) => a.label) })));
+  // The study's own plots ("STUDY:output"), not its runs' ("RUN:history:...") a report adds.
+  const study = stored[0].run_id.replace(/-r\d+$/, '');
+  const plots = await page.evaluate((id) => window.furrowPlots.filter((p) => p.id.split(':')[0] === id).map((p) => ({ id: p.id, caption: p.caption,
+    data: p.uplot.data, series: p.series, labels: p.uplot.series.map((s) => s.label), axes: p.uplot.axes.map((a) => a.label) })), study);
   const byOutput = Object.fromEntries(plots.map((p) => [p.id.split(':')[1], p]));
   const dataset = parseCsv(fs.readFileSync(datasetFile, 'utf8'));
   let refPoints = 0;
@@ -287,6 +307,17 @@ async function checkStudyPlots(page, stored, datasetFile) {
   }
   assert.ok(refPoints >= 4, `only ${refPoints} reference points plotted`);
   return { plots: Object.keys(byOutput).length, refPoints };
+}
+
+// A run's force history plot (the run page's, or a run's in a standalone file) against the
+// stored samples (`furrow history`, or export's history.csv).
+async function checkHistory(page, runId, hist) {
+  const forces = await page.evaluate((id) => window.furrowPlots.find((p) => p.id === `${id}:history:draft_n`).uplot.data, runId);
+  assert.equal(forces[0].length, hist.length, `history of ${runId}: sample count`);
+  for (const i of [0, Math.floor(hist.length / 2), hist.length - 1]) {
+    near(forces[0][i], hist[i].time_s, `history of ${runId}: time_s[${i}]`);
+    near(forces[1][i], hist[i].draft_n, `history of ${runId}: draft_n[${i}]`);
+  }
 }
 
 function r0se(rows, out) { return rows[0][`${out}_se`] !== undefined; }

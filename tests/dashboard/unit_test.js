@@ -1,6 +1,7 @@
 'use strict';
-// Unit tests of the dashboard's server side (node --test): the schema it reads from the proto,
-// units from field names, which dataset rows it overlays, the CSV, sessions.
+// Unit tests of the dashboard's contract reading and server side (node --test): the schema read
+// from the proto, units from field names, which dataset rows are overlaid, the two spellings of
+// a message (proto-loader's and protobuf's JSON, the CLI's standalone files), the CSV, sessions.
 const test = require('node:test');
 const assert = require('node:assert/strict');
 const fs = require('node:fs');
@@ -8,7 +9,7 @@ const path = require('node:path');
 const { DASHBOARD } = require('./browser');
 
 const { load, unitOf, PROTO_DIR } = require(path.join(DASHBOARD, 'src', 'proto'));
-const { referencesFor } = require(path.join(DASHBOARD, 'src', 'references'));
+const contract = require(path.join(DASHBOARD, 'public', 'js', 'contract'));
 const { Sessions } = require(path.join(DASHBOARD, 'src', 'sessions'));
 const api = require(path.join(DASHBOARD, 'src', 'api'));
 
@@ -48,19 +49,12 @@ test('units come from the name suffix, the longest first', () => {
   assert.equal(axes['soil.effective_modulus_pa'], 'Pa');
 });
 
-function fakeClient(datasets) {
-  return { unary: async (service, method, req) => {
-    if (method === 'ListDatasets') return { datasets: datasets.map((d) => ({ dataset_id: d.dataset_id })) };
-    if (method === 'GetDataset') return datasets.find((d) => d.dataset_id === req.dataset_id);
-    throw new Error(method);
-  } };
-}
 const point = (gang, tilt = 0) => ({ gang_angle_deg: gang, tilt_angle_deg: tilt, depth_m: 0.0375, speed_m_s: 2.22 });
 const run = (id, tool, p, soil = 'sandy_loam') => ({ run_id: id, spec: { tool, point: p, soil: { preset: soil } } });
 const disc = { kind: 'disc', disc: {} };
 const pointAxes = ['gang_angle_deg', 'tilt_angle_deg', 'depth_m', 'speed_m_s'];
 
-test('a dataset row is overlaid on the run with its tool, soil and point, and nowhere else', async () => {
+test('a dataset row is overlaid on the run with its tool, soil and point, and nowhere else', () => {
   const m = (output, value, extra = {}) => ({ output, value, sd: 0, standard_error: 0, count: 0, note: '', ...extra });
   const ds = { dataset_id: 'ds-1', name: 'pfc', soil: { preset: 'sandy_loam' }, rows: [
     { row_id: 'g0', tool: 'disc', soil: '', point: point(0), mean_over: [], measurements: [m('draft_n', 9.38)] },
@@ -72,9 +66,57 @@ test('a dataset row is overlaid on the run with its tool, soil and point, and no
   ] };
   const runs = [run('r0', disc, point(0)), run('r1', disc, point(10)),
                 run('r2', { kind: 'hoe', hoe: { preset: 'triple_shoot' } }, point(10))];
-  const refs = await referencesFor(fakeClient([ds]), 'tok', {}, runs, pointAxes);
+  const refs = contract.referencesFor([ds], runs, pointAxes);
   const got = refs.map((r) => `${r.run_id}:${r.row_id}:${r.output}:${r.value}:${r.se}`).sort();
   assert.deepEqual(got, ['r0:g0:draft_n:9.38:null', 'r1:g10:vertical_n:21.25:1', 'r2:hoe:draft_n:4:0.5']);
+});
+
+test('protobuf\'s JSON (the CLI\'s files) reads as proto-loader\'s objects do: oneofs, absent messages, bytes', () => {
+  // One run and one dataset in both spellings: proto-loader (a oneof's `kind`, null for an unset
+  // message, bytes as a Buffer) and protobuf's JSON printer (no `kind`, unset messages absent,
+  // bytes in base64).
+  const point0 = point(0);
+  const loader = { study: { study_id: 'st-1', spec: { name: 'n', kind: 'STUDY_KIND_SWEEP' }, analysis_json: '{"model_versions":["m"]}', created_unix_ms: '5' },
+    runs: [{ run_id: 'st-1-r0', state: 'RUN_STATE_SUCCEEDED', spec: { tool: { kind: 'hoe', hoe: { preset: 'triple_shoot' }, disc: null }, point: point0, soil: { preset: 'sandy_loam' } },
+             summary: { top_view: { top_disturbed: Buffer.from([0, 1, 1]) }, running_section: null } }],
+    datasets: [{ dataset_id: 'd', name: 'pfc', soil: null, rows: [{ row_id: 'r', tool: 'triple_shoot', soil: '', point: point0, mean_over: [], measurements: [{ output: 'draft_n', value: 4, sd: 0, count: 0, standard_error: 0.5 }] }] }] };
+  const json = { study: { study_id: 'st-1', spec: { name: 'n', kind: 'STUDY_KIND_SWEEP' }, analysis_json: '{"model_versions":["m"]}', created_unix_ms: '5' },
+    runs: [{ run_id: 'st-1-r0', state: 'RUN_STATE_SUCCEEDED', spec: { tool: { hoe: { preset: 'triple_shoot' } }, point: point0, soil: { preset: 'sandy_loam' } },
+             summary: { top_view: { top_disturbed: Buffer.from([0, 1, 1]).toString('base64') } } }],
+    datasets: [{ dataset_id: 'd', name: 'pfc', rows: [{ row_id: 'r', tool: 'triple_shoot', soil: '', point: point0, mean_over: [], measurements: [{ output: 'draft_n', value: 4, sd: 0, count: 0, standard_error: 0.5 }] }] }] };
+  // The Buffer as it arrives in a page (JSON.stringify of the dashboard's answer).
+  const a = contract.studyView(schema, JSON.parse(JSON.stringify(loader)));
+  const b = contract.studyView(schema, json);
+  for (const v of [a, b]) {
+    assert.equal(contract.toolName(v.runs[0].spec.tool), 'triple_shoot');
+    assert.deepEqual(v.runs[0].summary.top_view.top_disturbed, [0, 1, 1]);
+    assert.deepEqual(v.study.model_versions, ['m']);
+    assert.equal(v.study.created_unix_ms, 5);
+    assert.deepEqual(v.references.map((r) => `${r.run_id}:${r.output}:${r.value}:${r.se}`), ['st-1-r0:draft_n:4:0.5']);
+  }
+  assert.equal(contract.toolName({ disc: {} }), 'disc');
+  const hist = contract.historyColumns(schema, { run_id: 'x', chunks: [{ attempt: '2', samples: [{ step: '10', time_s: 0.1, draft_n: 3 }] }, { attempt: '2', samples: [{ step: '20', time_s: 0.2, draft_n: 4 }] }] });
+  assert.equal(hist.attempt, 2);
+  assert.deepEqual(hist.samples.step, [10, 20]);
+  assert.deepEqual(hist.samples.draft_n, [3, 4]);
+});
+
+test('a loop report\'s residual plots: every observation against each variable its rows vary, before and after', () => {
+  // The free-rolling test loop's stored report (docs/loop.md): gang 0 / 15 / 30 x depth 25 / 50
+  // mm, one speed and tilt; draft, vertical and lateral; free_rolling_disc added.
+  const report = JSON.parse(fs.readFileSync(path.join(DASHBOARD, '..', 'docs', 'loop', 'free-rolling-test', 'loop-report.json'), 'utf8'));
+  const plots = contract.loopResiduals(report);
+  assert.deepEqual(plots.map((p) => `${p.output}:${p.variable}`).sort(),
+    ['draft_n:depth_m', 'draft_n:gang_deg', 'lateral_n:depth_m', 'lateral_n:gang_deg', 'vertical_n:depth_m', 'vertical_n:gang_deg']);
+  for (const p of plots) {
+    const obs = report.before.observations.filter((o) => o.output === p.output);
+    assert.equal(p.x.length, obs.length, `${p.output}: one point per row`);
+    for (let i = 1; i < p.x.length; i++) assert.ok(p.x[i - 1] <= p.x[i], 'x ascending');
+    assert.deepEqual([...p.before].sort(), obs.map((o) => o.normalised).sort(), `${p.output}: before`);
+    const after = report.after.observations.filter((o) => o.output === p.output).map((o) => o.normalised);
+    assert.deepEqual([...p.after].sort(), after.sort(), `${p.output}: after`);
+  }
+  assert.deepEqual(contract.loopResiduals({ before: report.before }).map((p) => p.after), plots.map(() => null));
 });
 
 test('the CSV has every output (and the se of the Stat ones), quotes what needs it, leaves failed runs empty', () => {

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # e2e: deploy/local/demo end to end on the built tree (no install, no rebuild): a two-point
 # gang-angle sweep (0 and 30 deg) on two local workers. Asserts: exit 0; the results table has one
-# succeeded row per gang angle; the CSV and the HTML report (with the disturbance pictures) are
-# written, and the dashboard's standalone plots report; the dashboard's URL is printed (and the
+# succeeded row per gang angle; the CSV and the HTML report (the dashboard's study page as one
+# file, carrying both runs' pictures and histories) are written; the dashboard's URL is printed (and the
 # dashboard stopped with the demo, which is not on a terminal here); and the lateral force at
 # 30 deg exceeds that at 0 deg by more than twice the combined standard error -- the study's
 # trend (PFC: -6.43 N at 0 deg, 101.64 N at 30 deg), a check of direction, not a fit to its numbers.
@@ -43,17 +43,14 @@ csv="$tmp/$study.csv"
 html="$tmp/$study.html"
 [ -s "$csv" ] || fail "no CSV at $csv"
 [ -s "$html" ] || fail "no HTML report at $html"
-grep -q '<svg' "$html" || fail "report has no SVG plots"
-grep -q 'Disturbance pictures per run' "$html" || fail "report has no disturbance pictures"
-views=$(grep -o 'Top view: soil displaced' "$html" | wc -l)
+grep -q 'window.FURROW_EMBED' "$html" || fail "report: no embedded results"
+grep -q 'uPlot' "$html" || fail "report: no uPlot"
+! grep -q '<script src=' "$html" || fail "report: loads a script from elsewhere (it must open offline)"
+views=$(grep -o '"top_view":{' "$html" | wc -l)
 [ "$views" = 2 ] || fail "report: expected a top view per run (2), found $views"
-sections=$(grep -o 'Furrow cross-section: surface before' "$html" | wc -l)
-[ "$sections" = 2 ] || fail "report: expected a cross-section per run (2), found $sections"
+histories=$(grep -o '"/api/runs/[^"]*/history":' "$html" | wc -l)
+[ "$histories" = 2 ] || fail "report: expected a force history per run (2), found $histories"
 [ "$(wc -l <"$csv")" = 3 ] || fail "CSV: expected a header and 2 rows"
-plots="$tmp/$study-plots.html"
-[ -s "$plots" ] || fail "no plots report at $plots"
-grep -q 'window.FURROW_EMBED' "$plots" || fail "plots report: no embedded results"
-grep -q 'uPlot' "$plots" || fail "plots report: no uPlot"
 
 # Lateral force by gang angle from the CSV (columns found by name).
 read -r lat0 se0 lat30 se30 < <(awk -F, '

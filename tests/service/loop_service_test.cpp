@@ -13,6 +13,7 @@
 #include "furrow/loop/driver.h"
 #include "furrow/spec/dataset.h"
 #include "harness.h"
+#include "standalone_embed.h"
 #include "loop_convert.h"
 #include "synthetic_response.h"
 
@@ -223,8 +224,8 @@ TEST(ServiceLoop, LoopStudyRunsThroughTheQueueExactlyAsThePlannerInProcess) {
   // Bit-identical inputs give the identical report (every number, every decision).
   EXPECT_EQ(report, json::parse(loop::to_json(ref.report)));
 
-  // The CLI: `loop report` prints the stored Markdown (or JSON); the HTML report has the loop
-  // section with its tables and residual plots.
+  // The CLI: `loop report` prints the stored Markdown (or JSON); the HTML report (the dashboard's
+  // study page as one file) carries the study's analysis, whose loop section the page draws.
   const std::string cli =
       (build_dir() / "client" / "furrow").string() + " --server=" + server.address();
   const auto [rc, md] = run_command(cli + " loop report " + id);
@@ -236,12 +237,10 @@ TEST(ServiceLoop, LoopStudyRunsThroughTheQueueExactlyAsThePlannerInProcess) {
   const auto html_path = dir.path() / "loop.html";
   const auto [hrc, hout] = run_command(cli + " report " + id + " -o " + html_path.string());
   ASSERT_EQ(hrc, 0) << hout;
-  const std::string html = slurp(html_path);
-  EXPECT_NE(html.find("Closing the loop"), std::string::npos);
-  EXPECT_NE(html.find("Error before and after"), std::string::npos);
-  EXPECT_NE(html.find("draft_n against depth_m"), std::string::npos);  // a residual plot
-  EXPECT_NE(html.find("draft_n against speed_m_s"), std::string::npos);
-  EXPECT_EQ(html.find("draft_n against gang_deg"), std::string::npos);  // gang is not varied
+  const json embed = standalone_embed(slurp(html_path));
+  ASSERT_TRUE(embed.is_object()) << "the report has no embedded answers";
+  const json& study = embed.at("answers").at("/api/studies/" + id).at("study");
+  EXPECT_EQ(json::parse(study.at("analysis_json").get<std::string>())["loop"]["report"], report);
   // A study that is not a loop: one clear line, non-zero exit.
   const auto [brc, bout] = run_command(cli + " loop report st-nope");
   EXPECT_NE(brc, 0);
@@ -409,9 +408,14 @@ TEST(ServiceLoop, ALoopStudyRunTwiceIsCompletedFromTheStoreWithTheSameReport) {
       << status;
   const auto html_path = dir.path() / "loop.html";
   ASSERT_EQ(run_command(cli + " report " + second + " -o " + html_path.string()).first, 0);
-  EXPECT_NE(slurp(html_path).find("Simulations run: 0, reused from the store: " +
-                                  std::to_string(two.runs_total())),
-            std::string::npos);
+  // The report carries the study as stored: every run reused, and the loop's own count.
+  const json embed = standalone_embed(slurp(html_path));
+  ASSERT_TRUE(embed.is_object()) << "the report has no embedded answers";
+  const json& study = embed.at("answers").at("/api/studies/" + second).at("study");
+  EXPECT_EQ(study.at("runs_reused"), two.runs_total());
+  const json stored_loop = json::parse(study.at("analysis_json").get<std::string>())["loop"];
+  EXPECT_EQ(stored_loop["simulations_run"], 0);
+  EXPECT_EQ(stored_loop["reused_from_store"], two.runs_total());
 }
 
 TEST(ServiceLoop, ALoopPartlyFromTheStoreAdvancesAtOnceAndSurvivesAKill) {
@@ -598,7 +602,11 @@ TEST(ServiceValidation, ValidationErrorsEqualTheValuesRecomputedFromStoredSummar
   EXPECT_NE(table.find("default_relative"), std::string::npos) << table;
   const auto html_path = dir.path() / "validation.html";
   ASSERT_EQ(run_command(cli + " report " + id + " -o " + html_path.string()).first, 0);
-  EXPECT_NE(slurp(html_path).find("Validation against the dataset"), std::string::npos);
+  // The report carries the validation the page draws (its parity plots and tables).
+  const json embed = standalone_embed(slurp(html_path));
+  ASSERT_TRUE(embed.is_object()) << "the report has no embedded answers";
+  const json& study = embed.at("answers").at("/api/studies/" + id).at("study");
+  EXPECT_EQ(json::parse(study.at("analysis_json").get<std::string>())["validation"], v);
   // The data has rolling resistance the model lacks: draft is under-predicted everywhere.
   for (const auto& row : v["rows"]) {
     if (row["output"] == "draft_n") {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "harness.h"
+#include "standalone_embed.h"
 
 namespace {
 
@@ -183,7 +184,9 @@ TEST(ServiceRunReuse, IdenticalRunsOfAFinishedStudyAreReusedAtOnceAndOnlyNewOnes
   const auto html_path = dir.path() / "b.html";
   const auto [hrc, hout] = run_command(cli(server) + " report " + b + " -o " + html_path.string());
   ASSERT_EQ(hrc, 0) << hout;
-  EXPECT_NE(slurp(html_path).find("2 reused from the store"), std::string::npos);
+  const auto embed = standalone_embed(slurp(html_path));  // the page says "N reused from the store"
+  ASSERT_TRUE(embed.is_object()) << "the report has no embedded answers";
+  EXPECT_EQ(embed.at("answers").at("/api/studies/" + b).at("study").at("runs_reused"), 2);
   // The run exported through its reused id gives the source's history and snapshot.
   const auto out = dir.path() / "export";
   const auto [erc, eout] =

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "harness.h"
+#include "standalone_embed.h"
 
 namespace {
 
@@ -155,12 +156,17 @@ TEST(ServiceSweep, TwoWorkersCompleteEveryRunAndResultsAreQueryable) {
   auto [rrc, rep] =
       run_command(cli + " report " + resp.study_id() + " -o " + (dir.path() / "r.html").string());
   EXPECT_EQ(rrc, 0) << rep;
+  // The dashboard's study page as one file (its plots are checked in a browser: tests/dashboard):
+  // it opens offline, so it loads nothing, and carries every run as the server stored it.
   const std::string html = slurp(dir.path() / "r.html");
-  EXPECT_NE(html.find("<svg"), std::string::npos);
-  EXPECT_NE(html.find("draft (N) against gang angle (deg)"), std::string::npos);
-  // Every report plot is captioned with what produced it (client/svg_plot.h).
-  EXPECT_NE(html.find("model synthetic-test-double"), std::string::npos);
-  EXPECT_EQ(html.find("<script"), std::string::npos);  // self-contained, static
+  EXPECT_EQ(html.find("<script src="), std::string::npos);
+  EXPECT_EQ(html.find("<link rel=\"stylesheet\" href="), std::string::npos);
+  const auto embed = standalone_embed(html);
+  ASSERT_TRUE(embed.is_object()) << "the report has no embedded answers";
+  const auto& runs = embed.at("answers").at("/api/studies/" + resp.study_id()).at("runs");
+  ASSERT_EQ(runs.size(), 6u);
+  for (const auto& r : runs)
+    EXPECT_EQ(r.at("summary").at("model_version"), "synthetic-test-double") << r.at("run_id");
 
   // An unreachable server: one line on stderr, non-zero exit.
   auto [urc, un] =

@@ -2,7 +2,8 @@
 // Shared by every page: fetching the dashboard's JSON API, the navigation bar, number and state
 // formatting, and the provenance caption every number carries.
 
-// A standalone report (/download/studies/ST.html) carries its answers in window.FURROW_EMBED.
+// A standalone file (`furrow report`'s study page, `furrow export`'s run page) carries the
+// server's answers in window.FURROW_EMBED, keyed by the path the live page would fetch.
 async function api(path) {
   if (window.FURROW_EMBED) {
     if (path in window.FURROW_EMBED.answers) return window.FURROW_EMBED.answers[path];
@@ -21,6 +22,9 @@ async function api(path) {
   }
   return body;
 }
+
+// The contract's schema (contract.js) from its tables.
+async function contractSchema() { return schemaOf(await api('/api/contract')); }
 
 // A refusal as the page says it: the server's code and message (a token without rights gets
 // NOT_FOUND for another owner's study, as for a missing one: docs/service.md).
@@ -44,7 +48,7 @@ function nav(active) {
   if (window.FURROW_EMBED) {
     const e = window.FURROW_EMBED;
     document.body.prepend(h('nav', {}, h('span', { class: 'brand' }, 'furrow'),
-      h('span', {}, `standalone report made by the dashboard at ${when(e.made_unix_ms)} from furrow-server ${e.server}`)));
+      h('span', {}, `standalone file made by ${e.made_by} at ${when(e.made_unix_ms)}${e.server ? ` from furrow-server ${e.server}` : ''}`)));
     return;
   }
   const links = [['/', 'Studies'], ['/compare', 'Compare'], ['/queue', 'Queue & workers']];

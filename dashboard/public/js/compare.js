@@ -40,9 +40,9 @@ async function main() {
   const ids = param('ids').split(',').filter(Boolean);
   let list, loaded;
   try {
-    schema = await api('/api/schema');
+    schema = await contractSchema();
     list = (await api('/api/studies')).studies;
-    loaded = await Promise.all(ids.map((id) => api(`/api/studies/${encodeURIComponent(id)}`)));
+    loaded = await Promise.all(ids.map(async (id) => studyView(schema, await api(`/api/studies/${encodeURIComponent(id)}`))));
   } catch (err) { return showError(main, err); }
   const picker = h('fieldset', { id: 'picker' }, h('legend', {}, 'studies'),
     list.map((s) => h('label', { style: 'display:block' },

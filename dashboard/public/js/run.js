@@ -27,50 +27,10 @@ function provenanceTable(study, r) {
   return table(['provenance', ''], rows, { id: 'provenance' });
 }
 
-// Shades the steady window (the steps the summary's means are over) on a history plot.
-function windowPlugin(x0, x1) {
-  return { hooks: { drawClear: (u) => {
-    if (x0 === null) return;
-    const a = u.valToPos(x0, 'x', true), b = u.valToPos(x1, 'x', true);
-    u.ctx.save(); u.ctx.fillStyle = 'rgba(120, 180, 100, 0.15)';
-    u.ctx.fillRect(a, u.bbox.top, b - a, u.bbox.height); u.ctx.restore();
-  } } };
-}
-
-function histories(container, hist, r, caption) {
-  const cols = hist.samples;
-  if (!cols.step.length) { container.append(h('p', { class: 'muted' }, 'No stored history (the run has not succeeded, or kept none).')); return; }
-  const s = r.summary || {};
-  const stepAt = (step) => { const i = cols.step.indexOf(Number(step)); return i < 0 ? null : cols.time_s[i]; };
-  const w0 = stepAt(s.window_first_step), w1 = stepAt(s.window_last_step);
-  const unit = (n) => (schema.sampleFields.find((f) => f.name === n) || {}).unit;
-  // One unit per plot: the forces together, torque and spin apart.
-  const groups = [['Forces on the tool', ['draft_n', 'vertical_n', 'lateral_n']], ['Torque on the tool', ['torque_nm']],
-                  ['Tool spin', ['spin_rad_s']]];
-  for (const [title, names] of groups) {
-    const present = names.filter((n) => cols[n] && cols[n].some((v) => v !== 0));
-    if (!present.length) continue;
-    plot(container, {
-      id: `${r.run_id}:history:${names[0]}`, title: `${title} against time (attempt ${hist.attempt})`,
-      xLabel: label('time_s', unit('time_s')), dense: true, plugins: [windowPlugin(w0, w1)],
-      yLabel: label(present.join(', '), unit(present[0])),
-      x: cols.time_s, series: present.map((n) => ({ label: label(n, unit(n)), y: cols[n] })),
-      caption: `${caption}. ${cols.step.length} samples; shaded: the steady window the summary's means are over` +
-        (w0 === null ? ' (not among the samples)' : ` (${fmt(w0)} .. ${fmt(w1)} s)`) + '. Drag to zoom, double-click to reset.',
-    });
-  }
-}
-
-function profile(container, r, caption) {
-  const s = r.summary;
-  if (!s || !s.furrow_profile_x_m || !s.furrow_profile_x_m.length) return;
-  const mm = (a) => a.map((v) => v * 1000);
-  plot(container, {
-    id: `${r.run_id}:profile`, title: 'Furrow cross-section: surface before and after',
-    xLabel: 'x across travel (mm)', yLabel: 'surface height z (mm)', x: mm(s.furrow_profile_x_m),
-    series: [{ label: 'before', y: mm(s.furrow_profile_before_z_m), dash: [5, 4] }, { label: 'after', y: mm(s.furrow_profile_after_z_m) }],
-    caption: `${caption}. Averaged over y = ${fmt(s.profile_y_lo_m * 1000)} .. ${fmt(s.profile_y_hi_m * 1000)} mm; the tool path at x = ${fmt(s.tool_path_x_m * 1000)} mm.`,
-  });
+// The summary's named metrics (the throw rule's sensitivities, the steady window, ...): each with
+// the unit its name carries.
+function metricsTable(r) {
+  return table(['metric', 'value', 'unit'], r.summary.metrics.map((m) => [m.name, fmt(m.value), unitOf(m.name)]), { id: 'metrics' });
 }
 
 async function main() {
@@ -79,11 +39,11 @@ async function main() {
   const id = param('id');
   let d, hist;
   try {
-    schema = await api('/api/schema');
+    schema = await contractSchema();
     d = await api(`/api/runs/${encodeURIComponent(id)}?study=${encodeURIComponent(param('study'))}`);
-    hist = await api(`/api/runs/${encodeURIComponent(id)}/history`).catch((err) => ({ error: err }));
+    hist = await api(`/api/runs/${encodeURIComponent(id)}/history`).then((a) => historyColumns(schema, a), (err) => ({ error: err }));
   } catch (err) { return showError(main, err); }
-  const { study, run } = d;
+  const study = studyRow(d.study), run = plainBytes(d.run);
   const ok = run.state === 'RUN_STATE_SUCCEEDED';
   const caption = `run ${run.run_id} (${run.spec.label}): ${ok ? provenance([run.summary]) : 'not succeeded'}`;
   const plots = h('div', { class: 'plots', id: 'plots' });
@@ -93,15 +53,11 @@ async function main() {
     h('p', {}, ok && run.summary.has_snapshot ? h('a', { id: 'vtk', href: `/download/runs/${run.run_id}.vtp` }, 'VTK snapshot (.vtp, final particle state)') :
       h('span', { class: 'muted' }, 'No VTK snapshot (the study\'s measure.snapshots was off).')),
     h('h2', {}, 'Force history'), plots, h('h2', {}, 'Disturbance pictures'), pictures,
+    ok && (run.summary.metrics || []).length ? [h('h2', {}, 'Metrics'), metricsTable(run)] : '',
     h('h2', {}, 'Spec'), h('details', {}, h('summary', {}, 'the run as leased (RunSpec)'), h('pre', {}, JSON.stringify(run.spec, null, 1))),
     ok && run.summary.notes ? h('details', {}, h('summary', {}, 'model notes'), h('pre', {}, run.summary.notes)) : '');
-  if (hist.error) showError(plots, hist.error); else histories(plots, hist, run, caption);
-  if (ok) {
-    profile(pictures, run, caption);
-    for (const f of [topView(run, caption),
-      section(run, 'running_section', 'Running section along the tool path, tool mid-way', caption),
-      section(run, 'after_section', 'Section across the furrow after the pass', caption)]) if (f) pictures.append(f);
-  }
+  if (hist.error) showError(plots, hist.error); else histories(plots, schema, hist, run, caption);
+  if (ok) runPictures(pictures, run, caption);
   document.body.dataset.loaded = String(Date.now());
 }
 main();

@@ -56,7 +56,7 @@ function render(main, studies, server) {
 async function main() {
   nav('/');
   const main = document.getElementById('main');
-  try { schema = await api('/api/schema'); } catch (err) { return showError(main, err); }
+  try { schema = await contractSchema(); } catch (err) { return showError(main, err); }
   const opts = (list) => [h('option', { value: '' }, 'any'), ...list.slice(1).map((v) => h('option', { value: v }, enumText(v)))];
   main.replaceChildren(h('h1', {}, 'Studies'),
     h('div', { class: 'filters' },

@@ -105,6 +105,41 @@ function parityPlots(v) {
   return box;
 }
 
+// The loop's normalised residuals against each operating variable the data vary, before and
+// after the effect it added (contract.js, loopResiduals): what the effect explained, and where.
+function residualPlots(report) {
+  const box = h('div', { class: 'plots', id: 'loop-residuals' });
+  for (const r of loopResiduals(report)) {
+    const series = [{ label: 'before', y: r.before, line: false }];
+    if (r.after) series.push({ label: `after (${report.added_effect || 'nothing added'})`, y: r.after, line: false });
+    series.push({ label: 'zero', y: r.x.map(() => 0), color: '#999', dash: [4, 4] });
+    plot(box, {
+      id: `loop:${r.output}:${r.variable}`, title: `${r.output}: residual against ${r.variable}`,
+      xLabel: label(r.variable, unitOf(r.variable)), yLabel: 'residual / σ', x: r.x, series,
+      caption: `Loop at fidelity ${report.fidelity}, dataset ${report.dataset || ''}: one point per row and output; residual / σ = (measured - model) / σ, σ the row's measurement and model uncertainty together.`,
+    });
+  }
+  return box;
+}
+
+// A standalone report's runs (`furrow report`): the force histories and pictures it carries for
+// its first runs (the live page has them on each run's page).
+function embeddedRuns(runs) {
+  if (!window.FURROW_EMBED) return [];
+  const out = [];
+  for (const r of runs) {
+    const hist = window.FURROW_EMBED.answers[`/api/runs/${r.run_id}/history`];
+    if (!hist || r.state !== 'RUN_STATE_SUCCEEDED') continue;
+    const caption = `run ${r.run_id} (${r.spec.label}): ${provenance([r.summary])}`;
+    const box = h('div', { class: 'plots', 'data-run-id': r.run_id });
+    histories(box, schema, historyColumns(schema, hist), r, caption, HISTORY_GROUPS.slice(0, 1));
+    runPictures(box, r, caption);
+    out.push(h('h3', {}, `Run ${r.spec.label || r.run_id}: force history and disturbance pictures`), box);
+  }
+  if (out.length) out.unshift(h('h2', {}, 'The first runs'));
+  return out;
+}
+
 function analysisSections(a) {
   const out = [];
   if (a.trends && a.trends.length) {
@@ -129,6 +164,7 @@ function analysisSections(a) {
   if (a.loop) {
     out.push(h('h2', {}, 'Loop'), h('p', {}, `status ${a.loop.status}${a.loop.batches !== undefined ? `, ${a.loop.batches} batches` : ''}`));
     if (a.loop.reason) out.push(h('p', { class: 'error' }, a.loop.reason));
+    if (a.loop.report) out.push(residualPlots(a.loop.report));
     if (a.loop.markdown) out.push(h('pre', { id: 'loop-report' }, a.loop.markdown));
   }
   for (const k of ['calibration', 'rankings']) {
@@ -152,11 +188,12 @@ function render(main) {
       study.runs_reused ? `, ${study.runs_reused} reused from the store` : ''),
     h('p', {}, `requested: fidelity ${enumText(study.fidelity)} · seed ${study.seed} · priority ${study.priority}. `,
       window.FURROW_EMBED ? '' : [h('a', { href: `/download/studies/${study.study_id}.csv`, id: 'csv' }, 'results CSV'), ' · ',
-        h('a', { href: `/download/studies/${study.study_id}.html`, id: 'report' }, 'standalone HTML report'), ' · ',
-        h('a', { href: `/compare?ids=${study.study_id}` }, 'compare with…')]),
+        h('a', { href: `/compare?ids=${study.study_id}` }, 'compare with…'), ' · ',
+        h('span', { class: 'muted' }, `one file that opens offline: furrow report ${study.study_id} -o ${study.study_id}.html`)]),
     vary.length > 1 && study.kind !== 'STUDY_KIND_LOOP' ? h('p', {}, 'x axis: ', axisSel) : '',
     plotBox,
     h('h2', {}, 'Runs'), runsTable(study, runs),
+    ...embeddedRuns(runs),
     ...analysisSections(study.analysis),
     h('h2', {}, 'Spec'), h('details', {}, h('summary', {}, 'the study as submitted (StudySpec)'), h('pre', {}, JSON.stringify(study.spec, null, 1))));
   plots(plotBox, vary[0] && vary[0].name);
@@ -180,7 +217,7 @@ function live(main, id) {
     main.querySelector('#study-progress').textContent = `${s.runs_done}/${s.runs_total} runs done`;
     if (s.state !== data.study.state) {
       // A finished study has its summaries and analysis: reload them.
-      data = await api(`/api/studies/${id}`);
+      data = studyView(schema, await api(`/api/studies/${id}`));
       window.furrowPlots = [];
       render(main);
       document.body.dataset.loaded = String(Date.now());
@@ -195,8 +232,8 @@ async function main() {
   const main = document.getElementById('main');
   const id = param('id');
   try {
-    schema = await api('/api/schema');
-    data = await api(`/api/studies/${encodeURIComponent(id)}`);
+    schema = await contractSchema();
+    data = studyView(schema, await api(`/api/studies/${encodeURIComponent(id)}`));
   } catch (err) { return showError(main, err); }
   render(main);
   document.body.dataset.loaded = String(Date.now());

@@ -16,6 +16,10 @@ furrow::v1::StudySpec parse_study(std::string_view text);
 // base64 `stl` bytes.
 furrow::v1::StudySpec parse_study_file(const std::string& path);
 
-std::string to_json(const google::protobuf::Message& message, bool pretty = true);
+// Protobuf's JSON with the proto's field names (snake_case), enums by name, int64 as strings.
+// with_defaults: also the fields at their default (zeros, empty lists, the first enum value), as
+// the dashboard's pages read a message (proto-loader's `defaults`); unset messages stay absent.
+std::string to_json(const google::protobuf::Message& message, bool pretty = true,
+                    bool with_defaults = false);
 
 }  // namespace furrow::spec
