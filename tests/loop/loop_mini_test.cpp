@@ -548,6 +548,30 @@ TEST(LoopMini, DISABLED_RecoversFreeRollingDisc) {
                    "strength_depth_gradient", "rate_damping"});
 }
 
+// Rate damping on the blade design where the detectability table's SURROGATE put its detectable
+// value at 0.13 s/m (docs/loop.md "Detectability": 30 / 90 mm x 1 / 2.22 m/s, four passes,
+// three model beds; the surrogate is the screen's linear response over the speed). Probed in
+// full here (the full design), the truth near the range's top, 0.9 s/m. Run 2026-12-25 (model
+// 0.4.0, one thread, 8 min wall beside other work, 204 simulations + 16 "measured"): baseline
+// chi2 13.44 on 8 dof (p 0.098): the data are consistent with noise, so nothing is added
+// (`no_significant_residual`), though rate damping ranks first (fitted at its bound 1 +- 0.42,
+// LRT p 0.0022). Its detectable departure from the probes is 1.27 s/m, above the range's top:
+// NOT detectable at mini on this design (it would take 1.6 x the passes and beds); the
+// surrogate's 0.13 was ten times optimistic. So no rate-damping case at mini is in CI; the table
+// in docs/loop.md says so, and the test fidelity's 0.63 s/m (the free-rolling grid) is where it
+// is detectable. DISABLED: a finding (the precondition RMS before >= 2.7 fails: 1.30).
+TEST(LoopMini, DISABLED_RecoversRateDampingOnBladeDepthTrend) {
+  expect_recovers(blade_depth_trend(), "rate_damping", 0.9);
+}
+
+// Tool adhesion on the free-rolling disc's design (gang 0 / 15 deg x 40 / 60 mm, four passes,
+// sequential), where the detectability table puts its detectable value at 6.6 kPa; the truth is
+// the range's top, 10 kPa, against the rivals that also raise the disc's draft. RESULT: below.
+TEST(LoopMini, DISABLED_RecoversToolAdhesionOnDisc) {
+  expect_recovers(disc_free_rolling(), "tool_adhesion", 10000,
+                  {"rolling_resistance", "tool_friction", "tool_adhesion", "free_rolling_disc"});
+}
+
 // Noise only: the "measured" bed differs from the model's beds, nothing else. With the stated
 // uncertainty equal to the bed scatter the baseline is consistent with noise (false alarm rate
 // alpha_residual = 1 %) and no effect passes the Bonferroni test (family rate 1 %).
