@@ -566,7 +566,21 @@ TEST(LoopMini, DISABLED_RecoversRateDampingOnBladeDepthTrend) {
 
 // Tool adhesion on the free-rolling disc's design (gang 0 / 15 deg x 40 / 60 mm, four passes,
 // sequential), where the detectability table puts its detectable value at 6.6 kPa; the truth is
-// the range's top, 10 kPa, against the rivals that also raise the disc's draft. RESULT: below.
+// the range's top, 10 kPa, against the rivals that also raise the disc's draft. FINDING, a WRONG
+// attribution (run 2026-12-25, model 0.4.0, one thread, 20 min wall beside other work, 282
+// simulations + 16 "measured"): baseline chi2 28.6 on 8 dof (p 0.0004; draft 19 % over the
+// model, vertical 9 %), and the loop ADDED free_rolling_disc at its bound 1 +- 0.30 N m with
+// verdict `explained` (chi2 after 6.3 on 6 dof, tool friction 12.7 BIC behind), tool adhesion
+// third: fitted 4,323 +- 4,194 Pa (truth 10,000), detectable 6,735 Pa, delta chi2 3.8. Its probes
+// at 5 and 10 kPa on the model beds 1 - 3 did not reproduce what 10 kPa did on the "measured"
+// beds 101 - 104 (at mini one bed's response deviates from the mean bed's by 30 - 50 %), while
+// the bearing torque, which adds about the same draft at every point, fitted the rows. Both
+// candidates are nonlinear (0.72, 1.2). So at mini on the disc the two effects that raise its
+// draft are not told apart and the verdict can be confidently wrong: the limit of mini, not a
+// tolerance to loosen (docs/loop.md "Detectability"). DISABLED: the finding; what would enable
+// it is a design whose rows separate the two (adhesion grows with the depth and lowers the
+// vertical force, the bearing does neither: deeper rows, the vertical force weighted) or the test
+// fidelity (adhesion detectable from 2.9 kPa there).
 TEST(LoopMini, DISABLED_RecoversToolAdhesionOnDisc) {
   expect_recovers(disc_free_rolling(), "tool_adhesion", 10000,
                   {"rolling_resistance", "tool_friction", "tool_adhesion", "free_rolling_disc"});
