@@ -155,6 +155,9 @@ struct RebuildScratch {
   std::vector<std::uint32_t> perm_u;
   std::vector<std::uint8_t> perm_u8;
   std::vector<std::vector<std::uint32_t>> local_j;  // per thread
+  // per thread: one particle's candidates in the pair search, written branch-free (the accepted
+  // ones first), sized for the fullest stencil seen
+  std::vector<std::vector<std::uint32_t>> local_cand;
   std::vector<std::uint32_t> xstart, xj;            // intact bonds by smaller index
   std::vector<std::uint32_t> entry_of, bucket_counts;  // stable_bucket's place and scratch
 };

@@ -160,6 +160,7 @@ void Impl::rebuild(double extra_cutoff) {
   std::vector<std::uint32_t>& count = S.count;
   count.resize(n);
   std::vector<std::vector<std::uint32_t>>& local_j = S.local_j;
+  std::vector<std::vector<std::uint32_t>>& local_cand = S.local_cand;
   std::vector<std::size_t> offset;
 #pragma omp parallel
   {
@@ -167,10 +168,12 @@ void Impl::rebuild(double extra_cutoff) {
 #pragma omp single
     {
       local_j.resize(nt);
+      local_cand.resize(nt);
       offset.assign(nt + 1, 0);
     }
     const std::size_t b0 = n * t / nt, b1 = n * (t + 1) / nt;
     std::vector<std::uint32_t>& out = local_j[t];
+    std::vector<std::uint32_t>& cand = local_cand[t];
     out.clear();
     const double* pos = p.pos.data();
     const double* rad = p.radius.data();
@@ -178,25 +181,42 @@ void Impl::rebuild(double extra_cutoff) {
       const double* xi = &pos[3 * i];
       const double ri = rad[i];
       const std::size_t begin = out.size();
-      auto consider = [&](std::uint32_t j) {
-        const double dx = pos[3 * j] - xi[0], dy = pos[3 * j + 1] - xi[1],
-                     dz = pos[3 * j + 2] - xi[2];
-        const double cut = ri + rad[j] + pad;
-        if (dx * dx + dy * dy + dz * dz < cut * cut) out.push_back(j);
-      };
       const std::int64_t c = cell[i];
       // grid axes (CellGrid::axis maps them to physical ones), axis 0 fastest
       const std::int64_t c0 = c % grid.n[0], c1 = (c / grid.n[0]) % grid.n[1],
                          c2 = c / (grid.n[0] * grid.n[1]);
-      for (std::uint32_t j = static_cast<std::uint32_t>(i) + 1; j < grid.start[c + 1]; ++j)
-        consider(j);
+      // The stencil's cell ranges: the rest of i's own cell, then the forward cells in order.
+      std::uint32_t lo[14], hi[14];
+      int ranges = 0;
+      std::size_t bound = 0;
+      lo[ranges] = static_cast<std::uint32_t>(i) + 1;
+      hi[ranges] = grid.start[c + 1];
+      bound += hi[ranges] - lo[ranges];
+      ++ranges;
       for (const auto& o : kFwd) {
         const std::int64_t k2 = c2 + o[0], k1 = c1 + o[1], k0 = c0 + o[2];
         if (k2 < 0 || k2 >= grid.n[2] || k1 < 0 || k1 >= grid.n[1] || k0 < 0 || k0 >= grid.n[0])
           continue;
         const std::int64_t cc = (k2 * grid.n[1] + k1) * grid.n[0] + k0;
-        for (std::uint32_t j = grid.start[cc]; j < grid.start[cc + 1]; ++j) consider(j);
+        lo[ranges] = grid.start[cc];
+        hi[ranges] = grid.start[cc + 1];
+        bound += hi[ranges] - lo[ranges];
+        ++ranges;
       }
+      // Every candidate written, the count advanced only for those within the cut: no branch to
+      // mispredict on the ~1 in 20 that is kept; the kept ones in the same order as before.
+      if (cand.size() < bound) cand.resize(2 * bound);
+      std::uint32_t* kept = cand.data();
+      std::size_t nk = 0;
+      for (int r = 0; r < ranges; ++r)
+        for (std::uint32_t j = lo[r]; j < hi[r]; ++j) {
+          const double dx = pos[3 * j] - xi[0], dy = pos[3 * j + 1] - xi[1],
+                       dz = pos[3 * j + 2] - xi[2];
+          const double cut = ri + rad[j] + pad;
+          kept[nk] = j;
+          nk += dx * dx + dy * dy + dz * dz < cut * cut ? 1 : 0;
+        }
+      out.insert(out.end(), kept, kept + nk);
       if (xstart[i + 1] > xstart[i]) {  // bonded partners beyond the cutoff
         for (std::uint32_t k = xstart[i]; k < xstart[i + 1]; ++k)
           if (std::find(out.begin() + begin, out.end(), xj[k]) == out.end()) out.push_back(xj[k]);
