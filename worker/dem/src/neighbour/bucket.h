@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/resize_snug.h"
+
 namespace furrow::dem::detail {
 
 inline constexpr std::uint32_t kNoBucket = 0xffffffffu;
@@ -19,7 +21,7 @@ void stable_bucket(std::size_t m, std::size_t buckets, const Key& key,
                    std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& pos,
                    std::vector<std::uint32_t>& counts) {
   start.assign(buckets + 1, 0);
-  pos.resize(m);
+  resize_snug(pos, m);
 #pragma omp parallel
   {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();

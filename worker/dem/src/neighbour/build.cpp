@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "core/resize_snug.h"
 #include "core/state.h"
 #include "neighbour/bucket.h"
 #include "neighbour/cell_grid.h"
@@ -60,11 +61,11 @@ void Impl::rebuild(double extra_cutoff) {
     };
     stable_bucket(np_old, n, key, S.head, S.entry_of, S.bucket_counts);
     const std::size_t ne = S.head[n];
-    S.entry_other.resize(ne);
-    S.entry_bond.resize(ne);
-    S.entry_active.resize(ne);
-    S.entry_hist.resize(6 * ne);
-    S.entry_roll.resize(old_roll ? 3 * ne : 0);
+    resize_snug(S.entry_other, ne);
+    resize_snug(S.entry_bond, ne);
+    resize_snug(S.entry_active, ne);
+    resize_snug(S.entry_hist, 6 * ne);
+    resize_snug(S.entry_roll, old_roll ? 3 * ne : 0);
 #pragma omp parallel for schedule(static)
     for (std::int64_t sq = 0; sq < static_cast<std::int64_t>(np_old); ++sq) {
       const std::size_t q = static_cast<std::size_t>(sq);
@@ -175,6 +176,9 @@ void Impl::rebuild(double extra_cutoff) {
     std::vector<std::uint32_t>& out = local_j[t];
     std::vector<std::uint32_t>& cand = local_cand[t];
     out.clear();
+    // room for this range's share of the last list and a sixteenth, so that insert seldom doubles
+    const std::size_t share = pairs.size() * (b1 - b0) / std::max<std::size_t>(n, 1);
+    if (out.capacity() < share) out.reserve(share + share / 16);
     const double* pos = p.pos.data();
     const double* rad = p.radius.data();
     for (std::size_t i = b0; i < b1; ++i) {
@@ -232,17 +236,18 @@ void Impl::rebuild(double extra_cutoff) {
       pairs.first[0] = 0;
       for (std::size_t i = 0; i < n; ++i) pairs.first[i + 1] = pairs.first[i] + count[i];
       const std::size_t np = pairs.first[n];
-      // sized in place: the capacity of the last list is reused; every slot is written below
-      pairs.i.resize(np);
-      pairs.j.resize(np);
-      pairs.hist.resize(6 * np);
-      pairs.roll.resize(roll_on ? 3 * np : 0);
-      pairs.bond.resize(np);
-      pairs.bonded.resize(np);
-      pairs.active.resize(np);
-      pairs.slot.resize(6 * np);
-      pairs.second_pos.resize(np);
-      pairs.second_pair.resize(np);
+      // sized in place: the capacity of the last list is reused (and grown by a sixteenth, not
+      // doubled: resize_snug); every slot is written below
+      resize_snug(pairs.i, np);
+      resize_snug(pairs.j, np);
+      resize_snug(pairs.hist, 6 * np);
+      resize_snug(pairs.roll, roll_on ? 3 * np : 0);
+      resize_snug(pairs.bond, np);
+      resize_snug(pairs.bonded, np);
+      resize_snug(pairs.active, np);
+      resize_snug(pairs.slot, 6 * np);
+      resize_snug(pairs.second_pos, np);
+      resize_snug(pairs.second_pair, np);
       pairs.acc.resize(6 * n);
       if (params.track_energy) {
         pairs.e_fric.assign(np, 0.0);
