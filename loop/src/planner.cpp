@@ -155,6 +155,18 @@ struct LoopPlanner::State {
   Candidate* chosen = nullptr;
   std::vector<Evaluation> evaluations;  // sensitivity beds, effect on (switch effects: all on)
   std::vector<FitIteration> fit;
+  // The runoff (LoopOptions::runoff_bic_margin): the contender being fitted is `chosen`, those
+  // still to fit wait in runoff_queue, and each finished fit keeps its evaluations and iterates
+  // so that the winner goes on to the final runs without a simulation repeated.
+  struct RunoffState {
+    Candidate* candidate = nullptr;
+    std::vector<Evaluation> evaluations;
+    std::vector<FitIteration> fit;
+    double parameter = 0, sigma = 0;  // where its fit left `current` and `fit_sigma`
+  };
+  bool in_runoff = false;
+  std::vector<Candidate*> runoff_queue;
+  std::vector<RunoffState> runoff_fits;
   double current = 0;  // parameter of the pending fit iteration / final
   double fit_sigma = 0;
   std::vector<Vec> final_per_seed;  // the final runs per seed: the next stage's baseline
@@ -1098,6 +1110,7 @@ struct LoopPlanner::State {
       finish();
       return;
     }
+    if (start_runoff(*best)) return;
     // The ambiguity rule counts every rival that responds at all, eligible or not: an
     // "insensitive" effect (response below min_snr x the model noise even after its retry) cannot
     // win, because its fingerprint is too noisy to fit with confidence, but if its linearised fit
@@ -1130,15 +1143,144 @@ struct LoopPlanner::State {
     why << ".";
     report.decision = why.str();
     for (auto& c : candidates)
-      if (c.score.name == best->name) chosen = &c;
+      if (c.score.name == best->name) begin_fit(c);
     report.added_effect = best->name;
-    const auto& e = *chosen->info;
-    evaluations.push_back({reference_of(e), chosen->y_ref});
-    evaluations.push_back({chosen->p1, chosen->y1});
-    evaluations.push_back({chosen->p2, chosen->y2});
-    current = best->parameter;
-    fit_sigma = best->parameter_sigma;
+  }
+
+  // The Gauss-Newton fit of `c` with real simulations, from its linearised fit; its three
+  // sensitivity runs are the first evaluations.
+  void begin_fit(Candidate& c) {
+    chosen = &c;
+    const auto& e = *c.info;
+    evaluations = {{reference_of(e), c.y_ref}, {c.p1, c.y1}, {c.p2, c.y2}};
+    fit.clear();
+    current = c.score.parameter;
+    fit_sigma = c.score.parameter_sigma;
     stage = Stage::kFit;
+  }
+
+  // ---- the runoff ------------------------------------------------------------------------
+  // The ranking's chi-squares are linearised fits on each candidate's fingerprint; for a
+  // response that bends within its probes' span the fit extrapolates a chord, and the ranking
+  // can prefer the wrong effect or miss a tie (docs/loop.md, "Detectable is not
+  // distinguishable"). When the best passes the add rules, every contender within
+  // runoff_bic_margin of it is fitted with real simulations and the decision compares their
+  // simulated BICs. Returns true when a runoff started.
+  bool start_runoff(const EffectScore& best) {
+    if (!(options.runoff_bic_margin > 0)) return false;
+    std::vector<Candidate*> members;
+    for (auto& c : candidates)
+      if (c.contender && eligible(c.score) && c.score.bic - best.bic < options.runoff_bic_margin)
+        members.push_back(&c);
+    if (members.size() < 2) return false;
+    std::stable_sort(members.begin(), members.end(), [](const Candidate* x, const Candidate* y) {
+      return x->score.bic < y->score.bic;
+    });
+    in_runoff = true;
+    runoff_queue.assign(members.begin() + 1, members.end());
+    begin_fit(*members.front());
+    return true;
+  }
+
+  // A runoff member's fit is done: keep it, then fit the next or decide.
+  void finish_runoff_member() {
+    runoff_fits.push_back({chosen, evaluations, fit, current, fit_sigma});
+    if (!runoff_queue.empty()) {
+      Candidate* next = runoff_queue.front();
+      runoff_queue.erase(runoff_queue.begin());
+      begin_fit(*next);
+      return;
+    }
+    decide_runoff();
+  }
+
+  // The add rules and the ambiguity rule again, on the members' simulated chi-squares (the
+  // smallest over each one's iterates); the rivals outside the runoff keep their linearised BICs.
+  void decide_runoff() {
+    const double ln_n = std::log(static_cast<double>(obs.size()));
+    for (const auto& f : runoff_fits) {
+      const auto best_it = std::min_element(
+          f.fit.begin(), f.fit.end(),
+          [](const FitIteration& x, const FitIteration& y) { return x.chi2 < y.chi2; });
+      const EffectScore& sc = f.candidate->score;
+      report.runoff.push_back({sc.name, sc.bic, best_it->parameter, best_it->chi2,
+                               best_it->chi2 + sc.parameters_charged * ln_n,
+                               static_cast<int>(f.fit.size())});
+    }
+    std::stable_sort(report.runoff.begin(), report.runoff.end(),
+                     [](const RunoffFit& x, const RunoffFit& y) { return x.bic < y.bic; });
+    const RunoffFit& win = report.runoff.front();
+    const RunoffState* ws = nullptr;
+    for (const auto& f : runoff_fits)
+      if (f.candidate->score.name == win.name) ws = &f;
+    const EffectScore& sc = ws->candidate->score;
+    std::ostringstream why;
+    why << "runoff of " << report.runoff.size()
+        << " contenders (their linearised BICs within " << num(options.runoff_bic_margin)
+        << " of the best's), each fitted with real simulations: ";
+    for (std::size_t k = 0; k < report.runoff.size(); ++k)
+      why << (k ? ", " : "") << report.runoff[k].name << " BIC " << num(report.runoff[k].bic)
+          << " (linearised " << num(report.runoff[k].linearised_bic) << ")";
+    why << "; ";
+    const double delta_chi2 = chi2_base - win.chi2;
+    const double level = options.alpha_add / static_cast<double>(candidates.size());
+    const double p = chi_square_sf(std::max(0.0, delta_chi2), sc.parameters_charged);
+    if (!(p < level && win.bic < chi2_base)) {
+      why << "the best of them, " << win.name << ", is not significant with its simulated fit "
+          << "(LRT p = " << num(p) << ", delta BIC = " << num(win.bic - chi2_base)
+          << "); nothing added.";
+      report.decision = why.str();
+      report.verdict = Verdict::kUnexplained;
+      finish();
+      return;
+    }
+    // the closest rival: another member by its simulated BIC, or a candidate outside the runoff
+    // that responds at all by its linearised one
+    std::string rival;
+    double rival_bic = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 1; k < report.runoff.size(); ++k)
+      if (report.runoff[k].bic < rival_bic) rival = report.runoff[k].name, rival_bic = report.runoff[k].bic;
+    for (const auto& c : candidates) {
+      bool member = false;
+      for (const auto& f : runoff_fits) member = member || f.candidate == &c;
+      if (!member && c.score.status != "not applicable" && c.score.bic < rival_bic)
+        rival = c.score.name, rival_bic = c.score.bic;
+    }
+    // The ambiguity rule guards a claim: where the winner's fit leaves the residual significant
+    // the verdict is unexplained whichever of the two is added, and with max_effects > 1 the
+    // next stage fits the runner-up on top (two effects in the data make the single fits of
+    // either about equally poor; that is not a choice between them).
+    const double dof = std::max(
+        1.0, static_cast<double>(obs.size()) - parameters_fitted_earlier - sc.parameters_charged);
+    const bool leaves_residual = chi_square_sf(win.chi2, dof) < options.alpha_residual;
+    if (!rival.empty() && rival_bic - win.bic < options.ambiguity_bic_margin && !leaves_residual) {
+      why << win.name << " and " << rival << " explain the residual about equally (BIC "
+          << num(win.bic) << " vs " << num(rival_bic) << ", difference "
+          << num(rival_bic - win.bic) << " < margin " << num(options.ambiguity_bic_margin)
+          << "); the data cannot tell them apart, so nothing is added.";
+      report.decision = why.str();
+      report.verdict = Verdict::kAmbiguous;
+      finish();
+      return;
+    }
+    why << win.name << " explains the residual best: delta chi2 = " << num(delta_chi2)
+        << " (LRT p = " << num(p) << "), delta BIC = " << num(win.bic - chi2_base);
+    if (!rival.empty())
+      why << "; next best " << rival << " is " << num(rival_bic - win.bic) << " BIC behind"
+          << (rival_bic - win.bic < options.ambiguity_bic_margin
+                  ? " (within the margin, but the winner leaves the residual significant: "
+                    "no claim rests on the choice)"
+                  : "");
+    why << ".";
+    report.decision = why.str();
+    report.added_effect = win.name;
+    chosen = ws->candidate;
+    evaluations = ws->evaluations;
+    fit = ws->fit;
+    current = ws->parameter;
+    fit_sigma = ws->sigma;
+    in_runoff = false;
+    stage = Stage::kFinal;
   }
 
   // ---- stage: fit (Gauss-Newton with real simulations) -----------------------------------
@@ -1198,6 +1340,10 @@ struct LoopPlanner::State {
           fit.begin(), fit.end(),
           [](const FitIteration& x, const FitIteration& y) { return x.chi2 < y.chi2; });
       current = best->iteration == fit.back().iteration ? next : best->parameter;
+      if (in_runoff) {
+        finish_runoff_member();
+        return;
+      }
       stage = Stage::kFinal;
     } else {
       current = next;
@@ -1460,6 +1606,8 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
         std::to_string(options.screen_beds));
   if (!options.screen_fidelity.empty() && options.design != LoopDesign::kSequential)
     bad("screen_fidelity needs design sequential (the full design has no screen)");
+  if (!(options.runoff_bic_margin >= 0))
+    bad("runoff_bic_margin must be >= 0 (0: no runoff of nonlinear contenders)");
   if (!(options.contender_window_bic >= 0))
     bad("contender_window_bic must be >= 0 (BIC slack of the sequential design's screen)");
   if (options.max_effects < 1 || options.max_effects > 3)
@@ -1519,6 +1667,7 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
                  {"max_nonlinearity", num(o.max_nonlinearity)},
                  {"min_rows_to_add", std::to_string(o.min_rows_to_add)},
                  {"max_fit_iterations", std::to_string(o.max_fit_iterations)},
+                 {"runoff_bic_margin", num(o.runoff_bic_margin)},
                  {"fit_tolerance_sigmas", num(o.fit_tolerance_sigmas)},
                  {"fidelity", o.fidelity},
                  {"base_effects", describe(o.base_effects)},
@@ -1550,7 +1699,15 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
            "baseline's, and the dataset has at least "
         << o.min_rows_to_add << " rows. If another candidate (eligible or insensitive) is within "
         << num(o.ambiguity_bic_margin)
-        << " BIC of the best, the result is ambiguous and nothing is added. Candidates whose "
+        << " BIC of the best, the result is ambiguous and nothing is added.";
+  if (o.runoff_bic_margin > 0)
+    rules << " When the best passes those rules and other contenders' linearised BICs are "
+             "within "
+          << num(o.runoff_bic_margin)
+          << " of its, each of them is first fitted with real simulations (a runoff) and the "
+             "rules are applied to their simulated chi-squares (the ambiguity rule where the "
+             "winner's fit would explain the residual; otherwise no claim rests on the choice).";
+  rules << " Candidates whose "
            "2-step response is below "
         << num(o.min_snr)
         << " x the model noise of that mean (one run's sd over sqrt(beds)) after one 4x step "

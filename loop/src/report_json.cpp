@@ -120,6 +120,14 @@ json report_j(const LoopReport& r) {
   for (const auto& f : r.fit)
     j["fit_iterations"].push_back(
         {{"iteration", f.iteration}, {"parameter", f.parameter}, {"chi2", f.chi2}});
+  j["runoff"] = json::array();
+  for (const auto& f : r.runoff)
+    j["runoff"].push_back({{"name", f.name},
+                           {"linearised_bic", f.linearised_bic},
+                           {"parameter", f.parameter},
+                           {"chi2", f.chi2},
+                           {"bic", f.bic},
+                           {"iterations", f.iterations}});
   j["after"] = r.after ? to_j(*r.after) : json(nullptr);
   j["verdict"] = verdict_name(r.verdict);
   j["summary"] = r.summary;

@@ -149,6 +149,16 @@ std::string to_markdown(const LoopReport& r) {
       md << "| " << f.iteration << " | " << g(f.parameter) << " | " << g(f.chi2) << " |\n";
     md << "\n";
   }
+  if (!r.runoff.empty()) {
+    md << "Runoff (the closest contenders fitted with real simulations before the decision, "
+          "their linearised fits being too close to trust; best simulated BIC first):\n\n"
+          "| candidate | linearised BIC | fitted parameter | chi2 | BIC | iterations |\n"
+          "|---|---|---|---|---|---|\n";
+    for (const auto& f : r.runoff)
+      md << "| " << f.name << " | " << g(f.linearised_bic) << " | " << g(f.parameter) << " | "
+         << g(f.chi2) << " | " << g(f.bic) << " | " << f.iterations << " |\n";
+    md << "\n";
+  }
   md << "## Before: residuals and structure\n\n";
   structure(md, r.before);
   residual_table(md, r.before);

@@ -236,8 +236,8 @@ TEST(LoopSynthetic, NoEffectIsAddedToAResidualConsistentWithNoise) {
 // Draft-only rows of the disc at one depth, speed and tilt, gang angle swept (4 rows): here
 // rolling resistance, tool friction and rate damping all scale the draft by a constant factor
 // (synthetic_model.h), so any one of them fits the others' data exactly.
-Dataset gang_only_draft(const scenarios::Effects& truth, std::uint64_t noise_seed) {
-  const SyntheticModel model;
+Dataset gang_only_draft(const scenarios::Effects& truth, std::uint64_t noise_seed,
+                        const SyntheticModel& model = {}) {
   Dataset ds = testing::synthetic_dataset(model, truth, noise_seed, "gang_only");
   std::vector<DatasetRow> rows;
   for (auto& row : ds.rows) {
@@ -382,6 +382,60 @@ TEST(LoopSynthetic, FitFollowsTheMeanResponseOfTheSensitivityBeds) {
   for (int k = 0; k < 4; ++k) g4 += model.bed_gain(1 + k) / 4;
   ASSERT_GT(std::abs(g1 - g4) / g4, 0.1);
   EXPECT_GT(std::abs(fitted[1] - fitted[4]) / fitted[4], 0.05);
+}
+
+
+TEST(LoopSynthetic, RunoffRecoversAnEffectItsLinearisedFitMisjudged) {
+  // Tool adhesion 6 kPa whose draft offset grows with the gang angle in proportion to its value
+  // (adhesion_gang_growth 2): a chord over its probes has, at 6 kPa, the shape of another value,
+  // so its linearised chi-square is tens of BIC too high, and on the four draft-only gang rows
+  // rate damping (a constant draft factor) ranked first and was added, leaving the residual
+  // unexplained or, worse, "explaining" it. The runoff fits both with real simulations before
+  // deciding. Over ten noise draws: without the runoff the linearised ranking must mislead in
+  // most (at least 6; else this case no longer tests the runoff); with it the loop must add
+  // adhesion in at least 8 (the 95 % interval holding 6 kPa in at least 7: Binomial(8, 0.95)
+  // falls below 7 in 6 %) and claim the wrong effect in at most one (the 6-BIC margin is a 20:1
+  // evidence ratio; one draw of ten is the binomial's slack).
+  SyntheticModel model;
+  model.adhesion_gang_growth = 2;
+  const double truth = 6000;
+  int misled = 0, recovered = 0, covered = 0, wrong = 0;
+  for (int k = 0; k < kDatasets; ++k) {
+    const Dataset ds =
+        gang_only_draft(effects_with(find_effect("tool_adhesion"), truth), 8100 + k, model);
+    ASSERT_EQ(ds.rows.size(), 4u);
+    for (double margin : {0.0, LoopOptions{}.runoff_bic_margin}) {
+      LoopOptions o;
+      o.effects = {"rolling_resistance", "tool_adhesion", "rate_damping"};
+      o.runoff_bic_margin = margin;
+      LoopPlanner planner(ds, o);
+      const LoopReport r = run_loop(planner, model);
+      ASSERT_TRUE(r.before.test.significant) << k;
+      const bool adhesion = r.added_effect && *r.added_effect == "tool_adhesion" &&
+                            r.verdict == Verdict::kExplained;
+      if (margin == 0) {
+        EXPECT_TRUE(r.runoff.empty());
+        misled += !adhesion;
+        continue;
+      }
+      if (k == 0) std::cout << to_markdown(r) << "\n";
+      recovered += adhesion;
+      wrong += r.verdict == Verdict::kExplained && !adhesion;
+      if (adhesion) covered += *r.fitted_low95 <= truth && truth <= *r.fitted_high95;
+      if (!r.runoff.empty()) {  // listed best simulated BIC first, two or more members, reported
+        EXPECT_GE(r.runoff.size(), 2u);
+        EXPECT_LE(r.runoff.front().bic, r.runoff.back().bic);
+        EXPECT_NE(to_markdown(r).find("| " + r.runoff.front().name + " |"), std::string::npos);
+        EXPECT_NE(to_json(r).find("\"linearised_bic\""), std::string::npos);
+      }
+    }
+  }
+  std::cout << "without the runoff misled " << misled << " / " << kDatasets << "; with it "
+            << recovered << " recovered (" << covered << " covered), " << wrong << " wrong\n";
+  EXPECT_GE(misled, 6);
+  EXPECT_GE(recovered, 8);
+  EXPECT_GE(covered, 7);
+  EXPECT_LE(wrong, 1);
 }
 
 }  // namespace

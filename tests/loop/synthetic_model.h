@@ -7,6 +7,7 @@
 //   tool_friction f:       vertical + 0.6 (f-1) V0 (1 + 0.5 G + 0.3 T), lateral + 0.4 (f-1) |L0|,
 //                          draft + 0.15 (f-1) D0
 //   tool_adhesion c [Pa]:  draft + c A, vertical + 0.3 c A, A = depth x 0.03 m (contact area)
+//                          (optionally growing with the gang angle: adhesion_gang_growth)
 //   free_rolling_disc tau: disc only: draft - 0.15 D0 G/(1+G) + tau/R, vertical - 0.1 V0 G/(1+G)
 //                          + 0.5 tau/R, throw x (1 - 0.05 G)   (R = 0.1525 m)
 //   strength_depth_gradient g: forces x (1 + g (depth - 0.0375 m)), throw x (1 + 0.3 g (...))
@@ -38,6 +39,12 @@ struct SyntheticModel {
   double noise_rel_param = 0.005;
   double bed_response_sd = 0;
   bool hidden_coarse_particles = false;
+  // Tool adhesion whose fingerprint changes with its value (the runoff tests): the draft offset
+  // c A grows with the gang angle by a factor 1 + adhesion_gang_growth x (c / 10 kPa) x G, so a
+  // chord over the probes, extrapolated to another c, has the wrong shape (a linearised fit
+  // misjudges the effect's chi-square; the DEM's nonlinear responses do the same). 0: the
+  // registry's plain offset.
+  double adhesion_gang_growth = 0;
 
   double bed_gain(std::uint64_t seed) const {
     return 1 + bed_response_sd * gaussian(mix(seed ^ 0x62656467ULL));
@@ -104,7 +111,7 @@ struct SyntheticModel {
     draft += 0.15 * f * d0;
     // adhesion
     const double area = p.depth_m * 0.03;
-    draft += e.tool_adhesion_pa * area;
+    draft += e.tool_adhesion_pa * area * (1 + adhesion_gang_growth * e.tool_adhesion_pa / 1e4 * G);
     vertical += 0.3 * e.tool_adhesion_pa * area;
     // free-rolling disc
     if (disc && e.free_rolling_disc) {

@@ -61,6 +61,15 @@ struct LoopOptions {
   double max_nonlinearity = 0.25;     // above: flagged nonlinear (fit still refined by real runs)
   int min_rows_to_add = 3;            // fewer measured rows cannot cross-validate an effect
   int max_fit_iterations = 3;         // Gauss-Newton steps with real simulations
+  // The runoff: when the best candidate passes the add rules and other contenders' linearised
+  // BICs are within this of the best's, each of them is fitted with real simulations before the
+  // decision, which then compares their simulated BICs (the add and ambiguity rules again). A
+  // linearised fit extrapolates a chord over the probes; where a response changes its shape
+  // with its value it misjudges the chi-square by tens (the synthetic adhesion whose fingerprint
+  // grows with its value: 26 BIC; loop_synthetic_test, RunoffRecoversAnEffectItsLinearised-
+  // FitMisjudged), and on the DEM at mini a nonlinear free-rolling disc was added 12.7 BIC ahead
+  // of tool friction (docs/loop.md "Detectable is not distinguishable"). 0: no runoff.
+  double runoff_bic_margin = 30;
   double fit_tolerance_sigmas = 0.1;  // stop when a step is below this fraction of sigma_p
   std::string fidelity = "test";
   // The current model's effects (neutral = furrow's baseline).

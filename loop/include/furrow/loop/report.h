@@ -132,6 +132,17 @@ struct FidelityCorrection {
   double misfit = 0;    // RMS of (loop - gain x screen) over RMS of loop, at those points
 };
 
+// The runoff (LoopOptions::runoff_bic_margin): a contender fitted with real simulations before
+// the decision, because its linearised fit came too close to the best's to trust the ranking.
+struct RunoffFit {
+  std::string name;
+  double linearised_bic = 0;  // its ranking's BIC (the fingerprint's linearised fit)
+  double parameter = 0;       // the simulated iterate with the smallest chi-square
+  double chi2 = 0;            // that iterate's chi-square (sensitivity beds, baseline's sigmas)
+  double bic = 0;             // chi2 + k ln N: what the runoff's decision compares
+  int iterations = 0;         // its Gauss-Newton iterates (each one run per point and bed)
+};
+
 struct FitIteration {
   int iteration = 0;
   double parameter = 0;
@@ -165,6 +176,7 @@ struct LoopReport {
   std::optional<std::string> added_effect;
   std::optional<double> fitted_parameter, fitted_sigma, fitted_low95, fitted_high95;
   std::vector<FitIteration> fit;
+  std::vector<RunoffFit> runoff;  // best simulated BIC first; empty when there was no runoff
   std::optional<Assessment> after;
   Verdict verdict = Verdict::kNoSignificantResidual;
   std::string summary;                     // one paragraph
