@@ -21,7 +21,7 @@ EnergyReport Simulation::energy() const {
   }
   const LinearContactParams& bb = s.params.ball_ball;
   for (std::size_t q = 0; q < s.pairs.size(); ++q) {
-    if (!s.pairs.active[q]) continue;
+    if (!s.pairs.active(q)) continue;
     const std::uint32_t i = s.pairs.i[q], j = s.pairs.j[q];
     const double ri = P.radius[i], rj = P.radius[j], rs = ri + rj;
     const double g = norm(detail::load3(P.pos, j) - detail::load3(P.pos, i)) - rs;
@@ -29,7 +29,8 @@ EnergyReport Simulation::energy() const {
     const double rmin = std::min(ri, rj);
     const double kn = std::numbers::pi * bb.effective_modulus_pa * rmin * rmin / rs;
     const double ks = kn / bb.stiffness_ratio;
-    const Vec3 fs{s.pairs.hist[6 * q], s.pairs.hist[6 * q + 1], s.pairs.hist[6 * q + 2]};
+    const double* h = s.pairs.history_of(q);
+    const Vec3 fs{h[0], h[1], h[2]};
     e.contact_strain += 0.5 * kn * g * g + 0.5 * dot(fs, fs) / ks;
   }
   std::vector<WallHit> hits;

@@ -150,7 +150,8 @@ void Impl::integrate() {
   std::vector<double>& damp_work = damping_work_;
   if (energy_on) damp_work.resize(n);
   const double* acc = C.acc.data();
-  const double* slot = C.slot.data();
+  const double* slot = C.slots.values.data();
+  const std::uint32_t* sslot = C.second_slot.data();
   const std::uint32_t* sstart = C.second_start.data();
   const std::uint32_t* wfirst = wc.first.data();
   const double* wf = wc.f.data();
@@ -181,7 +182,9 @@ void Impl::integrate() {
     const double* a = &acc[6 * i];
     double f0 = a[0], f1 = a[1], f2 = a[2], t0 = a[3], t1 = a[4], t2 = a[5];
     for (std::uint32_t k = sstart[i]; k < sstart[i + 1]; ++k) {
-      const double* o = &slot[6 * std::size_t{k}];  // zero for inactive pairs
+      // laid out in this order at the rebuild; the zero place for a pair that does not touch:
+      // the same additions as a zero slot
+      const double* o = &slot[kPlaceSize * std::size_t{sslot[k]}];
       f0 += o[0];
       f1 += o[1];
       f2 += o[2];

@@ -63,6 +63,12 @@ struct alignas(64) Block {
   double exact[kBlock];  // 1: the frame rotation's series were out of range: lane redone exactly
   double bonded[kBlock];  // 1: an intact bond (Pairs::bonded)
   BondLanes bond;        // the lanes' parallel bonds (bonded soil without rolling)
+  // this thread's free places (PlaceArray::pools), and the new contacts that found a pool empty:
+  // their pair and their values, given places after the pass (Pairs::overflow_*)
+  std::vector<std::uint32_t>* history_pool = nullptr;
+  std::vector<std::uint32_t>* slot_pool = nullptr;
+  std::vector<std::uint32_t>* overflow_pair = nullptr;
+  std::vector<double>* overflow_values = nullptr;
 };
 
 // Constants of the ball-ball law for one pass.
@@ -273,11 +279,13 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
   const double* rad = P.radius.data();
   const double* mass = P.mass.data();
   const std::uint32_t* pj = C.j.data();
-  double* hist = C.hist.data();
+  std::uint32_t* place = C.place.data();
+  std::uint32_t* slot_of = C.slot.data();
+  std::uint32_t* second_slot = C.second_slot.data();
+  double* hist = C.history.values.data();
+  double* slot = C.slots.values.data();
   double* roll = C.roll.data();
-  double* slot = C.slot.data();
   const std::uint32_t* sec_pos = C.second_pos.data();
-  std::uint8_t* active = C.active.data();
   const std::int32_t* bond_of = C.bond.data();
   std::uint8_t* bonded = C.bonded.data();
   Bond* bonds = s.bonds.data();
@@ -387,7 +395,7 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
       B.wjx[e] = w[3 * j];
       B.wjy[e] = w[3 * j + 1];
       B.wjz[e] = w[3 * j + 2];
-      const double* hp = hist + 6 * std::size_t{p};
+      const double* hp = hist + kPlaceSize * std::size_t{place[p]};  // zeros: a new contact
       for (int k = 0; k < 6; ++k) B.h[k][e] = hp[k];
       if constexpr (!kUniform || kRoll) {
         B.ri[e] = rad[i];
@@ -444,8 +452,25 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
     }
     for (std::uint32_t e = 0; e < m; ++e) {
       const std::uint32_t p = B.pair[e];
-      active[p] = 1;
-      double* hp = hist + 6 * std::size_t{p};
+      double *hp, *o;
+      if (place[p] != kNoPlace) {
+        hp = hist + kPlaceSize * std::size_t{place[p]};
+        o = slot + kPlaceSize * std::size_t{slot_of[p]};
+      } else if (!B.history_pool->empty() && !B.slot_pool->empty()) {
+        // a new contact takes its places from this thread's pools
+        place[p] = B.history_pool->back();
+        B.history_pool->pop_back();
+        slot_of[p] = B.slot_pool->back();
+        B.slot_pool->pop_back();
+        second_slot[sec_pos[p]] = slot_of[p];
+        hp = hist + kPlaceSize * std::size_t{place[p]};
+        o = slot + kPlaceSize * std::size_t{slot_of[p]};
+      } else {  // a pool ran dry: the values wait for places (after the pass)
+        B.overflow_pair->push_back(p);
+        B.overflow_values->resize(B.overflow_values->size() + 2 * kPlaceSize);
+        hp = B.overflow_values->data() + (B.overflow_values->size() - 2 * kPlaceSize);
+        o = hp + kPlaceSize;
+      }
       hp[0] = B.sx[e];
       hp[1] = B.sy[e];
       hp[2] = B.sz[e];
@@ -459,7 +484,6 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
       a[3] += B.tix[e];
       a[4] += B.tiy[e];
       a[5] += B.tiz[e];
-      double* o = slot + 6 * std::size_t{sec_pos[p]};
       o[0] = B.fx[e];
       o[1] = B.fy[e];
       o[2] = B.fz[e];
@@ -501,6 +525,11 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
 #pragma omp parallel
   {
     Block B;
+    const int tid = omp_get_thread_num();
+    B.history_pool = &C.history.pools[tid];
+    B.slot_pool = &C.slots.pools[tid];
+    B.overflow_pair = &C.overflow_pair[tid];
+    B.overflow_values = &C.overflow_values[tid];
     std::uint32_t m = 0;
     const auto [i0, i1] = s.thread_range(omp_get_thread_num(), omp_get_num_threads());
     for (std::int64_t ii = i0; ii < i1; ++ii) {
@@ -519,7 +548,7 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
         const std::uint32_t j = pj[p];
         if (skip_sleeping_pairs && i_asleep && asleep[j]) {
           if (wake_on_force) {
-            const double* o = slot + 6 * std::size_t{sec_pos[p]};
+            const double* o = slot + kPlaceSize * std::size_t{slot_of[p]};
             fz0 -= o[0];
             fz1 -= o[1];
             fz2 -= o[2];
@@ -532,8 +561,8 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
         bool keep = d2 < (kUniform ? rs0_sq : rs * rs);
         // the block reads this pair's history and writes its slot ~32 contacts later: start
         // both memory transfers now (a prefetch changes no result)
-        __builtin_prefetch(hist + 6 * std::size_t{p});
-        __builtin_prefetch(slot + 6 * std::size_t{sec_pos[p]}, 1);
+        __builtin_prefetch(hist + kPlaceSize * std::size_t{place[p]}, 1);
+        __builtin_prefetch(slot + kPlaceSize * std::size_t{slot_of[p]}, 1);
         if constexpr (kBonds) {
           // an intact bond keeps the pair whatever its gap; its load is read ~32 pairs later
           const bool bd = bonded[p] != 0;
@@ -555,9 +584,11 @@ FURROW_SIMD_CLONES void pair_kernel(Impl& s) {
         B.dy[m] = dy;
         B.dz[m] = dz;
         m += keep ? 1u : 0u;
-        if (!keep && active[p]) {
-          active[p] = 0;
-          for (int k = 0; k < 6; ++k) hist[6 * p + k] = slot[6 * sec_pos[p] + k] = 0;
+        if (!keep && place[p] != kNoPlace) {  // apart: its places back to the pools
+          B.history_pool->push_back(place[p]);
+          B.slot_pool->push_back(slot_of[p]);
+          place[p] = slot_of[p] = kNoPlace;
+          second_slot[sec_pos[p]] = kNoPlace;
           if constexpr (kRoll)
             for (int k = 0; k < 3; ++k) roll[3 * p + k] = 0;
           if constexpr (kEnergy) e_fric_p[p] = e_dash_p[p] = 0;
@@ -596,6 +627,8 @@ void dispatch_energy(Impl& s) {
 }  // namespace
 
 void Impl::pair_forces() {
+  // free places for the new contacts of this pass (core/state.h, Pairs)
+  pairs.fill_pools(omp_get_max_threads());
   // the pairs of two sleeping balls the contact pass skips (pair_kernel's skip_sleeping_pairs)
   const bool skipped = sleep_on_ && !(wake_force_fraction_ > 0 && slots_zeroed_);
   const bool with_bonds = !bonds.empty();
@@ -611,11 +644,32 @@ void Impl::pair_forces() {
     else
       dispatch_energy<false, false>(*this);
   }
+  // the new contacts whose thread's pools ran dry, given places now (serially, the spare places
+  // grown once for all of them)
+  std::size_t overflow = 0;
+  for (const auto& o : pairs.overflow_pair) overflow += o.size();
+  for (PlaceArray* a : {&pairs.history, &pairs.slots})
+    if (overflow > a->spare.size()) a->grow_spare(overflow - a->spare.size());
+  for (std::size_t t = 0; t < pairs.overflow_pair.size(); ++t) {
+    for (std::size_t k = 0; k < pairs.overflow_pair[t].size(); ++k) {
+      const std::uint32_t q = pairs.overflow_pair[t][k];
+      pairs.take_places_serial(q);
+      const double* v = &pairs.overflow_values[t][2 * kPlaceSize * k];
+      std::copy_n(v, kPlaceSize, pairs.history.at(pairs.place[q]));
+      std::copy_n(v + kPlaceSize, kPlaceSize, pairs.slots.at(pairs.slot[q]));
+    }
+    pairs.overflow_pair[t].clear();
+    pairs.overflow_values[t].clear();
+    if (pairs.overflow_values[t].capacity() > 2048 * kPlaceSize) {  // a rare burst: let it go
+      std::vector<std::uint32_t>().swap(pairs.overflow_pair[t]);
+      std::vector<double>().swap(pairs.overflow_values[t]);
+    }
+  }
   if (params.track_energy) {
     // fixed order: deterministic for any thread count
     double ef = 0, ed = 0;
     for (std::size_t p = 0; p < pairs.size(); ++p) {
-      if (!pairs.active[p]) continue;
+      if (!pairs.active(p)) continue;
       if (skipped && this->p.asleep[pairs.i[p]] && this->p.asleep[pairs.j[p]]) continue;
       ef += pairs.e_fric[p];
       ed += pairs.e_dash[p];

@@ -168,9 +168,8 @@ void Simulation::remove_particles(const std::function<bool(const Vec3&, double)>
     for (int k = 0; k < 3; ++k) {
       if (!C.roll.empty()) C.roll[3 * w + k] = C.roll[3 * q + k];
     }
-    for (int k = 0; k < 6; ++k) C.hist[6 * w + k] = C.hist[6 * q + k];
+    C.place[w] = C.place[q];  // its history's place (the rebuild moves it)
     C.bond[w] = C.bond[q] >= 0 ? new_bond[C.bond[q]] : -1;
-    C.active[w] = C.active[q];
     ++w;
   }
   C.i.resize(w);
@@ -295,7 +294,7 @@ std::size_t Simulation::install_bonds(double max_gap,
     b.tan_phi = std::tan(bp.friction_angle_deg * std::numbers::pi / 180);
     b.mcf = bp.moment_factor;
     s.pairs.bond[q] = static_cast<std::int32_t>(s.bonds.size());
-    s.pairs.active[q] = 1;
+    if (!s.pairs.active(q)) s.pairs.take_places_serial(q);
     s.pairs.bonded[q] = 1;
     s.bonds.push_back(b);
     ++added;
@@ -348,7 +347,7 @@ double Simulation::timestep() const {
 const StepStats& Simulation::stats() const {
   Impl& s = *impl_;
   std::size_t c = 0, w = 0;
-  for (std::uint8_t a : s.pairs.active) c += a;
+  for (std::uint32_t a : s.pairs.place) c += a != detail::kNoPlace;
   for (std::int32_t k : s.wc.ncontacts) w += static_cast<std::size_t>(k);
   s.stats.contacts = c;
   s.stats.wall_contacts = w;

@@ -77,30 +77,65 @@ inline bool same_bond_consts(const Bond& a, const Bond& b) {
   return true;
 }
 
+// Places of one kind of contact state (core/places.cpp): 6 doubles each; place 0 holds zeros and
+// is never written, so a pair without a place reads zeros without a branch. Free places wait in
+// one pool per thread of the contact pass (each thread takes from and gives back to its own) and,
+// between passes, in `spare`.
+inline constexpr std::uint32_t kNoPlace = 0;
+inline constexpr int kPlaceSize = 6;
+struct PlaceArray {
+  std::vector<double> values;  // kPlaceSize per place
+  std::vector<std::vector<std::uint32_t>> pools;
+  std::vector<std::uint32_t> spare;
+  double* at(std::uint32_t c) { return values.data() + kPlaceSize * std::size_t{c}; }
+  const double* at(std::uint32_t c) const { return values.data() + kPlaceSize * std::size_t{c}; }
+  std::size_t count() const { return values.size() / kPlaceSize; }
+  void grow_spare(std::size_t more);   // `more` new spare places (the zero place made first)
+  std::uint32_t take_serial();         // a spare place, zeroed (serial callers)
+  // Before a pass of nt threads: every pool holds at least `reserve` places, none more than 4x.
+  void fill_pools(int nt, std::size_t reserve);
+};
+
 // Ball-ball candidate pairs (Verlet list), sorted by (i, j) with i < j.
+//
+// The contact state is compact: of the ~4.4 Verlet pairs a particle has, ~2 touch, and only a
+// pair that touches or is bonded holds a history place (its linear shear force, then the contact
+// normal at the last step; zero = new contact) and a slot place (the force and the torque on j,
+// written by the contact pass, read by the gather). A pair takes both from its thread's pools
+// when it starts touching and gives them back when it stops; each rebuild lays the history
+// places out again in pair order (moved in place) and the slots in the gather's order, so that
+// the contact pass and the gather read them nearly in order. The others read place 0's zeros: the
+// gather adds a zero slot for them as it did for an inactive pair before 25 December (the same
+// additions, the same bits).
 struct Pairs {
   std::vector<std::uint32_t> i, j;
   std::vector<std::uint32_t> first;  // first[i]..first[i+1]: pairs whose first particle is i
   std::vector<std::uint32_t> second_start, second_pair;  // CSR: pairs whose second is i
-  // history
-  // linear shear force (3) then the contact normal at the last step (3; zero = new contact),
-  // packed: one cache line per contact
-  std::vector<double> hist;
+  std::vector<std::uint32_t> place;        // per pair: its history place (kNoPlace: none)
+  std::vector<std::uint32_t> slot;         // per pair: its slot place (kNoPlace with `place`)
+  std::vector<std::uint32_t> second_slot;  // per gather position: slot[second_pair[k]]
+  PlaceArray history, slots;
+  // per thread: the new contacts whose pools ran dry in a pass, and their 12 values each
+  // (history, then slot), given places after the pass
+  std::vector<std::vector<std::uint32_t>> overflow_pair;
+  std::vector<std::vector<double>> overflow_values;
   std::vector<double> roll;          // rolling-resistance spring moment (3), only with rolling on
   std::vector<std::int32_t> bond;    // index into Impl::bonds or -1
   // 1 while the pair's bond is intact: bonds[bond].state == 3 mirrored per pair, so that the
   // contact pass tests it without reading the bond (a cache miss a pair). Set by the neighbour
   // build and install_bonds, cleared by the contact pass when the bond breaks.
   std::vector<std::uint8_t> bonded;
-  std::vector<std::uint8_t> active;  // 1 while touching or bonded: slots below are valid
-  // force slots written by the contact pass
-  // force on j and torque on j (6 per pair), stored in j's gather order (second_pos[pair]) so
-  // that the gather reads them contiguously; zero while the pair is inactive
-  std::vector<double> slot;
-  std::vector<std::uint32_t> second_pos;
+  std::vector<std::uint32_t> second_pos;  // per pair: its gather position
   std::vector<double> acc;  // per particle: sum over its own pairs (i, j > i) of force, torque
   std::vector<double> e_fric, e_dash;  // dissipated this step (J), only when tracking energy
   std::size_t size() const { return i.size(); }
+  bool active(std::size_t q) const { return place[q] != kNoPlace; }
+  const double* history_of(std::size_t q) const { return history.at(place[q]); }
+  // Both places for pair q (touching or bonded from now on), zeroed; serial callers only
+  // (install_bonds, the pass's overflow).
+  void take_places_serial(std::size_t q);
+  // Before a contact pass of nt threads: both kinds' pools filled (PlaceArray::fill_pools).
+  void fill_pools(int nt);
 };
 
 constexpr int kWallSlots = 4;  // contact patches one particle can have with one wall
@@ -141,15 +176,16 @@ struct WallState {
 };
 
 // Buffers the neighbour rebuild reuses from one rebuild to the next: keeping their capacity avoids
-// fresh pages (page faults, kernel zeroing) every rebuild, and the old pair list's live history
-// is copied out compactly so that the pair arrays themselves are overwritten in place (one copy
-// of the pair list in memory, not two).
+// fresh pages (page faults, kernel zeroing) every rebuild, and the old pair list's live pairs are
+// listed compactly (their ids, bond and place: the history itself stays in Pairs::places) so that
+// the pair arrays are overwritten in place (one copy of the pair list in memory, not two).
 struct RebuildScratch {
   std::vector<std::uint32_t> head;             // CSR by smaller stable id into the live entries
   std::vector<std::uint32_t> entry_other;      // larger stable id of each live old pair
   std::vector<std::int32_t> entry_bond;        // its bond
-  std::vector<std::uint8_t> entry_active;      // its active flag
-  std::vector<double> entry_hist, entry_roll;  // its history (6, 3 per entry)
+  std::vector<std::uint32_t> entry_place;      // its history place (moved, not copied out)
+  std::vector<double> entry_roll;              // its rolling history (3 per entry)
+  std::vector<std::uint32_t> place_dest, place_fresh;  // the history places' new layout
   std::vector<std::uint32_t> cell, order, count, fill;
   std::vector<double> perm_d3, perm_d1;  // one per stride, so capacities stay put
   std::vector<std::uint32_t> perm_u;

@@ -29,17 +29,6 @@ void permute(std::vector<T>& a, const std::vector<std::uint32_t>& order, int str
   a.swap(tmp);
 }
 
-// One pair's history (6 values), copied element by element: std::copy_n of 48 bytes became a
-// call to memmove per pair here, ~3.5 % of the plate bench's run time (perf, 16 December).
-inline void copy6(const double* from, double* to) {
-  to[0] = from[0];
-  to[1] = from[1];
-  to[2] = from[2];
-  to[3] = from[3];
-  to[4] = from[4];
-  to[5] = from[5];
-}
-
 }  // namespace
 
 void Impl::rebuild(double extra_cutoff) {
@@ -50,21 +39,21 @@ void Impl::rebuild(double extra_cutoff) {
   const bool roll_on = params.rolling.coefficient > 0;
   const bool old_roll = !pairs.roll.empty();
 
-  // 1. live history of the old list (touching or bonded), copied out compactly and keyed by the
-  // smaller stable id; the pair arrays are then free to be overwritten in place.
+  // 1. the old list's live pairs (touching or bonded), keyed by the smaller stable id: the larger
+  // id, the bond and the history's place (the history is moved in step 5, not copied out); the
+  // pair arrays are then free to be overwritten in place.
   {
     const std::size_t np_old = pairs.size();
     auto key = [&](std::size_t q) {
       const bool live =
-          pairs.active[q] || (pairs.bond[q] >= 0 && bonds[pairs.bond[q]].state == 3);
+          pairs.active(q) || (pairs.bond[q] >= 0 && bonds[pairs.bond[q]].state == 3);
       return live ? std::min(p.id[pairs.i[q]], p.id[pairs.j[q]]) : kNoBucket;
     };
     stable_bucket(np_old, n, key, S.head, S.entry_of, S.bucket_counts);
     const std::size_t ne = S.head[n];
     resize_snug(S.entry_other, ne);
     resize_snug(S.entry_bond, ne);
-    resize_snug(S.entry_active, ne);
-    resize_snug(S.entry_hist, 6 * ne);
+    resize_snug(S.entry_place, ne);
     resize_snug(S.entry_roll, old_roll ? 3 * ne : 0);
 #pragma omp parallel for schedule(static)
     for (std::int64_t sq = 0; sq < static_cast<std::int64_t>(np_old); ++sq) {
@@ -73,8 +62,7 @@ void Impl::rebuild(double extra_cutoff) {
       if (e == kNoBucket) continue;
       S.entry_other[e] = std::max(p.id[pairs.i[q]], p.id[pairs.j[q]]);
       S.entry_bond[e] = pairs.bond[q];
-      S.entry_active[e] = pairs.active[q];
-      copy6(&pairs.hist[6 * q], &S.entry_hist[6 * e]);
+      S.entry_place[e] = pairs.place[q];
       if (old_roll) std::copy_n(&pairs.roll[3 * q], 3, &S.entry_roll[3 * e]);
     }
   }
@@ -240,12 +228,12 @@ void Impl::rebuild(double extra_cutoff) {
       // doubled: resize_snug); every slot is written below
       resize_snug(pairs.i, np);
       resize_snug(pairs.j, np);
-      resize_snug(pairs.hist, 6 * np);
       resize_snug(pairs.roll, roll_on ? 3 * np : 0);
       resize_snug(pairs.bond, np);
       resize_snug(pairs.bonded, np);
-      resize_snug(pairs.active, np);
-      resize_snug(pairs.slot, 6 * np);
+      resize_snug(pairs.place, np);
+      resize_snug(pairs.slot, np);
+      resize_snug(pairs.second_slot, np);
       resize_snug(pairs.second_pos, np);
       resize_snug(pairs.second_pair, np);
       pairs.acc.resize(6 * n);
@@ -266,20 +254,23 @@ void Impl::rebuild(double extra_cutoff) {
   }
   const std::size_t np = pairs.first[n];
 
-  // 5. history carried over by stable ids (every pair's history written: copied or zero)
+  // 5. history carried over by stable ids: each pair finds its old entry and with it the place
+  // of its history, which is then moved to the pair's new place. With no live history at all
+  // (the first build) the pairs touching now take places too, so that the first contact pass
+  // does not start every contact from its threads' small pools.
   const std::int64_t snp = static_cast<std::int64_t>(np);
+  const bool no_history = S.head[n] == 0;
+  constexpr std::uint32_t kTouchingNew = 0xffffffffu;  // no history, but touching now
 #pragma omp parallel for schedule(static)
   for (std::int64_t q = 0; q < snp; ++q) {
     const std::uint32_t a = p.id[pairs.i[q]], b = p.id[pairs.j[q]];
     const std::uint32_t lo = std::min(a, b), hi = std::max(a, b);
-    double* h = &pairs.hist[6 * q];
     double* r = roll_on ? &pairs.roll[3 * q] : nullptr;
     std::int32_t bond = -1;
-    std::uint8_t act = 0;
+    std::uint32_t at = kNoPlace;
     bool found = false;
     for (std::uint32_t e = S.head[lo]; e < S.head[lo + 1]; ++e) {
       if (S.entry_other[e] != hi) continue;
-      copy6(&S.entry_hist[6 * e], h);
       if (r) {
         if (old_roll)
           std::copy_n(&S.entry_roll[3 * e], 3, r);
@@ -287,17 +278,68 @@ void Impl::rebuild(double extra_cutoff) {
           std::fill_n(r, 3, 0.0);
       }
       bond = S.entry_bond[e];
-      act = S.entry_active[e];
+      at = S.entry_place[e];
       found = true;
       break;
     }
-    if (!found) {
-      for (int k = 0; k < 6; ++k) h[k] = 0.0;
-      if (r) std::fill_n(r, 3, 0.0);
+    if (!found && r) std::fill_n(r, 3, 0.0);
+    if (!found && no_history) {
+      const std::uint32_t i = pairs.i[q], j = pairs.j[q];
+      const double dx = p.pos[3 * j] - p.pos[3 * i], dy = p.pos[3 * j + 1] - p.pos[3 * i + 1],
+                   dz = p.pos[3 * j + 2] - p.pos[3 * i + 2], rs = p.radius[i] + p.radius[j];
+      if (dx * dx + dy * dy + dz * dz < rs * rs) at = kTouchingNew;
     }
+    pairs.place[q] = at;
     pairs.bond[q] = bond;
     pairs.bonded[q] = bond >= 0 && bonds[bond].state == 3 ? 1 : 0;
-    pairs.active[q] = act;
+  }
+  {
+    // The history places laid out again in pair order, moved in place (cycle by cycle: no second
+    // array), so that the contact pass reads them nearly in order; then room for a sixteenth
+    // more contacts (PlaceArray::fill_pools grows it further when a pass needs more).
+    PlaceArray& H = pairs.history;
+    if (H.values.empty()) resize_snug(H.values, kPlaceSize);
+    const std::size_t old_count = H.count();
+    std::vector<std::uint32_t>& dest = S.place_dest;  // per old place: its new one (0: none)
+    dest.assign(old_count, 0);
+    std::vector<std::uint32_t>& fresh = S.place_fresh;  // new places with no history to move
+    fresh.clear();
+    std::uint32_t next = 1;
+    for (std::size_t q = 0; q < np; ++q) {
+      const std::uint32_t c = pairs.place[q];
+      if (c == kNoPlace) continue;
+      const std::uint32_t to = next++;
+      if (c == kTouchingNew)
+        fresh.push_back(to);
+      else
+        dest[c] = to;
+      pairs.place[q] = to;
+    }
+    const std::size_t used = next, room = used + used / 16 + 64;
+    if (H.count() < room) resize_snug(H.values, kPlaceSize * room);
+    for (std::size_t c = 1; c < old_count; ++c) {
+      if (dest[c] == 0 || dest[c] == c) continue;
+      // the cycle (or chain) through c: each place's history goes to its new place, whose own
+      // history, if it still has to move, is carried on
+      double carry[kPlaceSize], held[kPlaceSize];
+      std::copy_n(H.at(static_cast<std::uint32_t>(c)), kPlaceSize, carry);
+      std::uint32_t to = dest[c];
+      dest[c] = 0;
+      for (;;) {
+        const bool more = to < old_count && dest[to] != 0;
+        if (more) std::copy_n(H.at(to), kPlaceSize, held);
+        std::copy_n(carry, kPlaceSize, H.at(to));
+        if (!more) break;
+        std::copy_n(held, kPlaceSize, carry);
+        const std::uint32_t after = dest[to];
+        dest[to] = 0;
+        to = after;
+      }
+    }
+    for (std::uint32_t c : fresh) std::fill_n(H.at(c), kPlaceSize, 0.0);
+    for (auto& pool : H.pools) pool.clear();
+    H.spare.clear();
+    for (std::size_t c = H.count(); c-- > used;) H.spare.push_back(static_cast<std::uint32_t>(c));
   }
 
   // 6. CSR of the pairs in which a particle is the second piece (fixed order for the gather)
@@ -307,14 +349,26 @@ void Impl::rebuild(double extra_cutoff) {
 #pragma omp parallel for schedule(static)
   for (std::int64_t q = 0; q < snp; ++q)
     pairs.second_pair[pairs.second_pos[q]] = static_cast<std::uint32_t>(q);
-  // force slots zero until the contact pass writes them (inactive pairs stay zero); zeroed by
-  // particle in the gather's order, by the thread that gathers them
+  // the slots laid out in the gather's order, every one zero until the contact pass writes it
+  // (zeroed by the thread that gathers them)
   {
-    double* slot = pairs.slot.data();
-    const std::uint32_t* ss = pairs.second_start.data();
+    PlaceArray& L = pairs.slots;
+    std::uint32_t next = 1;
+    for (std::size_t k = 0; k < np; ++k) {
+      const std::uint32_t q = pairs.second_pair[k];
+      const std::uint32_t c = pairs.place[q] != kNoPlace ? next++ : kNoPlace;
+      pairs.slot[q] = c;
+      pairs.second_slot[k] = c;
+    }
+    const std::size_t used = next, room = used + used / 16 + 64;
+    resize_snug(L.values, kPlaceSize * room);
+    double* v = L.values.data();
+    const std::int64_t su = static_cast<std::int64_t>(used);
 #pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < sn; ++i)
-      std::fill(slot + 6 * std::size_t{ss[i]}, slot + 6 * std::size_t{ss[i + 1]}, 0.0);
+    for (std::int64_t c = 0; c < su; ++c) std::fill_n(v + kPlaceSize * c, kPlaceSize, 0.0);
+    for (auto& pool : L.pools) pool.clear();
+    L.spare.clear();
+    for (std::size_t c = room; c-- > used;) L.spare.push_back(static_cast<std::uint32_t>(c));
   }
 
   p.ref_pos = p.pos;
