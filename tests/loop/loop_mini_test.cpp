@@ -581,6 +581,11 @@ TEST(LoopMini, DISABLED_RecoversRateDampingOnBladeDepthTrend) {
 // it is a design whose rows separate the two (adhesion grows with the depth and lowers the
 // vertical force, the bearing does neither: deeper rows, the vertical force weighted) or the test
 // fidelity (adhesion detectable from 2.9 kPa there).
+// Re-run with the runoff (2026-12-25, the same day; 342 simulations, 23 min on one thread): the
+// four contenders' real fits give free_rolling_disc BIC 12.38 (linearised 13.63), tool_friction
+// 13.09 (linearised 26.3), tool_adhesion 16.37 at 7,316 Pa (linearised 26.89), rolling
+// resistance 20.05 (29.71): the verdict is now `ambiguous`, nothing added, the honest answer
+// where it had been a confident wrong one. Still DISABLED: adhesion is not told apart at mini.
 TEST(LoopMini, DISABLED_RecoversToolAdhesionOnDisc) {
   expect_recovers(disc_free_rolling(), "tool_adhesion", 10000,
                   {"rolling_resistance", "tool_friction", "tool_adhesion", "free_rolling_disc"});
