@@ -1239,12 +1239,17 @@ struct LoopPlanner::State {
     std::string rival;
     double rival_bic = std::numeric_limits<double>::infinity();
     for (std::size_t k = 1; k < report.runoff.size(); ++k)
-      if (report.runoff[k].bic < rival_bic) rival = report.runoff[k].name, rival_bic = report.runoff[k].bic;
+      if (report.runoff[k].bic < rival_bic) {
+        rival = report.runoff[k].name;
+        rival_bic = report.runoff[k].bic;
+      }
     for (const auto& c : candidates) {
       bool member = false;
       for (const auto& f : runoff_fits) member = member || f.candidate == &c;
-      if (!member && c.score.status != "not applicable" && c.score.bic < rival_bic)
-        rival = c.score.name, rival_bic = c.score.bic;
+      if (!member && c.score.status != "not applicable" && c.score.bic < rival_bic) {
+        rival = c.score.name;
+        rival_bic = c.score.bic;
+      }
     }
     // The ambiguity rule guards a claim: where the winner's fit leaves the residual significant
     // the verdict is unexplained whichever of the two is added, and with max_effects > 1 the
@@ -1607,7 +1612,7 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
   if (!options.screen_fidelity.empty() && options.design != LoopDesign::kSequential)
     bad("screen_fidelity needs design sequential (the full design has no screen)");
   if (!(options.runoff_bic_margin >= 0))
-    bad("runoff_bic_margin must be >= 0 (0: no runoff of nonlinear contenders)");
+    bad("runoff_bic_margin must be >= 0 (BIC window of the runoff; 0: no runoff)");
   if (!(options.contender_window_bic >= 0))
     bad("contender_window_bic must be >= 0 (BIC slack of the sequential design's screen)");
   if (options.max_effects < 1 || options.max_effects > 3)
