@@ -177,11 +177,12 @@ struct WallState {
 
 // Buffers the neighbour rebuild reuses from one rebuild to the next: keeping their capacity avoids
 // fresh pages (page faults, kernel zeroing) every rebuild, and the old pair list's live pairs are
-// listed compactly (their ids, bond and place: the history itself stays in Pairs::places) so that
-// the pair arrays are overwritten in place (one copy of the pair list in memory, not two).
+// listed compactly (their old indices, bond and place: the history itself stays in
+// Pairs::history) so that the pair arrays are overwritten in place (one copy of the pair list in
+// memory, not two).
 struct RebuildScratch {
-  std::vector<std::uint32_t> head;             // CSR by smaller stable id into the live entries
-  std::vector<std::uint32_t> entry_other;      // larger stable id of each live old pair
+  std::vector<std::uint32_t> head;             // CSR by smaller old index into the live entries
+  std::vector<std::uint32_t> entry_other;      // larger old index of each live old pair
   std::vector<std::int32_t> entry_bond;        // its bond
   std::vector<std::uint32_t> entry_place;      // its history place (moved, not copied out)
   std::vector<double> entry_roll;              // its rolling history (3 per entry)

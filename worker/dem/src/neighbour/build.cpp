@@ -1,5 +1,5 @@
 // Neighbour rebuild: spatial sort into cell order, Verlet pairs within R_i + R_j + skin (plus
-// every intact bond, whatever its gap), and contact history carried across by stable id pairs.
+// every intact bond, whatever its gap), and contact history carried across by particle pairs.
 #include <omp.h>
 
 #include <algorithm>
@@ -39,15 +39,18 @@ void Impl::rebuild(double extra_cutoff) {
   const bool roll_on = params.rolling.coefficient > 0;
   const bool old_roll = !pairs.roll.empty();
 
-  // 1. the old list's live pairs (touching or bonded), keyed by the smaller stable id: the larger
-  // id, the bond and the history's place (the history is moved in step 5, not copied out); the
-  // pair arrays are then free to be overwritten in place.
+  // 1. the old list's live pairs (touching or bonded), keyed by their smaller old index: the
+  // larger, the bond and the history's place (the history is moved in step 5, not copied out);
+  // the pair arrays are then free to be overwritten in place. Old indices, not stable ids: the
+  // old list is in the order of its first pieces and the new one nearly so (the sort moves few
+  // balls far), so that the bucketing here and step 5's lookups walk memory nearly in order
+  // instead of jumping through it by id.
   {
     const std::size_t np_old = pairs.size();
     auto key = [&](std::size_t q) {
       const bool live =
           pairs.active(q) || (pairs.bond[q] >= 0 && bonds[pairs.bond[q]].state == 3);
-      return live ? std::min(p.id[pairs.i[q]], p.id[pairs.j[q]]) : kNoBucket;
+      return live ? std::min(pairs.i[q], pairs.j[q]) : kNoBucket;
     };
     stable_bucket(np_old, n, key, S.head, S.entry_of, S.bucket_counts);
     const std::size_t ne = S.head[n];
@@ -60,7 +63,7 @@ void Impl::rebuild(double extra_cutoff) {
       const std::size_t q = static_cast<std::size_t>(sq);
       const std::uint32_t e = S.entry_of[q];
       if (e == kNoBucket) continue;
-      S.entry_other[e] = std::max(p.id[pairs.i[q]], p.id[pairs.j[q]]);
+      S.entry_other[e] = std::max(pairs.i[q], pairs.j[q]);
       S.entry_bond[e] = pairs.bond[q];
       S.entry_place[e] = pairs.place[q];
       if (old_roll) std::copy_n(&pairs.roll[3 * q], 3, &S.entry_roll[3 * e]);
@@ -143,9 +146,11 @@ void Impl::rebuild(double extra_cutoff) {
 
   // 4. Verlet pairs, each thread a contiguous range of i, concatenated in i order: the list
   // does not depend on the thread count.
-  static const int kFwd[13][3] = {{0, 0, 1},  {0, 1, -1}, {0, 1, 0},  {0, 1, 1}, {1, -1, -1},
-                                  {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0}, {1, 0, 1},
-                                  {1, 1, -1}, {1, 1, 0},  {1, 1, 1}};  // (d2, d1, d0) > 0
+  // The 13 forward cells (d2, d1, d0) > 0 as rows along grid axis 0, whose cells are contiguous
+  // in the sorted order: the cell after i's own (with the rest of i's own, one range), then the
+  // rows (d2, d1) below, each of the three cells d0 = -1, 0, 1: five ranges, not fourteen, and
+  // the same candidates in the same order.
+  static const int kFwdRows[4][2] = {{0, 1}, {1, -1}, {1, 0}, {1, 1}};  // (d2, d1)
   std::vector<std::uint32_t>& count = S.count;
   count.resize(n);
   std::vector<std::vector<std::uint32_t>>& local_j = S.local_j;
@@ -169,32 +174,37 @@ void Impl::rebuild(double extra_cutoff) {
     if (out.capacity() < share) out.reserve(share + share / 16);
     const double* pos = p.pos.data();
     const double* rad = p.radius.data();
+    // the stencil's ranges, the same for every particle of a cell (the sort keeps them together)
+    std::uint32_t lo[5], hi[5];
+    int ranges = 0;
+    std::size_t row_bound = 0;  // candidates in the rows 1..ranges-1
+    std::int64_t stencil_cell = -1;
     for (std::size_t i = b0; i < b1; ++i) {
       const double* xi = &pos[3 * i];
       const double ri = rad[i];
       const std::size_t begin = out.size();
       const std::int64_t c = cell[i];
-      // grid axes (CellGrid::axis maps them to physical ones), axis 0 fastest
-      const std::int64_t c0 = c % grid.n[0], c1 = (c / grid.n[0]) % grid.n[1],
-                         c2 = c / (grid.n[0] * grid.n[1]);
-      // The stencil's cell ranges: the rest of i's own cell, then the forward cells in order.
-      std::uint32_t lo[14], hi[14];
-      int ranges = 0;
-      std::size_t bound = 0;
-      lo[ranges] = static_cast<std::uint32_t>(i) + 1;
-      hi[ranges] = grid.start[c + 1];
-      bound += hi[ranges] - lo[ranges];
-      ++ranges;
-      for (const auto& o : kFwd) {
-        const std::int64_t k2 = c2 + o[0], k1 = c1 + o[1], k0 = c0 + o[2];
-        if (k2 < 0 || k2 >= grid.n[2] || k1 < 0 || k1 >= grid.n[1] || k0 < 0 || k0 >= grid.n[0])
-          continue;
-        const std::int64_t cc = (k2 * grid.n[1] + k1) * grid.n[0] + k0;
-        lo[ranges] = grid.start[cc];
-        hi[ranges] = grid.start[cc + 1];
-        bound += hi[ranges] - lo[ranges];
-        ++ranges;
+      if (c != stencil_cell) {
+        stencil_cell = c;
+        // grid axes (CellGrid::axis maps them to physical ones), axis 0 fastest
+        const std::int64_t n0 = grid.n[0], c0 = c % n0, c1 = (c / n0) % grid.n[1],
+                           c2 = c / (n0 * grid.n[1]);
+        const std::int64_t d0_lo = c0 > 0 ? -1 : 0, d0_hi = c0 + 1 < n0 ? 1 : 0;
+        ranges = 1;
+        hi[0] = grid.start[c + 1 + d0_hi];
+        row_bound = 0;
+        for (const auto& o : kFwdRows) {
+          const std::int64_t k2 = c2 + o[0], k1 = c1 + o[1];
+          if (k2 >= grid.n[2] || k1 < 0 || k1 >= grid.n[1]) continue;
+          const std::int64_t row = (k2 * grid.n[1] + k1) * n0 + c0;
+          lo[ranges] = grid.start[row + d0_lo];
+          hi[ranges] = grid.start[row + d0_hi + 1];
+          row_bound += hi[ranges] - lo[ranges];
+          ++ranges;
+        }
       }
+      lo[0] = static_cast<std::uint32_t>(i) + 1;  // the rest of i's own cell onwards
+      const std::size_t bound = row_bound + (hi[0] - lo[0]);
       // Every candidate written, the count advanced only for those within the cut: no branch to
       // mispredict on the ~1 in 20 that is kept; the kept ones in the same order as before.
       if (cand.size() < bound) cand.resize(2 * bound);
@@ -254,8 +264,8 @@ void Impl::rebuild(double extra_cutoff) {
   }
   const std::size_t np = pairs.first[n];
 
-  // 5. history carried over by stable ids: each pair finds its old entry and with it the place
-  // of its history, which is then moved to the pair's new place. With no live history at all
+  // 5. history carried over: each pair finds its old entry (its pieces' old indices, from
+  // `order`) and with it the place of its history, which is then moved to the pair's new place. With no live history at all
   // (the first build) the pairs touching now take places too, so that the first contact pass
   // does not start every contact from its threads' small pools.
   const std::int64_t snp = static_cast<std::int64_t>(np);
@@ -263,7 +273,7 @@ void Impl::rebuild(double extra_cutoff) {
   constexpr std::uint32_t kTouchingNew = 0xffffffffu;  // no history, but touching now
 #pragma omp parallel for schedule(static)
   for (std::int64_t q = 0; q < snp; ++q) {
-    const std::uint32_t a = p.id[pairs.i[q]], b = p.id[pairs.j[q]];
+    const std::uint32_t a = order[pairs.i[q]], b = order[pairs.j[q]];
     const std::uint32_t lo = std::min(a, b), hi = std::max(a, b);
     double* r = roll_on ? &pairs.roll[3 * q] : nullptr;
     std::int32_t bond = -1;
