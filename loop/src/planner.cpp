@@ -1054,9 +1054,16 @@ struct LoopPlanner::State {
 
   static bool eligible(const EffectScore& s) { return s.status == "ok" || s.status == "nonlinear"; }
 
-  bool significant(const EffectScore& s) const {
+  // The add rule's likelihood-ratio and BIC tests (one home: the ranking's linearised fits and
+  // the runoff's simulated ones are judged by it alike): the LRT at alpha_add over the number of
+  // candidates (Bonferroni), and the BIC lowered.
+  bool passes_add_tests(double lrt_p_value, double delta_bic) const {
     const double level = options.alpha_add / static_cast<double>(candidates.size());
-    return eligible(s) && s.lrt_p_value < level && s.delta_bic < 0 &&
+    return lrt_p_value < level && delta_bic < 0;
+  }
+
+  bool significant(const EffectScore& s) const {
+    return eligible(s) && passes_add_tests(s.lrt_p_value, s.delta_bic) &&
            s.cv_chi2 < report.before.cv_chi2;
   }
 
@@ -1223,9 +1230,8 @@ struct LoopPlanner::State {
           << " (linearised " << num(report.runoff[k].linearised_bic) << ")";
     why << "; ";
     const double delta_chi2 = chi2_base - win.chi2;
-    const double level = options.alpha_add / static_cast<double>(candidates.size());
     const double p = chi_square_sf(std::max(0.0, delta_chi2), sc.parameters_charged);
-    if (!(p < level && win.bic < chi2_base)) {
+    if (!passes_add_tests(p, win.bic - chi2_base)) {
       why << "the best of them, " << win.name << ", is not significant with its simulated fit "
           << "(LRT p = " << num(p) << ", delta BIC = " << num(win.bic - chi2_base)
           << "); nothing added.";
