@@ -265,9 +265,9 @@ void Impl::rebuild(double extra_cutoff) {
   const std::size_t np = pairs.first[n];
 
   // 5. history carried over: each pair finds its old entry (its pieces' old indices, from
-  // `order`) and with it the place of its history, which is then moved to the pair's new place. With no live history at all
-  // (the first build) the pairs touching now take places too, so that the first contact pass
-  // does not start every contact from its threads' small pools.
+  // `order`) and with it the place of its history, which is then moved to the pair's new place.
+  // With no live history at all (the first build) the pairs touching now take places too, so
+  // that the first contact pass does not start every contact from its threads' small pools.
   const std::int64_t snp = static_cast<std::int64_t>(np);
   const bool no_history = S.head[n] == 0;
   constexpr std::uint32_t kTouchingNew = 0xffffffffu;  // no history, but touching now
