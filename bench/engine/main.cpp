@@ -2,7 +2,8 @@
 // spring-dashpot bed with friction, static and with a moving vertical plate), 1 and 2 threads,
 // and on the same packing as the study's bonded sandy loam (soil `sandy_loam`).
 //   furrow_bench_engine [small|big|huge] [static|plate] [timed_steps] [settle_steps] [threads: 1|2|12]
-//                       [warmup_steps, default 200] [soil: bench|sandy_loam, default bench]
+//                       [warmup_steps, default 200]
+//                       [soil: bench|sandy_loam|bench_rolling, default bench]
 //                       [sleep: awake|sleep, default awake]
 // sandy_loam: Table 1 of the study with the choices of worker/scenarios/setup/presets.cpp (the bench
 // links the engine only, so they are restated in sandy_loam_params below): the settled bench
@@ -120,12 +121,16 @@ int main(int argc, char** argv) {
   // N = 109 x 72 x 29 = 227,592 in the big bin (0.6 x 0.4 m), as the peers' decks build it.
   const int nz = 29;
   const std::string soil = argc > 7 ? argv[7] : "bench";
-  if (soil != "bench" && soil != "sandy_loam") {
-    std::fprintf(stderr, "soil (argument 7) must be bench or sandy_loam, got '%s'\n", soil.c_str());
+  if (soil != "bench" && soil != "sandy_loam" && soil != "bench_rolling") {
+    std::fprintf(stderr, "soil (argument 7) must be bench, sandy_loam or bench_rolling, got '%s'\n",
+                 soil.c_str());
     return 2;
   }
   const bool bonded = soil == "sandy_loam";
   ModelParams p = bonded ? sandy_loam_params() : bench_params();
+  // bench_rolling: the bench soil with rolling resistance (docs/models.md, type C), so that the
+  // rolling history's carry through the rebuilds is in a state hash too (not a peer's problem)
+  if (soil == "bench_rolling") p.rolling.coefficient = 0.1;
   // argument 8: sleeping soil (docs/models.md) with its derived thresholds; nothing sleeps before
   // its quiet time (two contact periods: ~1,600 steps of the bonded soil), so give the warm-up
   p.sleep.enabled = argc > 8 && std::string(argv[8]) == "sleep";
@@ -190,7 +195,9 @@ int main(int argc, char** argv) {
   }
 
   std::printf("soil: %s\n", bonded ? "sandy_loam (study Table 1, bonded at every touching pair)"
-                                   : "bench (BENCH.md, unbonded)");
+                           : p.rolling.coefficient > 0
+                               ? "bench_rolling (BENCH.md, unbonded, rolling resistance 0.1)"
+                               : "bench (BENCH.md, unbonded)");
   std::printf("%-6s %-6s %7s %6s %8s %8s %8s %8s %9s %10s %9s %12s %8s\n", "bed", "case", "threads",
               "N", "steps", "dt", "cont/p", "rebuilds", "seconds", "Mpart-st/s", "cpu-s",
               "Mpart-st/cpu-s", "peakMB");

@@ -174,6 +174,10 @@ void Simulation::remove_particles(const std::function<bool(const Vec3&, double)>
   }
   C.i.resize(w);
   C.j.resize(w);
+  // the rows again (the rebuild reads the old list through them); still in the order of i
+  C.first.assign(kept + 1, 0);
+  for (std::size_t q = 0; q < w; ++q) ++C.first[C.i[q] + 1];
+  for (std::size_t k = 0; k < kept; ++k) C.first[k + 1] += C.first[k];
   detail::WallCandidates& W = s.wc;
   std::size_t u = 0;
   for (std::size_t c = 0; c < W.size(); ++c) {

@@ -181,11 +181,14 @@ struct WallState {
 // Pairs::history) so that the pair arrays are overwritten in place (one copy of the pair list in
 // memory, not two).
 struct RebuildScratch {
-  std::vector<std::uint32_t> head;             // CSR by smaller old index into the live entries
-  std::vector<std::uint32_t> entry_other;      // larger old index of each live old pair
-  std::vector<std::int32_t> entry_bond;        // its bond
-  std::vector<std::uint32_t> entry_place;      // its history place (moved, not copied out)
-  std::vector<double> entry_roll;              // its rolling history (3 per entry)
+  // the list of the last build, swapped out of Pairs while the new one is made (its buffers
+  // then take the next list): its rows (CSR by first piece), second pieces (old indices), bonds,
+  // history places, rolling history (3 per pair, only with rolling on)
+  std::vector<std::uint32_t> old_first, old_j;
+  std::vector<std::int32_t> old_bond;
+  std::vector<std::uint32_t> old_place;
+  std::vector<double> old_roll;
+  std::vector<std::uint32_t> new_index;  // per particle: its index in the new order (old -> new)
   std::vector<std::uint32_t> place_dest, place_fresh;  // the history places' new layout
   std::vector<std::uint32_t> cell, order, count, fill;
   std::vector<double> perm_d3, perm_d1;  // one per stride, so capacities stay put
@@ -196,7 +199,7 @@ struct RebuildScratch {
   // ones first), sized for the fullest stencil seen
   std::vector<std::vector<std::uint32_t>> local_cand;
   std::vector<std::uint32_t> xstart, xj;            // intact bonds by smaller index
-  std::vector<std::uint32_t> entry_of, bucket_counts;  // stable_bucket's place and scratch
+  std::vector<std::uint32_t> bucket_counts;  // stable_bucket's scratch
 };
 
 struct Impl {

@@ -37,38 +37,18 @@ void Impl::rebuild(double extra_cutoff) {
   const double pad = std::max(skin_, extra_cutoff);
   RebuildScratch& S = scratch_;
   const bool roll_on = params.rolling.coefficient > 0;
-  const bool old_roll = !pairs.roll.empty();
 
-  // 1. the old list's live pairs (touching or bonded), keyed by their smaller old index: the
-  // larger, the bond and the history's place (the history is moved in step 5, not copied out);
-  // the pair arrays are then free to be overwritten in place. Old indices, not stable ids: the
-  // old list is in the order of its first pieces and the new one nearly so (the sort moves few
-  // balls far), so that the bucketing here and step 5's lookups walk memory nearly in order
-  // instead of jumping through it by id.
-  {
-    const std::size_t np_old = pairs.size();
-    auto key = [&](std::size_t q) {
-      const bool live =
-          pairs.active(q) || (pairs.bond[q] >= 0 && bonds[pairs.bond[q]].state == 3);
-      return live ? std::min(pairs.i[q], pairs.j[q]) : kNoBucket;
-    };
-    stable_bucket(np_old, n, key, S.head, S.entry_of, S.bucket_counts);
-    const std::size_t ne = S.head[n];
-    resize_snug(S.entry_other, ne);
-    resize_snug(S.entry_bond, ne);
-    resize_snug(S.entry_place, ne);
-    resize_snug(S.entry_roll, old_roll ? 3 * ne : 0);
-#pragma omp parallel for schedule(static)
-    for (std::int64_t sq = 0; sq < static_cast<std::int64_t>(np_old); ++sq) {
-      const std::size_t q = static_cast<std::size_t>(sq);
-      const std::uint32_t e = S.entry_of[q];
-      if (e == kNoBucket) continue;
-      S.entry_other[e] = std::max(pairs.i[q], pairs.j[q]);
-      S.entry_bond[e] = pairs.bond[q];
-      S.entry_place[e] = pairs.place[q];
-      if (old_roll) std::copy_n(&pairs.roll[3 * q], 3, &S.entry_roll[3 * e]);
-    }
-  }
+  // 1. the old list kept as it is: its arrays swapped into the scratch (no copy), the new list
+  // written into the buffers the list before it left there (their capacity reused). Step 5
+  // reads the old pairs from there after the new list is made, by rows (its CSR `first`), so
+  // its first pieces need not be kept.
+  std::swap(pairs.first, S.old_first);
+  std::swap(pairs.j, S.old_j);
+  std::swap(pairs.bond, S.old_bond);
+  std::swap(pairs.place, S.old_place);
+  std::swap(pairs.roll, S.old_roll);
+  const std::size_t old_rows = S.old_first.empty() ? 0 : S.old_first.size() - 1;
+  const bool old_roll = !S.old_roll.empty();
 
   // 2. spatial sort (counting sort by cell: stable, so equal cells keep their order)
   double rmax = 0;
@@ -85,12 +65,12 @@ void Impl::rebuild(double extra_cutoff) {
   std::vector<std::uint32_t>& order = S.order;
   order.resize(n);
   {
-    std::vector<std::uint32_t>& place = S.entry_of;  // free again after step 1
+    std::vector<std::uint32_t>& new_index = S.new_index;  // old index -> new, read in step 5
     stable_bucket(
         n, static_cast<std::size_t>(ncell), [&](std::size_t k) { return cell[k]; }, grid.start,
-        place, S.bucket_counts);
+        new_index, S.bucket_counts);
 #pragma omp parallel for schedule(static)
-    for (std::int64_t k = 0; k < sn; ++k) order[place[k]] = static_cast<std::uint32_t>(k);
+    for (std::int64_t k = 0; k < sn; ++k) order[new_index[k]] = static_cast<std::uint32_t>(k);
   }
   permute(p.pos, order, 3, S.perm_d3);
   permute(p.vel, order, 3, S.perm_d3);
@@ -255,53 +235,63 @@ void Impl::rebuild(double extra_cutoff) {
         pairs.e_dash.clear();
       }
     }
-    // each thread copies its own j range and fills i for its particles (first touch by the
-    // thread that uses the range in the contact pass)
+    // each thread copies its own j range, fills i for its particles and starts its pairs with
+    // no history (first touch by the thread that uses the range in the contact pass); step 5
+    // then gives the pairs of the old list theirs
     std::copy(out.begin(), out.end(), pairs.j.begin() + static_cast<std::ptrdiff_t>(offset[t]));
     for (std::size_t i = b0; i < b1; ++i)
       std::fill(pairs.i.begin() + pairs.first[i], pairs.i.begin() + pairs.first[i + 1],
                 static_cast<std::uint32_t>(i));
+    const std::size_t q0 = pairs.first[b0], q1 = pairs.first[b1];
+    std::fill(pairs.place.begin() + q0, pairs.place.begin() + q1, kNoPlace);
+    std::fill(pairs.bond.begin() + q0, pairs.bond.begin() + q1, -1);
+    std::fill(pairs.bonded.begin() + q0, pairs.bonded.begin() + q1, std::uint8_t{0});
+    if (roll_on) std::fill(pairs.roll.begin() + 3 * q0, pairs.roll.begin() + 3 * q1, 0.0);
   }
   const std::size_t np = pairs.first[n];
 
-  // 5. history carried over: each pair finds its old entry (its pieces' old indices, from
-  // `order`) and with it the place of its history, which is then moved to the pair's new place.
-  // With no live history at all (the first build) the pairs touching now take places too, so
-  // that the first contact pass does not start every contact from its threads' small pools.
+  // 5. history carried over: each live pair of the old list (touching or bonded) finds itself
+  // in the new one (its pieces' new indices; the smaller one's row, a few pairs, holds it) and
+  // gives it its bond and the place of its history, which is then moved to the pair's new
+  // place. The old list is in the order of its first pieces and the new one nearly so (the sort
+  // moves few balls far), so this walks both nearly in order; each new pair is written by at
+  // most one old pair (a pair is listed once). With no live history at all (the first build)
+  // the pairs touching now take places too, so that the first contact pass does not start
+  // every contact from its threads' small pools.
   const std::int64_t snp = static_cast<std::int64_t>(np);
-  const bool no_history = S.head[n] == 0;
-  constexpr std::uint32_t kTouchingNew = 0xffffffffu;  // no history, but touching now
-#pragma omp parallel for schedule(static)
-  for (std::int64_t q = 0; q < snp; ++q) {
-    const std::uint32_t a = order[pairs.i[q]], b = order[pairs.j[q]];
-    const std::uint32_t lo = std::min(a, b), hi = std::max(a, b);
-    double* r = roll_on ? &pairs.roll[3 * q] : nullptr;
-    std::int32_t bond = -1;
-    std::uint32_t at = kNoPlace;
-    bool found = false;
-    for (std::uint32_t e = S.head[lo]; e < S.head[lo + 1]; ++e) {
-      if (S.entry_other[e] != hi) continue;
-      if (r) {
-        if (old_roll)
-          std::copy_n(&S.entry_roll[3 * e], 3, r);
-        else
-          std::fill_n(r, 3, 0.0);
+  const std::uint32_t* new_index = S.new_index.data();
+  const std::uint32_t* first = pairs.first.data();
+  const std::uint32_t* pj = pairs.j.data();
+  std::int64_t live_old = 0;
+#pragma omp parallel for schedule(static) reduction(+ : live_old)
+  for (std::int64_t oi = 0; oi < static_cast<std::int64_t>(old_rows); ++oi) {
+    const std::uint32_t a = new_index[oi];
+    for (std::uint32_t q = S.old_first[oi]; q < S.old_first[oi + 1]; ++q) {
+      const std::int32_t bond = S.old_bond[q];
+      const bool bond_intact = bond >= 0 && bonds[bond].state == 3;
+      if (S.old_place[q] == kNoPlace && !bond_intact) continue;
+      ++live_old;
+      const std::uint32_t b = new_index[S.old_j[q]];
+      const std::uint32_t lo = std::min(a, b), hi = std::max(a, b);
+      for (std::uint32_t k = first[lo]; k < first[lo + 1]; ++k) {
+        if (pj[k] != hi) continue;
+        pairs.place[k] = S.old_place[q];
+        pairs.bond[k] = bond;
+        pairs.bonded[k] = bond_intact ? 1 : 0;
+        if (roll_on && old_roll) std::copy_n(&S.old_roll[3 * q], 3, &pairs.roll[3 * k]);
+        break;
       }
-      bond = S.entry_bond[e];
-      at = S.entry_place[e];
-      found = true;
-      break;
     }
-    if (!found && r) std::fill_n(r, 3, 0.0);
-    if (!found && no_history) {
+  }
+  constexpr std::uint32_t kTouchingNew = 0xffffffffu;  // no history, but touching now
+  if (live_old == 0) {
+#pragma omp parallel for schedule(static)
+    for (std::int64_t q = 0; q < snp; ++q) {
       const std::uint32_t i = pairs.i[q], j = pairs.j[q];
       const double dx = p.pos[3 * j] - p.pos[3 * i], dy = p.pos[3 * j + 1] - p.pos[3 * i + 1],
                    dz = p.pos[3 * j + 2] - p.pos[3 * i + 2], rs = p.radius[i] + p.radius[j];
-      if (dx * dx + dy * dy + dz * dz < rs * rs) at = kTouchingNew;
+      if (dx * dx + dy * dy + dz * dz < rs * rs) pairs.place[q] = kTouchingNew;
     }
-    pairs.place[q] = at;
-    pairs.bond[q] = bond;
-    pairs.bonded[q] = bond >= 0 && bonds[bond].state == 3 ? 1 : 0;
   }
   {
     // The history places laid out again in pair order, moved in place (cycle by cycle: no second
