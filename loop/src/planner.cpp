@@ -257,7 +257,7 @@ void LoopPlanner::State::pool_point_noise() {
 
 void LoopPlanner::State::plan_sensitivity(bool retry) {
   for (auto& c : candidates) {
-    if (!c.contender || (retry && !c.retried)) continue;
+    if (!c.contender || c.probed || (retry && !c.retried)) continue;
     const auto& e = *c.info;
     if (e.is_switch && !retry)
       add_sensitivity_requests(Purpose::kSensitivityRef, &e, reference_of(e), 0);
@@ -270,7 +270,7 @@ void LoopPlanner::State::finish_sensitivity(bool retry) {
   const std::size_t block = points.size() * sensitivity_seed_count();
   std::size_t at = 0;
   for (auto& c : candidates) {
-    if (!c.contender || (retry && !c.retried)) continue;
+    if (!c.contender || c.probed || (retry && !c.retried)) continue;
     if (c.info->is_switch && !retry) {
       c.y_ref = sensitivity_values_from(at);
       at += block;
@@ -283,7 +283,7 @@ void LoopPlanner::State::finish_sensitivity(bool retry) {
   }
   bool any_retry = false;
   for (auto& c : candidates) {
-    if (!c.contender || (retry && !c.retried)) continue;
+    if (!c.contender || c.probed || (retry && !c.retried)) continue;
     const ChordStats st = chord_stats(c);
     const bool weak = st.snr < options.min_snr && st.snr > 0;
     const bool bent = st.snr > 0 && st.nonlinearity > options.max_nonlinearity;
@@ -300,7 +300,9 @@ void LoopPlanner::State::finish_sensitivity(bool retry) {
     stage = Stage::kSensitivityRetry;
     return;
   }
+  for (auto& c : candidates) c.probed = c.probed || c.contender;
   score_all();
+  if (promote_screened()) return;
   decide();
 }
 
@@ -493,7 +495,10 @@ void LoopPlanner::State::decide() {
     why << best->name << " and " << rival->name << " explain the residual about equally "
         << "(BIC " << num(best->bic) << " vs " << num(rival->bic) << ", difference "
         << num(rival->bic - best->bic) << " < margin " << num(options.ambiguity_bic_margin) << ")";
-    if (!eligible(*rival))
+    if (rival->status == "screened out")
+      why << "; " << rival->name << " was screened out (ranked by the screen's surrogate, not "
+          << "probed at every point), but it cannot be excluded either";
+    else if (!eligible(*rival))
       why << "; " << rival->name << " was screened as " << rival->status << " (SNR "
           << num(rival->snr) << " < " << num(options.min_snr)
           << "), so it cannot be fitted with confidence, but it cannot be excluded either";
@@ -973,7 +978,8 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
           << num(o.ambiguity_bic_margin + o.contender_window_bic)
           << " BIC of the best are probed at every point as in the full design; the others are "
              "ranked by their surrogate fit (\"screened out\") and still count as rivals in "
-             "the ambiguity rule.";
+             "the ambiguity rule; one that comes within that window of the best once the "
+             "contenders' probes have replaced their surrogates is probed in its turn.";
   if (!o.screen_fidelity.empty())
     rules << " The screen runs at the " << o.screen_fidelity
           << " fidelity, with a baseline there at each design point on its bed; its responses "

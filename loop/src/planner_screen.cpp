@@ -341,6 +341,31 @@ void LoopPlanner::State::pick_contenders() {
   decide();
 }
 
+// A contender's probes at every point replace its screen's surrogate and may move its BIC (on a
+// free-rolling disc's 8-row design from under 36.4 on the screen to 50.5), so that a
+// candidate screened out against the screen's best is now within the window of the probed best:
+// it is probed in its turn, rather than left to decide the verdict on its surrogate alone through
+// the ambiguity rule (which there made the loop "ambiguous" on a rival never probed).
+bool LoopPlanner::State::promote_screened() {
+  double best_bic = std::numeric_limits<double>::infinity();
+  for (const auto& c : candidates)
+    if (c.score.status != "not applicable") best_bic = std::min(best_bic, c.score.bic);
+  bool any = false;
+  for (auto& c : candidates) {
+    if (c.contender || c.score.status != "screened out" ||
+        c.score.bic > best_bic + options.ambiguity_bic_margin + options.contender_window_bic)
+      continue;
+    c.contender = true;
+    if (c.retried) {  // as pick_contenders: probed from the nominal step
+      set_probes(c, c.info->fd_step);
+      c.retried = false;
+    }
+    any = true;
+  }
+  if (any) stage = Stage::kSensitivity;
+  return any;
+}
+
 void LoopPlanner::State::compare_with_screen(Candidate& c) const {
   if (c.screen_jacobian.empty()) return;
   const double dp = c.p2 - reference_of(*c.info);

@@ -95,6 +95,9 @@ struct Candidate {
   // Sequential design: probed at every point (the full design's probes) only if a contender
   // after the screen; the others keep their surrogate score.
   bool contender = true;
+  // Sequential design: its probes at every point are done (a candidate promoted to contender
+  // later is probed alone, not the earlier contenders again).
+  bool probed = false;
   // Sequential design, the screen's runs per design point: the switch on at its reference, and
   // the probes at p1 (two-sided effects only) and p2; `screen_again` marks a candidate whose
   // screen is repeated with the step enlarged (weak or bent at the design points).
@@ -359,6 +362,7 @@ struct LoopPlanner::State {
   // Contenders: every candidate that responds and whose surrogate BIC is within the ambiguity
   // margin plus the surrogate's slack of the best; only their fits can decide the verdict.
   void pick_contenders();
+  bool promote_screened();
 
   // ---- stage: sensitivity ----------------------------------------------------------------
   void plan_sensitivity(bool retry);

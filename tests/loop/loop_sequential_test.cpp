@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <limits>
 #include <numeric>
 #include <set>
 #include <tuple>
@@ -87,6 +88,27 @@ void expect_same_values(const Compared& c, const std::string& what, bool overlap
   }
 }
 
+// The sequential design's decision never rests on a surrogate alone where the rival could
+// matter: at every stage, a candidate left "screened out" (ranked by the screen's surrogate, not
+// probed at every point) stands more than the contender window (ambiguity margin + window) behind
+// the best. Before 25 December the window was applied once, against the screen's best; a
+// contender's probes can raise its BIC, and a rival screened out against the screen then sat
+// within the margin of the probed best (a free-rolling disc's 8-row design through the service
+// ended "ambiguous" on such a rival; here the two-effect case's draws did it).
+void expect_no_screened_rival_near_the_best(const LoopReport& r, const std::string& what) {
+  const LoopOptions o;
+  const double window = o.ambiguity_bic_margin + o.contender_window_bic;
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& s : r.ranking)
+    if (s.status != "not applicable") best = std::min(best, s.bic);
+  for (const auto& s : r.ranking) {
+    if (s.status != "screened out") continue;
+    EXPECT_GT(s.bic, best + window) << what << ": " << s.name << " screened out at BIC " << s.bic
+                                    << ", the best at " << best;
+  }
+  for (const auto& later : r.further_stages) expect_no_screened_rival_near_the_best(later, what);
+}
+
 // Per case over its draws: the simulations, and how often the outcome differs from the full
 // design's. A verdict near a rule's threshold (two candidates' BICs about the ambiguity margin
 // apart) turns on the model noise of the runs it rests on, so the full design itself gives
@@ -101,6 +123,7 @@ struct Tally {
   int changed = 0, changed_by_beds = 0, draws = 0;
   void add(const Compared& c, const std::string& what, bool overlap_only = false) {
     ++draws;
+    expect_no_screened_rival_near_the_best(c.sequential, what);
     full += simulations(c.full);
     sequential += simulations(c.sequential);
     distinct += c.sequential_distinct;
