@@ -313,24 +313,35 @@ void LoopPlanner::State::score_from_screen(Candidate& c) {
   fit_linearised(c);
 }
 
-void LoopPlanner::State::pick_contenders() {
+double LoopPlanner::State::contender_bar() const {
   double best_bic = std::numeric_limits<double>::infinity();
   for (const auto& c : candidates)
     if (c.score.status != "not applicable") best_bic = std::min(best_bic, c.score.bic);
+  return best_bic + options.ambiguity_bic_margin + options.contender_window_bic;
+}
+
+void LoopPlanner::State::make_contender(Candidate& c) {
+  c.contender = true;
+  // A contender is probed as the full design would probe it: from the nominal step, with the
+  // full design's own enlargement rule. The screen's enlargement was for the few design points'
+  // weaker signal; carried over, it changed the chord a contender is linearised on (a synthetic
+  // two-effect case went from explained to ambiguous).
+  if (c.retried) {
+    set_probes(c, c.info->fd_step);
+    c.retried = false;
+  }
+}
+
+void LoopPlanner::State::pick_contenders() {
+  const double bar = contender_bar();
   bool any = false;
   for (auto& c : candidates) {
-    c.contender =
-        c.score.status != "not applicable" &&
-        c.score.bic <= best_bic + options.ambiguity_bic_margin + options.contender_window_bic;
-    if (!c.contender && c.score.status != "not applicable") c.score.status = "screened out";
-    // A contender is probed as the full design would probe it: from the nominal step, with
-    // the full design's own enlargement rule. The screen's enlargement was for the few design
-    // points' weaker signal; carried over, it changed the chord a contender is linearised on
-    // (a synthetic two-effect case went from explained to ambiguous).
-    if (c.contender && c.retried) {
-      set_probes(c, c.info->fd_step);
-      c.retried = false;
-    }
+    c.contender = false;
+    if (c.score.status == "not applicable") continue;
+    if (c.score.bic <= bar)
+      make_contender(c);
+    else
+      c.score.status = "screened out";
     any = any || c.contender;
   }
   if (any) {
@@ -342,24 +353,16 @@ void LoopPlanner::State::pick_contenders() {
 }
 
 // A contender's probes at every point replace its screen's surrogate and may move its BIC (on a
-// free-rolling disc's 8-row design from under 36.4 on the screen to 50.5), so that a
-// candidate screened out against the screen's best is now within the window of the probed best:
-// it is probed in its turn, rather than left to decide the verdict on its surrogate alone through
-// the ambiguity rule (which there made the loop "ambiguous" on a rival never probed).
+// free-rolling disc's 8-row design from under 36.4 on the screen to 50.5), so that a candidate
+// screened out against the screen's best is now within the window of the probed best: it is
+// probed in its turn, rather than left to decide the verdict on its surrogate alone through the
+// ambiguity rule (which there made the loop "ambiguous" on a rival never probed).
 bool LoopPlanner::State::promote_screened() {
-  double best_bic = std::numeric_limits<double>::infinity();
-  for (const auto& c : candidates)
-    if (c.score.status != "not applicable") best_bic = std::min(best_bic, c.score.bic);
+  const double bar = contender_bar();
   bool any = false;
   for (auto& c : candidates) {
-    if (c.contender || c.score.status != "screened out" ||
-        c.score.bic > best_bic + options.ambiguity_bic_margin + options.contender_window_bic)
-      continue;
-    c.contender = true;
-    if (c.retried) {  // as pick_contenders: probed from the nominal step
-      set_probes(c, c.info->fd_step);
-      c.retried = false;
-    }
+    if (c.contender || c.score.status != "screened out" || c.score.bic > bar) continue;
+    make_contender(c);
     any = true;
   }
   if (any) stage = Stage::kSensitivity;

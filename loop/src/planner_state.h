@@ -361,6 +361,10 @@ struct LoopPlanner::State {
 
   // Contenders: every candidate that responds and whose surrogate BIC is within the ambiguity
   // margin plus the surrogate's slack of the best; only their fits can decide the verdict.
+  // Sequential design: the BIC a candidate's surrogate must not exceed to be a contender (the
+  // best responding candidate's plus the ambiguity margin and the contender window).
+  double contender_bar() const;
+  void make_contender(Candidate& c);
   void pick_contenders();
   bool promote_screened();
 
