@@ -176,10 +176,10 @@ struct WallState {
 };
 
 // Buffers the neighbour rebuild reuses from one rebuild to the next: keeping their capacity avoids
-// fresh pages (page faults, kernel zeroing) every rebuild, and the old pair list's live pairs are
-// listed compactly (their old indices, bond and place: the history itself stays in
-// Pairs::history) so that the pair arrays are overwritten in place (one copy of the pair list in
-// memory, not two).
+// fresh pages (page faults, kernel zeroing) every rebuild. The old pair list's index arrays are
+// held here whole while the new list is made (its rows, pieces, bonds and places: two copies of
+// those during a build, ~16 B a pair; the histories themselves stay in Pairs::history), which
+// costs less than listing its live pairs compactly did (bench/engine/README.md, 25 December).
 struct RebuildScratch {
   // the list of the last build, swapped out of Pairs while the new one is made (its buffers
   // then take the next list): its rows (CSR by first piece), second pieces (old indices), bonds,
