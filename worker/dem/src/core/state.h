@@ -178,8 +178,9 @@ struct WallState {
 // Buffers the neighbour rebuild reuses from one rebuild to the next: keeping their capacity avoids
 // fresh pages (page faults, kernel zeroing) every rebuild. The old pair list's index arrays are
 // held here whole while the new list is made (its rows, pieces, bonds and places: two copies of
-// those during a build, ~16 B a pair; the histories themselves stay in Pairs::history), which
-// costs less than listing its live pairs compactly did (bench/engine/README.md, 25 December).
+// those during a build, ~16 B a pair; the histories themselves stay in Pairs::history): faster
+// than listing its live pairs compactly, for ~15 B a particle more at the peak (bench/engine/
+// README.md, 25 December).
 struct RebuildScratch {
   // the list of the last build, swapped out of Pairs while the new one is made (its buffers
   // then take the next list): its rows (CSR by first piece), second pieces (old indices), bonds,
