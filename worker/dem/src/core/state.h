@@ -179,7 +179,7 @@ struct WallState {
 // fresh pages (page faults, kernel zeroing) every rebuild. The old pair list's index arrays are
 // held here whole while the new list is made (its rows, pieces, bonds and places: two copies of
 // those during a build, ~16 B a pair; the histories themselves stay in Pairs::history): faster
-// than listing its live pairs compactly, for ~15 B a particle more at the peak (bench/engine/
+// than listing its live pairs compactly, for 15 - 23 B a particle more at the peak (bench/engine/
 // README.md, 25 December).
 struct RebuildScratch {
   // the list of the last build, swapped out of Pairs while the new one is made (its buffers
