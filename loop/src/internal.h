@@ -1,5 +1,6 @@
 #pragma once
 // Internals shared by the planner's stages (not part of the public API).
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -47,5 +48,22 @@ Assessment assess(const ObservationSet& obs, std::span<const double> model,
 std::vector<double> loo_predictions(const ObservationSet& obs, std::span<const double> y0,
                                     std::span<const double> jacobian, std::span<const double> sigma,
                                     double lo, double hi, double& cv_chi2);
+
+// The fitted parameter from the final runs bed by bed, its sigma carrying the beds' scatter and
+// its 95 % interval (bedwise_estimate.cpp says how). `per_bed`: each final bed's outputs per
+// observation; `at`: the parameter they ran at; `jacobian`, `sigma`: the response's slope and each
+// observation's sigma; `data_inflation`: chi2 / dof of the fitted model (>= 1 is used).
+struct BedwiseEstimate {
+  double parameter = 0;  // the mean of `per_bed`, clamped to [lo, hi]
+  double sigma = std::numeric_limits<double>::infinity();
+  double sigma_data = 0, sigma_beds = 0;  // its two parts (sigma = their hypot)
+  double dof = 0;                         // Welch-Satterthwaite, for the t quantile
+  double low95 = 0, high95 = 0;
+  std::vector<double> per_bed;  // the estimate from each bed alone
+};
+BedwiseEstimate bedwise_estimate(const ObservationSet& obs,
+                                 const std::vector<std::vector<double>>& per_bed,
+                                 std::span<const double> jacobian, std::span<const double> sigma,
+                                 double at, double lo, double hi, double data_inflation);
 
 }  // namespace furrow::loop::detail

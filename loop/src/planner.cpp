@@ -638,15 +638,26 @@ void LoopPlanner::State::finish_final() {
   const int k = chosen->score.parameters_charged;
   Assessment after = detail::assess(obs, noise.mean, sigma_model, cv, parameters_fitted_earlier + k,
                                     options.alpha_residual);
-  double saa = 0;
-  for (std::size_t i = 0; i < n; ++i) saa += (j[i] / sig[i]) * (j[i] / sig[i]);
   const double dof = std::max(1.0, static_cast<double>(n) - parameters_fitted_earlier - k);
-  const double s = saa > 0 ? std::max(1.0, std::sqrt(after.test.chi2 / dof)) / std::sqrt(saa)
-                           : std::numeric_limits<double>::infinity();
-  report.fitted_parameter = current;
-  report.fitted_sigma = s;
-  report.fitted_low95 = std::max(e.min, current - 1.96 * s);
-  report.fitted_high95 = std::min(e.max, current + 1.96 * s);
+  // The slope the bed-by-bed estimate steps with: the final beds' own mean response where it
+  // can be had, the chord from the baseline on the same beds (the effect's neutral, so not for a
+  // switch, whose baseline is off) when the fit moved far enough from it; else the fit's secant,
+  // from the sensitivity beds, whose mean response may differ from these beds' by their scatter.
+  Vec j_beds = j;
+  if (!e.is_switch && std::abs(current - e.neutral) >= probe_gap(*chosen) / 2)
+    for (std::size_t i = 0; i < n; ++i)
+      j_beds[i] = (noise.mean[i] - base_noise.mean[i]) / (current - e.neutral);
+  const auto est = detail::bedwise_estimate(obs, per_seed, j_beds, sig, current, e.min, e.max,
+                                            after.test.chi2 / dof);
+  report.simulated_parameter = current;
+  report.fitted_parameter = est.parameter;
+  report.fitted_sigma = est.sigma;
+  report.fitted_low95 = est.low95;
+  report.fitted_high95 = est.high95;
+  report.fitted_sigma_data = est.sigma_data;
+  report.fitted_sigma_beds = est.sigma_beds;
+  report.fitted_dof = est.dof;
+  report.fitted_per_bed = est.per_bed;
   report.fit = fit;
   report.verdict = after.test.significant ? Verdict::kUnexplained : Verdict::kExplained;
   report.after = std::move(after);
@@ -1009,7 +1020,7 @@ void LoopPlanner::next_stage_or_finish() {
                        last.candidates.size() > 1;
   if (another) {
     LoopOptions o = last.options;
-    last.chosen->info->apply(o.base_effects, *r.fitted_parameter);
+    last.chosen->info->apply(o.base_effects, *r.simulated_parameter);  // the runs it starts from
     o.effects.clear();
     for (const auto& c : last.candidates)
       if (&c != last.chosen) o.effects.emplace_back(c.info->name);

@@ -111,11 +111,19 @@ json report_j(const LoopReport& r) {
                             {"screen_cosine", opt(s.screen_cosine)}});
   j["decision"] = r.decision;
   j["added_effect"] = r.added_effect ? json(*r.added_effect) : json(nullptr);
-  if (r.fitted_parameter)
+  if (r.fitted_parameter) {
     j["fitted"] = {{"parameter", *r.fitted_parameter},
                    {"sigma", *r.fitted_sigma},
                    {"low95", *r.fitted_low95},
                    {"high95", *r.fitted_high95}};
+    if (r.simulated_parameter) {
+      j["fitted"]["simulated_parameter"] = *r.simulated_parameter;
+      j["fitted"]["per_bed"] = r.fitted_per_bed;
+      j["fitted"]["sigma_data"] = *r.fitted_sigma_data;
+      j["fitted"]["sigma_beds"] = *r.fitted_sigma_beds;
+      j["fitted"]["dof"] = *r.fitted_dof;
+    }
+  }
   j["fit_iterations"] = json::array();
   for (const auto& f : r.fit)
     j["fit_iterations"].push_back(

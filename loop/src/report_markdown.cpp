@@ -122,10 +122,21 @@ std::string to_markdown(const LoopReport& r) {
        << " | " << (a ? pct(a->mare) : "-") << " | " << (a ? pct(a->mare_cv) : "-") << " |\n";
   }
   md << "\nBefore, nothing is fitted, so its cross-validated error equals the in-sample one.\n\n";
-  if (r.fitted_parameter)
+  if (r.fitted_parameter) {
     md << "Fitted " << *r.added_effect << " = " << g(*r.fitted_parameter) << " +- "
        << g(*r.fitted_sigma) << " (95 % interval " << g(*r.fitted_low95) << " .. "
-       << g(*r.fitted_high95) << ").\n\n";
+       << g(*r.fitted_high95) << ").";
+    if (r.simulated_parameter) {
+      md << " The final runs put it at " << g(*r.simulated_parameter)
+         << " on every bed; one Gauss-Newton step from there on each bed alone gives";
+      for (std::size_t k = 0; k < r.fitted_per_bed.size(); ++k)
+        md << (k ? ", " : " ") << g(r.fitted_per_bed[k]);
+      md << "; the value is their mean, its sigma the measurements' part " << g(*r.fitted_sigma_data)
+         << " and the beds' spread " << g(*r.fitted_sigma_beds) << " together, the interval "
+         << "Student's t on " << g(*r.fitted_dof) << " degrees of freedom.";
+    }
+    md << "\n\n";
+  }
   md << "## Ranking of candidate effects\n\n" << r.decision << "\n\n";
   md << "| rank | candidate | kind | status | step | SNR | nonlin. | parameter | sigma | detectable "
         "| delta chi2 | LRT p | delta BIC | CV chi2 |\n"

@@ -39,7 +39,61 @@ double gamma_q_fraction(double a, double x) {
   return std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
 }
 
+// Lentz continued fraction for the regularised incomplete beta I_x(a, b), valid for
+// x < (a + 1) / (a + b + 2) (Numerical Recipes 6.4); the symmetry I_x(a, b) = 1 - I_{1-x}(b, a)
+// covers the rest.
+double beta_fraction(double a, double b, double x) {
+  const double tiny = std::numeric_limits<double>::min() / 1e-16;
+  double c = 1, d = 1 - (a + b) * x / (a + 1);
+  if (std::abs(d) < tiny) d = tiny;
+  d = 1 / d;
+  double h = d;
+  for (int m = 1; m < 1000; ++m) {
+    const double m2 = 2.0 * m;
+    for (const double an : {m * (b - m) * x / ((a + m2 - 1) * (a + m2)),
+                            -(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1))}) {
+      d = 1 + an * d;
+      if (std::abs(d) < tiny) d = tiny;
+      c = 1 + an / c;
+      if (std::abs(c) < tiny) c = tiny;
+      d = 1 / d;
+      h *= d * c;
+    }
+    if (std::abs(d * c - 1) < 1e-16) break;
+  }
+  return h;
+}
+
 }  // namespace
+
+double regularized_beta(double a, double b, double x) {
+  if (!(a > 0 && b > 0) || !(x >= 0 && x <= 1))
+    throw std::invalid_argument("regularized_beta: needs a, b > 0 and x in [0, 1]");
+  if (x == 0 || x == 1) return x;
+  const double front =
+      std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) +
+               b * std::log1p(-x));
+  if (x < (a + 1) / (a + b + 2)) return front * beta_fraction(a, b, x) / a;
+  return 1 - front * beta_fraction(b, a, 1 - x) / b;
+}
+
+double student_t_sf(double t, double dof) {
+  if (!(dof > 0)) throw std::invalid_argument("student_t_sf: dof must be > 0");
+  if (std::isinf(dof)) return 0.5 * std::erfc(t / std::sqrt(2.0));
+  const double tail = 0.5 * regularized_beta(dof / 2, 0.5, dof / (dof + t * t));
+  return t >= 0 ? tail : 1 - tail;
+}
+
+double student_t_isf(double p, double dof) {
+  if (!(p > 0 && p < 0.5)) throw std::invalid_argument("student_t_isf: p must be in (0, 0.5)");
+  double lo = 0, hi = 1;
+  while (student_t_sf(hi, dof) > p) hi *= 2;
+  for (int k = 0; k < 200 && hi - lo > 1e-12 * hi; ++k) {
+    const double mid = (lo + hi) / 2;
+    (student_t_sf(mid, dof) > p ? lo : hi) = mid;
+  }
+  return (lo + hi) / 2;
+}
 
 double regularized_gamma_q(double a, double x) {
   if (!(a > 0) || !(x >= 0))

@@ -8,6 +8,7 @@ furrow_test(NAME loop_dataset_test LABEL unit SOURCES loop_dataset_test.cpp LIBS
 furrow_test(NAME loop_planner_test LABEL unit SOURCES loop_planner_test.cpp LIBS furrow_loop)
 furrow_test(NAME loop_synthetic_test LABEL unit SOURCES loop_synthetic_test.cpp LIBS furrow_loop)
 furrow_test(NAME loop_sequential_test LABEL unit SOURCES loop_sequential_test.cpp LIBS furrow_loop)
+furrow_test(NAME loop_interval_test LABEL unit SOURCES loop_interval_test.cpp LIBS furrow_loop)
 furrow_test(NAME loop_screen_fidelity_test LABEL unit SOURCES loop_screen_fidelity_test.cpp LIBS furrow_loop)
 furrow_test(NAME loop_run_cache_test LABEL unit SOURCES loop_run_cache_test.cpp
   LIBS furrow_loop_scenarios)

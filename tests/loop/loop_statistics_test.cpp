@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <vector>
 
 #include "furrow/loop/statistics.h"
@@ -39,6 +41,27 @@ TEST(ChiSquare, InverseTailMatchesTablesAndTheNormal) {
   EXPECT_NEAR(chi_square_isf(0.01, 1), 2.5758293 * 2.5758293, 1e-6);
   for (double p : {0.3, 0.01, 1e-6}) EXPECT_NEAR(chi_square_sf(chi_square_isf(p, 3), 3), p, 1e-9 * p);
   EXPECT_THROW(chi_square_isf(0, 1), std::invalid_argument);
+}
+
+TEST(StudentT, ClosedFormsForOneAndTwoDof) {
+  // 1 dof is the Cauchy law, 2 dof has P(T >= t) = 1/2 - t / (2 sqrt(2 + t^2)).
+  for (double t : {-3.0, -0.5, 0.0, 0.2, 1.0, 4.0, 50.0}) {
+    EXPECT_NEAR(student_t_sf(t, 1), 0.5 - std::atan(t) / std::numbers::pi, 1e-12) << t;
+    EXPECT_NEAR(student_t_sf(t, 2), 0.5 - t / (2 * std::sqrt(2 + t * t)), 1e-12) << t;
+  }
+  EXPECT_NEAR(student_t_sf(1.959964, std::numeric_limits<double>::infinity()), 0.025, 1e-7);
+  EXPECT_THROW(student_t_sf(1, 0), std::invalid_argument);
+}
+
+TEST(StudentT, TabulatedTwoSidedFivePercentPoints) {
+  // t(0.975) to 3 decimals; a large dof approaches the normal's 1.95996.
+  const std::pair<double, double> table[] = {{1, 12.706}, {3, 3.182}, {10, 2.228}, {30, 2.042}};
+  for (const auto& [dof, t] : table) EXPECT_NEAR(student_t_isf(0.025, dof), t, 1e-3) << dof;
+  EXPECT_NEAR(student_t_isf(0.025, 1e7), 1.959964, 1e-5);
+  // A fractional dof (Welch-Satterthwaite's) lies between its neighbours: 4 dof 2.776.
+  EXPECT_LT(student_t_isf(0.025, 3.5), 3.182);
+  EXPECT_GT(student_t_isf(0.025, 3.5), 2.776);
+  EXPECT_THROW(student_t_isf(0.5, 3), std::invalid_argument);
 }
 
 TEST(FitOneParameter, RecoversExactSlopeAndCurvatureSigma) {

@@ -347,20 +347,36 @@ TEST(LoopSynthetic, AnEffectThatOnlyExplainsTheFidelitysOwnBiasIsNotConfirmed) {
 
 // Beds that respond unequally (bed_response_sd 0.3: each bed's whole response to the effects
 // scaled by its own gain g_k, as a chaotic packing responds). The data are made with the mean
-// response (gain 1). Rolling resistance is linear in its parameter for every output of the model,
-// so a fit on the first S beds, whose paired differences respond with the mean gain
-// gbar_S = (g_1 + .. + g_S) / S, lands at p with gbar_S p = truth, up to the fit's own
-// uncertainty (4 % measurement noise on 68 observations and the small parameter noise): the loop's
-// parameter follows the beds it was fitted on. With S = 1 it is biased by the common bed's
-// deviation, which no uncertainty of the fit contains; with S = all four beds by their mean's.
-// Tolerance: 3 reported sigmas (the reported sigma is the fit's, inflated by sqrt(chi2/dof)).
-TEST(LoopSynthetic, FitFollowsTheMeanResponseOfTheSensitivityBeds) {
+// response (gain 1). Rolling resistance is linear in its parameter for every output of the model.
+// The fit runs on the first S sensitivity beds, whose paired differences respond with their mean
+// gain, and lands at p_S with gbar_S p_S = truth; the final runs put p_S on all four beds, and
+// the reported value is the mean of one Gauss-Newton step from p_S on each of them alone
+// (docs/loop.md "The fitted parameter's interval"), with the four beds' own chord as the slope.
+// For a linear response the step from bed k lands at p_S + (truth - g_k p_S) / gbar_4, so:
+//  - the reported value is truth / gbar_4 for S = 1 and S = 4 alike (within the measurements'
+//    part of the sigma, 3 of it): the sensitivity beds no longer set the parameter (before
+//    26 December the reported value was p_S, 0.154 here for S = 1 against 0.109 for S = 4);
+//  - the beds' part of the sigma is the spread of the four steps, p_S sd(g_k) / (gbar_4 sqrt 4),
+//    up to the model's small parameter noise (25 %);
+//  - the 95 % interval holds the truth, which truth / gbar_4 misses by the four beds' mean gain
+//    (10 % here, beyond the measurements' part alone).
+TEST(LoopSynthetic, FitFollowsTheMeanResponseOfTheFinalBedsAndItsIntervalTheirScatter) {
   SyntheticModel model;
   model.bed_response_sd = 0.3;
   const double truth = 0.12;
   const Dataset ds = testing::synthetic_dataset(
       model, effects_with(find_effect("rolling_resistance"), truth), 7100, "bed_gain");
-  std::map<int, double> fitted;
+  std::vector<double> gains;
+  for (std::uint64_t k = 0; k < 4; ++k) gains.push_back(model.bed_gain(LoopOptions{}.base_seed + k));
+  double g4 = 0, g1 = gains[0];
+  for (double g : gains) g4 += g / 4;
+  double sd_g = 0;
+  for (double g : gains) sd_g += (g - g4) * (g - g4) / 3;
+  sd_g = std::sqrt(sd_g);
+  // The two fits' beds differ by far more than the fit's precision for this seed pair (asserted,
+  // so the checks below tell "follows the final beds" from "follows the sensitivity beds").
+  ASSERT_GT(std::abs(g1 - g4) / g4, 0.1);
+  std::map<int, double> fitted, sigma_data;
   for (int beds : {1, 4}) {
     LoopOptions o;
     o.sensitivity_seeds = beds;
@@ -368,22 +384,24 @@ TEST(LoopSynthetic, FitFollowsTheMeanResponseOfTheSensitivityBeds) {
     const LoopReport r = run_loop(planner, model);
     ASSERT_TRUE(r.added_effect.has_value()) << beds << ": " << r.summary;
     ASSERT_EQ(*r.added_effect, "rolling_resistance") << r.summary;
-    double gbar = 0;
-    for (int k = 0; k < beds; ++k) gbar += model.bed_gain(o.base_seed + k) / beds;
-    std::cout << beds << " bed(s): mean gain " << gbar << ", fitted " << *r.fitted_parameter
-              << " +- " << *r.fitted_sigma << " (truth / gain " << truth / gbar << ")\n";
-    EXPECT_NEAR(*r.fitted_parameter * gbar, truth, 3 * *r.fitted_sigma * gbar) << beds;
+    ASSERT_TRUE(r.simulated_parameter && r.fitted_sigma_data && r.fitted_sigma_beds);
+    std::cout << beds << " sensitivity bed(s): the fit at " << *r.simulated_parameter
+              << ", reported " << *r.fitted_parameter << " +- " << *r.fitted_sigma << " (data "
+              << *r.fitted_sigma_data << ", beds " << *r.fitted_sigma_beds << "; 95 % "
+              << *r.fitted_low95 << " .. " << *r.fitted_high95 << "); truth / gbar_4 "
+              << truth / g4 << "\n";
+    EXPECT_NEAR(*r.fitted_parameter, truth / g4, 3 * *r.fitted_sigma_data) << beds;
+    const double beds_part = *r.simulated_parameter * sd_g / (g4 * 2);
+    EXPECT_NEAR(*r.fitted_sigma_beds / beds_part, 1.0, 0.25) << beds;
+    EXPECT_LE(*r.fitted_low95, truth) << beds;
+    EXPECT_GE(*r.fitted_high95, truth) << beds;
     fitted[beds] = *r.fitted_parameter;
+    sigma_data[beds] = *r.fitted_sigma_data;
   }
-  // The two gains differ by far more than the fit's precision for this seed pair (asserted, so
-  // the check above tells the two apart rather than passing twice on the same number).
-  const double g1 = model.bed_gain(1);
-  double g4 = 0;
-  for (int k = 0; k < 4; ++k) g4 += model.bed_gain(1 + k) / 4;
-  ASSERT_GT(std::abs(g1 - g4) / g4, 0.1);
-  EXPECT_GT(std::abs(fitted[1] - fitted[4]) / fitted[4], 0.05);
+  // The truth lies beyond 1.96 of the measurements' part alone: an interval without the beds'
+  // part would miss it, so the interval checks above test the beds' part.
+  for (int beds : {1, 4}) EXPECT_GT(std::abs(truth - fitted[beds]), 1.96 * sigma_data[beds]);
 }
-
 
 TEST(LoopSynthetic, RunoffRecoversAnEffectItsLinearisedFitMisjudged) {
   // Tool adhesion 6 kPa whose draft offset grows with the gang angle in proportion to its value

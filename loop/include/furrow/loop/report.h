@@ -175,6 +175,13 @@ struct LoopReport {
   std::string decision;              // why the loop added what it added (or nothing)
   std::optional<std::string> added_effect;
   std::optional<double> fitted_parameter, fitted_sigma, fitted_low95, fitted_high95;
+  // Where the fitted value comes from (docs/loop.md "The fitted parameter's interval"): the final
+  // runs ran the effect at `simulated_parameter` on every bed (`after` judges that model, and a
+  // further stage starts from it); `fitted_parameter` is the mean of one Gauss-Newton step from it
+  // on each final bed alone (`fitted_per_bed`), `fitted_sigma` the hypot of the measurements' part
+  // and the beds' spread, the interval Student's t on `fitted_dof` degrees of freedom.
+  std::optional<double> simulated_parameter, fitted_sigma_data, fitted_sigma_beds, fitted_dof;
+  std::vector<double> fitted_per_bed;
   std::vector<FitIteration> fit;
   std::vector<RunoffFit> runoff;  // best simulated BIC first; empty when there was no runoff
   std::optional<Assessment> after;

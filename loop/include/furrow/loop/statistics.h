@@ -1,6 +1,6 @@
 #pragma once
-// Small, exact statistics the loop needs (no external dependency): chi-square tail
-// probabilities and one-parameter weighted least squares.
+// Small, exact statistics the loop needs (no external dependency): chi-square and Student-t
+// tail probabilities and one-parameter weighted least squares.
 #include <span>
 
 namespace furrow::loop {
@@ -11,6 +11,13 @@ double regularized_gamma_q(double a, double x);
 double chi_square_sf(double x, double dof);
 // The x with chi_square_sf(x, dof) = p (0 < p < 1), by bisection.
 double chi_square_isf(double p, double dof);
+
+// Regularised incomplete beta I_x(a, b), a, b > 0, x in [0, 1].
+double regularized_beta(double a, double b, double x);
+// P(T >= t) for T ~ Student's t with `dof` degrees of freedom (dof > 0; infinity: the normal).
+double student_t_sf(double t, double dof);
+// The t > 0 with student_t_sf(t, dof) = p (0 < p < 0.5), by bisection.
+double student_t_isf(double p, double dof);
 
 // Minimise sum_i (b_i - a_i d)^2 over d in [lo, hi] (a_i = J_i / sigma_i, b_i = r_i / sigma_i).
 struct LinearFit1 {
