@@ -112,6 +112,7 @@ loop::LoopOptions loop_options(const v1::StudySpec& spec) {
                           "; allowed 0 .. loop.replicate_seeds (" + std::to_string(beds) +
                           " here), 0 for the default (every bed with a screen_fidelity, else 1)");
   o.screen_beds = l.screen_beds();
+  o.profile_interval = l.profile_interval();
   o.base_effects = effects_from_proto(spec.model());
   return o;
 }

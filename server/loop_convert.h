@@ -32,7 +32,8 @@ void effects_to_proto(const scenarios::Effects& effects, furrow::v1::ModelOption
 // own: InvalidSpec naming loop.confirm_fidelity) to LoopOptions::confirm_fidelity,
 // screen_fidelity likewise (the study's own, or set without design "sequential": InvalidSpec
 // naming loop.screen_fidelity) to LoopOptions::screen_fidelity, screen_beds (0 .. the beds, else
-// InvalidSpec naming loop.screen_beds) to LoopOptions::screen_beds.
+// InvalidSpec naming loop.screen_beds) to LoopOptions::screen_beds, profile_interval to
+// LoopOptions::profile_interval.
 loop::LoopOptions loop_options(const furrow::v1::StudySpec& spec);
 
 // The queue's RunSpec for one loop request: the study's soil, model, measure and fidelity, the

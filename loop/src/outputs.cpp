@@ -53,6 +53,8 @@ std::string_view purpose_name(Purpose purpose) {
       return "screen";
     case Purpose::kConfirm:
       return "confirm";
+    case Purpose::kProfile:
+      return "profile";
   }
   return "?";
 }

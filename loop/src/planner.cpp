@@ -661,6 +661,17 @@ void LoopPlanner::State::finish_final() {
   report.fit = fit;
   report.verdict = after.test.significant ? Verdict::kUnexplained : Verdict::kExplained;
   report.after = std::move(after);
+  final_sigma = sig;
+  final_dof = dof;
+  bedwise = est;
+  if (options.profile_interval && choose_profile_values()) {
+    stage = Stage::kProfile;
+    return;
+  }
+  after_final();
+}
+
+void LoopPlanner::State::after_final() {
   if (report.verdict == Verdict::kExplained && !options.confirm_fidelity.empty()) {
     stage = Stage::kConfirm;
     return;
@@ -810,6 +821,9 @@ void LoopPlanner::State::complete_batch() {
     case Stage::kFinal:
       finish_final();
       break;
+    case Stage::kProfile:
+      finish_profile();
+      break;
     case Stage::kConfirm:
       finish_confirm();
       break;
@@ -923,7 +937,8 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
                  {"contender_window_bic", num(o.contender_window_bic)},
                  {"screen_fidelity", o.screen_fidelity.empty() ? o.fidelity : o.screen_fidelity},
                  {"screen_beds", std::to_string(o.screen_beds)},
-                 {"confirm_fidelity", o.confirm_fidelity.empty() ? "none" : o.confirm_fidelity}};
+                 {"confirm_fidelity", o.confirm_fidelity.empty() ? "none" : o.confirm_fidelity},
+                 {"profile_interval", o.profile_interval ? "true" : "false"}};
   if (o.design == LoopDesign::kSequential)
     rep.screen_fidelity = o.screen_fidelity.empty() ? o.fidelity : o.screen_fidelity;
   std::ostringstream rules;
@@ -1080,6 +1095,9 @@ std::vector<SimRequest> LoopPlanner::next_batch() {
       break;
     case Stage::kFinal:
       s.plan_final();
+      break;
+    case Stage::kProfile:
+      s.plan_profile();
       break;
     case Stage::kConfirm:
       s.plan_confirm();

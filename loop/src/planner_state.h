@@ -32,6 +32,7 @@ enum class Stage {
   kSensitivityRetry,
   kFit,
   kFinal,
+  kProfile,
   kConfirm,
   kDone
 };
@@ -50,6 +51,8 @@ inline std::string stage_name(Stage s) {
       return "fit";
     case Stage::kFinal:
       return "final";
+    case Stage::kProfile:
+      return "profile";
     case Stage::kConfirm:
       return "confirm";
     case Stage::kDone:
@@ -183,6 +186,12 @@ struct LoopPlanner::State {
   double fit_sigma = 0;
   std::vector<Vec> final_per_seed;  // the final runs per seed: the next stage's baseline
   Vec final_mean;                   // their seed mean
+  // The profile (LoopOptions::profile_interval): the final judgement's sigma per observation,
+  // its degrees of freedom, the bed-by-bed estimate, and the two values the profile runs at.
+  Vec final_sigma;
+  double final_dof = 1;
+  detail::BedwiseEstimate bedwise;
+  double profile_low = 0, profile_high = 0;
   // furrow's baseline as the loop began (the first stage's base effects and its baseline's seed
   // mean), what the confirmation compares the fitted model with.
   scenarios::Effects loop_base_effects;
@@ -451,6 +460,15 @@ struct LoopPlanner::State {
   void plan_final();
 
   void finish_final();
+  // After the final runs (and the profile): the confirmation if asked for and explained, else done.
+  void after_final();
+
+  // ---- stage: the profile (LoopOptions::profile_interval; planner_profile.cpp) --------------
+  // Whether a profile can run (the effect's range leaves room on both sides of the simulated
+  // value), setting profile_low and profile_high.
+  bool choose_profile_values();
+  void plan_profile();
+  void finish_profile();
 
   // ---- stage: confirmation at a finer fidelity -------------------------------------------
   // Every point on the common bed at the confirmation fidelity, twice: with furrow's baseline

@@ -123,6 +123,12 @@ json report_j(const LoopReport& r) {
       j["fitted"]["sigma_beds"] = *r.fitted_sigma_beds;
       j["fitted"]["dof"] = *r.fitted_dof;
     }
+    if (r.profile)
+      j["fitted"]["profile"] = {{"parameter", r.profile->parameter},
+                                {"chi2", r.profile->chi2},
+                                {"curvature", r.profile->curvature},
+                                {"bounded_low", r.profile->bounded_low},
+                                {"bounded_high", r.profile->bounded_high}};
   }
   j["fit_iterations"] = json::array();
   for (const auto& f : r.fit)

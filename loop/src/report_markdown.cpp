@@ -135,6 +135,19 @@ std::string to_markdown(const LoopReport& r) {
          << " and the beds' spread " << g(*r.fitted_sigma_beds) << " together, the interval "
          << "Student's t on " << g(*r.fitted_dof) << " degrees of freedom.";
     }
+    if (r.profile) {
+      const auto& p = *r.profile;
+      md << " Profile of real simulations (every point on every bed): chi2 " << g(p.chi2[0])
+         << " / " << g(p.chi2[1]) << " / " << g(p.chi2[2]) << " at " << g(p.parameter[0])
+         << " / " << g(p.parameter[1]) << " / " << g(p.parameter[2]) << "; its parabola (curvature "
+         << g(p.curvature) << ") sets the value and the measurements' part of the sigma";
+      if (!p.bounded_low || !p.bounded_high)
+        md << "; the interval's " << (!p.bounded_low && !p.bounded_high ? "two ends lie"
+                                      : !p.bounded_low                 ? "lower end lies"
+                                                                       : "upper end lies")
+           << " beyond the profiled values, so it runs to the range's bound";
+      md << ".";
+    }
     md << "\n\n";
   }
   md << "## Ranking of candidate effects\n\n" << r.decision << "\n\n";

@@ -37,10 +37,12 @@ struct Coverage {
   double mean_width = 0;
 };
 
-Coverage coverage(const SyntheticModel& model, const std::string& name, double truth) {
+Coverage coverage(const SyntheticModel& model, const std::string& name, double truth,
+                  bool profile = false) {
   Coverage c;
   LoopOptions o;
   o.sensitivity_seeds = 2;  // as the service's loops at the test fidelity
+  o.profile_interval = profile;
   for (int k = 0; k < kDraws; ++k) {
     const Dataset ds = testing::synthetic_dataset(model, effects_with(find_effect(name), truth),
                                                   20000 + k, name);
@@ -54,6 +56,7 @@ Coverage coverage(const SyntheticModel& model, const std::string& name, double t
   }
   c.mean_width /= std::max(1, c.explained);
   std::cout << name << " " << truth << " (bed response sd " << model.bed_response_sd
+            << ", parameter noise " << model.noise_rel_param << (profile ? ", profiled" : "")
             << "): the interval holds the truth in " << c.covered << " of " << c.explained
             << " draws that added it (" << kDraws << " draws), mean width " << c.mean_width
             << "\n";
@@ -80,6 +83,48 @@ TEST(FittedInterval, HoldsTheTruthAtItsRateWhereBedsRespondUnequally) {
 TEST(FittedInterval, HoldsTheTruthWhereBedsRespondAlike) {
   const SyntheticModel model;
   for (const auto& [name, truth] : kCases) expect_calibrated(coverage(model, name, truth), name);
+}
+
+// The profile (LoopOptions::profile_interval): the chi-square of real runs at three values, its
+// parabola's minimum and curvature. Calibrated where the beds scatter, and where the runs'
+// parameter-dependent noise (noise_rel_param 0.03, which common random numbers cannot cancel)
+// makes the sensitivities' slopes noisy: 35 - 40 of 40 in every case (the linearised-slope
+// interval on the latter: 35 - 38).
+TEST(FittedInterval, ProfiledHoldsTheTruthAtItsRate) {
+  SyntheticModel scatter;
+  scatter.bed_response_sd = 0.3;
+  SyntheticModel noisy;
+  noisy.noise_rel_param = 0.03;
+  for (const SyntheticModel& model : {scatter, noisy})
+    for (const auto& [name, truth] : kCases)
+      expect_calibrated(coverage(model, name, truth, true), name);
+}
+
+// Where the response is linear in the parameter and the runs are noise-free, the chi-square is
+// exactly a parabola in the parameter: the profile's three points give the least-squares value
+// and the curvature's sigma exactly, which are what the bed-by-bed step gives with the exact
+// slope (every bed alike, no spread). Rolling resistance is linear in the synthetic model.
+TEST(FittedInterval, ProfileIsExactOnAParabola) {
+  SyntheticModel model;
+  model.noise_rel = 0;
+  model.noise_rel_param = 0;
+  const Dataset ds = testing::synthetic_dataset(
+      model, effects_with(find_effect("rolling_resistance"), 0.12), 7300, "exact");
+  LoopOptions o;
+  LoopPlanner plain(ds, o);
+  const LoopReport linear = run_loop(plain, model);
+  o.profile_interval = true;
+  LoopPlanner profiled(ds, o);
+  const LoopReport p = run_loop(profiled, model);
+  ASSERT_TRUE(p.profile.has_value()) << p.summary;
+  ASSERT_TRUE(linear.fitted_parameter && linear.fitted_sigma_data && p.fitted_sigma_data);
+  EXPECT_NEAR(*p.fitted_parameter, *linear.fitted_parameter, 1e-9);
+  EXPECT_NEAR(*p.fitted_sigma_data / *linear.fitted_sigma_data, 1.0, 1e-6);
+  EXPECT_DOUBLE_EQ(*p.fitted_sigma_beds, 0.0);
+  EXPECT_TRUE(p.profile->bounded_low && p.profile->bounded_high);
+  // Its cost: the two values on every bed at every point (17 points, 4 beds).
+  EXPECT_EQ(p.simulations.at("profile"), 2 * 17 * 4);
+  EXPECT_EQ(linear.simulations.count("profile"), 0u);
 }
 
 }  // namespace

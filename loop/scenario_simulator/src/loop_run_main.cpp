@@ -6,7 +6,7 @@
 //                   [--threads N] [--json FILE] [--markdown FILE]
 //                   [--exclude-rows ID,..] [--run-cache FILE] [--max-effects N]
 //                   [--design full|sequential] [--screen-fidelity F] [--screen-beds N]
-//                   [--confirm-fidelity F]
+//                   [--confirm-fidelity F] [--profile-interval]
 // --exclude-rows leaves dataset rows out (a point the fidelity cannot run: deeper than its bed,
 // or shallower than two of its grains); --run-cache keeps every finished run in FILE and reuses
 // it, so a loop stopped by a crash or the end of a session resumes where it stopped.
@@ -30,7 +30,7 @@ int usage(const std::string& why) {
                "[--fit-iterations N] [--bed-cache DIR] [--threads N] [--json FILE] "
                "[--markdown FILE] [--exclude-rows ID,..] [--run-cache FILE] [--max-effects N] "
                "[--design full|sequential] [--screen-fidelity F] [--screen-beds N] "
-               "[--confirm-fidelity F]\n";
+               "[--confirm-fidelity F] [--profile-interval]\n";
   return 2;
 }
 
@@ -90,6 +90,8 @@ int main(int argc, char** argv) {
         options.screen_beds = std::stoi(value());
       } else if (a == "--confirm-fidelity") {
         options.confirm_fidelity = value();
+      } else if (a == "--profile-interval") {
+        options.profile_interval = true;
       } else if (!a.empty() && a[0] == '-') {
         return usage("unknown option " + a);
       } else {

@@ -101,6 +101,14 @@ struct LoopOptions {
   // point), and the claim stands only if the fitted effects improve the chi-square there by the
   // add rules' bar; otherwise the verdict is not_confirmed (report.h, Confirmation).
   std::string confirm_fidelity;
+  // The fitted parameter's interval from a profile of real simulations (docs/loop.md "The
+  // fitted parameter's interval"): after the final runs, every point on every bed at two more
+  // values, the simulated value -+ max(3 sigma, the probes' gap), and the chi-square's parabola
+  // through the three gives the value, the measurements' sigma and where the interval ends. Where
+  // the response's slope is itself noisy (a switch effect's secant from two sensitivity beds in
+  // a chaotic bed) the linearised sigma is too small; the profile measures how fast the
+  // chi-square actually rises. Costs 2 x points x beds runs.
+  bool profile_interval = false;
 };
 
 class LoopPlanner {

@@ -1,5 +1,6 @@
 #pragma once
 // What a loop study found: plain data, serialisable to JSON and Markdown (src/report_*.cpp).
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -182,6 +183,17 @@ struct LoopReport {
   // and the beds' spread, the interval Student's t on `fitted_dof` degrees of freedom.
   std::optional<double> simulated_parameter, fitted_sigma_data, fitted_sigma_beds, fitted_dof;
   std::vector<double> fitted_per_bed;
+  // The profile of real simulations (LoopOptions::profile_interval): the chi-square of the
+  // beds' mean at three values, the simulated one in the middle, with the final judgement's
+  // sigmas; the parabola through them sets `fitted_parameter` (its minimum, within the values)
+  // and `fitted_sigma_data` (its curvature, sqrt(inflation / a)). An interval end the parabola
+  // puts beyond the profiled values is not bounded by them and goes to the range's bound.
+  struct Profile {
+    std::array<double, 3> parameter{}, chi2{};
+    double curvature = 0;  // a of chi2 = c + b (p - p1) + a (p - p1)^2
+    bool bounded_low = false, bounded_high = false;
+  };
+  std::optional<Profile> profile;
   std::vector<FitIteration> fit;
   std::vector<RunoffFit> runoff;  // best simulated BIC first; empty when there was no runoff
   std::optional<Assessment> after;

@@ -22,6 +22,7 @@ enum class Purpose {
   kFinal,             // fitted model, every seed, every point
   kScreen,            // sequential design: one probe at a design point, on a rotating bed
   kConfirm,           // the baseline and the fitted model at the confirmation fidelity
+  kProfile,           // the fitted effect at two more values, every seed (profile_interval)
 };
 std::string_view purpose_name(Purpose purpose);
 
