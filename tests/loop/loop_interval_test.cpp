@@ -4,7 +4,7 @@
 // A chaotic packing responds to an effect more or less strongly than the mean bed (the DEM's
 // common-random-number noise ratio 0.4 - 0.7 at the test fidelity, docs/loop.md); the synthetic
 // model's bed_response_sd 0.3 scales each bed's response by its own gain 1 + 0.3 N(0, 1). Until
-// 26 December the loop's sigma came from the fit's curvature alone, the observations taken as
+// 25 December the loop's sigma came from the fit's curvature alone, the observations taken as
 // independent, while a bed's gain moves all its observations together: on these cases its 95 %
 // interval held the truth in 15 - 16 of 40 draws (a free-rolling disc through the service: 0.62
 // +- 0.067 N m against a 0.3 N m truth). The interval now carries the spread of the estimates the

@@ -355,7 +355,7 @@ TEST(LoopSynthetic, AnEffectThatOnlyExplainsTheFidelitysOwnBiasIsNotConfirmed) {
 // For a linear response the step from bed k lands at p_S + (truth - g_k p_S) / gbar_4, so:
 //  - the reported value is truth / gbar_4 for S = 1 and S = 4 alike (within the measurements'
 //    part of the sigma, 3 of it): the sensitivity beds no longer set the parameter (before
-//    26 December the reported value was p_S, 0.154 here for S = 1 against 0.109 for S = 4);
+//    25 December the reported value was p_S, 0.154 here for S = 1 against 0.109 for S = 4);
 //  - the beds' part of the sigma is the spread of the four steps, p_S sd(g_k) / (gbar_4 sqrt 4),
 //    up to the model's small parameter noise (25 %);
 //  - the 95 % interval holds the truth, which truth / gbar_4 misses by the four beds' mean gain
