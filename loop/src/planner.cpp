@@ -644,9 +644,12 @@ void LoopPlanner::State::finish_final() {
   // switch, whose baseline is off) when the fit moved far enough from it; else the fit's secant,
   // from the sensitivity beds, whose mean response may differ from these beds' by their scatter.
   Vec j_beds = j;
-  if (!e.is_switch && std::abs(current - e.neutral) >= probe_gap(*chosen) / 2)
+  report.fitted_slope = "secant";
+  if (!e.is_switch && std::abs(current - e.neutral) >= probe_gap(*chosen) / 2) {
     for (std::size_t i = 0; i < n; ++i)
       j_beds[i] = (noise.mean[i] - base_noise.mean[i]) / (current - e.neutral);
+    report.fitted_slope = "chord";
+  }
   const auto est = detail::bedwise_estimate(obs, per_seed, j_beds, sig, current, e.min, e.max,
                                             after.test.chi2 / dof);
   report.simulated_parameter = current;
@@ -981,7 +984,14 @@ std::unique_ptr<LoopPlanner::State> LoopPlanner::State::make(Dataset dataset, Lo
            "sides of it (a chord across the neutral value); one whose neutral value is a bound "
            "at 1 and 2 steps. "
            "After the fit, a residual still significant at the same alpha (dof N - k) is "
-           "unexplained.";
+           "unexplained. The fitted value is the mean of one Gauss-Newton step from the final "
+           "runs' value on each bed alone, its sigma the measurements' part and the beds' "
+           "spread together, the 95 % interval Student's t on their Welch-Satterthwaite dof.";
+  if (o.profile_interval)
+    rules << " Profile: the added effect also runs at the final value -+ max(3 sigma, the "
+             "probes' gap) on every bed, and the parabola of the chi-square through the three "
+             "sets the value and the measurements' part of the sigma; an interval end beyond "
+             "the profiled values runs to the range's bound.";
   if (o.max_effects > 1)
     rules << " Up to " << o.max_effects
           << " effects are added by forward selection: while an added effect leaves the residual "

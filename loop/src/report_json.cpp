@@ -122,6 +122,7 @@ json report_j(const LoopReport& r) {
       j["fitted"]["sigma_data"] = *r.fitted_sigma_data;
       j["fitted"]["sigma_beds"] = *r.fitted_sigma_beds;
       j["fitted"]["dof"] = *r.fitted_dof;
+      j["fitted"]["slope"] = r.fitted_slope;
     }
     if (r.profile)
       j["fitted"]["profile"] = {{"parameter", r.profile->parameter},

@@ -133,7 +133,14 @@ std::string to_markdown(const LoopReport& r) {
         md << (k ? ", " : " ") << g(r.fitted_per_bed[k]);
       md << "; the value is their mean, its sigma the measurements' part " << g(*r.fitted_sigma_data)
          << " and the beds' spread " << g(*r.fitted_sigma_beds) << " together, the interval "
-         << "Student's t on " << g(*r.fitted_dof) << " degrees of freedom.";
+         << "Student's t on " << g(*r.fitted_dof) << " degrees of freedom; the steps' slope "
+         << (r.fitted_slope == "chord"
+                 ? "is the final beds' own chord from the baseline."
+                 : "is the fit's secant on the sensitivity beds, whose noise makes the "
+                   "measurements' part too small where those beds are few and chaotic");
+      if (r.fitted_slope != "chord")
+        md << (r.profile ? " (the profile below replaces it)." : " (loop.profile_interval "
+                                                                 "measures it with real runs).");
     }
     if (r.profile) {
       const auto& p = *r.profile;

@@ -183,6 +183,10 @@ struct LoopReport {
   // and the beds' spread, the interval Student's t on `fitted_dof` degrees of freedom.
   std::optional<double> simulated_parameter, fitted_sigma_data, fitted_sigma_beds, fitted_dof;
   std::vector<double> fitted_per_bed;
+  // The slope the per-bed steps took: "chord" (the final beds' own, from the baseline) or
+  // "secant" (the fit's, from the sensitivity beds: noisy where they are few and the bed chaotic,
+  // which makes the measurements' sigma too small; the profile measures it instead).
+  std::string fitted_slope;
   // The profile of real simulations (LoopOptions::profile_interval): the chi-square of the
   // beds' mean at three values, the simulated one in the middle, with the final judgement's
   // sigmas; the parabola through them sets `fitted_parameter` (its minimum, within the values)
