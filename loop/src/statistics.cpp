@@ -64,6 +64,19 @@ double beta_fraction(double a, double b, double x) {
   return h;
 }
 
+// The x >= 0 with tail(x) = p for a tail probability falling from tail(0) >= p: bracket by
+// doubling, then bisect to 1e-12 relative.
+template <typename Tail>
+double inverse_of_tail(Tail tail, double p) {
+  double lo = 0, hi = 1;
+  while (tail(hi) > p) hi *= 2;
+  for (int k = 0; k < 200 && hi - lo > 1e-12 * hi; ++k) {
+    const double mid = (lo + hi) / 2;
+    (tail(mid) > p ? lo : hi) = mid;
+  }
+  return (lo + hi) / 2;
+}
+
 }  // namespace
 
 double regularized_beta(double a, double b, double x) {
@@ -86,13 +99,7 @@ double student_t_sf(double t, double dof) {
 
 double student_t_isf(double p, double dof) {
   if (!(p > 0 && p < 0.5)) throw std::invalid_argument("student_t_isf: p must be in (0, 0.5)");
-  double lo = 0, hi = 1;
-  while (student_t_sf(hi, dof) > p) hi *= 2;
-  for (int k = 0; k < 200 && hi - lo > 1e-12 * hi; ++k) {
-    const double mid = (lo + hi) / 2;
-    (student_t_sf(mid, dof) > p ? lo : hi) = mid;
-  }
-  return (lo + hi) / 2;
+  return inverse_of_tail([dof](double t) { return student_t_sf(t, dof); }, p);
 }
 
 double regularized_gamma_q(double a, double x) {
@@ -111,13 +118,7 @@ double chi_square_sf(double x, double dof) {
 
 double chi_square_isf(double p, double dof) {
   if (!(p > 0 && p < 1)) throw std::invalid_argument("chi_square_isf: p must be in (0, 1)");
-  double lo = 0, hi = 1;
-  while (chi_square_sf(hi, dof) > p) hi *= 2;
-  for (int k = 0; k < 200 && hi - lo > 1e-12 * hi; ++k) {
-    const double mid = (lo + hi) / 2;
-    (chi_square_sf(mid, dof) > p ? lo : hi) = mid;
-  }
-  return (lo + hi) / 2;
+  return inverse_of_tail([dof](double x) { return chi_square_sf(x, dof); }, p);
 }
 
 LinearFit1 fit_one_parameter(std::span<const double> a, std::span<const double> b, double lo,
