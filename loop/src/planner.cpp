@@ -641,11 +641,15 @@ void LoopPlanner::State::finish_final() {
   const double dof = std::max(1.0, static_cast<double>(n) - parameters_fitted_earlier - k);
   // The slope the bed-by-bed estimate steps with: the final beds' own mean response where it
   // can be had, the chord from the baseline on the same beds (the effect's neutral, so not for a
-  // switch, whose baseline is off) when the fit moved far enough from it; else the fit's secant,
-  // from the sensitivity beds, whose mean response may differ from these beds' by their scatter.
+  // switch, whose baseline is off) when the fit moved far enough from it and the response is
+  // straight enough for a chord from neutral to be the local slope (its probes' nonlinearity
+  // within max_nonlinearity); else the fit's secant, local but from the sensitivity beds, whose
+  // mean response may differ from these beds' by their scatter. (A chord on a bent response
+  // moved the mini DEM's converged gradient 16.45 -> 14.92 /m on the very beds it was fitted on.)
   Vec j_beds = j;
   report.fitted_slope = "secant";
-  if (!e.is_switch && std::abs(current - e.neutral) >= probe_gap(*chosen) / 2) {
+  if (!e.is_switch && std::abs(current - e.neutral) >= probe_gap(*chosen) / 2 &&
+      chosen->score.nonlinearity <= options.max_nonlinearity) {
     for (std::size_t i = 0; i < n; ++i)
       j_beds[i] = (noise.mean[i] - base_noise.mean[i]) / (current - e.neutral);
     report.fitted_slope = "chord";
