@@ -131,29 +131,32 @@ std::string to_markdown(const LoopReport& r) {
          << " on every bed; one Gauss-Newton step from there on each bed alone gives";
       for (std::size_t k = 0; k < r.fitted_per_bed.size(); ++k)
         md << (k ? ", " : " ") << g(r.fitted_per_bed[k]);
-      md << "; the value is their mean, its sigma the measurements' part " << g(*r.fitted_sigma_data)
-         << " and the beds' spread " << g(*r.fitted_sigma_beds) << " together, the interval "
-         << "Student's t on " << g(*r.fitted_dof) << " degrees of freedom; the steps' slope "
-         << (r.fitted_slope == "chord"
-                 ? "is the final beds' own chord from the baseline."
-                 : "is the fit's secant on the sensitivity beds, whose noise makes the "
-                   "measurements' part too small where those beds are few and chaotic");
-      if (r.fitted_slope != "chord")
-        md << (r.profile ? " (the profile below replaces it)." : " (loop.profile_interval "
-                                                                 "measures it with real runs).");
-    }
-    if (r.profile) {
-      const auto& p = *r.profile;
-      md << " Profile of real simulations (every point on every bed): chi2 " << g(p.chi2[0])
-         << " / " << g(p.chi2[1]) << " / " << g(p.chi2[2]) << " at " << g(p.parameter[0])
-         << " / " << g(p.parameter[1]) << " / " << g(p.parameter[2]) << "; its parabola (curvature "
-         << g(p.curvature) << ") sets the value and the measurements' part of the sigma";
-      if (!p.bounded_low || !p.bounded_high)
-        md << "; the interval's " << (!p.bounded_low && !p.bounded_high ? "two ends lie"
-                                      : !p.bounded_low                 ? "lower end lies"
-                                                                       : "upper end lies")
-           << " beyond the profiled values, so it runs to the range's bound";
-      md << ".";
+      md << " (the steps' slope "
+         << (r.fitted_slope == "chord" ? "the final beds' own chord from the baseline"
+                                       : "the fit's secant on the sensitivity beds")
+         << "), whose spread is the beds' part of the sigma, " << g(*r.fitted_sigma_beds) << ".";
+      if (r.profile) {
+        const auto& p = *r.profile;
+        md << " Profile of real simulations (every point on every bed): chi2 " << g(p.chi2[0])
+           << " / " << g(p.chi2[1]) << " / " << g(p.chi2[2]) << " at " << g(p.parameter[0])
+           << " / " << g(p.parameter[1]) << " / " << g(p.parameter[2])
+           << "; the parabola's minimum is the value, its curvature (" << g(p.curvature)
+           << ") the measurements' part of the sigma, " << g(*r.fitted_sigma_data);
+        if (!p.bounded_low || !p.bounded_high)
+          md << "; the interval's " << (!p.bounded_low && !p.bounded_high ? "two ends lie"
+                                        : !p.bounded_low                 ? "lower end lies"
+                                                                         : "upper end lies")
+             << " beyond the profiled values, so it runs to the range's bound";
+        md << ".";
+      } else {
+        md << " The value is the steps' mean, the measurements' part of the sigma "
+           << g(*r.fitted_sigma_data) << " (from the slope"
+           << (r.fitted_slope == "chord"
+                   ? ")."
+                   : ", whose noise makes it too small where the sensitivity beds are few and "
+                     "chaotic: loop.profile_interval measures it with real runs).");
+      }
+      md << " The interval: Student's t on " << g(*r.fitted_dof) << " degrees of freedom.";
     }
     md << "\n\n";
   }

@@ -92,7 +92,9 @@ double regularized_beta(double a, double b, double x) {
 
 double student_t_sf(double t, double dof) {
   if (!(dof > 0)) throw std::invalid_argument("student_t_sf: dof must be > 0");
-  if (std::isinf(dof)) return 0.5 * std::erfc(t / std::sqrt(2.0));
+  // Past 1e7 dof the normal differs by less than 1e-7 in the tail, while lgamma's difference in
+  // regularized_beta loses its digits to cancellation (lgamma(1e16) ~ 3.6e17).
+  if (dof > 1e7) return 0.5 * std::erfc(t / std::sqrt(2.0));
   const double tail = 0.5 * regularized_beta(dof / 2, 0.5, dof / (dof + t * t));
   return t >= 0 ? tail : 1 - tail;
 }

@@ -50,6 +50,7 @@ TEST(StudentT, ClosedFormsForOneAndTwoDof) {
     EXPECT_NEAR(student_t_sf(t, 2), 0.5 - t / (2 * std::sqrt(2 + t * t)), 1e-12) << t;
   }
   EXPECT_NEAR(student_t_sf(1.959964, std::numeric_limits<double>::infinity()), 0.025, 1e-7);
+  EXPECT_NEAR(student_t_sf(2.5, 1e6), 0.5 * std::erfc(2.5 / std::sqrt(2.0)), 1e-7);
   EXPECT_THROW(student_t_sf(1, 0), std::invalid_argument);
 }
 
@@ -58,6 +59,8 @@ TEST(StudentT, TabulatedTwoSidedFivePercentPoints) {
   const std::pair<double, double> table[] = {{1, 12.706}, {3, 3.182}, {10, 2.228}, {30, 2.042}};
   for (const auto& [dof, t] : table) EXPECT_NEAR(student_t_isf(0.025, dof), t, 1e-3) << dof;
   EXPECT_NEAR(student_t_isf(0.025, 1e7), 1.959964, 1e-5);
+  // Huge dof (a Welch-Satterthwaite dof where one variance is tiny) is the normal, not noise.
+  for (double dof : {1e9, 1e16, 1e300}) EXPECT_NEAR(student_t_isf(0.025, dof), 1.959964, 1e-6);
   // A fractional dof (Welch-Satterthwaite's) lies between its neighbours: 4 dof 2.776.
   EXPECT_LT(student_t_isf(0.025, 3.5), 3.182);
   EXPECT_GT(student_t_isf(0.025, 3.5), 2.776);
