@@ -14,7 +14,8 @@ double chi_square_isf(double p, double dof);
 
 // Regularised incomplete beta I_x(a, b), a, b > 0, x in [0, 1].
 double regularized_beta(double a, double b, double x);
-// P(T >= t) for T ~ Student's t with `dof` degrees of freedom (dof > 0; infinity: the normal).
+// P(T >= t) for T ~ Student's t with `dof` degrees of freedom (dof > 0; above 1e7, and at
+// infinity, the normal).
 double student_t_sf(double t, double dof);
 // The t > 0 with student_t_sf(t, dof) = p (0 < p < 0.5), by bisection.
 double student_t_isf(double p, double dof);
