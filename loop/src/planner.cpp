@@ -644,8 +644,7 @@ void LoopPlanner::State::finish_final() {
   // switch, whose baseline is off) when the fit moved far enough from it and the response is
   // straight enough for a chord from neutral to be the local slope (its probes' nonlinearity
   // within max_nonlinearity); else the fit's secant, local but from the sensitivity beds, whose
-  // mean response may differ from these beds' by their scatter. (A chord on a bent response
-  // moved the mini DEM's converged gradient 16.45 -> 14.92 /m on the very beds it was fitted on.)
+  // mean response may differ from these beds' by their scatter.
   Vec j_beds = j;
   report.fitted_slope = "secant";
   if (!e.is_switch && std::abs(current - e.neutral) >= probe_gap(*chosen) / 2 &&
